@@ -1,0 +1,4 @@
+# Pure C++ libraries, one per capability. None of them may link gRPC or protobuf: the dependency
+# rule (docs/architecture.md) is enforced by what each target links.
+add_subdirectory(geometry)
+add_subdirectory(robot_model)

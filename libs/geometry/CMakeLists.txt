@@ -1,0 +1,3 @@
+designate_library(designate_geometry
+  SOURCES rigid_transform.cc
+  PUBLIC_DEPS Eigen3::Eigen absl::status absl::statusor absl::strings)

@@ -1,0 +1,16 @@
+# designate_proto: the designate.v1 API plus grpc.health.v1 (so reflection can describe the
+# built-in health service). Only services and clients link it; the libraries under libs/ never do.
+designate_proto_library(designate_proto GRPC
+  IMPORT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}"
+  PROTOS
+    designate/v1/common.proto
+    designate/v1/hardware_gateway.proto
+    designate/v1/perception.proto
+    designate/v1/kinematics.proto
+    designate/v1/orchestrator.proto
+    grpc/health/v1/health.proto)
+
+# Test-only messages (a client-side reflection probe).
+designate_proto_library(designate_testing_proto
+  IMPORT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}"
+  PROTOS designate/testing/reflection_probe.proto)

@@ -1,0 +1,32 @@
+// designate-allinone: the four services in one process on one port, the embedded default. The
+// orchestrator reaches the others through the server's in-process channel.
+#include "services/chassis/service_main.h"
+#include "services/hardware_gateway/gateway_service.h"
+#include "services/kinematics/build.h"
+#include "services/orchestrator/orchestrator_service.h"
+#include "services/perception/perception_service.h"
+
+int main(int argc, char** argv) {
+  using namespace designate;
+  static chassis::PeerChannels peers;  // set to the in-process channel once the server listens.
+  return chassis::RunServiceMain(
+      argc, argv,
+      {.program = "designate-allinone",
+       .description = "All four designate services in one process on one port",
+       .default_listen = "127.0.0.1:50050",
+       .config_sections = {"kinematics"},
+       .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
+         absl::StatusOr<chassis::NamedService> kinematics =
+             kinematics_service::BuildKinematicsService(config.document);
+         if (!kinematics.ok()) return kinematics.status();
+         chassis::ServiceBundle bundle;
+         bundle.services.push_back(gateway_service::BuildHardwareGatewayService());
+         bundle.services.push_back(perception_service::BuildPerceptionService());
+         bundle.services.push_back(*std::move(kinematics));
+         bundle.services.push_back(orchestrator_service::BuildOrchestratorService(&peers));
+         bundle.on_started = [](chassis::RunningServer& server) {
+           peers.SetAll(server.InProcessChannel());
+         };
+         return bundle;
+       }});
+}

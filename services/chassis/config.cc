@@ -1,0 +1,106 @@
+#include "services/chassis/config.h"
+
+#include <filesystem>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace designate::chassis {
+namespace {
+
+const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn", "error", "off"};
+
+bool Contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+absl::Status CheckKeys(const YAML::Node& section, const std::string& where,
+                       const std::vector<std::string>& allowed) {
+  if (!section.IsMap()) {
+    return absl::InvalidArgumentError(absl::StrCat(where, " must be a mapping"));
+  }
+  for (const auto& entry : section) {
+    const std::string key = entry.first.as<std::string>();
+    if (!Contains(allowed, key)) {
+      return absl::InvalidArgumentError(absl::StrCat("unknown key '", key, "' in ", where,
+                                                     " (expected: ", absl::StrJoin(allowed, ", "),
+                                                     ")"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+template <typename T>
+void ReadIfPresent(const YAML::Node& section, const char* key, T* value) {
+  if (section[key]) *value = section[key].as<T>();
+}
+
+absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>& allowed_sections,
+                          ChassisConfig* config) {
+  std::vector<std::string> sections = {"server"};
+  sections.insert(sections.end(), allowed_sections.begin(), allowed_sections.end());
+  if (absl::Status s = CheckKeys(doc, "the file", sections); !s.ok()) return s;
+  if (const YAML::Node server = doc["server"]) {
+    if (absl::Status s = CheckKeys(server, "section 'server'",
+                                   {"listen", "max_message_mb", "log_level"});
+        !s.ok()) {
+      return s;
+    }
+    ReadIfPresent(server, "listen", &config->server.listen_address);
+    ReadIfPresent(server, "max_message_mb", &config->server.max_message_mb);
+    ReadIfPresent(server, "log_level", &config->log_level);
+  }
+  if (const YAML::Node peers = doc["peers"]; peers && Contains(allowed_sections, "peers")) {
+    if (absl::Status s = CheckKeys(peers, "section 'peers'", {"gateway", "perception", "kinematics"});
+        !s.ok()) {
+      return s;
+    }
+    ReadIfPresent(peers, "gateway", &config->peers.gateway);
+    ReadIfPresent(peers, "perception", &config->peers.perception);
+    ReadIfPresent(peers, "kinematics", &config->peers.kinematics);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ChassisConfig::Validate() const {
+  if (absl::Status s = server.Validate(); !s.ok()) return s;
+  if (!Contains(kLogLevels, log_level)) {
+    return absl::InvalidArgumentError(absl::StrCat("log level '", log_level, "' is not one of ",
+                                                   absl::StrJoin(kLogLevels, ", ")));
+  }
+  for (const auto& [name, address] : {std::pair{"gateway", &peers.gateway},
+                                      std::pair{"perception", &peers.perception},
+                                      std::pair{"kinematics", &peers.kinematics}}) {
+    if (address->empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("peer address '", name, "' is empty"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status LoadConfigFile(const std::string& path,
+                            const std::vector<std::string>& allowed_sections,
+                            ChassisConfig* config) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    return absl::NotFoundError(absl::StrCat("config file '", path, "' does not exist"));
+  }
+  ChassisConfig updated = *config;
+  try {
+    updated.document = YAML::LoadFile(path);
+    if (updated.document.IsNull()) {
+      updated.document = YAML::Node(YAML::NodeType::Map);
+    }
+    if (absl::Status s = ReadSections(updated.document, allowed_sections, &updated); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": ", s.message()));
+    }
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", e.what()));
+  }
+  *config = std::move(updated);
+  return absl::OkStatus();
+}
+
+}  // namespace designate::chassis

@@ -1,0 +1,52 @@
+#pragma once
+
+// Configuration shared by every server executable: a YAML file (--config FILE) whose values the
+// command-line flags override. The file's sections (docs/configuration.md):
+//
+//   server:                 # every server
+//     listen: 127.0.0.1:50052
+//     max_message_mb: 64
+//     log_level: info       # trace, debug, info, warn, error
+//   peers:                  # the orchestrator only
+//     gateway: 127.0.0.1:50051
+//     perception: 127.0.0.1:50052
+//     kinematics: 127.0.0.1:50053
+//
+// A service may accept more sections of its own; an unknown section or key is an error, so a typo
+// does not pass silently.
+
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "services/chassis/server.h"
+
+namespace designate::chassis {
+
+struct PeerAddresses {
+  std::string gateway = "127.0.0.1:50051";
+  std::string perception = "127.0.0.1:50052";
+  std::string kinematics = "127.0.0.1:50053";
+};
+
+struct ChassisConfig {
+  ServerOptions server;
+  std::string log_level = "info";
+  PeerAddresses peers;
+  YAML::Node document;  // the whole file (null without one), for services' own sections.
+
+  /// INVALID_ARGUMENT naming the value: bad server options, an unknown log level, an empty peer.
+  absl::Status Validate() const;
+};
+
+/// Reads `path` into `config`. `allowed_sections` are the top-level sections the executable
+/// accepts besides "server". A missing file: NOT_FOUND; YAML errors, unknown sections or keys,
+/// wrong value types: INVALID_ARGUMENT. Messages start with the path.
+absl::Status LoadConfigFile(const std::string& path,
+                            const std::vector<std::string>& allowed_sections,
+                            ChassisConfig* config);
+
+}  // namespace designate::chassis

@@ -1,0 +1,41 @@
+#pragma once
+
+// Channels from one service to its peers (the orchestrator to the gateway, perception and
+// kinematics). Separate processes get network channels at construction; the all-in-one process
+// points them at its own server once it listens, through Set().
+//
+// Thread safety: all methods may be called from any thread.
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <grpcpp/channel.h>
+
+#include "absl/status/statusor.h"
+#include "services/chassis/config.h"
+
+namespace designate::chassis {
+
+enum class Peer { kGateway, kPerception, kKinematics };
+
+const char* PeerName(Peer peer);
+
+class PeerChannels {
+ public:
+  PeerChannels() = default;
+  /// Insecure channels to the given addresses; they connect lazily, on first use.
+  explicit PeerChannels(const PeerAddresses& addresses);
+
+  /// Points every peer at one channel (the all-in-one server's in-process channel).
+  void SetAll(std::shared_ptr<grpc::Channel> channel);
+
+  /// The peer's channel; UNAVAILABLE naming the peer when none is set yet.
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> Get(Peer peer) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::shared_ptr<grpc::Channel> channels_[3];
+};
+
+}  // namespace designate::chassis

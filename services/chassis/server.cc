@@ -1,0 +1,88 @@
+#include "services/chassis/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "grpc/health/v1/health.pb.h"
+
+namespace designate::chassis {
+namespace {
+
+/// Splits "host:port" / "[v6]:port"; false when there is no numeric port.
+bool SplitHostPort(const std::string& address, std::string* host, int* port) {
+  const size_t colon = address.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  *host = address.substr(0, colon);
+  return absl::SimpleAtoi(address.substr(colon + 1), port) && *port >= 0 && *port <= 65535;
+}
+
+}  // namespace
+
+absl::Status ServerOptions::Validate() const {
+  std::string host;
+  int port = 0;
+  if (!SplitHostPort(listen_address, &host, &port)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "listen address '", listen_address, "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
+  }
+  if (max_message_mb < 1 || max_message_mb > 1024) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_message_mb must be 1..1024, got ", max_message_mb));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
+    const ServerOptions& options, std::vector<NamedService> services) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  // Reflection describes grpc.health.v1 from the descriptors compiled into our proto library;
+  // naming one here keeps the linker from dropping them.
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+
+  std::unique_ptr<RunningServer> running(new RunningServer());
+  running->services_ = std::move(services);
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(),
+                           &running->port_);
+  const int max_bytes = options.max_message_mb * 1024 * 1024;
+  builder.SetMaxReceiveMessageSize(max_bytes);
+  builder.SetMaxSendMessageSize(max_bytes);
+  for (NamedService& named : running->services_) builder.RegisterService(named.service.get());
+  running->server_ = builder.BuildAndStart();
+  if (!running->server_ || running->port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen_address,
+                                               " (port in use, or not an address of this host)"));
+  }
+  std::string host;
+  int requested_port = 0;
+  SplitHostPort(options.listen_address, &host, &requested_port);
+  running->address_ = absl::StrCat(host, ":", running->port_);
+
+  grpc::HealthCheckServiceInterface* health = running->server_->GetHealthCheckService();
+  health->SetServingStatus(true);
+  for (const NamedService& named : running->services_) {
+    health->SetServingStatus(named.full_name, true);
+  }
+  return running;
+}
+
+RunningServer::~RunningServer() { Shutdown(); }
+
+std::shared_ptr<grpc::Channel> RunningServer::InProcessChannel() {
+  return server_->InProcessChannel(grpc::ChannelArguments());
+}
+
+void RunningServer::Shutdown(std::chrono::milliseconds grace) {
+  if (shut_down_ || !server_) return;
+  shut_down_ = true;
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  server_->Wait();
+}
+
+}  // namespace designate::chassis

@@ -1,0 +1,67 @@
+#pragma once
+
+// A running gRPC server with what every designate server has: server reflection, the standard
+// health service (SERVING for "" and each service once started), message size limits sized for
+// point clouds, and a bounded, clean shutdown.
+//
+// Thread safety: Start, Shutdown and the destructor from one owning thread; the accessors from any.
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <grpcpp/channel.h>
+#include <grpcpp/impl/codegen/service_type.h>
+#include <grpcpp/server.h>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace designate::chassis {
+
+struct ServerOptions {
+  std::string listen_address = "127.0.0.1:0";  // HOST:PORT; port 0 picks a free port.
+  int max_message_mb = 64;                       // receive and send limit per message, MiB.
+
+  /// INVALID_ARGUMENT naming the option: an address without a port, a size outside 1..1024 MiB.
+  absl::Status Validate() const;
+};
+
+/// A service to register with its full proto name ("designate.v1.Perception"), used for health.
+struct NamedService {
+  std::string full_name;
+  std::unique_ptr<grpc::Service> service;
+};
+
+class RunningServer {
+ public:
+  /// Starts serving `services` (which the server then owns). UNAVAILABLE when the address cannot
+  /// be bound (in use, or not an address of this machine); INVALID_ARGUMENT for bad options.
+  static absl::StatusOr<std::unique_ptr<RunningServer>> Start(const ServerOptions& options,
+                                                              std::vector<NamedService> services);
+  ~RunningServer();
+  RunningServer(const RunningServer&) = delete;
+  RunningServer& operator=(const RunningServer&) = delete;
+
+  int port() const { return port_; }
+  /// host:port actually bound (the port filled in when the options asked for port 0).
+  const std::string& address() const { return address_; }
+  /// A channel to this server that does not touch the network.
+  std::shared_ptr<grpc::Channel> InProcessChannel();
+
+  /// Marks every service NOT_SERVING, then stops; calls still running after `grace` are
+  /// cancelled. Idempotent.
+  void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
+
+ private:
+  RunningServer() = default;
+
+  std::vector<NamedService> services_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  std::string address_;
+  bool shut_down_ = false;
+};
+
+}  // namespace designate::chassis

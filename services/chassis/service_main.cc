@@ -1,0 +1,109 @@
+#include "services/chassis/service_main.h"
+
+#include <csignal>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "absl/strings/str_replace.h"
+
+namespace designate::chassis {
+namespace {
+
+struct Flags {
+  std::string config_path;
+  std::string listen;
+  std::string log_level;
+  int max_message_mb = 0;
+  PeerAddresses peers{"", "", ""};
+};
+
+int FailLine(const std::string& program, absl::string_view message, int code) {
+  std::cerr << program << ": error: " << absl::StrReplaceAll(message, {{"\n", " "}}) << std::endl;
+  return code;
+}
+
+void AddFlags(CLI::App& app, const ServiceMainSpec& spec, Flags* flags) {
+  app.add_option("--config", flags->config_path, "YAML configuration file (flags override it)");
+  app.add_option("--listen", flags->listen, "HOST:PORT to serve on (default " + spec.default_listen + ")");
+  app.add_option("--log-level", flags->log_level, "trace, debug, info, warn, error or off");
+  app.add_option("--max-message-mb", flags->max_message_mb, "largest gRPC message, MiB (default 64)");
+  if (spec.takes_peers) {
+    app.add_option("--gateway", flags->peers.gateway, "hardware gateway HOST:PORT");
+    app.add_option("--perception", flags->peers.perception, "perception service HOST:PORT");
+    app.add_option("--kinematics", flags->peers.kinematics, "kinematics service HOST:PORT");
+  }
+}
+
+absl::StatusOr<ChassisConfig> ResolveConfig(const ServiceMainSpec& spec, const Flags& flags) {
+  ChassisConfig config;
+  config.server.listen_address = spec.default_listen;
+  std::vector<std::string> sections = spec.config_sections;
+  if (spec.takes_peers) sections.push_back("peers");
+  if (!flags.config_path.empty()) {
+    if (absl::Status s = LoadConfigFile(flags.config_path, sections, &config); !s.ok()) return s;
+  }
+  if (!flags.listen.empty()) config.server.listen_address = flags.listen;
+  if (!flags.log_level.empty()) config.log_level = flags.log_level;
+  if (flags.max_message_mb != 0) config.server.max_message_mb = flags.max_message_mb;
+  if (!flags.peers.gateway.empty()) config.peers.gateway = flags.peers.gateway;
+  if (!flags.peers.perception.empty()) config.peers.perception = flags.peers.perception;
+  if (!flags.peers.kinematics.empty()) config.peers.kinematics = flags.peers.kinematics;
+  if (absl::Status s = config.Validate(); !s.ok()) return s;
+  return config;
+}
+
+/// Blocks SIGINT and SIGTERM in this thread and every thread it starts later, so that
+/// WaitForShutdownSignal() receives them synchronously.
+sigset_t BlockShutdownSignals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
+
+int WaitForShutdownSignal(const sigset_t& signals) {
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  return signal_number;
+}
+
+}  // namespace
+
+int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
+  const sigset_t signals = BlockShutdownSignals();  // before any thread starts.
+  CLI::App app(spec.description, spec.program);
+  Flags flags;
+  AddFlags(app, spec, &flags);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return FailLine(spec.program, e.what(), 2);
+  }
+  absl::StatusOr<ChassisConfig> config = ResolveConfig(spec, flags);
+  if (!config.ok()) return FailLine(spec.program, config.status().message(), 2);
+  spdlog::set_level(spdlog::level::from_str(config->log_level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ [" + spec.program + "] %v");
+
+  absl::StatusOr<ServiceBundle> bundle = spec.build(*config);
+  if (!bundle.ok()) return FailLine(spec.program, bundle.status().ToString(), 1);
+  std::function<void(RunningServer&)> on_started = std::move(bundle->on_started);
+  absl::StatusOr<std::unique_ptr<RunningServer>> server =
+      RunningServer::Start(config->server, std::move(bundle->services));
+  if (!server.ok()) return FailLine(spec.program, server.status().message(), 1);
+  if (on_started) on_started(**server);
+  spdlog::info("serving on {} (health and reflection enabled)", (*server)->address());
+
+  const int signal_number = WaitForShutdownSignal(signals);
+  spdlog::info("received {}, shutting down", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+  (*server)->Shutdown();
+  spdlog::info("stopped");
+  return 0;
+}
+
+}  // namespace designate::chassis

@@ -1,0 +1,22 @@
+#pragma once
+
+// Builds the kinematics service from the configuration's optional `kinematics` section, which
+// preloads an arm at start-up:
+//
+//   kinematics:
+//     urdf_file: /path/to/robot.urdf
+//     base_link: j2n6s300_link_base   # default: the URDF's root link
+//     tip_link: j2n6s300_end_effector
+//
+// A bad section or URDF: INVALID_ARGUMENT or NOT_FOUND naming it.
+
+#include <yaml-cpp/yaml.h>
+
+#include "absl/status/statusor.h"
+#include "services/chassis/server.h"
+
+namespace designate::kinematics_service {
+
+absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& document);
+
+}  // namespace designate::kinematics_service

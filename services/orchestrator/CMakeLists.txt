@@ -1,0 +1,4 @@
+designate_library(designate_orchestrator_service
+  SOURCES orchestrator_service.cc
+  PUBLIC_DEPS designate_chassis designate_proto)
+designate_executable(designate-orchestrator SOURCES main.cc DEPS designate_orchestrator_service)

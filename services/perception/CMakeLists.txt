@@ -1,0 +1,4 @@
+designate_library(designate_perception_service
+  SOURCES perception_service.cc
+  PUBLIC_DEPS designate_chassis designate_proto)
+designate_executable(designate-perception SOURCES main.cc DEPS designate_perception_service)
