@@ -12,7 +12,7 @@ packages=(
   # RPC
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libabsl-dev
   # maths, perception, kinematics
-  libeigen3-dev libpcl-dev libompl-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
+  libeigen3-dev libpcl-dev libompl-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml-dev
   libfcl-dev liboctomap-dev libopencv-dev
   # configuration, logging, command lines, storage
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev

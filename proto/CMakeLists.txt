@@ -10,7 +10,7 @@ designate_proto_library(designate_proto GRPC
     designate/v1/orchestrator.proto
     grpc/health/v1/health.proto)
 
-# Test-only messages (a client-side reflection probe).
-designate_proto_library(designate_testing_proto
+# Client-side reflection messages (designate-cli services, service tests).
+designate_proto_library(designate_probe_proto
   IMPORT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}"
-  PROTOS designate/testing/reflection_probe.proto)
+  PROTOS designate/probe/reflection_probe.proto)

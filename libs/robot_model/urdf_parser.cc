@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "absl/strings/str_cat.h"
@@ -167,11 +168,23 @@ absl::StatusOr<RobotModel> FromUrdfdom(const urdf::ModelInterface& urdf) {
   return RobotModel::Create(urdf.getName(), std::move(links), std::move(joints));
 }
 
+/// urdfdom reports malformed XML only as tinyxml's terse "Error document empty"; say where.
+absl::Status CheckWellFormedXml(absl::string_view text) {
+  TiXmlDocument document;
+  document.Parse(std::string(text).c_str());
+  if (!document.Error()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat("URDF rejected: not well-formed XML (",
+                                                 document.ErrorDesc(), " at line ",
+                                                 document.ErrorRow(), ", column ",
+                                                 document.ErrorCol(), ")"));
+}
+
 }  // namespace
 
 absl::StatusOr<RobotModel> ParseUrdf(absl::string_view urdf_xml) {
   static std::mutex parse_mutex;
   std::lock_guard<std::mutex> lock(parse_mutex);
+  if (absl::Status s = CheckWellFormedXml(urdf_xml); !s.ok()) return s;
   urdf::ModelInterfaceSharedPtr urdf;
   CapturedUrdfdomErrors errors;
   try {

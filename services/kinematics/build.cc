@@ -36,8 +36,10 @@ absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
 
 absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& document) {
   const std::string name = v1::Kinematics::service_full_name();
-  const YAML::Node section = document.IsMap() ? document["kinematics"] : YAML::Node();
-  if (!section) return chassis::NamedService{name, std::make_unique<KinematicsService>()};
+  if (!document.IsMap() || !document["kinematics"]) {
+    return chassis::NamedService{name, std::make_unique<KinematicsService>()};
+  }
+  const YAML::Node section = document["kinematics"];
   if (!section.IsMap()) return absl::InvalidArgumentError("section 'kinematics' must be a mapping");
   try {
     absl::StatusOr<v1::LoadRobotRequest> request = ReadSection(section);

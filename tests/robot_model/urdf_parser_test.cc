@@ -1,0 +1,135 @@
+#include "libs/robot_model/urdf_parser.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/shared_data.h"
+
+namespace designate::robot_model {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct SharedRobot {
+  const char* file;
+  const char* name;
+  size_t links;   // <link> elements in the file.
+  size_t joints;  // <joint> elements in the file.
+  int positions;  // revolute, continuous and prismatic joints that are not mimics.
+};
+
+class SharedRobotsTest : public ::testing::TestWithParam<SharedRobot> {};
+
+TEST_P(SharedRobotsTest, LoadsWithTheFilesLinkAndJointCounts) {
+  const SharedRobot& robot = GetParam();
+  absl::StatusOr<RobotModel> model = LoadUrdfFile(testing::SharedRobot(robot.file));
+  ASSERT_TRUE(model.ok()) << model.status();
+  EXPECT_EQ(model->name(), robot.name);
+  EXPECT_EQ(model->links().size(), robot.links);
+  EXPECT_EQ(model->joints().size(), robot.joints);
+  EXPECT_EQ(model->num_positions(), robot.positions);
+}
+
+// Counts read off the files (their <link> and <joint> elements).
+INSTANTIATE_TEST_SUITE_P(
+    All, SharedRobotsTest,
+    ::testing::Values(SharedRobot{"ur5.urdf", "ur5_robot", 11, 10, 6},
+                      SharedRobot{"kinova_jaco_j2n6s300.urdf", "j2n6s300", 16, 15, 12},
+                      SharedRobot{"franka_panda_franka_description.urdf", "panda", 17, 16, 7},
+                      SharedRobot{"kuka_iiwa14_drake_primitive_collision.urdf", "iiwa14", 11, 10, 7}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(UrdfParserTest, MissingMeshesAreKeptAsFileNamesNotErrors) {
+  absl::StatusOr<RobotModel> model = LoadUrdfFile(testing::SharedRobot("ur5.urdf"));
+  ASSERT_TRUE(model.ok()) << model.status();
+  const Link& shoulder = model->link(*model->FindLink("shoulder_link"));
+  ASSERT_FALSE(shoulder.collisions.empty());
+  EXPECT_EQ(shoulder.collisions[0].kind, CollisionShape::Kind::kMesh);
+  EXPECT_FALSE(shoulder.collisions[0].mesh_filename.empty());
+}
+
+TEST(UrdfParserTest, ReadsPrimitiveCollisionShapes) {
+  absl::StatusOr<RobotModel> model =
+      LoadUrdfFile(testing::SharedRobot("kuka_iiwa14_drake_primitive_collision.urdf"));
+  ASSERT_TRUE(model.ok()) << model.status();
+  int cylinders = 0;
+  for (const Link& link : model->links()) {
+    for (const CollisionShape& shape : link.collisions) {
+      if (shape.kind == CollisionShape::Kind::kCylinder) {
+        ++cylinders;
+        EXPECT_GT(shape.radius, 0);
+        EXPECT_GT(shape.length, 0);
+      }
+    }
+  }
+  EXPECT_GT(cylinders, 0);
+}
+
+TEST(UrdfParserTest, UnreadableFileIsNotFound) {
+  absl::StatusOr<RobotModel> model = LoadUrdfFile("/nonexistent/robot.urdf");
+  EXPECT_EQ(model.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(model.status().message(), HasSubstr("/nonexistent/robot.urdf"));
+}
+
+struct BadUrdf {
+  const char* case_name;
+  const char* xml;
+  const char* reason;  // a substring the message must contain.
+};
+
+class BadUrdfTest : public ::testing::TestWithParam<BadUrdf> {};
+
+TEST_P(BadUrdfTest, IsInvalidArgumentWithTheReason) {
+  absl::StatusOr<RobotModel> model = ParseUrdf(GetParam().xml);
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(model.status().message(), HasSubstr(GetParam().reason)) << model.status();
+}
+
+constexpr char kTwoLinks[] = R"(<robot name="r"><link name="a"/><link name="b"/>)";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadUrdfTest,
+    ::testing::Values(
+        BadUrdf{"NotXml", "<robot name=\"r\"><link name=\"a\"></robot>", "not well-formed XML"},
+        BadUrdf{"NotXmlAtAll", "this is not xml <", "not well-formed XML"},
+        BadUrdf{"NoRobotElement", "<?xml version=\"1.0\"?><model/>", "robot"},
+        BadUrdf{"NoLinks", "<robot name=\"r\"></robot>", "link"},
+        BadUrdf{"NoRootLink",
+                R"(<robot name="r"><link name="a"/><link name="b"/>
+                   <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+                   <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
+                "root"},
+        BadUrdf{"Cycle",
+                R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+                   <joint name="ja" type="fixed"><parent link="base"/><child link="a"/></joint>
+                   <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+                   <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
+                "link 'a' is the child of two joints"},
+        BadUrdf{"RevoluteWithoutLimits",
+                R"(<robot name="r"><link name="a"/><link name="b"/>
+                   <joint name="elbow" type="revolute"><parent link="a"/><child link="b"/>
+                   <axis xyz="0 0 1"/></joint></robot>)",
+                "elbow"},
+        BadUrdf{"UnknownParentLink",
+                R"(<robot name="r"><link name="a"/><link name="b"/>
+                   <joint name="j" type="fixed"><parent link="ghost"/><child link="b"/></joint></robot>)",
+                "ghost"},
+        BadUrdf{"NanInOrigin",
+                R"(<robot name="r"><link name="a"/><link name="b"/>
+                   <joint name="j" type="fixed"><parent link="a"/><child link="b"/>
+                   <origin xyz="0 nan 0"/></joint></robot>)",
+                "nan"},
+        BadUrdf{"FloatingJoint",
+                R"(<robot name="r"><link name="a"/><link name="b"/>
+                   <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint></robot>)",
+                "'free'"},
+        BadUrdf{"MimicOfUnknownJoint",
+                R"(<robot name="r"><link name="a"/><link name="b"/>
+                   <joint name="m" type="continuous"><parent link="a"/><child link="b"/>
+                   <mimic joint="nobody"/></joint></robot>)",
+                "nobody"}),
+    [](const auto& param_info) { return std::string(param_info.param.case_name); });
+
+}  // namespace
+}  // namespace designate::robot_model
