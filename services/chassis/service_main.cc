@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <grpc/support/log.h>
 #include <spdlog/spdlog.h>
 
 #include "absl/strings/str_replace.h"
@@ -65,6 +66,16 @@ sigset_t BlockShutdownSignals() {
   return signals;
 }
 
+/// gRPC core's own log lines go to our log, one level lower (its errors, such as the details of a
+/// failed bind, are warnings here: the chassis reports the failure itself, on one line).
+void LogGrpcCore(gpr_log_func_args* args) {
+  switch (args->severity) {
+    case GPR_LOG_SEVERITY_ERROR: spdlog::warn("grpc: {}", args->message); break;
+    case GPR_LOG_SEVERITY_INFO: spdlog::debug("grpc: {}", args->message); break;
+    default: spdlog::trace("grpc: {}", args->message); break;
+  }
+}
+
 int WaitForShutdownSignal(const sigset_t& signals) {
   int signal_number = 0;
   sigwait(&signals, &signal_number);
@@ -89,6 +100,7 @@ int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
   if (!config.ok()) return FailLine(spec.program, config.status().message(), 2);
   spdlog::set_level(spdlog::level::from_str(config->log_level));
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ [" + spec.program + "] %v");
+  gpr_set_log_function(LogGrpcCore);
 
   absl::StatusOr<ServiceBundle> bundle = spec.build(*config);
   if (!bundle.ok()) return FailLine(spec.program, bundle.status().ToString(), 1);

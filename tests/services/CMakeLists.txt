@@ -1,1 +1,10 @@
+designate_test(services_test
+  SOURCES server_test.cc kinematics_service_test.cc chassis_test.cc
+  DEPS designate_gateway_service designate_perception_service designate_kinematics_service
+       designate_orchestrator_service designate_client_probe)
 
+# System test: the real executables as separate processes, probed with designate-cli.
+add_test(NAME executables_test
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/executables_test.sh" "${CMAKE_BINARY_DIR}/bin"
+          "${DESIGNATE_SHARED_DIR}")
+set_tests_properties(executables_test PROPERTIES TIMEOUT 120)

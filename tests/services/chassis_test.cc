@@ -1,0 +1,98 @@
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "services/chassis/config.h"
+#include "services/chassis/peer_channels.h"
+#include "services/chassis/status.h"
+
+namespace designate::chassis {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(StatusMappingTest, EveryCanonicalCodeAndMessageSurvivesTheRoundTrip) {
+  for (int code = 0; code <= 16; ++code) {
+    const absl::Status status(static_cast<absl::StatusCode>(code), code == 0 ? "" : "why");
+    const grpc::Status grpc_status = ToGrpcStatus(status);
+    EXPECT_EQ(static_cast<int>(grpc_status.error_code()), code);
+    const absl::Status back = FromGrpcStatus(grpc_status, "perception");
+    EXPECT_EQ(back.code(), status.code());
+    if (code != 0) {
+      EXPECT_EQ(grpc_status.error_message(), "why");
+      EXPECT_EQ(back.message(), "perception: why");
+    }
+  }
+}
+
+class ConfigFileTest : public ::testing::Test {
+ protected:
+  std::string Write(const std::string& text) {
+    const std::string path = ::testing::TempDir() + "/config_test.yaml";
+    std::ofstream(path) << text;
+    return path;
+  }
+};
+
+TEST_F(ConfigFileTest, ReadsServerAndPeerSections) {
+  ChassisConfig config;
+  ASSERT_TRUE(LoadConfigFile(Write("server:\n  listen: 0.0.0.0:6000\n  max_message_mb: 8\n"
+                                   "  log_level: debug\npeers:\n  perception: 10.0.0.2:50052\n"),
+                             {"peers"}, &config).ok());
+  EXPECT_EQ(config.server.listen_address, "0.0.0.0:6000");
+  EXPECT_EQ(config.server.max_message_mb, 8);
+  EXPECT_EQ(config.log_level, "debug");
+  EXPECT_EQ(config.peers.perception, "10.0.0.2:50052");
+  EXPECT_EQ(config.peers.gateway, "127.0.0.1:50051");  // defaults stay.
+  EXPECT_TRUE(config.Validate().ok());
+}
+
+TEST_F(ConfigFileTest, ErrorsNameTheFileAndTheProblemAndChangeNothing) {
+  ChassisConfig config;
+  struct Case {
+    std::string text, reason;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"server:\n  lisen: x\n", "unknown key 'lisen' in section 'server'"},
+           {"sever:\n  listen: x\n", "unknown key 'sever' in the file"},
+           {"peers:\n  gateway: x\n", "unknown key 'peers'"},  // not accepted by this program.
+           {"server:\n  max_message_mb: lots\n", "bad conversion"},
+           {"server: [1, 2\n", "end of sequence"},
+           {"- just a list\n", "must be a mapping"},
+       }) {
+    const std::string path = Write(c.text);
+    absl::Status status = LoadConfigFile(path, {}, &config);
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << c.text;
+    EXPECT_THAT(std::string(status.message()), HasSubstr(c.reason)) << c.text;
+    EXPECT_THAT(std::string(status.message()), HasSubstr(path));
+  }
+  EXPECT_EQ(config.server.listen_address, ChassisConfig().server.listen_address);
+  EXPECT_EQ(LoadConfigFile("/nonexistent/config.yaml", {}, &config).code(),
+            absl::StatusCode::kNotFound);
+}
+
+TEST(ChassisConfigTest, ValidateNamesTheBadValue) {
+  ChassisConfig config;
+  config.log_level = "loud";
+  EXPECT_THAT(std::string(config.Validate().message()), HasSubstr("'loud'"));
+  config = {};
+  config.peers.kinematics = "";
+  EXPECT_THAT(std::string(config.Validate().message()), HasSubstr("'kinematics'"));
+  config = {};
+  config.server.listen_address = "no-port";
+  EXPECT_THAT(std::string(config.Validate().message()), HasSubstr("'no-port'"));
+}
+
+TEST(PeerChannelsTest, UnsetPeerIsUnavailableNamingIt) {
+  PeerChannels peers;
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = peers.Get(Peer::kPerception);
+  EXPECT_EQ(channel.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(std::string(channel.status().message()), HasSubstr("perception"));
+  PeerChannels connected(PeerAddresses{});
+  EXPECT_TRUE(connected.Get(Peer::kGateway).ok());
+}
+
+}  // namespace
+}  // namespace designate::chassis

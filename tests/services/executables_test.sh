@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# System test: every server executable starts as its own process on a loopback port, answers
+# health and reflection (through designate-cli), stops cleanly on SIGTERM and SIGINT, and turns a
+# bad flag or config into one line on stderr and exit code 2.
+# Usage: executables_test.sh BIN_DIR SHARED_DIR
+set -u
+bin=$1
+shared=$2
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# Starts $1 with the remaining flags on 127.0.0.1:0; sets pid and addr from its log.
+start() {
+  local exe=$1; shift
+  : > "$work/$exe.log"
+  "$bin/$exe" --listen 127.0.0.1:0 "$@" > "$work/$exe.log" 2>&1 &
+  pid=$!
+  addr=""
+  for _ in $(seq 100); do
+    addr=$(grep -o 'serving on [0-9.]*:[0-9]*' "$work/$exe.log" | awk '{print $3}')
+    [[ -n $addr ]] && return 0
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.05
+  done
+  fail "$exe did not start: $(cat "$work/$exe.log")"
+  return 1
+}
+
+# Waits for $pid to exit after a signal; fails unless it exits 0 within 5 s.
+expect_clean_exit() {
+  local exe=$1 signal=$2
+  kill -"$signal" $pid
+  for _ in $(seq 100); do
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.05
+  done
+  if kill -0 $pid 2>/dev/null; then
+    fail "$exe still running 5 s after SIG$signal"; kill -9 $pid
+  fi
+  wait $pid; local rc=$?
+  [[ $rc -eq 0 ]] || fail "$exe exited $rc after SIG$signal"
+  grep -q "received SIG$signal, shutting down" "$work/$exe.log" || fail "$exe did not log SIG$signal"
+}
+
+check_server() {
+  local exe=$1 signal=$2; shift 2
+  start "$exe" || return
+  "$bin/designate-cli" --server "$addr" health > "$work/health.txt" 2>&1 || fail "$exe health: $(cat "$work/health.txt")"
+  "$bin/designate-cli" --server "$addr" services > "$work/services.txt" 2>&1 || fail "$exe reflection: $(cat "$work/services.txt")"
+  for service in "$@" grpc.health.v1.Health grpc.reflection.v1alpha.ServerReflection; do
+    grep -qx "$service" "$work/services.txt" || fail "$exe does not list $service"
+    [[ $service == grpc.* ]] && continue
+    grep -q "^$service	SERVING$" "$work/health.txt" || fail "$exe: $service is not SERVING"
+  done
+  expect_clean_exit "$exe" "$signal"
+  echo "ok: $exe at $addr (health, reflection, SIG$signal)"
+}
+
+check_server designate-hardware-gateway TERM designate.v1.HardwareGateway
+check_server designate-perception INT designate.v1.Perception
+check_server designate-kinematics TERM designate.v1.Kinematics
+check_server designate-orchestrator TERM designate.v1.Orchestrator
+check_server designate-allinone INT designate.v1.HardwareGateway designate.v1.Perception \
+  designate.v1.Kinematics designate.v1.Orchestrator
+
+# Bad flags and config files: exit 2, exactly one line on stderr that names the problem.
+expect_one_line_error() {
+  local want=$1; shift
+  "$@" > "$work/out.txt" 2> "$work/err.txt"; local rc=$?
+  local lines; lines=$(wc -l < "$work/err.txt")
+  [[ $rc -eq 2 ]] || fail "'$*' exited $rc, not 2"
+  [[ $lines -eq 1 ]] || fail "'$*' printed $lines lines on stderr: $(cat "$work/err.txt")"
+  grep -q -- "$want" "$work/err.txt" || fail "'$*' error does not mention '$want': $(cat "$work/err.txt")"
+}
+printf 'server:\n  lisen: 127.0.0.1:1\n' > "$work/typo.yaml"
+printf 'server: [unclosed\n' > "$work/broken.yaml"
+expect_one_line_error "--bogus" "$bin/designate-perception" --bogus
+expect_one_line_error "nowhere.yaml" "$bin/designate-kinematics" --config "$work/nowhere.yaml"
+expect_one_line_error "lisen" "$bin/designate-hardware-gateway" --config "$work/typo.yaml"
+expect_one_line_error "broken.yaml" "$bin/designate-orchestrator" --config "$work/broken.yaml"
+expect_one_line_error "not HOST:PORT" "$bin/designate-allinone" --listen 50050
+expect_one_line_error "log level 'loud'" "$bin/designate-perception" --log-level loud
+expect_one_line_error "gateway" "$bin/designate-perception" --gateway 127.0.0.1:1  # not a peer taker.
+
+# Flags override the config file; the kinematics section preloads an arm.
+cat > "$work/kinematics.yaml" <<YAML
+server:
+  listen: 127.0.0.1:1
+  log_level: debug
+kinematics:
+  urdf_file: $shared/robots/kinova_jaco_j2n6s300.urdf
+  base_link: j2n6s300_link_base
+  tip_link: j2n6s300_end_effector
+YAML
+if start designate-kinematics --config "$work/kinematics.yaml"; then
+  "$bin/designate-cli" --server "$addr" workspace > "$work/ws.txt" 2>&1 || fail "workspace: $(cat "$work/ws.txt")"
+  grep -q "radius 1.0445 m" "$work/ws.txt" || fail "preloaded Jaco workspace: $(cat "$work/ws.txt")"
+  expect_clean_exit designate-kinematics TERM
+  echo "ok: config file with flag override and preloaded arm"
+fi
+
+# The orchestrator takes its peers' addresses as flags.
+if start designate-orchestrator --gateway 127.0.0.1:1 --perception 127.0.0.1:2 --kinematics 127.0.0.1:3; then
+  expect_clean_exit designate-orchestrator TERM
+  echo "ok: orchestrator peer flags"
+fi
+
+# A port already in use: exit 1 with one line.
+if start designate-perception; then
+  "$bin/designate-kinematics" --listen "$addr" 2> "$work/err.txt"; rc=$?
+  [[ $rc -eq 1 && $(wc -l < "$work/err.txt") -eq 1 ]] || fail "port in use: rc $rc, $(cat "$work/err.txt")"
+  grep -q "cannot listen on $addr" "$work/err.txt" || fail "port in use message: $(cat "$work/err.txt")"
+  expect_clean_exit designate-perception TERM
+  echo "ok: port in use"
+fi
+
+if ((failures > 0)); then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all executable checks passed"

@@ -1,0 +1,162 @@
+// Every server starts in-process with health SERVING and reflection describing its service.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+
+#include "client/probe.h"
+#include "designate/v1/kinematics.grpc.pb.h"
+#include "services/chassis/peer_channels.h"
+#include "services/chassis/server.h"
+#include "services/hardware_gateway/gateway_service.h"
+#include "services/kinematics/build.h"
+#include "services/orchestrator/orchestrator_service.h"
+#include "services/perception/perception_service.h"
+
+namespace designate {
+namespace {
+
+using ::testing::Contains;
+using ::testing::IsSupersetOf;
+constexpr std::chrono::milliseconds kTimeout(5000);
+
+chassis::PeerChannels* TestPeers() {
+  static chassis::PeerChannels peers;
+  return &peers;
+}
+
+struct ServerCase {
+  const char* name;
+  std::function<std::vector<chassis::NamedService>()> build;
+  std::vector<std::string> services;
+};
+
+std::vector<ServerCase> Cases() {
+  auto kinematics = [] { return *kinematics_service::BuildKinematicsService(YAML::Node()); };
+  return {
+      {"HardwareGateway", [] {
+         std::vector<chassis::NamedService> s;
+         s.push_back(gateway_service::BuildHardwareGatewayService());
+         return s;
+       }, {"designate.v1.HardwareGateway"}},
+      {"Perception", [] {
+         std::vector<chassis::NamedService> s;
+         s.push_back(perception_service::BuildPerceptionService());
+         return s;
+       }, {"designate.v1.Perception"}},
+      {"Kinematics", [kinematics] {
+         std::vector<chassis::NamedService> s;
+         s.push_back(kinematics());
+         return s;
+       }, {"designate.v1.Kinematics"}},
+      {"Orchestrator", [] {
+         std::vector<chassis::NamedService> s;
+         s.push_back(orchestrator_service::BuildOrchestratorService(TestPeers()));
+         return s;
+       }, {"designate.v1.Orchestrator"}},
+      {"AllInOne", [kinematics] {
+         std::vector<chassis::NamedService> s;
+         s.push_back(gateway_service::BuildHardwareGatewayService());
+         s.push_back(perception_service::BuildPerceptionService());
+         s.push_back(kinematics());
+         s.push_back(orchestrator_service::BuildOrchestratorService(TestPeers()));
+         return s;
+       }, {"designate.v1.HardwareGateway", "designate.v1.Perception", "designate.v1.Kinematics",
+           "designate.v1.Orchestrator"}},
+  };
+}
+
+class ServerTest : public ::testing::TestWithParam<ServerCase> {
+ protected:
+  void SetUp() override {
+    absl::StatusOr<std::unique_ptr<chassis::RunningServer>> server =
+        chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, GetParam().build());
+    ASSERT_TRUE(server.ok()) << server.status();
+    server_ = *std::move(server);
+    channel_ = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+  }
+  std::unique_ptr<chassis::RunningServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+};
+
+TEST_P(ServerTest, HealthIsServingForTheServerAndEachService) {
+  EXPECT_EQ(*client::CheckHealth(channel_, "", kTimeout), "SERVING");
+  for (const std::string& service : GetParam().services) {
+    absl::StatusOr<std::string> health = client::CheckHealth(channel_, service, kTimeout);
+    ASSERT_TRUE(health.ok()) << service << ": " << health.status();
+    EXPECT_EQ(*health, "SERVING") << service;
+  }
+  EXPECT_EQ(client::CheckHealth(channel_, "designate.v1.NoSuchService", kTimeout).status().code(),
+            absl::StatusCode::kNotFound);
+}
+
+TEST_P(ServerTest, ReflectionListsAndDescribesItsServicesAndHealth) {
+  absl::StatusOr<std::vector<std::string>> names = client::ListServicesByReflection(channel_, kTimeout);
+  ASSERT_TRUE(names.ok()) << names.status();
+  EXPECT_THAT(*names, IsSupersetOf(GetParam().services));
+  EXPECT_THAT(*names, Contains("grpc.health.v1.Health"));
+  std::vector<std::string> symbols = GetParam().services;
+  symbols.push_back("grpc.health.v1.Health");  // what grpcurl needs to call the health check.
+  for (const std::string& symbol : symbols) {
+    absl::StatusOr<std::vector<std::string>> files =
+        client::DescribeSymbolByReflection(channel_, symbol, kTimeout);
+    ASSERT_TRUE(files.ok()) << symbol << ": " << files.status();
+    EXPECT_FALSE(files->empty()) << symbol;
+  }
+  EXPECT_EQ(client::DescribeSymbolByReflection(channel_, "designate.v1.Nothing", kTimeout)
+                .status().code(),
+            absl::StatusCode::kNotFound);
+}
+
+TEST_P(ServerTest, ShutdownMarksNotServingAndStopsAnswering) {
+  server_->Shutdown();
+  server_->Shutdown();  // idempotent.
+  EXPECT_EQ(client::CheckHealth(channel_, "", std::chrono::milliseconds(500)).status().code(),
+            absl::StatusCode::kUnavailable);
+}
+
+INSTANTIATE_TEST_SUITE_P(Servers, ServerTest, ::testing::ValuesIn(Cases()),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(RunningServerTest, PortInUseIsUnavailable) {
+  auto first = chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, {});
+  ASSERT_TRUE(first.ok()) << first.status();
+  auto second = chassis::RunningServer::Start({.listen_address = (*first)->address()}, {});
+  EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(std::string(second.status().message()), ::testing::HasSubstr((*first)->address()));
+}
+
+TEST(RunningServerTest, BadOptionsAreInvalidArguments) {
+  EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "localhost"}, {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "127.0.0.1:0", .max_message_mb = 0}, {})
+                .status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(RunningServerTest, CarriesMessagesLargerThanGrpcsDefaultLimit) {
+  // A 6 MiB LoadRobot request (past gRPC's 4 MiB default): a URDF padded with a comment.
+  auto kinematics = kinematics_service::BuildKinematicsService(YAML::Node());
+  ASSERT_TRUE(kinematics.ok());
+  std::vector<chassis::NamedService> services;
+  services.push_back(*std::move(kinematics));
+  auto server = chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+  ASSERT_TRUE(server.ok()) << server.status();
+  grpc::ChannelArguments args;
+  args.SetMaxSendMessageSize(64 << 20);
+  auto channel = grpc::CreateCustomChannel((*server)->address(), grpc::InsecureChannelCredentials(), args);
+  v1::LoadRobotRequest request;
+  request.set_urdf("<robot name=\"big\"><!--" + std::string(6 << 20, 'x') +
+                   "--><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\">"
+                   "<parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0 0 1\"/></joint></robot>");
+  request.set_tip_link("b");
+  v1::LoadRobotResponse response;
+  grpc::ClientContext context;
+  grpc::Status status = v1::Kinematics::NewStub(channel)->LoadRobot(&context, request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.robot_name(), "big");
+}
+
+}  // namespace
+}  // namespace designate
