@@ -169,9 +169,7 @@ absl::StatusOr<RobotModel> FromUrdfdom(const urdf::ModelInterface& urdf) {
 }
 
 /// urdfdom reports malformed XML only as tinyxml's terse "Error document empty"; say where.
-absl::Status CheckWellFormedXml(absl::string_view text) {
-  TiXmlDocument document;
-  document.Parse(std::string(text).c_str());
+absl::Status CheckWellFormedXml(const TiXmlDocument& document) {
   if (!document.Error()) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat("URDF rejected: not well-formed XML (",
                                                  document.ErrorDesc(), " at line ",
@@ -179,12 +177,55 @@ absl::Status CheckWellFormedXml(absl::string_view text) {
                                                  document.ErrorCol(), ")"));
 }
 
+const char* ChildLinkAttribute(const TiXmlElement& joint, const char* tag) {
+  const TiXmlElement* element = joint.FirstChildElement(tag);
+  return element != nullptr ? element->Attribute("link") : nullptr;
+}
+
+/// Rejects joints that do not form a tree before urdfdom sees them: urdfdom holds its tree with
+/// shared pointers, and a cycle leaks it (RobotModel::Create would catch the cycle, but only
+/// after the leak). Elements urdfdom itself rejects (missing attributes) are left to it.
+absl::Status CheckJointsFormATree(const TiXmlDocument& document) {
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (robot == nullptr) return absl::OkStatus();
+  std::unordered_map<std::string, std::string> parent_of;  // child link -> parent link.
+  std::unordered_map<std::string, std::string> joint_of;   // child link -> joint name.
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const char* name = joint->Attribute("name");
+    const char* parent = ChildLinkAttribute(*joint, "parent");
+    const char* child = ChildLinkAttribute(*joint, "child");
+    if (name == nullptr || parent == nullptr || child == nullptr) continue;
+    if (auto [it, inserted] = joint_of.emplace(child, name); !inserted) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "URDF rejected: link '", child, "' is the child of two joints: '", it->second, "' and '",
+          name, "' (the joints do not form a tree)"));
+    }
+    parent_of.emplace(child, parent);
+  }
+  // With one parent per link, following parents from any link ends at a root unless it cycles.
+  for (const auto& [start, unused] : parent_of) {
+    std::string link = start;
+    for (size_t steps = 0; parent_of.contains(link); ++steps) {
+      if (steps > parent_of.size()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "URDF rejected: the joints form a cycle through link '", start, "' (no root link)"));
+      }
+      link = parent_of.at(link);
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<RobotModel> ParseUrdf(absl::string_view urdf_xml) {
   static std::mutex parse_mutex;
   std::lock_guard<std::mutex> lock(parse_mutex);
-  if (absl::Status s = CheckWellFormedXml(urdf_xml); !s.ok()) return s;
+  TiXmlDocument document;
+  document.Parse(std::string(urdf_xml).c_str());
+  if (absl::Status s = CheckWellFormedXml(document); !s.ok()) return s;
+  if (absl::Status s = CheckJointsFormATree(document); !s.ok()) return s;
   urdf::ModelInterfaceSharedPtr urdf;
   CapturedUrdfdomErrors errors;
   try {

@@ -99,7 +99,12 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
                    <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
-                "root"},
+                "no root link"},
+        BadUrdf{"DetachedCycle",
+                R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+                   <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+                   <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
+                "cycle"},
         BadUrdf{"Cycle",
                 R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
                    <joint name="ja" type="fixed"><parent link="base"/><child link="a"/></joint>

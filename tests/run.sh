@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# README command 2: set up, build, run every test, end with ctest's summary.
+#   ./tests/run.sh
+# Environment: DESIGNATE_BUILD_DIR (default build), DESIGNATE_SANITIZE=1 to first run the tests
+# in a separate address/undefined-behaviour sanitizer build (CI does).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+
+./deploy/install-deps.sh
+
+jobs=$(nproc 2>/dev/null || echo 2)
+build_and_test() {
+  local dir=$1; shift
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDESIGNATE_WERROR=ON "$@" > "$dir.configure.log" 2>&1 \
+    || { cat "$dir.configure.log"; return 1; }
+  cmake --build "$dir" -j"$jobs"
+  ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600
+}
+
+if [[ ${DESIGNATE_SANITIZE:-0} == 1 ]]; then
+  echo "== tests under address and undefined-behaviour sanitizers (build-asan) =="
+  mkdir -p build-asan
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    build_and_test build-asan -DDESIGNATE_SANITIZE=ON
+  echo "== tests in the release build =="
+fi
+
+dir=${DESIGNATE_BUILD_DIR:-build}
+mkdir -p "$dir"
+build_and_test "$dir"
