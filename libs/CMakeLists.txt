@@ -2,3 +2,4 @@
 # rule (docs/architecture.md) is enforced by what each target links.
 add_subdirectory(geometry)
 add_subdirectory(robot_model)
+add_subdirectory(kinematics)

@@ -1,0 +1,231 @@
+#include "libs/kinematics/ik_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "absl/strings/str_cat.h"
+#include "libs/geometry/angles.h"
+#include "libs/geometry/rigid_transform.h"
+#include "libs/kinematics/goal_pose.h"
+
+namespace designate::kinematics {
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+/// Residual e (target minus current) and, with J given, the residual's Jacobian rows adjusted
+/// for the mode: 6D uses the rotation vector of R_target R^T; 5D the X axis difference x_d - x.
+struct Residual {
+  Vector6d e;
+  double position_error = 0;
+  double orientation_error = 0;  // rad: rotation angle (6D) or X axis angle (5D).
+};
+
+Residual CalcResidual(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d& X, IkMode mode,
+                      Jacobian* J) {
+  Residual r;
+  r.e.head<3>() = X_target.translation() - X.translation();
+  r.position_error = r.e.head<3>().norm();
+  if (mode == IkMode::kPose6D) {
+    const Eigen::AngleAxisd error(X_target.linear() * X.linear().transpose());
+    r.e.tail<3>() = error.angle() * error.axis();
+    r.orientation_error = std::abs(error.angle());
+  } else {
+    const Eigen::Vector3d x = X.linear().col(0), x_target = X_target.linear().col(0);
+    r.e.tail<3>() = x_target - x;
+    r.orientation_error = std::atan2(x.cross(x_target).norm(), x.dot(x_target));
+    if (J != nullptr) J->bottomRows<3>() = -Skew(x) * J->bottomRows<3>();
+  }
+  return r;
+}
+
+double RandomIn(double lower, double upper, std::mt19937& rng) {
+  const double lo = std::isfinite(lower) ? lower : -std::numbers::pi;
+  const double hi = std::isfinite(upper) ? upper : std::numbers::pi;
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+}  // namespace
+
+const char* IkModeName(IkMode mode) {
+  switch (mode) {
+    case IkMode::kAuto: return "AUTO";
+    case IkMode::kPose6D: return "6D";
+    case IkMode::kPositionDirection5D: return "5D";
+  }
+  return "?";
+}
+
+absl::Status IkOptions::Validate() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(pitch_tolerance_rad)) {
+    return absl::InvalidArgumentError(absl::StrCat("pitch_tolerance_rad must be > 0, got ", pitch_tolerance_rad));
+  }
+  if (!positive(position_tolerance_m) || !positive(orientation_tolerance_rad)) {
+    return absl::InvalidArgumentError("position and orientation tolerances must be > 0");
+  }
+  if (max_iterations < 1 || max_restarts < 1 || stall_restarts < 1 || max_solutions < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "iteration and restart counts must be >= 1 and max_solutions >= 0, got max_iterations ",
+        max_iterations, ", max_restarts ", max_restarts, ", stall_restarts ", stall_restarts,
+        ", max_solutions ", max_solutions));
+  }
+  if (!positive(distinct_tolerance) || !positive(spread_distance)) {
+    return absl::InvalidArgumentError("distinct_tolerance and spread_distance must be > 0");
+  }
+  return absl::OkStatus();
+}
+
+/// What the best failed attempts got to, for the OUT_OF_RANGE message.
+struct IkSolver::Attempt {
+  double position_error = std::numeric_limits<double>::infinity();
+  double orientation_error = std::numeric_limits<double>::infinity();
+  int missed_pitch = 0;  // 5D solutions culled for their pitch.
+  double smallest_pitch_miss = std::numeric_limits<double>::infinity();  // rad.
+};
+
+bool IkSolver::Converge(const IkRequest& request, const IkOptions& options, IkMode mode,
+                        Eigen::VectorXd* q, Attempt* closest) const {
+  const int n = arm_.num_joints();
+  Eigen::Isometry3d X;
+  Jacobian J(6, n);
+  arm_.CalcToolPoseAndJacobian(*q, &X, &J);
+  Residual r = CalcResidual(request.X_BTool, X, mode, &J);
+  double lambda = 1e-3;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    if (r.position_error + r.orientation_error <
+        closest->position_error + closest->orientation_error) {
+      closest->position_error = r.position_error;
+      closest->orientation_error = r.orientation_error;
+    }
+    if (r.position_error <= options.position_tolerance_m &&
+        r.orientation_error <= options.orientation_tolerance_rad) {
+      return true;
+    }
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r.e;
+    bool improved = false;
+    while (!improved && lambda < 1e8) {
+      Eigen::VectorXd candidate =
+          *q + (A + lambda * Eigen::MatrixXd::Identity(n, n)).ldlt().solve(g);
+      for (int i = 0; i < n; ++i) {
+        candidate[i] = arm_.is_continuous(i) ? geometry::WrapToPi(candidate[i])
+                                             : std::clamp(candidate[i], arm_.lower()[i], arm_.upper()[i]);
+      }
+      Eigen::Isometry3d X_candidate;
+      Jacobian J_candidate(6, n);
+      arm_.CalcToolPoseAndJacobian(candidate, &X_candidate, &J_candidate);
+      Residual r_candidate = CalcResidual(request.X_BTool, X_candidate, mode, &J_candidate);
+      if (r_candidate.e.squaredNorm() < r.e.squaredNorm()) {
+        *q = std::move(candidate);
+        J = std::move(J_candidate);
+        r = r_candidate;
+        lambda = std::max(lambda * 0.1, 1e-9);
+        improved = true;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) return false;  // stuck in a local minimum or against a limit.
+  }
+  return r.position_error <= options.position_tolerance_m &&
+         r.orientation_error <= options.orientation_tolerance_rad;
+}
+
+IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options, IkMode mode,
+                             Attempt* closest) const {
+  const int n = arm_.num_joints();
+  const bool continuum = mode == IkMode::kPose6D ? n > 6 : n > 5;
+  std::mt19937 rng(options.seed);
+  IkResult result;
+  result.mode_used = mode;
+  std::vector<Eigen::VectorXd> found;
+  int stalled = 0;
+  while (result.restarts < options.max_restarts && stalled < options.stall_restarts &&
+         (options.max_solutions == 0 || static_cast<int>(found.size()) < options.max_solutions)) {
+    if (std::chrono::steady_clock::now() >= request.deadline) {
+      result.complete = false;
+      break;
+    }
+    Eigen::VectorXd q = request.q_current;
+    if (result.restarts > 0) {
+      for (int i = 0; i < n; ++i) q[i] = RandomIn(arm_.lower()[i], arm_.upper()[i], rng);
+    }
+    ++result.restarts;
+    ++stalled;
+    if (!Converge(request, options, mode, &q, closest)) continue;
+    q = arm_.NearestEquivalent(q, request.q_current);
+    if (!arm_.WithinLimits(q)) continue;
+    if (mode == IkMode::kPositionDirection5D) {
+      const double pitch_miss = std::abs(geometry::WrapToPi(
+          PitchOf(arm_.CalcToolPose(q).linear()) - request.desired_pitch_rad));
+      if (pitch_miss > options.pitch_tolerance_rad) {
+        ++closest->missed_pitch;
+        closest->smallest_pitch_miss = std::min(closest->smallest_pitch_miss, pitch_miss);
+        continue;
+      }
+    }
+    const bool known = std::any_of(found.begin(), found.end(), [&](const Eigen::VectorXd& f) {
+      return continuum ? arm_.Distance(f, q) < options.spread_distance
+                       : arm_.SameConfiguration(f, q, options.distinct_tolerance);
+    });
+    if (known) continue;
+    found.push_back(q);
+    stalled = 0;
+  }
+  for (Eigen::VectorXd& q : found) {
+    result.solutions.push_back({q, arm_.Distance(request.q_current, q)});
+  }
+  std::sort(result.solutions.begin(), result.solutions.end(),
+            [](const IkSolution& a, const IkSolution& b) { return a.distance < b.distance; });
+  return result;
+}
+
+absl::StatusOr<IkResult> IkSolver::Solve(const IkRequest& request, const IkOptions& options) const {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (request.q_current.size() != arm_.num_joints() || !request.q_current.allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "current joints must be ", arm_.num_joints(), " finite values, got ",
+        request.q_current.size(), request.q_current.allFinite() ? "" : " with NaN or infinity"));
+  }
+  if (!geometry::IsFinite(request.X_BTool) || !std::isfinite(request.desired_pitch_rad)) {
+    return absl::InvalidArgumentError("IK target pose or pitch is not finite");
+  }
+  Attempt closest;
+  IkResult result;
+  int restarts = 0;
+  for (IkMode mode : {IkMode::kPose6D, IkMode::kPositionDirection5D}) {
+    if (options.mode != IkMode::kAuto && options.mode != mode) continue;
+    result = SolveMode(request, options, mode, &closest);
+    restarts += result.restarts;
+    if (!result.solutions.empty()) break;
+  }
+  result.restarts = restarts;
+  if (!result.solutions.empty()) return result;
+  if (!result.complete) {
+    return absl::DeadlineExceededError(
+        absl::StrCat("IK found no solution before the deadline (", restarts, " restarts)"));
+  }
+  std::string pitch_note;
+  if (closest.missed_pitch > 0) {
+    pitch_note = absl::StrCat("; ", closest.missed_pitch,
+                              " 5D solutions reached the position and X axis but missed the pitch "
+                              "by at least ", closest.smallest_pitch_miss, " rad (tolerance ",
+                              options.pitch_tolerance_rad, ")");
+  }
+  return absl::OutOfRangeError(absl::StrCat(
+      "no IK solution within joint limits (mode ", IkModeName(options.mode), ", ", restarts,
+      " restarts): the closest attempt was ", closest.position_error, " m and ",
+      closest.orientation_error, " rad from the target", pitch_note));
+}
+
+}  // namespace designate::kinematics

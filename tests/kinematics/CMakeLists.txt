@@ -1,0 +1,3 @@
+designate_test(kinematics_test
+  SOURCES goal_pose_test.cc arm_kinematics_test.cc ik_solver_test.cc
+  DEPS designate_kinematics)

@@ -1,0 +1,77 @@
+#include "libs/kinematics/arm_kinematics.h"
+
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "libs/robot_model/urdf_parser.h"
+#include "tests/kinematics/robots.h"
+
+namespace designate::kinematics {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(ArmKinematicsTest, ToolPoseMatchesTheRobotModelAndJacobianMatchesFiniteDifferences) {
+  for (const testing::ArmCase& arm_case : testing::SharedArms()) {
+    const testing::LoadedArm loaded = testing::LoadArm(arm_case);
+    const ArmKinematics& arm = loaded.arm;
+    std::mt19937 rng(3);
+    for (int sample = 0; sample < 50; ++sample) {
+      const Eigen::VectorXd q = testing::RandomArmPositions(arm, rng);
+      Eigen::Isometry3d X;
+      Jacobian J(6, arm.num_joints());
+      arm.CalcToolPoseAndJacobian(q, &X, &J);
+      // The model's FK of the tip link agrees (the tool offset is identity here).
+      Eigen::VectorXd q_model = loaded.model.DefaultPositions();
+      ASSERT_TRUE(loaded.model.SetNamedPositions(arm.joint_names(), std::vector<double>(q.data(), q.data() + q.size()), &q_model).ok());
+      const Eigen::Isometry3d X_model =
+          loaded.model.CalcRelativePose(loaded.chain.base_link, loaded.chain.tip_link, q_model);
+      ASSERT_TRUE(X.isApprox(X_model, 1e-12)) << arm_case.urdf;
+      const double h = 1e-7;
+      for (int i = 0; i < arm.num_joints(); ++i) {
+        Eigen::VectorXd q_plus = q;
+        q_plus[i] += h;
+        const Eigen::Isometry3d X_plus = arm.CalcToolPose(q_plus);
+        const Eigen::Vector3d v = (X_plus.translation() - X.translation()) / h;
+        const Eigen::AngleAxisd dR(X_plus.linear() * X.linear().transpose());
+        const Eigen::Vector3d w = dR.angle() * dR.axis() / h;
+        EXPECT_LT((v - J.col(i).head<3>()).norm(), 1e-5) << arm_case.urdf << " joint " << i;
+        EXPECT_LT((w - J.col(i).tail<3>()).norm(), 1e-5) << arm_case.urdf << " joint " << i;
+      }
+    }
+  }
+}
+
+TEST(ArmKinematicsTest, DistanceWrapsContinuousJointsOnly) {
+  const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
+  const ArmKinematics& arm = jaco.arm;
+  ASSERT_TRUE(arm.is_continuous(0));   // joint 1 is continuous,
+  ASSERT_FALSE(arm.is_continuous(1));  // joint 2 is limited.
+  Eigen::VectorXd a = Eigen::VectorXd::Constant(6, 1.0), b = a;
+  a[0] = 3.0;
+  b[0] = -3.0;  // continuous: the short way is 2 pi - 6 = 0.283 rad.
+  EXPECT_NEAR(arm.Distance(a, b), 2 * kPi - 6.0, 1e-12);
+  a = Eigen::VectorXd::Constant(6, 1.0), b = a;
+  a[1] = 1.0;
+  b[1] = 5.0;  // limited: 4 rad, not the 2.28 rad the other way round.
+  EXPECT_NEAR(arm.Distance(a, b), 4.0, 1e-12);
+}
+
+TEST(ArmKinematicsTest, NearestEquivalentPicksTheTurnNearestTheCurrentJoints) {
+  const testing::LoadedArm ur5 = testing::LoadArm(testing::SharedArms()[0]);  // +-2 pi limits.
+  const ArmKinematics& arm = ur5.arm;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6), current = Eigen::VectorXd::Zero(6);
+  q[0] = -3.0;
+  current[0] = 3.0;
+  const Eigen::VectorXd nearest = arm.NearestEquivalent(q, current);
+  EXPECT_NEAR(nearest[0], -3.0 + 2 * kPi, 1e-12);  // the same pose one turn up, 0.28 rad away.
+  EXPECT_TRUE(arm.SameConfiguration(q, nearest, 1e-9));
+  q[2] = 3.0;  // the elbow's limits are +-pi: no other turn fits, so it stays.
+  current[2] = -3.0;
+  EXPECT_NEAR(arm.NearestEquivalent(q, current)[2], 3.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace designate::kinematics
