@@ -200,12 +200,12 @@ absl::StatusOr<IkResult> IkSolver::Solve(const IkRequest& request, const IkOptio
   if (!geometry::IsFinite(request.X_BTool) || !std::isfinite(request.desired_pitch_rad)) {
     return absl::InvalidArgumentError("IK target pose or pitch is not finite");
   }
-  Attempt closest;
+  Attempt closest_6d, closest_5d;
   IkResult result;
   int restarts = 0;
   for (IkMode mode : {IkMode::kPose6D, IkMode::kPositionDirection5D}) {
     if (options.mode != IkMode::kAuto && options.mode != mode) continue;
-    result = SolveMode(request, options, mode, &closest);
+    result = SolveMode(request, options, mode, mode == IkMode::kPose6D ? &closest_6d : &closest_5d);
     restarts += result.restarts;
     if (!result.solutions.empty()) break;
   }
@@ -215,17 +215,23 @@ absl::StatusOr<IkResult> IkSolver::Solve(const IkRequest& request, const IkOptio
     return absl::DeadlineExceededError(
         absl::StrCat("IK found no solution before the deadline (", restarts, " restarts)"));
   }
-  std::string pitch_note;
-  if (closest.missed_pitch > 0) {
-    pitch_note = absl::StrCat("; ", closest.missed_pitch,
-                              " 5D solutions reached the position and X axis but missed the pitch "
-                              "by at least ", closest.smallest_pitch_miss, " rad (tolerance ",
-                              options.pitch_tolerance_rad, ")");
+  std::string detail;
+  if (std::isfinite(closest_6d.position_error)) {
+    absl::StrAppend(&detail, "; 6D: the closest attempt was ", closest_6d.position_error, " m and ",
+                    closest_6d.orientation_error, " rad from the target pose");
   }
-  return absl::OutOfRangeError(absl::StrCat(
-      "no IK solution within joint limits (mode ", IkModeName(options.mode), ", ", restarts,
-      " restarts): the closest attempt was ", closest.position_error, " m and ",
-      closest.orientation_error, " rad from the target", pitch_note));
+  if (closest_5d.missed_pitch > 0) {
+    absl::StrAppend(&detail, "; 5D: ", closest_5d.missed_pitch,
+                    " solutions reached the position and X axis but missed the pitch by at least ",
+                    closest_5d.smallest_pitch_miss, " rad (tolerance ", options.pitch_tolerance_rad,
+                    ")");
+  } else if (std::isfinite(closest_5d.position_error)) {
+    absl::StrAppend(&detail, "; 5D: the closest attempt was ", closest_5d.position_error,
+                    " m and ", closest_5d.orientation_error, " rad (X axis) from the target");
+  }
+  return absl::OutOfRangeError(absl::StrCat("no IK solution within joint limits (mode ",
+                                            IkModeName(options.mode), ", ", restarts,
+                                            " restarts)", detail));
 }
 
 }  // namespace designate::kinematics

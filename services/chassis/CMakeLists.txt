@@ -1,4 +1,4 @@
 designate_library(designate_chassis
-  SOURCES status.cc server.cc config.cc service_main.cc peer_channels.cc
-  PUBLIC_DEPS designate_proto gRPC::grpc++ yaml-cpp absl::status absl::statusor
+  SOURCES status.cc server.cc config.cc service_main.cc peer_channels.cc convert.cc
+  PUBLIC_DEPS designate_proto designate_geometry gRPC::grpc++ yaml-cpp absl::status absl::statusor
   DEPS gRPC::grpc++_reflection spdlog::spdlog CLI11::CLI11 absl::strings)

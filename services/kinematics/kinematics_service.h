@@ -1,31 +1,19 @@
 #pragma once
 
-// gRPC adapter for the arm's kinematics (designate.v1.Kinematics). Implemented so far: LoadRobot
-// and GetWorkspace, over libs/robot_model. The other RPCs (goal pose, IK, planning) answer
-// UNIMPLEMENTED until the kinematics issue lands.
+// gRPC adapter for the arm's kinematics (designate.v1.Kinematics) over libs/robot_model and
+// libs/kinematics. Implemented: LoadRobot, GetWorkspace, ComputeGoalPose, SolveIk. PlanPath and
+// CheckPath (collision-checked paths) answer UNIMPLEMENTED until they land.
 //
-// Thread safety: RPCs run concurrently; the loaded arm is swapped atomically under a mutex, so a
-// call sees either the old arm or the new one.
+// Thread safety: RPCs run concurrently; the loaded arm is swapped atomically under a mutex, and a
+// call keeps using the arm it started with while LoadRobot replaces it.
 
 #include <memory>
 #include <mutex>
 
 #include "designate/v1/kinematics.grpc.pb.h"
-#include "libs/robot_model/kinematic_chain.h"
-#include "libs/robot_model/robot_model.h"
+#include "services/kinematics/loaded_arm.h"
 
 namespace designate::kinematics_service {
-
-/// A robot with its selected arm chain.
-struct LoadedArm {
-  robot_model::RobotModel model;
-  robot_model::KinematicChain chain;
-  robot_model::WorkspaceSphere workspace;
-  v1::EndEffectorDescription end_effector;
-};
-
-/// Parses and checks a LoadRobot request into a LoadedArm. INVALID_ARGUMENT with the reason.
-absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& request);
 
 class KinematicsService final : public v1::Kinematics::Service {
  public:
@@ -37,12 +25,17 @@ class KinematicsService final : public v1::Kinematics::Service {
                          v1::LoadRobotResponse* response) override;
   grpc::Status GetWorkspace(grpc::ServerContext* context, const v1::GetWorkspaceRequest* request,
                             v1::Workspace* response) override;
+  grpc::Status ComputeGoalPose(grpc::ServerContext* context,
+                               const v1::ComputeGoalPoseRequest* request,
+                               v1::ComputeGoalPoseResponse* response) override;
+  grpc::Status SolveIk(grpc::ServerContext* context, const v1::SolveIkRequest* request,
+                       v1::SolveIkResponse* response) override;
 
  private:
-  std::shared_ptr<const LoadedArm> arm() const;
+  /// The loaded arm, or FAILED_PRECONDITION when there is none.
+  absl::StatusOr<std::shared_ptr<const LoadedArm>> arm() const;
 
   mutable std::mutex mutex_;
-  // Shared so an RPC can keep using the arm it started with while LoadRobot replaces it.
   std::shared_ptr<const LoadedArm> arm_;
 };
 

@@ -1,4 +1,7 @@
 // The kinematics service's implemented RPCs over a real in-process server.
+#include <cmath>
+#include <numbers>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -91,10 +94,142 @@ TEST_F(KinematicsServiceTest, BadRequestsAreInvalidArgumentsAndKeepTheLoadedRobo
   EXPECT_EQ(workspace.frame_id(), "j2n6s300_link_base");  // still the Jaco loaded first.
 }
 
-TEST_F(KinematicsServiceTest, RpcsOfLaterIssuesAnswerUnimplemented) {
+TEST_F(KinematicsServiceTest, GoalPoseFollowsTheEndEffectorsPitchMethod) {
+  v1::LoadRobotRequest load;
+  load.set_urdf(Jaco());
+  load.set_base_link("j2n6s300_link_base");
+  load.set_tip_link("j2n6s300_end_effector");
+  load.mutable_end_effector()->set_pitch_method(v1::EndEffectorDescription::AIMING_POINT);
+  load.mutable_end_effector()->set_pitch_value(1.0);  // aiming point 1 m up the base Z axis.
+  v1::LoadRobotResponse loaded;
+  grpc::ClientContext load_context;
+  ASSERT_TRUE(stub_->LoadRobot(&load_context, load, &loaded).ok());
+  v1::ComputeGoalPoseRequest request;
+  request.mutable_poi()->set_x(1.0);
+  request.set_standoff_m(0.1);
+  v1::ComputeGoalPoseResponse response;
   grpc::ClientContext context;
+  ASSERT_TRUE(stub_->ComputeGoalPose(&context, request, &response).ok());
+  // Z_E = normalize((1, 0, -1)): 45 deg down, the tool backed off 0.1 m along it.
+  EXPECT_NEAR(response.pitch(), std::numbers::pi / 4, 1e-12);
+  EXPECT_NEAR(response.goal().position().x(), 1.0 - 0.1 * std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(response.goal().position().z(), 0.1 * std::sqrt(0.5), 1e-12);
+}
+
+TEST_F(KinematicsServiceTest, GoalPoseErrors) {
+  v1::ComputeGoalPoseRequest request;
+  request.mutable_poi()->set_x(1.0);
+  v1::ComputeGoalPoseResponse response;
+  {
+    grpc::ClientContext context;
+    EXPECT_EQ(stub_->ComputeGoalPose(&context, request, &response).error_code(),
+              grpc::StatusCode::FAILED_PRECONDITION);
+  }
+  v1::LoadRobotResponse loaded;
+  ASSERT_TRUE(Load(Jaco(), "j2n6s300_link_base", "j2n6s300_end_effector", &loaded).ok());
+  request.mutable_poi()->set_y(NAN);
+  grpc::ClientContext nan_context;
+  grpc::Status nan = stub_->ComputeGoalPose(&nan_context, request, &response);
+  EXPECT_EQ(nan.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(nan.error_message(), HasSubstr("poi"));
+  request.mutable_poi()->set_x(0);
+  request.mutable_poi()->set_y(0);
+  request.mutable_poi()->set_z(0.5);
+  grpc::ClientContext axis_context;
+  EXPECT_EQ(stub_->ComputeGoalPose(&axis_context, request, &response).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+}
+
+class SolveIkServiceTest : public KinematicsServiceTest {
+ protected:
+  void SetUp() override {
+    KinematicsServiceTest::SetUp();
+    v1::LoadRobotRequest load;
+    load.set_urdf(Jaco());
+    load.set_base_link("j2n6s300_link_base");
+    load.set_tip_link("j2n6s300_end_effector");
+    load.mutable_end_effector()->set_pitch_method(v1::EndEffectorDescription::AIMING_POINT);
+    load.mutable_end_effector()->set_pitch_value(0.5);  // reach down from 0.5 m up the base axis.
+    v1::LoadRobotResponse loaded;
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub_->LoadRobot(&context, load, &loaded).ok());
+    for (const std::string& name : loaded.joint_names()) {
+      current_.add_name(name);
+      current_.add_position(1.0);
+    }
+    current_.add_name("ptu_pan");  // joints outside the arm are ignored.
+    current_.add_position(0.3);
+  }
+  grpc::Status Solve(const v1::SolveIkRequest& request, v1::SolveIkResponse* response,
+                     std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + timeout);
+    return stub_->SolveIk(&context, request, response);
+  }
+  v1::JointState current_;
+};
+
+TEST_F(SolveIkServiceTest, SolvesAPoiAndOrdersSolutionsByDistance) {
+  v1::SolveIkRequest request;
+  request.mutable_poi()->set_x(0.5);
+  request.mutable_poi()->set_y(0.2);
+  request.mutable_poi()->set_z(0.1);
+  *request.mutable_current() = current_;
   v1::SolveIkResponse response;
-  EXPECT_EQ(stub_->SolveIk(&context, v1::SolveIkRequest(), &response).error_code(),
+  grpc::Status status = Solve(request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_code() << ": " << status.error_message();
+  ASSERT_GT(response.solutions_size(), 0);
+  EXPECT_THAT(response.mode_used(), ::testing::AnyOf("6D", "5D"));
+  ASSERT_EQ(response.distances_size(), response.solutions_size());
+  for (int i = 1; i < response.distances_size(); ++i) {
+    EXPECT_GE(response.distances(i), response.distances(i - 1));
+  }
+  EXPECT_EQ(response.solutions(0).name_size(), 6);
+  EXPECT_EQ(response.solutions(0).name(0), "j2n6s300_joint_1");
+}
+
+TEST_F(SolveIkServiceTest, ErrorsNameTheCause) {
+  v1::SolveIkResponse response;
+  v1::SolveIkRequest no_target;
+  *no_target.mutable_current() = current_;
+  EXPECT_EQ(Solve(no_target, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+
+  v1::SolveIkRequest missing_joint;
+  missing_joint.mutable_poi()->set_x(0.4);
+  missing_joint.mutable_current()->add_name("j2n6s300_joint_1");
+  missing_joint.mutable_current()->add_position(0.0);
+  grpc::Status missing = Solve(missing_joint, &response);
+  EXPECT_EQ(missing.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(missing.error_message(), HasSubstr("j2n6s300_joint_2"));
+
+  v1::SolveIkRequest nan_joint;
+  nan_joint.mutable_poi()->set_x(0.4);
+  *nan_joint.mutable_current() = current_;
+  nan_joint.mutable_current()->set_position(2, NAN);
+  EXPECT_EQ(Solve(nan_joint, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+
+  v1::SolveIkRequest bad_quaternion;
+  bad_quaternion.mutable_pose()->mutable_orientation()->set_x(0.5);
+  *bad_quaternion.mutable_current() = current_;
+  grpc::Status quaternion = Solve(bad_quaternion, &response);
+  EXPECT_EQ(quaternion.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(quaternion.error_message(), HasSubstr("unit quaternion"));
+
+  v1::SolveIkRequest far;
+  far.mutable_poi()->set_x(3.0);  // three times the Jaco's reach.
+  *far.mutable_current() = current_;
+  grpc::Status unreachable = Solve(far, &response);
+  EXPECT_EQ(unreachable.error_code(), grpc::StatusCode::OUT_OF_RANGE);
+  EXPECT_THAT(unreachable.error_message(), HasSubstr("closest attempt was"));
+
+  grpc::Status late = Solve(far, &response, std::chrono::milliseconds(1));
+  EXPECT_EQ(late.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+}
+
+TEST_F(KinematicsServiceTest, PathRpcsOfTheNextStepAnswerUnimplemented) {
+  grpc::ClientContext context;
+  v1::PlanPathResponse response;
+  EXPECT_EQ(stub_->PlanPath(&context, v1::PlanPathRequest(), &response).error_code(),
             grpc::StatusCode::UNIMPLEMENTED);
 }
 

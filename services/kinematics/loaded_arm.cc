@@ -1,0 +1,93 @@
+#include "services/kinematics/loaded_arm.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "libs/robot_model/urdf_parser.h"
+#include "services/chassis/convert.h"
+
+namespace designate::kinematics_service {
+namespace {
+
+absl::StatusOr<kinematics::EndEffectorSpec> ToSpec(const v1::EndEffectorDescription& description,
+                                                   const std::string& tip_link) {
+  if (!description.tip_link().empty() && description.tip_link() != tip_link) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "end_effector.tip_link '", description.tip_link(), "' differs from tip_link '", tip_link,
+        "': give the tool offset in the arm's tip link"));
+  }
+  kinematics::EndEffectorSpec spec;
+  switch (description.pitch_method()) {
+    case v1::EndEffectorDescription::FIXED_PITCH:
+      spec.pitch_method = kinematics::EndEffectorSpec::PitchMethod::kFixedPitch;
+      break;
+    case v1::EndEffectorDescription::PITCH_METHOD_UNSPECIFIED:
+    case v1::EndEffectorDescription::AIMING_POINT:
+      spec.pitch_method = kinematics::EndEffectorSpec::PitchMethod::kAimingPoint;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("end_effector.pitch_method ", description.pitch_method(), " is not 1 or 2"));
+  }
+  spec.pitch_value = description.pitch_value();
+  absl::StatusOr<Eigen::Isometry3d> X_TipTool =
+      chassis::FromProto(description.tool_offset(), "end_effector.tool_offset");
+  if (!X_TipTool.ok()) return X_TipTool.status();
+  spec.X_TipTool = *X_TipTool;
+  if (absl::Status s = spec.Validate(); !s.ok()) return s;
+  return spec;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& request) {
+  if (request.tip_link().empty()) {
+    return absl::InvalidArgumentError("tip_link is empty: name the arm's last link");
+  }
+  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(request.urdf());
+  if (!model.ok()) return model.status();
+  const std::string base_link =
+      request.base_link().empty() ? model->link(model->root_link()).name : request.base_link();
+  absl::StatusOr<robot_model::KinematicChain> chain =
+      robot_model::GetChain(*model, base_link, request.tip_link());
+  if (!chain.ok()) return chain.status();
+  absl::StatusOr<robot_model::WorkspaceSphere> workspace =
+      robot_model::CalcWorkspaceSphere(*model, *chain);
+  if (!workspace.ok()) return absl::InvalidArgumentError(workspace.status().message());
+  absl::StatusOr<kinematics::EndEffectorSpec> spec = ToSpec(request.end_effector(), request.tip_link());
+  if (!spec.ok()) return spec.status();
+  absl::StatusOr<kinematics::ArmKinematics> arm =
+      kinematics::ArmKinematics::Create(*model, *chain, spec->X_TipTool);
+  if (!arm.ok()) return arm.status();
+  return std::make_unique<LoadedArm>(LoadedArm{*std::move(model), *std::move(chain), *workspace,
+                                               *spec, kinematics::IkSolver(*std::move(arm))});
+}
+
+absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::JointState& state,
+                                             absl::string_view field) {
+  if (state.name_size() != state.position_size()) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", state.name_size(),
+                                                   " names but ", state.position_size(),
+                                                   " positions"));
+  }
+  const std::vector<std::string>& names = arm.solver.arm().joint_names();
+  Eigen::VectorXd q(names.size());
+  for (size_t i = 0; i < names.size(); ++i) {
+    int found = -1;
+    for (int k = 0; k < state.name_size(); ++k) {
+      if (state.name(k) == names[i]) found = k;
+    }
+    if (found < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " does not give arm joint '", names[i], "'"));
+    }
+    q[i] = state.position(found);
+    if (!std::isfinite(q[i])) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": position of '", names[i], "' is not finite: ", q[i]));
+    }
+  }
+  return q;
+}
+
+}  // namespace designate::kinematics_service

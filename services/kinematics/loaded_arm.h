@@ -1,0 +1,32 @@
+#pragma once
+
+// The arm the kinematics service works on: a robot, its arm chain, the end effector, and the IK
+// solver built for them, made from a LoadRobot request.
+
+#include <memory>
+
+#include "designate/v1/kinematics.pb.h"
+#include "libs/kinematics/goal_pose.h"
+#include "libs/kinematics/ik_solver.h"
+#include "libs/robot_model/kinematic_chain.h"
+#include "libs/robot_model/robot_model.h"
+
+namespace designate::kinematics_service {
+
+struct LoadedArm {
+  robot_model::RobotModel model;
+  robot_model::KinematicChain chain;
+  robot_model::WorkspaceSphere workspace;
+  kinematics::EndEffectorSpec end_effector;
+  kinematics::IkSolver solver;
+};
+
+/// Parses and checks a LoadRobot request. INVALID_ARGUMENT with the reason.
+absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& request);
+
+/// The arm's joints from a JointState that names them all (other joints are ignored).
+/// INVALID_ARGUMENT naming a missing arm joint or a bad value.
+absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::JointState& state,
+                                             absl::string_view field);
+
+}  // namespace designate::kinematics_service
