@@ -1,6 +1,7 @@
 #include "libs/kinematics/ik_solver.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -100,8 +101,17 @@ bool IkSolver::Converge(const IkRequest& request, const IkOptions& options, IkMo
   Jacobian J(6, n);
   arm_.CalcToolPoseAndJacobian(*q, &X, &J);
   Residual r = CalcResidual(request.X_BTool, X, mode, &J);
+  Eigen::MatrixXd A(n, n), damped(n, n);
+  Eigen::VectorXd g(n), candidate(n);
   double lambda = 1e-3;
+  // Residual norms of the last iterations: a run that has not halved its error in kWindow steps
+  // is in a local minimum or sliding along a limit, and a fresh restart is cheaper.
+  constexpr int kWindow = 10;
+  std::array<double, kWindow> history;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    const double error = r.e.norm();
+    if (iteration >= kWindow && error > 0.5 * history[iteration % kWindow]) return false;
+    history[iteration % kWindow] = error;
     if (r.position_error + r.orientation_error <
         closest->position_error + closest->orientation_error) {
       closest->position_error = r.position_error;
@@ -111,24 +121,23 @@ bool IkSolver::Converge(const IkRequest& request, const IkOptions& options, IkMo
         r.orientation_error <= options.orientation_tolerance_rad) {
       return true;
     }
-    const Eigen::MatrixXd A = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r.e;
+    A.noalias() = J.transpose() * J;
+    g.noalias() = J.transpose() * r.e;
     bool improved = false;
     while (!improved && lambda < 1e8) {
-      Eigen::VectorXd candidate =
-          *q + (A + lambda * Eigen::MatrixXd::Identity(n, n)).ldlt().solve(g);
+      damped = A;
+      damped.diagonal().array() += lambda;
+      candidate = *q + damped.ldlt().solve(g);
       for (int i = 0; i < n; ++i) {
         candidate[i] = arm_.is_continuous(i) ? geometry::WrapToPi(candidate[i])
                                              : std::clamp(candidate[i], arm_.lower()[i], arm_.upper()[i]);
       }
-      Eigen::Isometry3d X_candidate;
-      Jacobian J_candidate(6, n);
-      arm_.CalcToolPoseAndJacobian(candidate, &X_candidate, &J_candidate);
-      Residual r_candidate = CalcResidual(request.X_BTool, X_candidate, mode, &J_candidate);
-      if (r_candidate.e.squaredNorm() < r.e.squaredNorm()) {
-        *q = std::move(candidate);
-        J = std::move(J_candidate);
-        r = r_candidate;
+      // Only the pose for a trial step; the Jacobian once a step is taken.
+      const Residual trial = CalcResidual(request.X_BTool, arm_.CalcToolPose(candidate), mode, nullptr);
+      if (trial.e.squaredNorm() < r.e.squaredNorm()) {
+        q->swap(candidate);
+        arm_.CalcToolPoseAndJacobian(*q, &X, &J);
+        r = CalcResidual(request.X_BTool, X, mode, &J);
         lambda = std::max(lambda * 0.1, 1e-9);
         improved = true;
       } else {

@@ -1,0 +1,11 @@
+# Benchmarks print tables; nothing here asserts on time. Run them from build/bin/.
+find_package(orocos_kdl CONFIG QUIET)
+if(orocos_kdl_FOUND)
+  # KDL is a benchmark-only dependency: our libraries never link it.
+  designate_executable(ik_benchmark SOURCES ik_benchmark.cc kdl_chain.cc
+    DEPS designate_kinematics designate_test_support)
+  target_include_directories(ik_benchmark PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(ik_benchmark PRIVATE ${orocos_kdl_LIBRARIES})
+else()
+  message(STATUS "liborocos-kdl-dev not found: ik_benchmark is not built")
+endif()

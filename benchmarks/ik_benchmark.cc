@@ -1,0 +1,183 @@
+// IK benchmark: our solver against KDL's ChainIkSolverPos_LMA and ChainIkSolverPos_NR_JL on the
+// same random reachable poses of every shared arm, in one run. Prints a table; asserts nothing.
+//   build/bin/ik_benchmark [poses per robot, default 1000]
+//
+// Success: the returned joints put the tool within 1e-5 m and 1e-4 rad of the target and lie
+// within the joint limits. KDL solvers run once from the same random seed our solver starts from;
+// ours restarts as it needs. "ours, first" stops at the first solution (what KDL returns);
+// "ours, all" enumerates every distinct solution, which is what the designation pipeline uses.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+
+#include "benchmarks/kdl_chain.h"
+#include "libs/geometry/rigid_transform.h"
+#include "libs/kinematics/ik_solver.h"
+#include "tests/kinematics/robots.h"
+
+namespace designate::benchmarks {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Outcome {
+  bool success = false;
+  double micros = 0;
+  int solutions = 0;
+};
+
+struct Row {
+  std::string robot, solver;
+  std::vector<Outcome> outcomes;
+};
+
+Eigen::Isometry3d FromKdl(const KDL::Frame& F) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = F.M(r, c);
+    X.translation()[r] = F.p[r];
+  }
+  return X;
+}
+
+bool Reaches(const kinematics::ArmKinematics& arm, const Eigen::VectorXd& q,
+             const Eigen::Isometry3d& target) {
+  if (!arm.WithinLimits(q, 1e-9)) return false;
+  const Eigen::Isometry3d X = arm.CalcToolPose(q);
+  return (X.translation() - target.translation()).norm() <= 1e-5 &&
+         geometry::RotationDistance(X.linear(), target.linear()) <= 1e-4;
+}
+
+double Percentile(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());
+  const size_t index = std::min(values.size() - 1, static_cast<size_t>(p * (values.size() - 1) + 0.5));
+  return values[index];
+}
+
+void Print(const Row& row) {
+  std::vector<double> times;
+  int successes = 0;
+  double solutions = 0;
+  for (const Outcome& o : row.outcomes) {
+    times.push_back(o.micros);
+    successes += o.success;
+    solutions += o.solutions;
+  }
+  std::printf("| %-10s | %-16s | %6.1f%% | %10.0f | %10.0f | %9.2f |\n", row.robot.c_str(),
+              row.solver.c_str(), 100.0 * successes / row.outcomes.size(), Percentile(times, 0.5),
+              Percentile(times, 0.99), solutions / row.outcomes.size());
+}
+
+KDL::JntArray ToJnt(const Eigen::VectorXd& q) {
+  KDL::JntArray out(q.size());
+  for (int i = 0; i < q.size(); ++i) out(i) = q[i];
+  return out;
+}
+
+Eigen::VectorXd FromJnt(const KDL::JntArray& q) {
+  Eigen::VectorXd out(q.rows());
+  for (unsigned i = 0; i < q.rows(); ++i) out[i] = q(i);
+  return out;
+}
+
+template <typename Solve>
+Outcome Time(Solve&& solve) {
+  const Clock::time_point start = Clock::now();
+  Outcome outcome = solve();
+  outcome.micros = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+  return outcome;
+}
+
+void Benchmark(const testing::ArmCase& arm_case, int poses) {
+  const testing::LoadedArm loaded = testing::LoadArm(arm_case);
+  const kinematics::ArmKinematics& arm = loaded.arm;
+  const kinematics::IkSolver solver(arm);
+  absl::StatusOr<KDL::Chain> chain = ToKdlChain(loaded.model, loaded.chain);
+  if (!chain.ok()) {
+    std::printf("| %-10s | KDL chain: %s |\n", arm_case.urdf.c_str(), chain.status().ToString().c_str());
+    return;
+  }
+  KDL::JntArray q_min(arm.num_joints()), q_max(arm.num_joints());
+  for (int i = 0; i < arm.num_joints(); ++i) {
+    q_min(i) = std::isfinite(arm.lower()[i]) ? arm.lower()[i] : -2 * M_PI;
+    q_max(i) = std::isfinite(arm.upper()[i]) ? arm.upper()[i] : 2 * M_PI;
+  }
+  KDL::ChainFkSolverPos_recursive fk(*chain);
+  KDL::ChainIkSolverVel_pinv ik_vel(*chain);
+  KDL::ChainIkSolverPos_NR_JL nr_jl(*chain, q_min, q_max, fk, ik_vel, 100, 1e-6);
+  KDL::ChainIkSolverPos_LMA lma(*chain, 1e-6, 500);
+
+  const std::string robot = arm_case.urdf.substr(0, arm_case.urdf.find_first_of("_."));
+  Row first{robot, "ours, first", {}}, all{robot, "ours, all", {}}, kdl_lma{robot, "KDL LMA", {}},
+      kdl_nr{robot, "KDL NR_JL", {}};
+  std::mt19937 rng(1000);
+  double worst_fk_mismatch = 0;
+  for (int pose = 0; pose < poses; ++pose) {
+    const Eigen::VectorXd q_target = testing::RandomArmPositions(arm, rng);
+    const Eigen::VectorXd q_seed = testing::RandomArmPositions(arm, rng);
+    const Eigen::Isometry3d target = arm.CalcToolPose(q_target);
+    KDL::Frame kdl_target;
+    fk.JntToCart(ToJnt(q_target), kdl_target);
+    worst_fk_mismatch = std::max(worst_fk_mismatch, (FromKdl(kdl_target).matrix() - target.matrix()).norm());
+
+    kinematics::IkRequest request;
+    request.X_BTool = target;
+    request.q_current = q_seed;
+    kinematics::IkOptions options;
+    options.mode = kinematics::IkMode::kPose6D;
+    options.seed = pose + 1;
+    for (Row* row : {&first, &all}) {
+      options.max_solutions = row == &first ? 1 : 0;
+      row->outcomes.push_back(Time([&] {
+        absl::StatusOr<kinematics::IkResult> result = solver.Solve(request, options);
+        Outcome o;
+        if (result.ok()) {
+          o.solutions = static_cast<int>(result->solutions.size());
+          o.success = std::all_of(result->solutions.begin(), result->solutions.end(),
+                                  [&](const auto& s) { return Reaches(arm, s.q, target); });
+        }
+        return o;
+      }));
+    }
+    for (Row* row : {&kdl_lma, &kdl_nr}) {
+      row->outcomes.push_back(Time([&] {
+        KDL::JntArray q_out(arm.num_joints());
+        const int code = row == &kdl_lma ? lma.CartToJnt(ToJnt(q_seed), kdl_target, q_out)
+                                         : nr_jl.CartToJnt(ToJnt(q_seed), kdl_target, q_out);
+        Outcome o;
+        o.solutions = code >= 0 ? 1 : 0;
+        o.success = code >= 0 && Reaches(arm, FromJnt(q_out), target);
+        return o;
+      }));
+    }
+  }
+  for (const Row* row : {&first, &all, &kdl_lma, &kdl_nr}) Print(*row);
+  if (worst_fk_mismatch > 1e-9) {
+    std::printf("|            | warning: KDL and our FK differ by up to %g |\n", worst_fk_mismatch);
+  }
+}
+
+}  // namespace
+}  // namespace designate::benchmarks
+
+int main(int argc, char** argv) {
+  const int poses = argc > 1 ? std::max(1, std::atoi(argv[1])) : 1000;
+  std::printf("IK on %d random reachable poses per robot (6D; success = within 1e-5 m, 1e-4 rad "
+              "and the joint limits)\n\n", poses);
+  std::printf("| robot      | solver           | success | median us  | p99 us     | solutions |\n");
+  std::printf("|------------|------------------|---------|------------|------------|-----------|\n");
+  for (const auto& arm_case : designate::testing::SharedArms()) {
+    designate::benchmarks::Benchmark(arm_case, poses);
+  }
+  return 0;
+}
