@@ -56,11 +56,7 @@ absl::StatusOr<std::pair<kinematics::IkRequest, kinematics::IkOptions>> ToIk(
   absl::StatusOr<Eigen::VectorXd> current = ArmPositions(arm, request.current(), "current");
   if (!current.ok()) return current.status();
   ik.q_current = *std::move(current);
-  ik.deadline = std::chrono::steady_clock::now() +
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::min<std::chrono::system_clock::duration>(
-                        context.deadline() - std::chrono::system_clock::now(),
-                        std::chrono::hours(1)));
+  ik.deadline = SteadyDeadline(context);
   kinematics::IkOptions options;
   absl::StatusOr<kinematics::IkMode> mode = ToMode(request.mode());
   if (!mode.ok()) return mode.status();

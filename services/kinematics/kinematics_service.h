@@ -1,8 +1,9 @@
 #pragma once
 
 // gRPC adapter for the arm's kinematics (designate.v1.Kinematics) over libs/robot_model and
-// libs/kinematics. Implemented: LoadRobot, GetWorkspace, ComputeGoalPose, SolveIk. PlanPath and
-// CheckPath (collision-checked paths) answer UNIMPLEMENTED until they land.
+// libs/kinematics: LoadRobot, GetWorkspace, ComputeGoalPose, SolveIk, PlanPath, CheckPath.
+// Environments come as voxel sets in the arm base frame; a reference to the perception map
+// (use_perception_map) answers UNIMPLEMENTED until the perception service exists.
 //
 // Thread safety: RPCs run concurrently; the loaded arm is swapped atomically under a mutex, and a
 // call keeps using the arm it started with while LoadRobot replaces it.
@@ -30,6 +31,10 @@ class KinematicsService final : public v1::Kinematics::Service {
                                v1::ComputeGoalPoseResponse* response) override;
   grpc::Status SolveIk(grpc::ServerContext* context, const v1::SolveIkRequest* request,
                        v1::SolveIkResponse* response) override;
+  grpc::Status PlanPath(grpc::ServerContext* context, const v1::PlanPathRequest* request,
+                        v1::PlanPathResponse* response) override;  // path_rpcs.cc
+  grpc::Status CheckPath(grpc::ServerContext* context, const v1::CheckPathRequest* request,
+                         v1::CheckPathResponse* response) override;  // path_rpcs.cc
 
  private:
   /// The loaded arm, or FAILED_PRECONDITION when there is none.

@@ -90,4 +90,28 @@ absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::Joi
   return q;
 }
 
+absl::StatusOr<Eigen::VectorXd> ModelPositions(const LoadedArm& arm, const v1::JointState& state,
+                                               absl::string_view field) {
+  Eigen::VectorXd q = arm.model.DefaultPositions();
+  std::vector<std::string> names;
+  std::vector<double> values;
+  for (int k = 0; k < std::min(state.name_size(), state.position_size()); ++k) {
+    absl::StatusOr<int> joint = arm.model.FindJoint(state.name(k));
+    if (!joint.ok() || arm.model.joint(*joint).position_index < 0) continue;
+    names.push_back(state.name(k));
+    values.push_back(state.position(k));
+  }
+  if (absl::Status s = arm.model.SetNamedPositions(names, values, &q); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": ", s.message()));
+  }
+  return q;
+}
+
+std::chrono::steady_clock::time_point SteadyDeadline(const grpc::ServerContext& context) {
+  const auto left = std::min<std::chrono::system_clock::duration>(
+      context.deadline() - std::chrono::system_clock::now(), std::chrono::hours(1));
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(left);
+}
+
 }  // namespace designate::kinematics_service

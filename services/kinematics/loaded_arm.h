@@ -5,6 +5,10 @@
 
 #include <memory>
 
+#include <chrono>
+
+#include <grpcpp/server_context.h>
+
 #include "designate/v1/kinematics.pb.h"
 #include "libs/kinematics/goal_pose.h"
 #include "libs/kinematics/ik_solver.h"
@@ -28,5 +32,13 @@ absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& r
 /// INVALID_ARGUMENT naming a missing arm joint or a bad value.
 absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::JointState& state,
                                              absl::string_view field);
+
+/// Every model joint's position: the model's defaults, overwritten by the joints `state` names
+/// that the model has (others, such as another device's joints, are ignored).
+absl::StatusOr<Eigen::VectorXd> ModelPositions(const LoadedArm& arm, const v1::JointState& state,
+                                               absl::string_view field);
+
+/// A steady-clock deadline from an RPC's (at most an hour away).
+std::chrono::steady_clock::time_point SteadyDeadline(const grpc::ServerContext& context);
 
 }  // namespace designate::kinematics_service

@@ -1,3 +1,3 @@
 designate_test(kinematics_test
-  SOURCES goal_pose_test.cc arm_kinematics_test.cc ik_solver_test.cc
+  SOURCES goal_pose_test.cc arm_kinematics_test.cc ik_solver_test.cc planning_test.cc
   DEPS designate_kinematics)

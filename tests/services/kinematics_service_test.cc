@@ -8,6 +8,7 @@
 #include "designate/v1/kinematics.grpc.pb.h"
 #include "services/chassis/server.h"
 #include "services/kinematics/build.h"
+#include "tests/kinematics/planar_arm.h"
 #include "tests/support/shared_data.h"
 
 namespace designate {
@@ -226,11 +227,126 @@ TEST_F(SolveIkServiceTest, ErrorsNameTheCause) {
   EXPECT_EQ(late.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
 }
 
-TEST_F(KinematicsServiceTest, PathRpcsOfTheNextStepAnswerUnimplemented) {
-  grpc::ClientContext context;
+class PathServiceTest : public KinematicsServiceTest {
+ protected:
+  void SetUp() override {
+    KinematicsServiceTest::SetUp();
+    v1::LoadRobotResponse loaded;
+    ASSERT_TRUE(Load(testing::kPlanarArm, "base", "tool", &loaded).ok());
+    for (const Eigen::Vector3d& c : testing::Wall().voxel_centers_B) {
+      v1::Point* point = wall_.add_centers();
+      point->set_x(c.x());
+      point->set_y(c.y());
+      point->set_z(c.z());
+    }
+    wall_.set_resolution_m(0.05);
+    wall_.set_frame_id("base");
+  }
+  static v1::JointState Joints(double a, double b, double c) {
+    v1::JointState state;
+    for (const char* name : {"j1", "j2", "j3"}) state.add_name(name);
+    for (double value : {a, b, c}) state.add_position(value);
+    return state;
+  }
+  v1::PlanPathRequest Request(const v1::JointState& start, const v1::JointState& goal) const {
+    v1::PlanPathRequest request;
+    *request.mutable_start() = start;
+    *request.mutable_goal() = goal;
+    *request.mutable_voxels() = wall_;
+    return request;
+  }
+  grpc::Status Plan(const v1::PlanPathRequest& request, v1::PlanPathResponse* response,
+                    std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + timeout);
+    return stub_->PlanPath(&context, request, response);
+  }
+  grpc::Status Check(const v1::JointTrajectory& trajectory, v1::CheckPathResponse* response) {
+    v1::CheckPathRequest request;
+    *request.mutable_trajectory() = trajectory;
+    *request.mutable_voxels() = wall_;
+    grpc::ClientContext context;
+    return stub_->CheckPath(&context, request, response);
+  }
+  v1::VoxelSet wall_;
+};
+
+TEST_F(PathServiceTest, PlansAroundTheWallAndThePathChecksValid) {
   v1::PlanPathResponse response;
-  EXPECT_EQ(stub_->PlanPath(&context, v1::PlanPathRequest(), &response).error_code(),
-            grpc::StatusCode::UNIMPLEMENTED);
+  grpc::Status status = Plan(Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0)), &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.outcome(), v1::PlanPathResponse::EXACT);
+  const v1::JointTrajectory& trajectory = response.trajectory();
+  ASSERT_GE(trajectory.points_size(), 2);
+  EXPECT_THAT(trajectory.joint_names(), ElementsAre("j1", "j2", "j3"));
+  EXPECT_NEAR(trajectory.points(0).positions(0), -1.2, 1e-12);
+  EXPECT_NEAR(trajectory.points(trajectory.points_size() - 1).positions(0), 1.2, 1e-12);
+  for (int i = 1; i < trajectory.points_size(); ++i) {
+    EXPECT_GT(trajectory.points(i).time_from_start_ns(), trajectory.points(i - 1).time_from_start_ns());
+  }
+  v1::CheckPathResponse check;
+  ASSERT_TRUE(Check(trajectory, &check).ok());
+  EXPECT_TRUE(check.valid());
+  EXPECT_EQ(check.first_invalid_point(), -1);
+}
+
+TEST_F(PathServiceTest, CheckPathFindsTheStraightLineThroughTheWall) {
+  v1::JointTrajectory straight;
+  for (const char* name : {"j1", "j2", "j3"}) straight.add_joint_names(name);
+  for (double j1 : {-1.2, 1.2}) {
+    v1::JointTrajectoryPoint* point = straight.add_points();
+    for (double value : {j1, 0.0, 0.0}) point->add_positions(value);
+  }
+  v1::CheckPathResponse check;
+  ASSERT_TRUE(Check(straight, &check).ok());
+  EXPECT_FALSE(check.valid());
+  EXPECT_EQ(check.first_invalid_point(), 1);
+  EXPECT_THAT(check.colliding_links(), ::testing::Contains("environment"));
+}
+
+TEST_F(PathServiceTest, StartOrGoalInCollisionIsFailedPreconditionNamingTheLinks) {
+  v1::PlanPathResponse response;
+  grpc::Status start = Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response);
+  EXPECT_EQ(start.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(start.error_message(), HasSubstr("start is not valid"));
+  EXPECT_THAT(start.error_message(), HasSubstr("l1"));
+  grpc::Status goal = Plan(Request(Joints(1.5, 0, 0), Joints(0, 0, 0)), &response);
+  EXPECT_EQ(goal.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(goal.error_message(), HasSubstr("environment"));
+  // The same goal inside an allowed zone around the target is accepted.
+  v1::PlanPathRequest approach = Request(Joints(1.5, 0, 0), Joints(0, 0, 0));
+  approach.mutable_allowed_zone_center()->set_x(0.7);
+  approach.mutable_allowed_zone_center()->set_z(0.15);
+  approach.set_allowed_zone_radius_m(0.25);
+  grpc::Status allowed = Plan(approach, &response);
+  EXPECT_TRUE(allowed.ok()) << allowed.error_message();
+}
+
+TEST_F(PathServiceTest, BadRequests) {
+  v1::PlanPathResponse response;
+  v1::PlanPathRequest other_frame = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+  other_frame.mutable_voxels()->set_frame_id("map");
+  EXPECT_EQ(Plan(other_frame, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::PlanPathRequest nan_voxel = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+  nan_voxel.mutable_voxels()->mutable_centers(3)->set_y(NAN);
+  grpc::Status nan = Plan(nan_voxel, &response);
+  EXPECT_EQ(nan.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(nan.error_message(), HasSubstr("voxels.centers[3]"));
+  v1::PlanPathRequest planner = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+  planner.set_planner("Dijkstra");
+  EXPECT_EQ(Plan(planner, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::PlanPathRequest map = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+  map.set_use_perception_map(true);
+  EXPECT_EQ(Plan(map, &response).error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  v1::PlanPathRequest missing = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+  missing.mutable_goal()->mutable_name()->RemoveLast();
+  missing.mutable_goal()->mutable_position()->RemoveLast();
+  grpc::Status missing_status = Plan(missing, &response);
+  EXPECT_EQ(missing_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(missing_status.error_message(), HasSubstr("j3"));
+  EXPECT_EQ(Plan(Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0)), &response, std::chrono::milliseconds(1))
+                .error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
 }
 
 TEST(KinematicsConfigTest, PreloadsAnArmFromTheConfigSection) {

@@ -1,0 +1,311 @@
+#include "libs/kinematics/collision_checker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/broadphase/default_broadphase_callbacks.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+
+#include "absl/strings/str_cat.h"
+
+namespace designate::kinematics {
+namespace {
+
+using robot_model::CollisionShape;
+using robot_model::Joint;
+using robot_model::Link;
+using robot_model::RobotModel;
+using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+
+constexpr double kAlwaysCollidingShare = 0.95;
+
+struct Shape {
+  Geometry geometry;
+  Eigen::Isometry3d X_LG;
+  double extent;  // farthest point from the link origin, m.
+};
+
+Eigen::Isometry3d AlongSegment(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = 0.5 * (from + to);
+  X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), to - from).toRotationMatrix();
+  return X;
+}
+
+/// The capsule that stands in for a mesh: link origin to its farthest child joint origin.
+Shape MeshCapsule(const RobotModel& model, const Link& link, double radius) {
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();
+  for (int j : link.child_joints) {
+    const Eigen::Vector3d p = model.joint(j).X_PJ.translation();
+    if (p.norm() > end.norm()) end = p;
+  }
+  if (end.norm() < 1e-6) {
+    return {std::make_shared<fcl::Sphered>(radius), Eigen::Isometry3d::Identity(), radius};
+  }
+  return {std::make_shared<fcl::Capsuled>(radius, end.norm()), AlongSegment(Eigen::Vector3d::Zero(), end),
+          end.norm() + radius};
+}
+
+Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& shape,
+              const CollisionOptions& options) {
+  const double pad = options.padding_m;
+  const double offset = shape.X_LG.translation().norm();
+  switch (shape.kind) {
+    case CollisionShape::Kind::kBox: {
+      const Eigen::Vector3d size = shape.box_size.array() + 2 * pad;
+      return {std::make_shared<fcl::Boxd>(size), shape.X_LG, offset + 0.5 * size.norm()};
+    }
+    case CollisionShape::Kind::kCylinder: {
+      const double r = shape.radius + pad, l = shape.length + 2 * pad;
+      return {std::make_shared<fcl::Cylinderd>(r, l), shape.X_LG, offset + std::hypot(r, l / 2)};
+    }
+    case CollisionShape::Kind::kSphere:
+      return {std::make_shared<fcl::Sphered>(shape.radius + pad), shape.X_LG, offset + shape.radius + pad};
+    case CollisionShape::Kind::kMesh:
+      break;
+  }
+  return MeshCapsule(model, link, options.mesh_capsule_radius_m + pad);
+}
+
+/// Joints between two links: their root paths with the common part removed.
+std::vector<int> JointsBetween(const RobotModel& model, int a, int b) {
+  std::vector<int> up_a = model.JointsFromRoot(a), up_b = model.JointsFromRoot(b);
+  size_t common = 0;
+  while (common < up_a.size() && common < up_b.size() && up_a[common] == up_b[common]) ++common;
+  std::vector<int> between(up_a.begin() + common, up_a.end());
+  between.insert(between.end(), up_b.begin() + common, up_b.end());
+  return between;
+}
+
+}  // namespace
+
+absl::Status CollisionOptions::Validate() const {
+  if (!std::isfinite(padding_m) || padding_m < 0 || !std::isfinite(mesh_capsule_radius_m) ||
+      mesh_capsule_radius_m <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("padding_m must be >= 0 and mesh_capsule_radius_m > 0, got ",
+                                                   padding_m, " and ", mesh_capsule_radius_m));
+  }
+  if (always_colliding_samples < 0) {
+    return absl::InvalidArgumentError("always_colliding_samples must be >= 0");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Environment::Validate() const {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("voxel resolution must be > 0, got ", resolution_m));
+  }
+  if (!allowed_center_B.allFinite() || !std::isfinite(allowed_radius_m) || allowed_radius_m < 0) {
+    return absl::InvalidArgumentError("allowed zone centre must be finite and its radius >= 0");
+  }
+  for (size_t i = 0; i < voxel_centers_B.size(); ++i) {
+    if (!voxel_centers_B[i].allFinite()) {
+      return absl::InvalidArgumentError(absl::StrCat("voxel ", i, " has a centre that is not finite"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::string Contact::Describe() const {
+  if (link_b.empty()) return link_a;
+  return absl::StrCat(link_a, " with ", link_b);
+}
+
+struct CollisionChecker::Impl {
+  RobotModel model;
+  ArmKinematics arm;
+  Eigen::VectorXd q_model;
+  std::vector<int> arm_positions;            // model position index of each arm joint.
+  std::vector<std::vector<Shape>> shapes;    // per link.
+  std::vector<bool> moves_with_arm;          // per link.
+  std::vector<std::pair<int, int>> pairs;    // link pairs checked for self-collision.
+  std::vector<double> lever;                 // per arm joint, m.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> voxels;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> environment;
+
+  std::vector<std::vector<fcl::CollisionObjectd>> Place(const Eigen::VectorXd& q) const {
+    Eigen::VectorXd full = q_model;
+    for (size_t i = 0; i < arm_positions.size(); ++i) full[arm_positions[i]] = q[i];
+    const std::vector<Eigen::Isometry3d> X_RL = model.CalcLinkPoses(full);
+    std::vector<std::vector<fcl::CollisionObjectd>> placed(shapes.size());
+    for (size_t l = 0; l < shapes.size(); ++l) {
+      for (const Shape& shape : shapes[l]) {
+        const Eigen::Isometry3d X_RG = X_RL[l] * shape.X_LG;
+        placed[l].emplace_back(shape.geometry, X_RG.linear(), X_RG.translation());
+      }
+    }
+    return placed;
+  }
+
+  static bool Collide(std::vector<fcl::CollisionObjectd>& a, std::vector<fcl::CollisionObjectd>& b) {
+    fcl::CollisionRequestd request;
+    for (auto& object_a : a) {
+      for (auto& object_b : b) {
+        fcl::CollisionResultd result;
+        if (fcl::collide(&object_a, &object_b, request, result) > 0) return true;
+      }
+    }
+    return false;
+  }
+
+  bool HitsEnvironment(std::vector<fcl::CollisionObjectd>& link) const {
+    if (!environment) return false;
+    for (auto& object : link) {
+      fcl::DefaultCollisionData<double> data;
+      environment->collide(&object, &data, fcl::DefaultCollisionFunction<double>);
+      if (data.result.isCollision()) return true;
+    }
+    return false;
+  }
+};
+
+absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
+    const RobotModel& model, const robot_model::KinematicChain& chain, const ArmKinematics& arm,
+    const Eigen::VectorXd& q_model, const Environment& environment, const CollisionOptions& options) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (absl::Status s = environment.Validate(); !s.ok()) return s;
+  if (absl::Status s = model.ValidatePositions(q_model); !s.ok()) return s;
+  auto impl = std::make_unique<Impl>(Impl{model, arm, q_model, {}, {}, {}, {}, {}, {}, {}});
+  for (int j : chain.movable_joints) {
+    if (model.joint(j).position_index >= 0) impl->arm_positions.push_back(model.joint(j).position_index);
+  }
+  const int num_links = static_cast<int>(model.links().size());
+  impl->shapes.resize(num_links);
+  impl->moves_with_arm.assign(num_links, false);
+  for (int l = 0; l < num_links; ++l) {
+    for (const CollisionShape& shape : model.link(l).collisions) {
+      impl->shapes[l].push_back(ToShape(model, model.link(l), shape, options));
+    }
+    for (int j : model.JointsFromRoot(l)) {
+      if (std::count(chain.movable_joints.begin(), chain.movable_joints.end(), j)) impl->moves_with_arm[l] = true;
+    }
+  }
+  auto is_arm_joint = [&](int j) {
+    return std::count(chain.movable_joints.begin(), chain.movable_joints.end(), j) > 0;
+  };
+  auto ignored = [&](int a, int b) {
+    for (const auto& [x, y] : options.ignored_pairs) {
+      if ((model.link(a).name == x && model.link(b).name == y) ||
+          (model.link(a).name == y && model.link(b).name == x)) {
+        return true;
+      }
+    }
+    return false;
+  };
+  std::vector<std::pair<int, int>> candidates;
+  for (int a = 0; a < num_links; ++a) {
+    for (int b = a + 1; b < num_links; ++b) {
+      if (impl->shapes[a].empty() || impl->shapes[b].empty() || ignored(a, b)) continue;
+      const std::vector<int> between = JointsBetween(model, a, b);
+      const int movable = static_cast<int>(std::count_if(between.begin(), between.end(),
+                                                         [&](int j) { return model.joint(j).is_movable(); }));
+      const bool arm_changes_it = std::any_of(between.begin(), between.end(), is_arm_joint);
+      if (movable <= 1 || !arm_changes_it) continue;  // rigid, adjacent, or fixed relative pose.
+      candidates.push_back({a, b});
+    }
+  }
+  // Drop pairs whose geometry overlaps by construction.
+  std::vector<int> hits(candidates.size(), 0);
+  std::mt19937 rng(options.seed);
+  for (int sample = 0; sample < options.always_colliding_samples; ++sample) {
+    Eigen::VectorXd q(arm.num_joints());
+    for (int i = 0; i < q.size(); ++i) {
+      const double lo = std::isfinite(arm.lower()[i]) ? arm.lower()[i] : -M_PI;
+      const double hi = std::isfinite(arm.upper()[i]) ? arm.upper()[i] : M_PI;
+      q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    auto placed = impl->Place(q);
+    for (size_t p = 0; p < candidates.size(); ++p) {
+      hits[p] += Impl::Collide(placed[candidates[p].first], placed[candidates[p].second]);
+    }
+  }
+  for (size_t p = 0; p < candidates.size(); ++p) {
+    if (options.always_colliding_samples == 0 ||
+        hits[p] < kAlwaysCollidingShare * options.always_colliding_samples) {
+      impl->pairs.push_back(candidates[p]);
+    }
+  }
+  // Lever arms: for each arm joint, the farthest any downstream geometry can be from its origin.
+  for (int j : chain.movable_joints) {
+    if (model.joint(j).mimic) continue;  // not an arm position of its own.
+    double lever = 0.0;
+    for (int l = 0; l < num_links; ++l) {
+      const std::vector<int> path = model.JointsFromRoot(l);
+      auto at = std::find(path.begin(), path.end(), j);
+      if (at == path.end()) continue;
+      double reach = 0.0;
+      for (auto k = at + 1; k != path.end(); ++k) {
+        reach += model.joint(*k).X_PJ.translation().norm();
+        if (model.joint(*k).type == robot_model::JointType::kPrismatic) {
+          reach += std::max(std::abs(model.joint(*k).limits.lower), std::abs(model.joint(*k).limits.upper));
+        }
+      }
+      double extent = 0.0;
+      for (const Shape& shape : impl->shapes[l]) extent = std::max(extent, shape.extent);
+      lever = std::max(lever, reach + extent);
+    }
+    impl->lever.push_back(lever);
+  }
+  // The environment: one box per voxel outside the allowed zone.
+  const auto cube = std::make_shared<fcl::Boxd>(environment.resolution_m, environment.resolution_m,
+                                                environment.resolution_m);
+  for (const Eigen::Vector3d& center : environment.voxel_centers_B) {
+    if ((center - environment.allowed_center_B).norm() <= environment.allowed_radius_m) continue;
+    impl->voxels.push_back(std::make_unique<fcl::CollisionObjectd>(
+        cube, Eigen::Matrix3d::Identity(), center));
+  }
+  if (!impl->voxels.empty()) {
+    impl->environment = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    for (auto& voxel : impl->voxels) impl->environment->registerObject(voxel.get());
+    impl->environment->setup();
+  }
+  return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
+}
+
+CollisionChecker::CollisionChecker(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+CollisionChecker::~CollisionChecker() = default;
+
+std::optional<Contact> CollisionChecker::FindContact(const Eigen::VectorXd& q) const {
+  const ArmKinematics& arm = impl_->arm;
+  for (int i = 0; i < arm.num_joints(); ++i) {
+    if (!std::isfinite(q[i]) || q[i] < arm.lower()[i] - 1e-9 || q[i] > arm.upper()[i] + 1e-9) {
+      return Contact{absl::StrCat(arm.joint_names()[i], " outside its limits (", q[i], ")"), ""};
+    }
+  }
+  auto placed = impl_->Place(q);
+  for (const auto& [a, b] : impl_->pairs) {
+    if (Impl::Collide(placed[a], placed[b])) {
+      return Contact{impl_->model.link(a).name, impl_->model.link(b).name};
+    }
+  }
+  for (size_t l = 0; l < placed.size(); ++l) {
+    if (impl_->moves_with_arm[l] && impl_->HitsEnvironment(placed[l])) {
+      return Contact{impl_->model.link(l).name, "environment"};
+    }
+  }
+  return std::nullopt;
+}
+
+double CollisionChecker::MotionBound(const Eigen::VectorXd& dq) const {
+  double bound = 0.0;
+  for (int i = 0; i < dq.size(); ++i) {
+    bound += std::abs(dq[i]) * (impl_->arm.is_prismatic(i) ? 1.0 : impl_->lever[i]);
+  }
+  return bound;
+}
+
+std::vector<std::pair<std::string, std::string>> CollisionChecker::CheckedPairs() const {
+  std::vector<std::pair<std::string, std::string>> names;
+  for (const auto& [a, b] : impl_->pairs) {
+    names.emplace_back(impl_->model.link(a).name, impl_->model.link(b).name);
+  }
+  return names;
+}
+
+}  // namespace designate::kinematics

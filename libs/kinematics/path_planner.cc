@@ -1,0 +1,245 @@
+#include "libs/kinematics/path_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <mutex>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/sbl/SBL.h>
+#include <ompl/util/Console.h>
+
+#include "absl/strings/str_cat.h"
+
+namespace designate::kinematics {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+
+using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
+
+const std::map<std::string, PlannerFactory>& Planners() {
+  static const auto* planners = new std::map<std::string, PlannerFactory>{
+      {"RRTConnect", [](const auto& si) { return std::make_shared<og::RRTConnect>(si); }},
+      {"RRT", [](const auto& si) { return std::make_shared<og::RRT>(si); }},
+      {"RRTstar", [](const auto& si) { return std::make_shared<og::RRTstar>(si); }},
+      {"PRM", [](const auto& si) { return std::make_shared<og::PRM>(si); }},
+      {"KPIECE1", [](const auto& si) { return std::make_shared<og::KPIECE1>(si); }},
+      {"BKPIECE1", [](const auto& si) { return std::make_shared<og::BKPIECE1>(si); }},
+      {"LBKPIECE1", [](const auto& si) { return std::make_shared<og::LBKPIECE1>(si); }},
+      {"EST", [](const auto& si) { return std::make_shared<og::EST>(si); }},
+      {"SBL", [](const auto& si) { return std::make_shared<og::SBL>(si); }},
+  };
+  return *planners;
+}
+
+Eigen::VectorXd ToEigen(const ob::State* state, int n) {
+  const double* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+  return Eigen::Map<const Eigen::VectorXd>(values, n);
+}
+
+/// States on the segment from a to b (b included, a not), spaced so no link point moves more than
+/// max_step_m between two of them.
+int StepsOn(const CollisionChecker& checker, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+            double max_step_m) {
+  return std::max(1, static_cast<int>(std::ceil(checker.MotionBound(b - a) / max_step_m)));
+}
+
+std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker, const Eigen::VectorXd& a,
+                                            const Eigen::VectorXd& b, double max_step_m,
+                                            double* last_valid_fraction = nullptr) {
+  const int steps = StepsOn(checker, a, b, max_step_m);
+  for (int k = 1; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / steps;
+    if (std::optional<Contact> contact = checker.FindContact(a + t * (b - a))) {
+      if (last_valid_fraction != nullptr) *last_valid_fraction = static_cast<double>(k - 1) / steps;
+      return contact;
+    }
+  }
+  return std::nullopt;
+}
+
+class DenseMotionValidator final : public ob::MotionValidator {
+ public:
+  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionChecker* checker, int n,
+                       double max_step_m)
+      : ob::MotionValidator(si), checker_(checker), n_(n), max_step_m_(max_step_m) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    return !FindContactOnSegment(*checker_, ToEigen(s1, n_), ToEigen(s2, n_), max_step_m_);
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    double fraction = 1.0;
+    const bool valid =
+        !FindContactOnSegment(*checker_, ToEigen(s1, n_), ToEigen(s2, n_), max_step_m_, &fraction);
+    if (!valid) {
+      if (last_valid.first != nullptr) {
+        si_->getStateSpace()->interpolate(s1, s2, fraction, last_valid.first);
+      }
+      last_valid.second = fraction;
+    }
+    return valid;
+  }
+
+ private:
+  const CollisionChecker* checker_;
+  int n_;
+  double max_step_m_;
+};
+
+void QuietOmpl() {
+  static std::once_flag once;
+  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
+}
+
+}  // namespace
+
+const char* PlanOutcomeName(PlanOutcome outcome) {
+  switch (outcome) {
+    case PlanOutcome::kExact: return "EXACT";
+    case PlanOutcome::kApproximate: return "APPROXIMATE";
+    case PlanOutcome::kTimeout: return "TIMEOUT";
+    case PlanOutcome::kInvalidStart: return "INVALID_START";
+    case PlanOutcome::kInvalidGoal: return "INVALID_GOAL";
+  }
+  return "?";
+}
+
+absl::Status PlannerOptions::Validate() const {
+  if (!Planners().contains(planner)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "unknown planner '", planner,
+        "' (RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL)"));
+  }
+  if (!std::isfinite(max_planning_time_s) || max_planning_time_s <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("max_planning_time_s must be > 0, got ", max_planning_time_s));
+  }
+  if (!std::isfinite(max_step_m) || max_step_m <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("max_step_m must be > 0, got ", max_step_m));
+  }
+  if (!std::isfinite(acceleration_limit) || acceleration_limit <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("acceleration_limit must be > 0, got ", acceleration_limit));
+  }
+  return absl::OkStatus();
+}
+
+std::optional<std::pair<int, Contact>> FindInvalidWaypoint(const CollisionChecker& checker,
+                                                          const std::vector<Eigen::VectorXd>& path,
+                                                          double max_step_m) {
+  for (size_t i = 0; i < path.size(); ++i) {
+    std::optional<Contact> contact =
+        i == 0 ? checker.FindContact(path[0])
+               : FindContactOnSegment(checker, path[i - 1], path[i], max_step_m);
+    if (contact) return std::make_pair(static_cast<int>(i), *contact);
+  }
+  return std::nullopt;
+}
+
+std::vector<double> TimeParameterize(const ArmKinematics& arm,
+                                     const std::vector<Eigen::VectorXd>& waypoints,
+                                     double acceleration_limit) {
+  constexpr double kAccelerating = 0.25;  // share of a segment spent accelerating (and braking).
+  std::vector<double> times = {0.0};
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    double duration = 0.0;
+    for (int j = 0; j < arm.num_joints(); ++j) {
+      const double distance = std::abs(waypoints[i][j] - waypoints[i - 1][j]);
+      const double velocity = arm.velocity_limit()[j];
+      duration = std::max(duration, distance / (velocity * (1 - kAccelerating)));
+      duration = std::max(duration, std::sqrt(distance / (acceleration_limit * kAccelerating *
+                                                          (1 - kAccelerating))));
+    }
+    times.push_back(times.back() + duration);
+  }
+  return times;
+}
+
+absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
+                                    const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                                    const PlannerOptions& options, Clock::time_point deadline) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  const int n = arm.num_joints();
+  if (q_start.size() != n || q_goal.size() != n || !q_start.allFinite() || !q_goal.allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat("start and goal must be ", n, " finite joint positions"));
+  }
+  PlanResult result;
+  if (std::optional<Contact> contact = checker.FindContact(q_start)) {
+    result.outcome = PlanOutcome::kInvalidStart;
+    result.message = absl::StrCat("start is not valid: ", contact->Describe());
+    return result;
+  }
+  if (std::optional<Contact> contact = checker.FindContact(q_goal)) {
+    result.outcome = PlanOutcome::kInvalidGoal;
+    result.message = absl::StrCat("goal is not valid: ", contact->Describe());
+    return result;
+  }
+  QuietOmpl();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+  ob::RealVectorBounds bounds(n);
+  for (int i = 0; i < n; ++i) {
+    // A continuous joint may turn a full turn either way from where it starts.
+    bounds.setLow(i, arm.is_continuous(i) ? q_start[i] - 2 * M_PI : arm.lower()[i]);
+    bounds.setHigh(i, arm.is_continuous(i) ? q_start[i] + 2 * M_PI : arm.upper()[i]);
+  }
+  space->setBounds(bounds);
+  og::SimpleSetup setup(space);
+  const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+  setup.setStateValidityChecker(
+      [&checker, n](const ob::State* state) { return checker.IsValid(ToEigen(state, n)); });
+  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
+  setup.setPlanner(Planners().at(options.planner)(si));
+  ob::ScopedState<> start(space), goal(space);
+  for (int i = 0; i < n; ++i) {
+    start[i] = q_start[i];
+    goal[i] = q_goal[i];
+  }
+  setup.setStartAndGoalStates(start, goal);
+
+  const double budget_s = std::min(
+      options.max_planning_time_s,
+      std::chrono::duration<double>(deadline - Clock::now()).count());
+  const Clock::time_point started = Clock::now();
+  if (budget_s <= 0) {
+    result.outcome = PlanOutcome::kTimeout;
+    return result;
+  }
+  const ob::PlannerStatus status = setup.solve(budget_s);
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+    if (options.simplify) {
+      const double left_s = budget_s - std::chrono::duration<double>(Clock::now() - started).count();
+      setup.simplifySolution(std::max(0.0, left_s));
+    }
+    for (const ob::State* state : setup.getSolutionPath().getStates()) {
+      result.path.waypoints.push_back(ToEigen(state, n));
+    }
+    if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
+      return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
+                                              invalid->first, ": ", invalid->second.Describe()));
+    }
+    result.path.times_s = TimeParameterize(arm, result.path.waypoints, options.acceleration_limit);
+    result.outcome = PlanOutcome::kExact;
+  } else {
+    result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? PlanOutcome::kApproximate
+                                                                       : PlanOutcome::kTimeout;
+    result.message = absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
+  }
+  result.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace designate::kinematics

@@ -1,0 +1,74 @@
+#pragma once
+
+// Collision-checked joint-space paths with OMPL (SPEC "Beyond the paper"): plan, simplify, check
+// every segment densely, and time-parameterise within the velocity and acceleration limits.
+//
+// Validity: a state is valid when CollisionChecker finds no contact. A segment is valid when
+// every state on it, sampled so that no point of any link moves more than `max_step_m` between
+// two samples (CollisionChecker::MotionBound), is valid; OMPL uses the same segment check, so
+// simplification cannot skip it either, and the final path is checked again.
+//
+// Outcomes follow OMPL's PlannerStatus: exact, approximate (never returned as a path: the arm does
+// not follow an approximate path), timeout, invalid start, invalid goal.
+//
+// Timing: each segment is a rest-to-rest trapezoid (a quarter of its time accelerating, a quarter
+// braking), long enough that every joint stays within its velocity limit and the acceleration
+// limit (URDFs carry none: `acceleration_limit` applies to every joint).
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "libs/kinematics/arm_kinematics.h"
+#include "libs/kinematics/collision_checker.h"
+
+namespace designate::kinematics {
+
+struct PlannerOptions {
+  std::string planner = "RRTConnect";  // RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL
+  double max_planning_time_s = 5.0;
+  double max_step_m = 0.01;           // largest motion of any link point between checks.
+  double acceleration_limit = 1.0;    // rad/s^2 or m/s^2, every joint.
+  bool simplify = true;
+
+  absl::Status Validate() const;
+};
+
+enum class PlanOutcome { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal };
+const char* PlanOutcomeName(PlanOutcome outcome);
+
+struct TimedPath {
+  std::vector<Eigen::VectorXd> waypoints;  // arm joints, start first, goal last.
+  std::vector<double> times_s;             // from the start, one per waypoint.
+};
+
+struct PlanResult {
+  PlanOutcome outcome = PlanOutcome::kTimeout;
+  TimedPath path;          // set only for kExact.
+  std::string message;     // what collided, for invalid start or goal.
+  double planning_time_s = 0;
+};
+
+/// INVALID_ARGUMENT for bad options, an unknown planner name, or joint vectors of the wrong size.
+absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
+                                    const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                                    const PlannerOptions& options,
+                                    std::chrono::steady_clock::time_point deadline =
+                                        std::chrono::steady_clock::time_point::max());
+
+/// The first waypoint index whose segment (from the previous waypoint) or state is invalid, with
+/// what collided; nullopt when the whole path is valid at `max_step_m`.
+std::optional<std::pair<int, Contact>> FindInvalidWaypoint(const CollisionChecker& checker,
+                                                          const std::vector<Eigen::VectorXd>& path,
+                                                          double max_step_m);
+
+/// Rest-to-rest times for a path within the arm's velocity limits and `acceleration_limit`.
+std::vector<double> TimeParameterize(const ArmKinematics& arm,
+                                     const std::vector<Eigen::VectorXd>& waypoints,
+                                     double acceleration_limit);
+
+}  // namespace designate::kinematics

@@ -1,0 +1,163 @@
+// Collision checking and OMPL planning on a small planar arm whose geometry can be reasoned about,
+// and on the shared Jaco.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "libs/kinematics/path_planner.h"
+#include "libs/robot_model/urdf_parser.h"
+#include "tests/kinematics/planar_arm.h"
+#include "tests/kinematics/robots.h"
+
+namespace designate::kinematics {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Planar {
+  robot_model::RobotModel model = *robot_model::ParseUrdf(testing::kPlanarArm);
+  robot_model::KinematicChain chain = *robot_model::GetChain(model, "base", "tool");
+  ArmKinematics arm = *ArmKinematics::Create(model, chain, Eigen::Isometry3d::Identity());
+
+  std::unique_ptr<CollisionChecker> Checker(const Environment& environment) const {
+    absl::StatusOr<std::unique_ptr<CollisionChecker>> checker =
+        CollisionChecker::Create(model, chain, arm, model.DefaultPositions(), environment);
+    EXPECT_TRUE(checker.ok()) << checker.status();
+    return *std::move(checker);
+  }
+};
+
+Eigen::VectorXd Q(double a, double b, double c) { return Eigen::Vector3d(a, b, c); }
+
+bool FindContactOnStraightLine(const CollisionChecker& checker, const Eigen::VectorXd& a,
+                               const Eigen::VectorXd& b) {
+  return FindInvalidWaypoint(checker, {a, b}, 0.01).has_value();
+}
+
+TEST(CollisionCheckerTest, SkipsAdjacentLinksAndFindsContacts) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  // base-l1, l1-l2 and l2-l3 are adjacent (one joint apart) and never checked.
+  for (const auto& [a, b] : checker->CheckedPairs()) {
+    EXPECT_FALSE((a == "l1" && b == "l2") || (a == "l2" && b == "l3") || (a == "base" && b == "l1"))
+        << a << "-" << b;
+  }
+  EXPECT_TRUE(checker->IsValid(Q(1.2, 0, 0)));  // pointing away from the wall.
+  std::optional<Contact> wall = checker->FindContact(Q(0, 0, 0));  // straight through it.
+  ASSERT_TRUE(wall.has_value());
+  EXPECT_EQ(wall->link_b, "environment");
+  std::optional<Contact> folded = checker->FindContact(Q(1.2, 2.9, 2.9));  // l3 back onto l1.
+  ASSERT_TRUE(folded.has_value());
+  EXPECT_THAT(folded->Describe(), HasSubstr("l1"));
+  std::optional<Contact> limit = checker->FindContact(Q(3.5, 0, 0));
+  ASSERT_TRUE(limit.has_value());
+  EXPECT_THAT(limit->link_a, HasSubstr("j1 outside its limits"));
+}
+
+TEST(CollisionCheckerTest, MotionBoundCoversEveryLinkPoint) {
+  const Planar planar;
+  const auto checker = planar.Checker(Environment{});
+  // Turning j1 by 0.1 rad moves the tool tip (1.1 m out) by about 0.11 m: the bound must cover it.
+  const Eigen::VectorXd a = Q(0, 0, 0), b = Q(0.1, 0, 0);
+  const double moved = (planar.arm.CalcToolPose(b).translation() - planar.arm.CalcToolPose(a).translation()).norm();
+  EXPECT_GE(checker->MotionBound(b - a), moved);
+  EXPECT_LE(checker->MotionBound(b - a), 0.2);  // and is not absurdly loose.
+}
+
+TEST(PathPlannerTest, FindsAPathAroundAWallAndEveryStateOnItIsValid) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  const Eigen::VectorXd start = Q(-1.2, 0, 0), goal = Q(1.2, 0, 0);
+  ASSERT_TRUE(FindContactOnStraightLine(*checker, start, goal));  // the straight way is blocked.
+  PlannerOptions options;
+  absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, start, goal, options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  ASSERT_EQ(result->outcome, PlanOutcome::kExact) << result->message;
+  const TimedPath& path = result->path;
+  EXPECT_TRUE(path.waypoints.front().isApprox(start));
+  EXPECT_TRUE(path.waypoints.back().isApprox(goal));
+  // Independently of the planner's own check: 500 states per segment, all valid.
+  for (size_t i = 1; i < path.waypoints.size(); ++i) {
+    for (int k = 0; k <= 500; ++k) {
+      const Eigen::VectorXd q = path.waypoints[i - 1] + (k / 500.0) * (path.waypoints[i] - path.waypoints[i - 1]);
+      ASSERT_TRUE(checker->IsValid(q)) << "segment " << i << " step " << k;
+    }
+    // Rest to rest within the velocity limits: the mean speed is below the cruise speed.
+    const double dt = path.times_s[i] - path.times_s[i - 1];
+    ASSERT_GT(dt, 0);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_LE(std::abs(path.waypoints[i][j] - path.waypoints[i - 1][j]) / dt,
+                planar.arm.velocity_limit()[j] + 1e-12);
+    }
+  }
+  EXPECT_FALSE(FindInvalidWaypoint(*checker, path.waypoints, options.max_step_m).has_value());
+}
+
+TEST(PathPlannerTest, GoalInsideAnObstacleIsRefusedUnlessInTheAllowedZone) {
+  const Planar planar;
+  const Eigen::VectorXd start = Q(1.5, 0, 0);
+  const Eigen::VectorXd goal = Q(0, 0, 0);  // the arm straight through the wall.
+  absl::StatusOr<PlanResult> refused =
+      PlanPath(planar.arm, *planar.Checker(testing::Wall()), start, goal, PlannerOptions{});
+  ASSERT_TRUE(refused.ok()) << refused.status();
+  EXPECT_EQ(refused->outcome, PlanOutcome::kInvalidGoal);
+  EXPECT_THAT(refused->message, HasSubstr("environment"));
+
+  // The wall is the object the end effector approaches: an allowed zone around it.
+  Environment approach = testing::Wall();
+  approach.allowed_center_B = Eigen::Vector3d(0.7, 0, 0.15);
+  approach.allowed_radius_m = 0.25;
+  absl::StatusOr<PlanResult> accepted =
+      PlanPath(planar.arm, *planar.Checker(approach), start, goal, PlannerOptions{});
+  ASSERT_TRUE(accepted.ok()) << accepted.status();
+  EXPECT_EQ(accepted->outcome, PlanOutcome::kExact) << accepted->message;
+}
+
+TEST(PathPlannerTest, StartInCollisionNamesTheLinks) {
+  const Planar planar;
+  absl::StatusOr<PlanResult> result =
+      PlanPath(planar.arm, *planar.Checker(testing::Wall()), Q(1.2, 2.9, 2.9), Q(1.2, 0, 0), PlannerOptions{});
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->outcome, PlanOutcome::kInvalidStart);
+  EXPECT_THAT(result->message, HasSubstr("l1"));
+}
+
+TEST(PathPlannerTest, BadOptionsAndAPastDeadline) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  PlannerOptions unknown;
+  unknown.planner = "Dijkstra";
+  EXPECT_THAT(std::string(PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), unknown).status().message()),
+              HasSubstr("unknown planner 'Dijkstra'"));
+  absl::StatusOr<PlanResult> late = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), {},
+                                             std::chrono::steady_clock::now());
+  ASSERT_TRUE(late.ok());
+  EXPECT_EQ(late->outcome, PlanOutcome::kTimeout);
+}
+
+TEST(PathPlannerTest, EveryPlannerFindsTheWayAroundTheWall) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  for (const char* name : {"RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "EST", "SBL", "PRM", "RRTstar"}) {
+    PlannerOptions options;
+    options.planner = name;
+    options.max_planning_time_s = 1;  // RRTstar and PRM refine until the time runs out.
+    absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), options);
+    ASSERT_TRUE(result.ok()) << name << ": " << result.status();
+    EXPECT_EQ(result->outcome, PlanOutcome::kExact) << name << ": " << result->message;
+  }
+}
+
+TEST(CollisionCheckerTest, JacoIsFreeOfSelfCollisionAtAComfortablePose) {
+  const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
+  absl::StatusOr<std::unique_ptr<CollisionChecker>> checker = CollisionChecker::Create(
+      jaco.model, jaco.chain, jaco.arm, jaco.model.DefaultPositions(), Environment{});
+  ASSERT_TRUE(checker.ok()) << checker.status();
+  EXPECT_FALSE((*checker)->CheckedPairs().empty());
+  Eigen::VectorXd q(6);
+  q << 0.0, 2.9, 1.3, 4.2, 1.4, 0.0;  // Kinova's documented "home" posture, roughly.
+  std::optional<Contact> contact = (*checker)->FindContact(q);
+  EXPECT_FALSE(contact.has_value()) << contact->Describe();
+}
+
+}  // namespace
+}  // namespace designate::kinematics
