@@ -1,4 +1,6 @@
 # Benchmarks print tables; nothing here asserts on time. Run them from build/bin/.
+designate_executable(planning_benchmark SOURCES planning_benchmark.cc
+  DEPS designate_kinematics designate_test_support)
 find_package(orocos_kdl CONFIG QUIET)
 if(orocos_kdl_FOUND)
   # KDL is a benchmark-only dependency: our libraries never link it.

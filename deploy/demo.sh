@@ -2,8 +2,9 @@
 # README command 1: set up, build, and run the main job on the simulated robot.
 #   ./deploy/demo.sh
 # The Designate pipeline (click a pixel, the arm moves) is built issue by issue; until it lands this
-# runs what exists: the all-in-one server, its health and reflection, and the robot model on the
-# paper's arm (the Kinova Jaco 6-DoF from ../shared/robots) with its workspace sphere.
+# runs what exists: the all-in-one server, its health and reflection, and step 9 of the pipeline
+# on the paper's arm (the Kinova Jaco 6-DoF from ../shared/robots): its workspace sphere, the goal
+# pose for a point in front of it, every IK solution, and a collision-checked path to the nearest.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -32,12 +33,14 @@ echo "== services (server reflection; grpcurl -plaintext $address list shows the
 "${cli[@]}" services
 echo "== health (grpc.health.v1) =="
 "${cli[@]}" health
-echo "== the paper's arm: Kinova Jaco 6-DoF =="
+echo "== the paper's arm: Kinova Jaco 6-DoF, reaching from 0.5 m up its base axis (pitch method 2) =="
 "${cli[@]}" load-robot --urdf "$shared/robots/kinova_jaco_j2n6s300.urdf" \
-  --base j2n6s300_link_base --tip j2n6s300_end_effector
+  --base j2n6s300_link_base --tip j2n6s300_end_effector --aim-height 0.5
+echo "== step 9: goal pose, IK and a collision-checked path to a point 0.5 m out, 0.2 m left =="
+"${cli[@]}" reach --poi 0.5,0.2,0.1 --current 0,2.9,1.3,4.2,1.4,0
 echo "== stopping =="
 kill -INT $server
 wait $server
 trap - EXIT
 rm -f "$log"
-echo "demo done. Not built yet: the simulated rig, perception, IK and the Designate RPC (see docs/status.md)."
+echo "demo done. Not built yet: the simulated rig, perception and the Designate RPC (see docs/status.md)."

@@ -2,47 +2,18 @@
 // (--server HOST:PORT, the all-in-one or orchestrator by default) and exits non-zero with one line
 // on stderr when the server says no.
 
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
-#include <grpcpp/client_context.h>
-#include <grpcpp/create_channel.h>
 
-#include "absl/status/status.h"
+#include "client/cli/common.h"
+#include "client/cli/kinematics_commands.h"
 #include "client/probe.h"
-#include "designate/v1/kinematics.grpc.pb.h"
 
 namespace {
 
-using designate::v1::Kinematics;
-
-struct Common {
-  std::string server = "127.0.0.1:50050";
-  double timeout_s = 10.0;
-
-  std::shared_ptr<grpc::Channel> Channel() const {
-    return grpc::CreateChannel(server, grpc::InsecureChannelCredentials());
-  }
-  std::chrono::milliseconds Timeout() const {
-    return std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
-  }
-  void SetDeadline(grpc::ClientContext* context) const {
-    context->set_deadline(std::chrono::system_clock::now() + Timeout());
-  }
-};
-
-int Fail(const std::string& what) {
-  std::cerr << "designate-cli: " << what << std::endl;
-  return 1;
-}
-
-int Fail(const grpc::Status& status, const std::string& rpc) {
-  return Fail(rpc + " failed: " +
-              absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code())) + ": " +
-              status.error_message());
-}
+using designate::cli::Common;
+using designate::cli::Fail;
 
 int RunServices(const Common& common) {
   auto names = designate::client::ListServicesByReflection(common.Channel(), common.Timeout());
@@ -68,47 +39,6 @@ int RunHealth(const Common& common) {
   return all_serving ? 0 : 1;
 }
 
-void PrintWorkspace(const designate::v1::Workspace& workspace) {
-  const auto& c = workspace.sphere().center();
-  std::cout << "workspace sphere in " << workspace.frame_id() << ": centre (" << c.x() << ", "
-            << c.y() << ", " << c.z() << ") m, radius " << workspace.sphere().radius()
-            << " m, lowest joint " << workspace.lowest_joint() << "\n";
-}
-
-int RunLoadRobot(const Common& common, const std::string& urdf_path, const std::string& base,
-                 const std::string& tip) {
-  std::ifstream file(urdf_path);
-  if (!file) return Fail("cannot read URDF file '" + urdf_path + "'");
-  std::ostringstream text;
-  text << file.rdbuf();
-  designate::v1::LoadRobotRequest request;
-  request.set_urdf(text.str());
-  request.set_base_link(base);
-  request.set_tip_link(tip);
-  designate::v1::LoadRobotResponse response;
-  grpc::ClientContext context;
-  common.SetDeadline(&context);
-  grpc::Status status = Kinematics::NewStub(common.Channel())->LoadRobot(&context, request, &response);
-  if (!status.ok()) return Fail(status, "LoadRobot");
-  std::cout << "loaded " << response.robot_name() << " (" << response.link_count()
-            << " links); arm joints:";
-  for (const std::string& joint : response.joint_names()) std::cout << " " << joint;
-  std::cout << "\n";
-  PrintWorkspace(response.workspace());
-  return 0;
-}
-
-int RunWorkspace(const Common& common) {
-  designate::v1::Workspace response;
-  grpc::ClientContext context;
-  common.SetDeadline(&context);
-  grpc::Status status = Kinematics::NewStub(common.Channel())
-                            ->GetWorkspace(&context, designate::v1::GetWorkspaceRequest(), &response);
-  if (!status.ok()) return Fail(status, "GetWorkspace");
-  PrintWorkspace(response);
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,14 +56,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("health", "health of the server and of each of its services")
       ->callback([&] { result = RunHealth(common); });
 
-  std::string urdf, base, tip;
-  CLI::App* load = app.add_subcommand("load-robot", "load a URDF into the kinematics service");
-  load->add_option("--urdf", urdf, "URDF file")->required();
-  load->add_option("--tip", tip, "the arm's last link")->required();
-  load->add_option("--base", base, "the arm's base link (default: the URDF's root)");
-  load->callback([&] { result = RunLoadRobot(common, urdf, base, tip); });
-  app.add_subcommand("workspace", "the loaded arm's workspace sphere")
-      ->callback([&] { result = RunWorkspace(common); });
+  designate::cli::AddKinematicsCommands(app, common, &result);
 
   try {
     app.parse(argc, argv);

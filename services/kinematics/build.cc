@@ -13,9 +13,12 @@ absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
   v1::LoadRobotRequest request;
   for (const auto& entry : section) {
     const std::string key = entry.first.as<std::string>();
-    if (key != "urdf_file" && key != "base_link" && key != "tip_link") {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "unknown key '", key, "' in section 'kinematics' (expected: urdf_file, base_link, tip_link)"));
+    if (key != "urdf_file" && key != "base_link" && key != "tip_link" && key != "pitch_method" &&
+        key != "pitch_value") {
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown key '", key,
+                       "' in section 'kinematics' (expected: urdf_file, base_link, tip_link, "
+                       "pitch_method, pitch_value)"));
     }
   }
   if (!section["urdf_file"] || !section["tip_link"]) {
@@ -29,6 +32,18 @@ absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
   request.set_urdf(text.str());
   request.set_tip_link(section["tip_link"].as<std::string>());
   if (section["base_link"]) request.set_base_link(section["base_link"].as<std::string>());
+  if (section["pitch_method"]) {
+    const int method = section["pitch_method"].as<int>();
+    if (method != 1 && method != 2) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("kinematics.pitch_method must be 1 or 2, got ", method));
+    }
+    request.mutable_end_effector()->set_pitch_method(
+        static_cast<v1::EndEffectorDescription::PitchMethod>(method));
+  }
+  if (section["pitch_value"]) {
+    request.mutable_end_effector()->set_pitch_value(section["pitch_value"].as<double>());
+  }
   return request;
 }
 

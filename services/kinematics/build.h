@@ -7,6 +7,8 @@
 //     urdf_file: /path/to/robot.urdf
 //     base_link: j2n6s300_link_base   # default: the URDF's root link
 //     tip_link: j2n6s300_end_effector
+//     pitch_method: 2                 # the end effector's: 1 fixed pitch, 2 aiming point
+//     pitch_value: 0.5                # method 1: pitch offset, rad; method 2: aiming height, m
 //
 // A bad section or URDF: INVALID_ARGUMENT or NOT_FOUND naming it.
 

@@ -14,6 +14,7 @@ void FillWorkspace(const LoadedArm& arm, v1::Workspace* out) {
   chassis::ToProto(arm.workspace.p_BoC_B, out->mutable_sphere()->mutable_center());
   out->mutable_sphere()->set_radius(arm.workspace.radius);
   out->set_lowest_joint(arm.model.joint(arm.workspace.lowest_joint).name);
+  for (const std::string& name : arm.solver.arm().joint_names()) out->add_joint_names(name);
 }
 
 absl::StatusOr<kinematics::GoalPose> GoalFor(const LoadedArm& arm, const v1::Point& poi,

@@ -75,3 +75,57 @@ TEST(ArmKinematicsTest, NearestEquivalentPicksTheTurnNearestTheCurrentJoints) {
 
 }  // namespace
 }  // namespace designate::kinematics
+
+namespace designate::kinematics {
+namespace {
+
+// A chain with a prismatic joint and a mimic joint inside it: the mimic follows j1 at half speed.
+constexpr char kSliderArm[] = R"(<robot name="slider">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.3"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" velocity="1" effort="1"/></joint>
+  <joint name="slide" type="prismatic"><parent link="a"/><child link="b"/><origin xyz="0.2 0 0"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.3" velocity="0.2" effort="1"/></joint>
+  <joint name="follower" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0.1 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="1"/>
+    <mimic joint="j1" multiplier="0.5" offset="0.1"/></joint>
+  <joint name="tip_joint" type="fixed"><parent link="c"/><child link="tip"/><origin xyz="0.15 0 0"/></joint>
+</robot>)";
+
+TEST(ArmKinematicsTest, PrismaticAndMimicJointsInTheChain) {
+  const robot_model::RobotModel model = *robot_model::ParseUrdf(kSliderArm);
+  const ArmKinematics arm =
+      *ArmKinematics::Create(model, *robot_model::GetChain(model, "base", "tip"), Eigen::Isometry3d::Identity());
+  ASSERT_EQ(arm.num_joints(), 2);  // j1 and slide; the mimic follows j1.
+  EXPECT_TRUE(arm.is_prismatic(1));
+  std::mt19937 rng(11);
+  for (int sample = 0; sample < 50; ++sample) {
+    const Eigen::VectorXd q = testing::RandomArmPositions(arm, rng);
+    Eigen::VectorXd q_model = model.DefaultPositions();
+    ASSERT_TRUE(model.SetNamedPositions({"j1", "slide"}, {q[0], q[1]}, &q_model).ok());
+    const Eigen::Isometry3d X_model = model.CalcLinkPose(*model.FindLink("tip"), q_model);
+    Eigen::Isometry3d X;
+    Jacobian J(6, 2);
+    arm.CalcToolPoseAndJacobian(q, &X, &J);
+    ASSERT_TRUE(X.isApprox(X_model, 1e-12));
+    for (int i = 0; i < 2; ++i) {
+      Eigen::VectorXd q_plus = q;
+      q_plus[i] += 1e-7;
+      const Eigen::Isometry3d X_plus = arm.CalcToolPose(q_plus);
+      const Eigen::AngleAxisd dR(X_plus.linear() * X.linear().transpose());
+      EXPECT_LT(((X_plus.translation() - X.translation()) / 1e-7 - J.col(i).head<3>()).norm(), 1e-5);
+      EXPECT_LT((dR.angle() * dR.axis() / 1e-7 - J.col(i).tail<3>()).norm(), 1e-5);
+    }
+  }
+}
+
+TEST(ArmKinematicsTest, MimicOfAJointOutsideTheChainIsRefused) {
+  const robot_model::RobotModel model = *robot_model::ParseUrdf(kSliderArm);
+  // From b down, the mimic's source j1 is above the chain.
+  absl::StatusOr<ArmKinematics> arm =
+      ArmKinematics::Create(model, *robot_model::GetChain(model, "b", "tip"), Eigen::Isometry3d::Identity());
+  EXPECT_EQ(arm.status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace designate::kinematics

@@ -93,10 +93,16 @@ kinematics:
   urdf_file: $shared/robots/kinova_jaco_j2n6s300.urdf
   base_link: j2n6s300_link_base
   tip_link: j2n6s300_end_effector
+  pitch_method: 2
+  pitch_value: 0.5
 YAML
 if start designate-kinematics --config "$work/kinematics.yaml"; then
   "$bin/designate-cli" --server "$addr" workspace > "$work/ws.txt" 2>&1 || fail "workspace: $(cat "$work/ws.txt")"
   grep -q "radius 1.0445 m" "$work/ws.txt" || fail "preloaded Jaco workspace: $(cat "$work/ws.txt")"
+  # Step 9 end to end through the CLI: goal pose, IK, a collision-checked path.
+  "$bin/designate-cli" --server "$addr" reach --poi 0.5,0.2,0.1 --current 0,2.9,1.3,4.2,1.4,0 \
+    > "$work/reach.txt" 2>&1 || fail "reach: $(cat "$work/reach.txt")"
+  grep -q "^path: [0-9]* waypoints" "$work/reach.txt" || fail "reach printed no path: $(cat "$work/reach.txt")"
   expect_clean_exit designate-kinematics TERM
   echo "ok: config file with flag override and preloaded arm"
 fi

@@ -1,0 +1,45 @@
+#pragma once
+
+// What every designate-cli subcommand shares: the server address, the call deadline, and how a
+// failure is reported (one line on stderr, exit code 1).
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <grpcpp/channel.h>
+#include <grpcpp/client_context.h>
+#include <grpcpp/create_channel.h>
+
+#include "absl/status/status.h"
+
+namespace designate::cli {
+
+struct Common {
+  std::string server = "127.0.0.1:50050";
+  double timeout_s = 10.0;
+
+  std::shared_ptr<grpc::Channel> Channel() const {
+    return grpc::CreateChannel(server, grpc::InsecureChannelCredentials());
+  }
+  std::chrono::milliseconds Timeout() const {
+    return std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
+  }
+  void SetDeadline(grpc::ClientContext* context) const {
+    context->set_deadline(std::chrono::system_clock::now() + Timeout());
+  }
+};
+
+inline int Fail(const std::string& what) {
+  std::cerr << "designate-cli: " << what << std::endl;
+  return 1;
+}
+
+inline int Fail(const grpc::Status& status, const std::string& rpc) {
+  return Fail(rpc + " failed: " +
+              absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code())) + ": " +
+              status.error_message());
+}
+
+}  // namespace designate::cli
