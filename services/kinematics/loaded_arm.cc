@@ -59,8 +59,19 @@ absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& r
   absl::StatusOr<kinematics::ArmKinematics> arm =
       kinematics::ArmKinematics::Create(*model, *chain, spec->X_TipTool);
   if (!arm.ok()) return arm.status();
+  kinematics::CollisionOptions collision;
+  for (const v1::LinkPair& pair : request.ignored_collision_pairs()) {
+    for (const std::string& link : {pair.link_a(), pair.link_b()}) {
+      if (!model->HasLink(link)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("ignored_collision_pairs names unknown link '", link, "'"));
+      }
+    }
+    collision.ignored_pairs.emplace_back(pair.link_a(), pair.link_b());
+  }
   return std::make_unique<LoadedArm>(LoadedArm{*std::move(model), *std::move(chain), *workspace,
-                                               *spec, kinematics::IkSolver(*std::move(arm))});
+                                               *spec, kinematics::IkSolver(*std::move(arm)),
+                                               std::move(collision)});
 }
 
 absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::JointState& state,

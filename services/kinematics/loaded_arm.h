@@ -10,6 +10,7 @@
 #include <grpcpp/server_context.h>
 
 #include "designate/v1/kinematics.pb.h"
+#include "libs/kinematics/collision_checker.h"
 #include "libs/kinematics/goal_pose.h"
 #include "libs/kinematics/ik_solver.h"
 #include "libs/robot_model/kinematic_chain.h"
@@ -23,6 +24,7 @@ struct LoadedArm {
   robot_model::WorkspaceSphere workspace;
   kinematics::EndEffectorSpec end_effector;
   kinematics::IkSolver solver;
+  kinematics::CollisionOptions collision;  // with the request's ignored pairs.
 };
 
 /// Parses and checks a LoadRobot request. INVALID_ARGUMENT with the reason.

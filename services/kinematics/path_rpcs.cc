@@ -44,7 +44,7 @@ absl::StatusOr<std::unique_ptr<kinematics::CollisionChecker>> Checker(
   absl::StatusOr<Eigen::VectorXd> q_model = ModelPositions(arm, state, "start");
   if (!q_model.ok()) return q_model.status();
   return kinematics::CollisionChecker::Create(arm.model, arm.chain, arm.solver.arm(), *q_model,
-                                              environment);
+                                              environment, arm.collision);
 }
 
 void FillTrajectory(const LoadedArm& arm, const kinematics::TimedPath& path,

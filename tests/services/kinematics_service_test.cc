@@ -322,6 +322,27 @@ TEST_F(PathServiceTest, StartOrGoalInCollisionIsFailedPreconditionNamingTheLinks
   EXPECT_TRUE(allowed.ok()) << allowed.error_message();
 }
 
+TEST_F(PathServiceTest, ListedPairsAreNotChecked) {
+  // Folding l3 back onto l1 is a self-collision, until the pair is listed as ignored.
+  v1::PlanPathResponse response;
+  EXPECT_EQ(Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response).error_code(),
+            grpc::StatusCode::FAILED_PRECONDITION);
+  v1::LoadRobotRequest load;
+  load.set_urdf(testing::kPlanarArm);
+  load.set_tip_link("tool");
+  v1::LinkPair* pair = load.add_ignored_collision_pairs();
+  pair->set_link_a("l3");
+  pair->set_link_b("l1");
+  v1::LoadRobotResponse loaded;
+  grpc::ClientContext context;
+  ASSERT_TRUE(stub_->LoadRobot(&context, load, &loaded).ok());
+  grpc::Status status = Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  pair->set_link_b("ghost");
+  grpc::ClientContext bad_context;
+  EXPECT_EQ(stub_->LoadRobot(&bad_context, load, &loaded).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+}
+
 TEST_F(PathServiceTest, BadRequests) {
   v1::PlanPathResponse response;
   v1::PlanPathRequest other_frame = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
