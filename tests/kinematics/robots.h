@@ -3,6 +3,7 @@
 // The shared robots' arm chains, loaded for kinematics tests and benchmarks.
 
 #include <numbers>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ inline std::vector<ArmCase> SharedArms() {
           {"franka_panda_franka_description.urdf", "panda_link0", "panda_link8"},
           {"kuka_iiwa14_drake_primitive_collision.urdf", "base", "iiwa_link_ee"}};
 }
+
+/// How gtest names a case in test listings (instead of dumping its bytes).
+inline void PrintTo(const ArmCase& arm_case, std::ostream* os) { *os << arm_case.urdf; }
 
 struct LoadedArm {
   robot_model::RobotModel model;

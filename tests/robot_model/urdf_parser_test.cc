@@ -18,6 +18,8 @@ struct SharedRobot {
   int positions;  // revolute, continuous and prismatic joints that are not mimics.
 };
 
+void PrintTo(const SharedRobot& robot, std::ostream* os) { *os << robot.file; }
+
 class SharedRobotsTest : public ::testing::TestWithParam<SharedRobot> {};
 
 TEST_P(SharedRobotsTest, LoadsWithTheFilesLinkAndJointCounts) {
@@ -76,6 +78,8 @@ struct BadUrdf {
   const char* xml;
   const char* reason;  // a substring the message must contain.
 };
+
+void PrintTo(const BadUrdf& bad, std::ostream* os) { *os << bad.case_name; }
 
 class BadUrdfTest : public ::testing::TestWithParam<BadUrdf> {};
 

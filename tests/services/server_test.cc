@@ -32,6 +32,8 @@ struct ServerCase {
   std::vector<std::string> services;
 };
 
+void PrintTo(const ServerCase& server_case, std::ostream* os) { *os << server_case.name; }
+
 std::vector<ServerCase> Cases() {
   auto kinematics = [] { return *kinematics_service::BuildKinematicsService(YAML::Node()); };
   return {
