@@ -120,6 +120,7 @@ std::string Contact::Describe() const {
 struct CollisionChecker::Impl {
   RobotModel model;
   ArmKinematics arm;
+  double padding_m;
   Eigen::VectorXd q_model;
   std::vector<int> arm_positions;            // model position index of each arm joint.
   std::vector<std::vector<Shape>> shapes;    // per link.
@@ -171,7 +172,8 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (absl::Status s = environment.Validate(); !s.ok()) return s;
   if (absl::Status s = model.ValidatePositions(q_model); !s.ok()) return s;
-  auto impl = std::make_unique<Impl>(Impl{model, arm, q_model, {}, {}, {}, {}, {}, {}, {}});
+  auto impl = std::make_unique<Impl>(
+      Impl{model, arm, options.padding_m, q_model, {}, {}, {}, {}, {}, {}, {}});
   for (int j : chain.movable_joints) {
     if (model.joint(j).position_index >= 0) impl->arm_positions.push_back(model.joint(j).position_index);
   }
@@ -299,6 +301,8 @@ double CollisionChecker::MotionBound(const Eigen::VectorXd& dq) const {
   }
   return bound;
 }
+
+double CollisionChecker::padding_m() const { return impl_->padding_m; }
 
 std::vector<std::pair<std::string, std::string>> CollisionChecker::CheckedPairs() const {
   std::vector<std::pair<std::string, std::string>> names;

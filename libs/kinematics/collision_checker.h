@@ -85,6 +85,9 @@ class CollisionChecker {
   /// can be from its axis), plus |dq_j| for prismatic joints.
   double MotionBound(const Eigen::VectorXd& dq) const;
 
+  /// The padding every shape carries, m.
+  double padding_m() const;
+
   /// Self-collision pairs that are checked, by link name (for diagnostics and tests).
   std::vector<std::pair<std::string, std::string>> CheckedPairs() const;
 

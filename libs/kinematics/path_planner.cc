@@ -177,6 +177,11 @@ absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChe
   if (q_start.size() != n || q_goal.size() != n || !q_start.allFinite() || !q_goal.allFinite()) {
     return absl::InvalidArgumentError(absl::StrCat("start and goal must be ", n, " finite joint positions"));
   }
+  if (options.max_step_m > 2 * checker.padding_m() + 1e-12) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_step_m ", options.max_step_m, " exceeds twice the collision padding (",
+        checker.padding_m(), " m): the geometry between checked states would not be covered"));
+  }
   PlanResult result;
   if (std::optional<Contact> contact = checker.FindContact(q_start)) {
     result.outcome = PlanOutcome::kInvalidStart;

@@ -6,7 +6,10 @@
 // Validity: a state is valid when CollisionChecker finds no contact. A segment is valid when
 // every state on it, sampled so that no point of any link moves more than `max_step_m` between
 // two samples (CollisionChecker::MotionBound), is valid; OMPL uses the same segment check, so
-// simplification cannot skip it either, and the final path is checked again.
+// simplification cannot skip it either, and the final path is checked again. Between two samples
+// no point is more than max_step_m / 2 from where it was checked, so with the checker's padding at
+// least that large the true (unpadded) geometry is free along the whole segment, not only at the
+// samples; PlanPath refuses a max_step_m above twice the padding.
 //
 // Outcomes follow OMPL's PlannerStatus: exact, approximate (never returned as a path: the arm does
 // not follow an approximate path), timeout, invalid start, invalid goal.
@@ -53,7 +56,8 @@ struct PlanResult {
   double planning_time_s = 0;
 };
 
-/// INVALID_ARGUMENT for bad options, an unknown planner name, or joint vectors of the wrong size.
+/// INVALID_ARGUMENT for bad options, an unknown planner name, joint vectors of the wrong size, or
+/// a max_step_m more than twice the checker's padding.
 absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
                                     const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
                                     const PlannerOptions& options,

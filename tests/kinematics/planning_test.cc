@@ -18,9 +18,12 @@ struct Planar {
   robot_model::KinematicChain chain = *robot_model::GetChain(model, "base", "tool");
   ArmKinematics arm = *ArmKinematics::Create(model, chain, Eigen::Isometry3d::Identity());
 
-  std::unique_ptr<CollisionChecker> Checker(const Environment& environment) const {
+  std::unique_ptr<CollisionChecker> Checker(const Environment& environment,
+                                            double padding_m = CollisionOptions().padding_m) const {
+    CollisionOptions options;
+    options.padding_m = padding_m;
     absl::StatusOr<std::unique_ptr<CollisionChecker>> checker =
-        CollisionChecker::Create(model, chain, arm, model.DefaultPositions(), environment);
+        CollisionChecker::Create(model, chain, arm, model.DefaultPositions(), environment, options);
     EXPECT_TRUE(checker.ok()) << checker.status();
     return *std::move(checker);
   }
@@ -75,11 +78,13 @@ TEST(PathPlannerTest, FindsAPathAroundAWallAndEveryStateOnItIsValid) {
   const TimedPath& path = result->path;
   EXPECT_TRUE(path.waypoints.front().isApprox(start));
   EXPECT_TRUE(path.waypoints.back().isApprox(goal));
-  // Independently of the planner's own check: 500 states per segment, all valid.
+  // Independently of the planner's own check: 500 states per segment, all free of the true
+  // (unpadded) geometry, which the padded 1 cm checks guarantee between their samples too.
+  const auto unpadded = planar.Checker(testing::Wall(), 0.0);
   for (size_t i = 1; i < path.waypoints.size(); ++i) {
     for (int k = 0; k <= 500; ++k) {
       const Eigen::VectorXd q = path.waypoints[i - 1] + (k / 500.0) * (path.waypoints[i] - path.waypoints[i - 1]);
-      ASSERT_TRUE(checker->IsValid(q)) << "segment " << i << " step " << k;
+      ASSERT_TRUE(unpadded->IsValid(q)) << "segment " << i << " step " << k;
     }
     // Rest to rest within the velocity limits: the mean speed is below the cruise speed.
     const double dt = path.times_s[i] - path.times_s[i - 1];
@@ -128,6 +133,10 @@ TEST(PathPlannerTest, BadOptionsAndAPastDeadline) {
   unknown.planner = "Dijkstra";
   EXPECT_THAT(std::string(PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), unknown).status().message()),
               HasSubstr("unknown planner 'Dijkstra'"));
+  PlannerOptions coarse;
+  coarse.max_step_m = 0.05;  // more than twice the 1 cm padding.
+  EXPECT_THAT(std::string(PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), coarse).status().message()),
+              HasSubstr("twice the collision padding"));
   absl::StatusOr<PlanResult> late = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), {},
                                              std::chrono::steady_clock::now());
   ASSERT_TRUE(late.ok());
@@ -140,7 +149,10 @@ TEST(PathPlannerTest, EveryPlannerFindsTheWayAroundTheWall) {
   for (const char* name : {"RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "EST", "SBL", "PRM", "RRTstar"}) {
     PlannerOptions options;
     options.planner = name;
-    options.max_planning_time_s = 1;  // RRTstar and PRM refine until the time runs out.
+    // RRTstar and PRM refine until their time runs out; the others stop at the first path, and
+    // get time to spare for slow (sanitizer) builds.
+    const bool anytime = std::string(name) == "RRTstar" || std::string(name) == "PRM";
+    options.max_planning_time_s = anytime ? 2 : 30;
     absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), options);
     ASSERT_TRUE(result.ok()) << name << ": " << result.status();
     EXPECT_EQ(result->outcome, PlanOutcome::kExact) << name << ": " << result->message;
