@@ -116,6 +116,16 @@ void ArmKinematics::CalcToolPoseAndJacobian(const Eigen::VectorXd& q, Eigen::Iso
   Evaluate<true>(q, X_BTool, J);
 }
 
+Eigen::VectorXd ArmKinematics::RandomPositions(std::mt19937& rng) const {
+  Eigen::VectorXd q(num_joints());
+  for (int i = 0; i < q.size(); ++i) {
+    const double lo = std::isfinite(lower_[i]) ? lower_[i] : -std::numbers::pi;
+    const double hi = std::isfinite(upper_[i]) ? upper_[i] : std::numbers::pi;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
 bool ArmKinematics::WithinLimits(const Eigen::VectorXd& q, double tolerance) const {
   for (int i = 0; i < num_joints(); ++i) {
     if (q[i] < lower_[i] - tolerance || q[i] > upper_[i] + tolerance) return false;

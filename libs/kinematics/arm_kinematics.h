@@ -9,6 +9,7 @@
 //
 // Thread safety: immutable after Create(); const methods may run concurrently.
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ class ArmKinematics {
   /// X_BTool and the Jacobian J with [v_BTool; omega_B] = J * qdot.
   void CalcToolPoseAndJacobian(const Eigen::VectorXd& q, Eigen::Isometry3d* X_BTool,
                                Jacobian* J) const;
+
+  /// Uniform within the position limits; continuous joints in [-pi, pi).
+  Eigen::VectorXd RandomPositions(std::mt19937& rng) const;
 
   /// True when q is within the position limits (to `tolerance`).
   bool WithinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;

@@ -130,6 +130,18 @@ struct CollisionChecker::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> voxels;
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> environment;
 
+  // Building steps of Create(), in order.
+  void AddShapes(const robot_model::KinematicChain& chain, const CollisionOptions& options);
+  std::vector<std::pair<int, int>> CandidatePairs(const robot_model::KinematicChain& chain,
+                                                  const CollisionOptions& options) const;
+  /// Drops the pairs that collide in nearly every configuration: they overlap by construction.
+  void KeepPairsThatCanSeparate(const std::vector<std::pair<int, int>>& candidates,
+                                const CollisionOptions& options);
+  /// For each arm joint, the farthest any downstream geometry can be from its origin.
+  void CalcLeverArms(const robot_model::KinematicChain& chain);
+  void AddEnvironment(const Environment& scene);
+  static bool IsArmJoint(const robot_model::KinematicChain& chain, int joint);
+
   std::vector<std::vector<fcl::CollisionObjectd>> Place(const Eigen::VectorXd& q) const {
     Eigen::VectorXd full = q_model;
     for (size_t i = 0; i < arm_positions.size(); ++i) full[arm_positions[i]] = q[i];
@@ -166,6 +178,105 @@ struct CollisionChecker::Impl {
   }
 };
 
+void CollisionChecker::Impl::AddShapes(const robot_model::KinematicChain& chain,
+                                       const CollisionOptions& options) {
+  const int num_links = static_cast<int>(model.links().size());
+  shapes.resize(num_links);
+  moves_with_arm.assign(num_links, false);
+  for (int l = 0; l < num_links; ++l) {
+    for (const CollisionShape& shape : model.link(l).collisions) {
+      shapes[l].push_back(ToShape(model, model.link(l), shape, options));
+    }
+    for (int j : model.JointsFromRoot(l)) moves_with_arm[l] = moves_with_arm[l] || IsArmJoint(chain, j);
+  }
+}
+
+bool CollisionChecker::Impl::IsArmJoint(const robot_model::KinematicChain& chain, int joint) {
+  return std::find(chain.movable_joints.begin(), chain.movable_joints.end(), joint) !=
+         chain.movable_joints.end();
+}
+
+std::vector<std::pair<int, int>> CollisionChecker::Impl::CandidatePairs(
+    const robot_model::KinematicChain& chain, const CollisionOptions& options) const {
+  auto ignored = [&](int a, int b) {
+    const std::string &name_a = model.link(a).name, &name_b = model.link(b).name;
+    return std::any_of(options.ignored_pairs.begin(), options.ignored_pairs.end(), [&](const auto& pair) {
+      return (pair.first == name_a && pair.second == name_b) ||
+             (pair.first == name_b && pair.second == name_a);
+    });
+  };
+  std::vector<std::pair<int, int>> candidates;
+  const int num_links = static_cast<int>(model.links().size());
+  for (int a = 0; a < num_links; ++a) {
+    for (int b = a + 1; b < num_links; ++b) {
+      if (shapes[a].empty() || shapes[b].empty() || ignored(a, b)) continue;
+      const std::vector<int> between = JointsBetween(model, a, b);
+      const auto movable = std::count_if(between.begin(), between.end(),
+                                         [&](int j) { return model.joint(j).is_movable(); });
+      const bool arm_changes_it =
+          std::any_of(between.begin(), between.end(), [&](int j) { return IsArmJoint(chain, j); });
+      if (movable <= 1 || !arm_changes_it) continue;  // rigid, adjacent, or fixed relative pose.
+      candidates.push_back({a, b});
+    }
+  }
+  return candidates;
+}
+
+void CollisionChecker::Impl::KeepPairsThatCanSeparate(const std::vector<std::pair<int, int>>& candidates,
+                                                      const CollisionOptions& options) {
+  std::vector<int> hits(candidates.size(), 0);
+  std::mt19937 rng(options.seed);
+  for (int sample = 0; sample < options.always_colliding_samples; ++sample) {
+    auto placed = Place(arm.RandomPositions(rng));
+    for (size_t p = 0; p < candidates.size(); ++p) {
+      hits[p] += Collide(placed[candidates[p].first], placed[candidates[p].second]);
+    }
+  }
+  for (size_t p = 0; p < candidates.size(); ++p) {
+    if (options.always_colliding_samples == 0 ||
+        hits[p] < kAlwaysCollidingShare * options.always_colliding_samples) {
+      pairs.push_back(candidates[p]);
+    }
+  }
+}
+
+void CollisionChecker::Impl::CalcLeverArms(const robot_model::KinematicChain& chain) {
+  for (int j : chain.movable_joints) {
+    if (model.joint(j).mimic) continue;  // not an arm position of its own.
+    double longest = 0.0;
+    for (int l = 0; l < static_cast<int>(model.links().size()); ++l) {
+      const std::vector<int> path = model.JointsFromRoot(l);
+      auto at = std::find(path.begin(), path.end(), j);
+      if (at == path.end()) continue;  // link l is not downstream of joint j.
+      double reach = 0.0;
+      for (auto k = at + 1; k != path.end(); ++k) {
+        const Joint& joint = model.joint(*k);
+        reach += joint.X_PJ.translation().norm();
+        if (joint.type == robot_model::JointType::kPrismatic) {
+          reach += std::max(std::abs(joint.limits.lower), std::abs(joint.limits.upper));
+        }
+      }
+      double extent = 0.0;
+      for (const Shape& shape : shapes[l]) extent = std::max(extent, shape.extent);
+      longest = std::max(longest, reach + extent);
+    }
+    lever.push_back(longest);
+  }
+}
+
+void CollisionChecker::Impl::AddEnvironment(const Environment& scene) {
+  const double size = scene.resolution_m;
+  const auto cube = std::make_shared<fcl::Boxd>(size, size, size);
+  for (const Eigen::Vector3d& center : scene.voxel_centers_B) {
+    if ((center - scene.allowed_center_B).norm() <= scene.allowed_radius_m) continue;
+    voxels.push_back(std::make_unique<fcl::CollisionObjectd>(cube, Eigen::Matrix3d::Identity(), center));
+  }
+  if (voxels.empty()) return;
+  environment = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+  for (auto& voxel : voxels) environment->registerObject(voxel.get());
+  environment->setup();
+}
+
 absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
     const RobotModel& model, const robot_model::KinematicChain& chain, const ArmKinematics& arm,
     const Eigen::VectorXd& q_model, const Environment& environment, const CollisionOptions& options) {
@@ -177,96 +288,10 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
   for (int j : chain.movable_joints) {
     if (model.joint(j).position_index >= 0) impl->arm_positions.push_back(model.joint(j).position_index);
   }
-  const int num_links = static_cast<int>(model.links().size());
-  impl->shapes.resize(num_links);
-  impl->moves_with_arm.assign(num_links, false);
-  for (int l = 0; l < num_links; ++l) {
-    for (const CollisionShape& shape : model.link(l).collisions) {
-      impl->shapes[l].push_back(ToShape(model, model.link(l), shape, options));
-    }
-    for (int j : model.JointsFromRoot(l)) {
-      if (std::count(chain.movable_joints.begin(), chain.movable_joints.end(), j)) impl->moves_with_arm[l] = true;
-    }
-  }
-  auto is_arm_joint = [&](int j) {
-    return std::count(chain.movable_joints.begin(), chain.movable_joints.end(), j) > 0;
-  };
-  auto ignored = [&](int a, int b) {
-    for (const auto& [x, y] : options.ignored_pairs) {
-      if ((model.link(a).name == x && model.link(b).name == y) ||
-          (model.link(a).name == y && model.link(b).name == x)) {
-        return true;
-      }
-    }
-    return false;
-  };
-  std::vector<std::pair<int, int>> candidates;
-  for (int a = 0; a < num_links; ++a) {
-    for (int b = a + 1; b < num_links; ++b) {
-      if (impl->shapes[a].empty() || impl->shapes[b].empty() || ignored(a, b)) continue;
-      const std::vector<int> between = JointsBetween(model, a, b);
-      const int movable = static_cast<int>(std::count_if(between.begin(), between.end(),
-                                                         [&](int j) { return model.joint(j).is_movable(); }));
-      const bool arm_changes_it = std::any_of(between.begin(), between.end(), is_arm_joint);
-      if (movable <= 1 || !arm_changes_it) continue;  // rigid, adjacent, or fixed relative pose.
-      candidates.push_back({a, b});
-    }
-  }
-  // Drop pairs whose geometry overlaps by construction.
-  std::vector<int> hits(candidates.size(), 0);
-  std::mt19937 rng(options.seed);
-  for (int sample = 0; sample < options.always_colliding_samples; ++sample) {
-    Eigen::VectorXd q(arm.num_joints());
-    for (int i = 0; i < q.size(); ++i) {
-      const double lo = std::isfinite(arm.lower()[i]) ? arm.lower()[i] : -M_PI;
-      const double hi = std::isfinite(arm.upper()[i]) ? arm.upper()[i] : M_PI;
-      q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-    }
-    auto placed = impl->Place(q);
-    for (size_t p = 0; p < candidates.size(); ++p) {
-      hits[p] += Impl::Collide(placed[candidates[p].first], placed[candidates[p].second]);
-    }
-  }
-  for (size_t p = 0; p < candidates.size(); ++p) {
-    if (options.always_colliding_samples == 0 ||
-        hits[p] < kAlwaysCollidingShare * options.always_colliding_samples) {
-      impl->pairs.push_back(candidates[p]);
-    }
-  }
-  // Lever arms: for each arm joint, the farthest any downstream geometry can be from its origin.
-  for (int j : chain.movable_joints) {
-    if (model.joint(j).mimic) continue;  // not an arm position of its own.
-    double lever = 0.0;
-    for (int l = 0; l < num_links; ++l) {
-      const std::vector<int> path = model.JointsFromRoot(l);
-      auto at = std::find(path.begin(), path.end(), j);
-      if (at == path.end()) continue;
-      double reach = 0.0;
-      for (auto k = at + 1; k != path.end(); ++k) {
-        reach += model.joint(*k).X_PJ.translation().norm();
-        if (model.joint(*k).type == robot_model::JointType::kPrismatic) {
-          reach += std::max(std::abs(model.joint(*k).limits.lower), std::abs(model.joint(*k).limits.upper));
-        }
-      }
-      double extent = 0.0;
-      for (const Shape& shape : impl->shapes[l]) extent = std::max(extent, shape.extent);
-      lever = std::max(lever, reach + extent);
-    }
-    impl->lever.push_back(lever);
-  }
-  // The environment: one box per voxel outside the allowed zone.
-  const auto cube = std::make_shared<fcl::Boxd>(environment.resolution_m, environment.resolution_m,
-                                                environment.resolution_m);
-  for (const Eigen::Vector3d& center : environment.voxel_centers_B) {
-    if ((center - environment.allowed_center_B).norm() <= environment.allowed_radius_m) continue;
-    impl->voxels.push_back(std::make_unique<fcl::CollisionObjectd>(
-        cube, Eigen::Matrix3d::Identity(), center));
-  }
-  if (!impl->voxels.empty()) {
-    impl->environment = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
-    for (auto& voxel : impl->voxels) impl->environment->registerObject(voxel.get());
-    impl->environment->setup();
-  }
+  impl->AddShapes(chain, options);
+  impl->KeepPairsThatCanSeparate(impl->CandidatePairs(chain, options), options);
+  impl->CalcLeverArms(chain);
+  impl->AddEnvironment(environment);
   return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
 }
 

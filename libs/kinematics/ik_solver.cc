@@ -49,12 +49,6 @@ Residual CalcResidual(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d
   return r;
 }
 
-double RandomIn(double lower, double upper, std::mt19937& rng) {
-  const double lo = std::isfinite(lower) ? lower : -std::numbers::pi;
-  const double hi = std::isfinite(upper) ? upper : std::numbers::pi;
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
 }  // namespace
 
 const char* IkModeName(IkMode mode) {
@@ -165,10 +159,7 @@ IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options,
       result.complete = false;
       break;
     }
-    Eigen::VectorXd q = request.q_current;
-    if (result.restarts > 0) {
-      for (int i = 0; i < n; ++i) q[i] = RandomIn(arm_.lower()[i], arm_.upper()[i], rng);
-    }
+    Eigen::VectorXd q = result.restarts == 0 ? request.q_current : arm_.RandomPositions(rng);
     ++result.restarts;
     ++stalled;
     if (!Converge(request, options, mode, &q, closest)) continue;

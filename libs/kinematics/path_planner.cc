@@ -102,6 +102,35 @@ class DenseMotionValidator final : public ob::MotionValidator {
   double max_step_m_;
 };
 
+/// A joint-space problem from q_start to q_goal with our validity and segment checks.
+std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm, const CollisionChecker& checker,
+                                           const Eigen::VectorXd& q_start,
+                                           const Eigen::VectorXd& q_goal,
+                                           const PlannerOptions& options) {
+  const int n = arm.num_joints();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+  ob::RealVectorBounds bounds(n);
+  for (int i = 0; i < n; ++i) {
+    // A continuous joint may turn a full turn either way from where it starts.
+    bounds.setLow(i, arm.is_continuous(i) ? q_start[i] - 2 * M_PI : arm.lower()[i]);
+    bounds.setHigh(i, arm.is_continuous(i) ? q_start[i] + 2 * M_PI : arm.upper()[i]);
+  }
+  space->setBounds(bounds);
+  auto setup = std::make_unique<og::SimpleSetup>(space);
+  const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
+  setup->setStateValidityChecker(
+      [&checker, n](const ob::State* state) { return checker.IsValid(ToEigen(state, n)); });
+  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
+  setup->setPlanner(Planners().at(options.planner)(si));
+  ob::ScopedState<> start(space), goal(space);
+  for (int i = 0; i < n; ++i) {
+    start[i] = q_start[i];
+    goal[i] = q_goal[i];
+  }
+  setup->setStartAndGoalStates(start, goal);
+  return setup;
+}
+
 void QuietOmpl() {
   static std::once_flag once;
   std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
@@ -194,27 +223,7 @@ absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChe
     return result;
   }
   QuietOmpl();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
-  ob::RealVectorBounds bounds(n);
-  for (int i = 0; i < n; ++i) {
-    // A continuous joint may turn a full turn either way from where it starts.
-    bounds.setLow(i, arm.is_continuous(i) ? q_start[i] - 2 * M_PI : arm.lower()[i]);
-    bounds.setHigh(i, arm.is_continuous(i) ? q_start[i] + 2 * M_PI : arm.upper()[i]);
-  }
-  space->setBounds(bounds);
-  og::SimpleSetup setup(space);
-  const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
-  setup.setStateValidityChecker(
-      [&checker, n](const ob::State* state) { return checker.IsValid(ToEigen(state, n)); });
-  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
-  setup.setPlanner(Planners().at(options.planner)(si));
-  ob::ScopedState<> start(space), goal(space);
-  for (int i = 0; i < n; ++i) {
-    start[i] = q_start[i];
-    goal[i] = q_goal[i];
-  }
-  setup.setStartAndGoalStates(start, goal);
-
+  std::unique_ptr<og::SimpleSetup> setup = MakeSetup(arm, checker, q_start, q_goal, options);
   const double budget_s = std::min(
       options.max_planning_time_s,
       std::chrono::duration<double>(deadline - Clock::now()).count());
@@ -223,13 +232,13 @@ absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChe
     result.outcome = PlanOutcome::kTimeout;
     return result;
   }
-  const ob::PlannerStatus status = setup.solve(budget_s);
+  const ob::PlannerStatus status = setup->solve(budget_s);
   if (status == ob::PlannerStatus::EXACT_SOLUTION) {
     if (options.simplify) {
       const double left_s = budget_s - std::chrono::duration<double>(Clock::now() - started).count();
-      setup.simplifySolution(std::max(0.0, left_s));
+      setup->simplifySolution(std::max(0.0, left_s));
     }
-    for (const ob::State* state : setup.getSolutionPath().getStates()) {
+    for (const ob::State* state : setup->getSolutionPath().getStates()) {
       result.path.waypoints.push_back(ToEigen(state, n));
     }
     if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {

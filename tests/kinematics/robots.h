@@ -47,13 +47,7 @@ inline LoadedArm LoadArm(const ArmCase& arm_case) {
 
 /// Uniform within the limits; continuous joints in [-pi, pi).
 inline Eigen::VectorXd RandomArmPositions(const kinematics::ArmKinematics& arm, std::mt19937& rng) {
-  Eigen::VectorXd q(arm.num_joints());
-  for (int i = 0; i < q.size(); ++i) {
-    const double lo = std::isfinite(arm.lower()[i]) ? arm.lower()[i] : -std::numbers::pi;
-    const double hi = std::isfinite(arm.upper()[i]) ? arm.upper()[i] : std::numbers::pi;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
+  return arm.RandomPositions(rng);
 }
 
 }  // namespace designate::testing
