@@ -295,6 +295,17 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
   return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
 }
 
+absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::WithScene(
+    const Eigen::VectorXd& q_model, const Environment& environment) const {
+  if (absl::Status s = environment.Validate(); !s.ok()) return s;
+  if (absl::Status s = impl_->model.ValidatePositions(q_model); !s.ok()) return s;
+  auto impl = std::make_unique<Impl>(Impl{impl_->model, impl_->arm, impl_->padding_m, q_model,
+                                          impl_->arm_positions, impl_->shapes, impl_->moves_with_arm,
+                                          impl_->pairs, impl_->lever, {}, {}});
+  impl->AddEnvironment(environment);
+  return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
+}
+
 CollisionChecker::CollisionChecker(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 CollisionChecker::~CollisionChecker() = default;
 

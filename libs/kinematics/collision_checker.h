@@ -76,6 +76,12 @@ class CollisionChecker {
       const CollisionOptions& options = {});
   ~CollisionChecker();
 
+  /// The same robot (shapes, checked pairs, lever arms: the costly part of Create) in another
+  /// scene: other non-arm joint positions and another environment. The checked pairs stay those
+  /// found for the original positions. INVALID_ARGUMENT for a bad environment or positions.
+  absl::StatusOr<std::unique_ptr<CollisionChecker>> WithScene(const Eigen::VectorXd& q_model,
+                                                              const Environment& environment) const;
+
   /// nullopt when q (arm joints) is within limits and collision-free.
   std::optional<Contact> FindContact(const Eigen::VectorXd& q) const;
   bool IsValid(const Eigen::VectorXd& q) const { return !FindContact(q).has_value(); }

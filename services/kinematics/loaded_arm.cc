@@ -69,9 +69,13 @@ absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& r
     }
     collision.ignored_pairs.emplace_back(pair.link_a(), pair.link_b());
   }
+  absl::StatusOr<std::unique_ptr<kinematics::CollisionChecker>> self_collision =
+      kinematics::CollisionChecker::Create(*model, *chain, *arm, model->DefaultPositions(), {},
+                                           collision);
+  if (!self_collision.ok()) return self_collision.status();
   return std::make_unique<LoadedArm>(LoadedArm{*std::move(model), *std::move(chain), *workspace,
                                                *spec, kinematics::IkSolver(*std::move(arm)),
-                                               std::move(collision)});
+                                               *std::move(self_collision)});
 }
 
 absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::JointState& state,

@@ -24,7 +24,9 @@ struct LoadedArm {
   robot_model::WorkspaceSphere workspace;
   kinematics::EndEffectorSpec end_effector;
   kinematics::IkSolver solver;
-  kinematics::CollisionOptions collision;  // with the request's ignored pairs.
+  // The arm's collision geometry and checked pairs, found once at load (no environment);
+  // requests place it in their scene with WithScene().
+  std::unique_ptr<kinematics::CollisionChecker> self_collision;
 };
 
 /// Parses and checks a LoadRobot request. INVALID_ARGUMENT with the reason.

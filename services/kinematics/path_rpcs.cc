@@ -43,8 +43,7 @@ absl::StatusOr<std::unique_ptr<kinematics::CollisionChecker>> Checker(
     const LoadedArm& arm, const v1::JointState& state, kinematics::Environment environment) {
   absl::StatusOr<Eigen::VectorXd> q_model = ModelPositions(arm, state, "start");
   if (!q_model.ok()) return q_model.status();
-  return kinematics::CollisionChecker::Create(arm.model, arm.chain, arm.solver.arm(), *q_model,
-                                              environment, arm.collision);
+  return arm.self_collision->WithScene(*q_model, environment);
 }
 
 void FillTrajectory(const LoadedArm& arm, const kinematics::TimedPath& path,

@@ -56,6 +56,22 @@ TEST(CollisionCheckerTest, SkipsAdjacentLinksAndFindsContacts) {
   EXPECT_THAT(limit->link_a, HasSubstr("j1 outside its limits"));
 }
 
+TEST(CollisionCheckerTest, WithScenePlacesTheSameRobotInAnotherEnvironment) {
+  const Planar planar;
+  const auto empty = planar.Checker(Environment{});
+  EXPECT_TRUE(empty->IsValid(Q(0, 0, 0)));
+  absl::StatusOr<std::unique_ptr<CollisionChecker>> walled =
+      empty->WithScene(planar.model.DefaultPositions(), testing::Wall());
+  ASSERT_TRUE(walled.ok()) << walled.status();
+  EXPECT_FALSE((*walled)->IsValid(Q(0, 0, 0)));
+  EXPECT_EQ((*walled)->CheckedPairs(), empty->CheckedPairs());
+  EXPECT_FALSE((*walled)->IsValid(Q(1.2, 2.9, 2.9)));  // self-collision still checked.
+  Environment bad = testing::Wall();
+  bad.resolution_m = -1;
+  EXPECT_EQ(empty->WithScene(planar.model.DefaultPositions(), bad).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(CollisionCheckerTest, MotionBoundCoversEveryLinkPoint) {
   const Planar planar;
   const auto checker = planar.Checker(Environment{});
