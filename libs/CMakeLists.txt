@@ -3,3 +3,4 @@
 add_subdirectory(geometry)
 add_subdirectory(robot_model)
 add_subdirectory(kinematics)
+add_subdirectory(perception)

@@ -20,3 +20,4 @@ target_compile_definitions(designate_test_support INTERFACE
 add_subdirectory(robot_model)
 add_subdirectory(services)
 add_subdirectory(kinematics)
+add_subdirectory(perception)

@@ -1,0 +1,1 @@
+designate_test(perception_test SOURCES poi_estimate_test.cc DEPS designate_perception)
