@@ -1,6 +1,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -29,8 +31,11 @@ TEST(StatusMappingTest, EveryCanonicalCodeAndMessageSurvivesTheRoundTrip) {
 
 class ConfigFileTest : public ::testing::Test {
  protected:
+  // A file of this test's own: ctest runs tests in parallel processes.
   std::string Write(const std::string& text) {
-    const std::string path = ::testing::TempDir() + "/config_test.yaml";
+    const std::string path = ::testing::TempDir() + "/config_test_" +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                             std::to_string(getpid()) + ".yaml";
     std::ofstream(path) << text;
     return path;
   }
