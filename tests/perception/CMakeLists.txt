@@ -1,1 +1,1 @@
-designate_test(perception_test SOURCES poi_estimate_test.cc DEPS designate_perception)
+designate_test(perception_test SOURCES poi_estimate_test.cc camera_model_test.cc DEPS designate_perception)
