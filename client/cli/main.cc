@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "client/cli/common.h"
+#include "client/cli/gateway_commands.h"
 #include "client/cli/kinematics_commands.h"
 #include "client/probe.h"
 
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
       ->callback([&] { result = RunHealth(common); });
 
   designate::cli::AddKinematicsCommands(app, common, &result);
+  designate::cli::AddGatewayCommands(app, common, &result);
 
   try {
     app.parse(argc, argv);

@@ -14,13 +14,15 @@ int main(int argc, char** argv) {
       {.program = "designate-allinone",
        .description = "All four designate services in one process on one port",
        .default_listen = "127.0.0.1:50050",
-       .config_sections = {"kinematics"},
+       .config_sections = {"kinematics", "hardware_gateway"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          absl::StatusOr<chassis::NamedService> kinematics =
              kinematics_service::BuildKinematicsService(config.document);
          if (!kinematics.ok()) return kinematics.status();
+         absl::StatusOr<chassis::NamedService> gateway = gateway_service::BuildHardwareGatewayService(config);
+         if (!gateway.ok()) return gateway.status();
          chassis::ServiceBundle bundle;
-         bundle.services.push_back(gateway_service::BuildHardwareGatewayService());
+         bundle.services.push_back(*std::move(gateway));
          bundle.services.push_back(perception_service::BuildPerceptionService());
          bundle.services.push_back(*std::move(kinematics));
          bundle.services.push_back(orchestrator_service::BuildOrchestratorService(&peers));

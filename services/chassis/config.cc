@@ -99,6 +99,7 @@ absl::Status LoadConfigFile(const std::string& path,
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": ", e.what()));
   }
+  updated.source_path = path;
   *config = std::move(updated);
   return absl::OkStatus();
 }

@@ -37,6 +37,7 @@ struct ChassisConfig {
   std::string log_level = "info";
   PeerAddresses peers;
   YAML::Node document;  // the whole file (null without one), for services' own sections.
+  std::string source_path;  // the file's path; empty without one (relative paths resolve beside it).
 
   /// INVALID_ARGUMENT naming the value: bad server options, an unknown log level, an empty peer.
   absl::Status Validate() const;

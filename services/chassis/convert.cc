@@ -72,4 +72,19 @@ void ToProto(const Eigen::Isometry3d& X, v1::Pose* out) {
   out->mutable_orientation()->set_w(q.w());
 }
 
+void ToProto(const Eigen::Vector3d& v, v1::Vector3* out) {
+  out->set_x(v.x());
+  out->set_y(v.y());
+  out->set_z(v.z());
+}
+
+void ToProto(const Eigen::Isometry3d& X, v1::Transform* out) {
+  ToProto(Eigen::Vector3d(X.translation()), out->mutable_translation());
+  const Eigen::Quaterniond q(X.linear());
+  out->mutable_rotation()->set_x(q.x());
+  out->mutable_rotation()->set_y(q.y());
+  out->mutable_rotation()->set_z(q.z());
+  out->mutable_rotation()->set_w(q.w());
+}
+
 }  // namespace designate::chassis

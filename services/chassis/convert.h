@@ -24,5 +24,7 @@ absl::StatusOr<Eigen::Isometry3d> FromProto(const v1::Transform& transform, absl
 
 void ToProto(const Eigen::Vector3d& p, v1::Point* out);
 void ToProto(const Eigen::Isometry3d& X, v1::Pose* out);
+void ToProto(const Eigen::Vector3d& v, v1::Vector3* out);
+void ToProto(const Eigen::Isometry3d& X, v1::Transform* out);
 
 }  // namespace designate::chassis

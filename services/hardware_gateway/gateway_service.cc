@@ -1,9 +1,199 @@
 #include "services/hardware_gateway/gateway_service.h"
 
-namespace designate::gateway_service {
+#include <chrono>
+#include <filesystem>
+#include <thread>
 
-chassis::NamedService BuildHardwareGatewayService() {
-  return {v1::HardwareGateway::service_full_name(), std::make_unique<HardwareGatewayService>()};
+#include "absl/strings/str_cat.h"
+#include "services/chassis/convert.h"
+#include "services/chassis/status.h"
+#include "services/hardware_gateway/proto_convert.h"
+
+namespace designate::gateway_service {
+namespace {
+
+v1::DeviceInfo::Kind KindOf(const std::string& kind) {
+  if (kind == "camera") return v1::DeviceInfo::CAMERA;
+  if (kind == "range_sensor") return v1::DeviceInfo::RANGE_SENSOR;
+  if (kind == "pan_tilt") return v1::DeviceInfo::PAN_TILT;
+  if (kind == "arm") return v1::DeviceInfo::ARM;
+  return v1::DeviceInfo::KIND_UNSPECIFIED;
+}
+
+void FillCameraInfo(const hardware::Camera& camera, v1::CameraInfo* info) {
+  const perception::CameraCalibration& c = camera.calibration();
+  info->mutable_header()->set_frame_id(camera.frame_id());
+  info->set_width(c.width);
+  info->set_height(c.height);
+  info->set_distortion_model(c.distortion_model);
+  for (double d : c.D) info->add_d(d);
+  for (double k : c.K) info->add_k(k);
+  for (double r : c.R) info->add_r(r);
+  const bool p_unset = std::all_of(c.P.begin(), c.P.end(), [](double v) { return v == 0.0; });
+  const std::array<double, 12> P =
+      p_unset ? std::array<double, 12>{c.K[0], c.K[1], c.K[2], 0, c.K[3], c.K[4], c.K[5], 0, c.K[6], c.K[7], c.K[8], 0}
+              : c.P;
+  for (double p : P) info->add_p(p);
+}
+
+}  // namespace
+
+HardwareGatewayService::HardwareGatewayService(std::unique_ptr<hardware::Rig> rig) : rig_(std::move(rig)) {}
+HardwareGatewayService::~HardwareGatewayService() = default;
+
+grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*, const v1::GetRobotDescriptionRequest*,
+                                                         v1::RobotDescription* response) {
+  const hardware::RigDescription& d = rig_->description();
+  response->set_urdf(d.urdf);
+  response->set_arm_base_link(d.arm_base_link);
+  response->set_arm_tip_link(d.arm_tip_link);
+  for (const std::string& name : d.arm_joint_names) response->add_arm_joint_names(name);
+  for (const std::string& name : d.ptu_joint_names) response->add_ptu_joint_names(name);
+  for (const hardware::DeviceEntry& entry : rig_->devices()) {
+    v1::DeviceInfo* device = response->add_devices();
+    device->set_id(entry.id);
+    device->set_kind(KindOf(entry.kind));
+    device->set_driver(entry.driver);
+    device->set_frame_id(entry.frame_id);
+  }
+  v1::EndEffectorDescription* ee = response->mutable_end_effector();
+  ee->set_pitch_method(d.end_effector.pitch_method == 1 ? v1::EndEffectorDescription::FIXED_PITCH
+                                                        : v1::EndEffectorDescription::AIMING_POINT);
+  ee->set_pitch_value(d.end_effector.pitch_value);
+  ee->set_tip_link(d.end_effector.tip_link);
+  chassis::ToProto(d.end_effector.X_TE, ee->mutable_tool_offset());
+  for (const hardware::StaticTransform& t : d.static_transforms) {
+    v1::TransformStamped* out = response->add_static_transforms();
+    out->mutable_header()->set_frame_id(t.parent);
+    out->set_child_frame_id(t.child);
+    chassis::ToProto(t.X_PC, out->mutable_transform());
+  }
+  // The ground in the arm base frame B at the current joint state.
+  const robot_model::RobotModel& model = rig_->model();
+  const Eigen::Isometry3d X_BW =
+      model.CalcLinkPose(*model.FindLink(d.arm_base_link), rig_->joints().Get().positions).inverse();
+  chassis::ToProto(Eigen::Vector3d(X_BW * d.p_WGround_W), response->mutable_ground_point());
+  chassis::ToProto(Eigen::Vector3d(X_BW.linear() * d.n_Ground_W), response->mutable_ground_normal());
+  return grpc::Status::OK;
+}
+
+grpc::Status HardwareGatewayService::ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*,
+                                                 v1::ListCamerasResponse* response) {
+  for (const auto& camera : rig_->cameras()) {
+    v1::CameraSummary* summary = response->add_cameras();
+    summary->set_id(camera->id());
+    summary->set_width(camera->calibration().width);
+    summary->set_height(camera->calibration().height);
+    summary->set_frame_id(camera->frame_id());
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status HardwareGatewayService::GetCameraInfo(grpc::ServerContext*, const v1::GetCameraInfoRequest* request,
+                                                   v1::CameraInfo* response) {
+  absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
+  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  FillCameraInfo(**camera, response);
+  return grpc::Status::OK;
+}
+
+namespace {
+
+absl::Status CaptureInto(hardware::Camera& camera, v1::Frame* frame) {
+  absl::StatusOr<hardware::CameraImage> image = camera.Capture();
+  if (!image.ok()) return image.status();
+  frame->set_camera_id(camera.id());
+  frame->set_jpeg(std::move(image->jpeg));
+  frame->set_width(image->width);
+  frame->set_height(image->height);
+  frame->set_stamp_ns(image->stamp_ns);
+  frame->set_frame_id(camera.frame_id());
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+grpc::Status HardwareGatewayService::GetFrame(grpc::ServerContext*, const v1::GetFrameRequest* request,
+                                              v1::Frame* response) {
+  absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
+  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  return chassis::ToGrpcStatus(CaptureInto(**camera, response));
+}
+
+grpc::Status HardwareGatewayService::StreamFrames(grpc::ServerContext* context, const v1::StreamFramesRequest* request,
+                                                  grpc::ServerWriter<v1::Frame>* writer) {
+  absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
+  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  const double max_rate = request->max_rate_hz();
+  if (!std::isfinite(max_rate) || max_rate < 0) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, absl::StrCat("max_rate_hz must be >= 0, got ", max_rate));
+  }
+  const double rate = max_rate > 0 ? std::min(max_rate, (*camera)->rate_hz()) : (*camera)->rate_hz();
+  const auto period = std::chrono::duration<double>(1.0 / rate);
+  auto next = std::chrono::steady_clock::now();
+  while (!context->IsCancelled()) {
+    v1::Frame frame;
+    if (absl::Status s = CaptureInto(**camera, &frame); !s.ok()) return chassis::ToGrpcStatus(s);
+    if (!writer->Write(frame)) break;
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    std::this_thread::sleep_until(next);
+  }
+  return grpc::Status::OK;
+}
+
+void HardwareGatewayService::FillRobotState(v1::RobotState* state) const {
+  ToJointState(rig_->joints().Get(), state->mutable_joints());
+  state->set_stopped(rig_->gate().stopped());
+  state->set_arm_moving(rig_->arm() != nullptr && rig_->arm()->moving());
+  state->set_ptu_moving(rig_->pan_tilt() != nullptr && rig_->pan_tilt()->State().moving);
+}
+
+grpc::Status HardwareGatewayService::GetRobotState(grpc::ServerContext*, const v1::GetRobotStateRequest*,
+                                                   v1::RobotState* response) {
+  FillRobotState(response);
+  return grpc::Status::OK;
+}
+
+grpc::Status HardwareGatewayService::StreamRobotState(grpc::ServerContext* context,
+                                                      const v1::StreamRobotStateRequest* request,
+                                                      grpc::ServerWriter<v1::RobotState>* writer) {
+  const double rate = request->rate_hz() == 0 ? 30.0 : request->rate_hz();
+  if (!std::isfinite(rate) || rate <= 0 || rate > 1000) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        absl::StrCat("rate_hz must be in (0, 1000] (0: 30 Hz), got ", request->rate_hz()));
+  }
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate));
+  auto next = std::chrono::steady_clock::now();
+  while (!context->IsCancelled()) {
+    v1::RobotState state;
+    FillRobotState(&state);
+    if (!writer->Write(state)) break;
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status HardwareGatewayService::Stop(grpc::ServerContext*, const v1::GatewayStopRequest* request,
+                                          v1::GatewayStopResponse*) {
+  rig_->gate().Stop(request->reason());
+  return grpc::Status::OK;
+}
+
+grpc::Status HardwareGatewayService::Resume(grpc::ServerContext*, const v1::ResumeRequest*, v1::ResumeResponse*) {
+  rig_->gate().Resume();
+  return grpc::Status::OK;
+}
+
+absl::StatusOr<chassis::NamedService> BuildHardwareGatewayService(const chassis::ChassisConfig& config) {
+  YAML::Node section;
+  if (config.document.IsMap() && config.document["hardware_gateway"]) section = config.document["hardware_gateway"];
+  const std::string base_dir =
+      config.source_path.empty() ? "" : std::filesystem::path(config.source_path).parent_path().string();
+  absl::StatusOr<std::unique_ptr<hardware::Rig>> rig = hardware::BuildRig(section, base_dir);
+  if (!rig.ok()) return rig.status();
+  return chassis::NamedService{v1::HardwareGateway::service_full_name(),
+                               std::make_unique<HardwareGatewayService>(*std::move(rig))};
 }
 
 }  // namespace designate::gateway_service

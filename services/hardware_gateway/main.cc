@@ -9,9 +9,12 @@ int main(int argc, char** argv) {
       {.program = "designate-hardware-gateway",
        .description = "Hardware gateway: cameras, 3D sensor and pan-tilt unit, arm",
        .default_listen = "127.0.0.1:50051",
-       .build = [](const chassis::ChassisConfig&) -> absl::StatusOr<chassis::ServiceBundle> {
+       .config_sections = {"hardware_gateway"},
+       .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
+         absl::StatusOr<chassis::NamedService> gateway = gateway_service::BuildHardwareGatewayService(config);
+         if (!gateway.ok()) return gateway.status();
          chassis::ServiceBundle bundle;
-         bundle.services.push_back(gateway_service::BuildHardwareGatewayService());
+         bundle.services.push_back(*std::move(gateway));
          return bundle;
        }});
 }

@@ -39,7 +39,7 @@ std::vector<ServerCase> Cases() {
   return {
       {"HardwareGateway", [] {
          std::vector<chassis::NamedService> s;
-         s.push_back(gateway_service::BuildHardwareGatewayService());
+         s.push_back(*gateway_service::BuildHardwareGatewayService(chassis::ChassisConfig{}));
          return s;
        }, {"designate.v1.HardwareGateway"}},
       {"Perception", [] {
@@ -59,7 +59,7 @@ std::vector<ServerCase> Cases() {
        }, {"designate.v1.Orchestrator"}},
       {"AllInOne", [kinematics] {
          std::vector<chassis::NamedService> s;
-         s.push_back(gateway_service::BuildHardwareGatewayService());
+         s.push_back(*gateway_service::BuildHardwareGatewayService(chassis::ChassisConfig{}));
          s.push_back(perception_service::BuildPerceptionService());
          s.push_back(kinematics());
          s.push_back(orchestrator_service::BuildOrchestratorService(TestPeers()));

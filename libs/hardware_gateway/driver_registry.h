@@ -1,0 +1,59 @@
+#pragma once
+
+// Drivers by name. A driver's .cc registers its factory with DESIGNATE_REGISTER_DRIVER; the
+// drivers are linked as an object library so the registrations are never dropped.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "libs/hardware_gateway/rig.h"
+
+namespace designate::hardware {
+
+template <typename Device>
+class DriverRegistry {
+ public:
+  using Factory =
+      std::function<absl::StatusOr<std::unique_ptr<Device>>(const YAML::Node& config, RigContext& context)>;
+
+  static DriverRegistry& Get() {
+    static auto* registry = new DriverRegistry();
+    return *registry;
+  }
+
+  bool Register(const std::string& name, Factory factory) {
+    return factories_.emplace(name, std::move(factory)).second;
+  }
+
+  /// The device from driver `name`; INVALID_ARGUMENT listing the drivers when it is unknown.
+  absl::StatusOr<std::unique_ptr<Device>> Create(const std::string& kind, const std::string& name,
+                                                 const YAML::Node& config, RigContext& context) const {
+    const auto it = factories_.find(name);
+    if (it == factories_.end()) {
+      std::vector<std::string> names;
+      for (const auto& [known, factory] : factories_) names.push_back(known);
+      return absl::InvalidArgumentError(absl::StrCat("unknown ", kind, " driver '", name,
+                                                     "' (available: ", absl::StrJoin(names, ", "), ")"));
+    }
+    return it->second(config, context);
+  }
+
+ private:
+  std::map<std::string, Factory> factories_;
+};
+
+#define DESIGNATE_DRIVER_CONCAT_INNER(a, b) a##b
+#define DESIGNATE_DRIVER_CONCAT(a, b) DESIGNATE_DRIVER_CONCAT_INNER(a, b)
+/// DESIGNATE_REGISTER_DRIVER(Camera, "sim", factory) at namespace scope in the driver's .cc.
+#define DESIGNATE_REGISTER_DRIVER(Device, name, factory)                                  \
+  [[maybe_unused]] static const bool DESIGNATE_DRIVER_CONCAT(designate_driver_, __LINE__) = \
+      ::designate::hardware::DriverRegistry<::designate::hardware::Device>::Get().Register(name, factory)
+
+}  // namespace designate::hardware

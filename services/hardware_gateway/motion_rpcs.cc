@@ -1,0 +1,201 @@
+// The gateway's motion RPCs: Aim, Scan and ExecuteTrajectory.
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "libs/hardware_gateway/look_at.h"
+#include "services/chassis/convert.h"
+#include "services/chassis/status.h"
+#include "services/hardware_gateway/gateway_service.h"
+#include "services/hardware_gateway/proto_convert.h"
+
+namespace designate::gateway_service {
+namespace {
+
+constexpr double kDefaultExtentM = 1.0;  // Scan look_at with extent_m = 0.
+
+grpc::Status NoDevice(const char* what) {
+  return grpc::Status(grpc::StatusCode::NOT_FOUND, absl::StrCat("this rig has no ", what));
+}
+
+// The link whose +x the PTU aims: the range sensor's frame when it is a URDF link, else the tilt
+// joint's child link.
+int AimedLink(const hardware::Rig& rig) {
+  const robot_model::RobotModel& model = rig.model();
+  if (rig.range_sensor() != nullptr && model.HasLink(rig.range_sensor()->frame_id())) {
+    return *model.FindLink(rig.range_sensor()->frame_id());
+  }
+  return model.joint(*model.FindJoint(rig.pan_tilt()->tilt_joint())).child_link;
+}
+
+absl::StatusOr<hardware::LookAtAngles> LookAt(const hardware::Rig& rig, const Eigen::Vector3d& p_W) {
+  const hardware::JointStateStore& joints = const_cast<hardware::Rig&>(rig).joints();
+  const int pan = *joints.Index(rig.pan_tilt()->pan_joint());
+  const int tilt = *joints.Index(rig.pan_tilt()->tilt_joint());
+  return hardware::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig), p_W);
+}
+
+absl::Status CheckAngle(const char* name, double value) {
+  if (std::isfinite(value)) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(name, " is not finite (", value, ")"));
+}
+
+}  // namespace
+
+absl::StatusOr<Eigen::Vector3d> HardwareGatewayService::PointInWorld(const v1::PointStamped& point,
+                                                                     const char* field) const {
+  absl::StatusOr<Eigen::Vector3d> p_F = chassis::FromProto(point.point(), absl::StrCat(field, ".point"));
+  if (!p_F.ok()) return p_F.status();
+  const std::string frame =
+      point.header().frame_id().empty() ? rig_->description().arm_base_link : point.header().frame_id();
+  absl::StatusOr<int> link = rig_->model().FindLink(frame);
+  if (!link.ok()) {
+    return absl::NotFoundError(absl::StrCat(field, ".header.frame_id '", frame, "' is not a link of the robot"));
+  }
+  return Eigen::Vector3d(rig_->model().CalcLinkPose(*link, rig_->joints().Get().positions) * *p_F);
+}
+
+grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequest* request,
+                                         v1::AimResponse* response) {
+  hardware::PanTilt* ptu = rig_->pan_tilt();
+  if (ptu == nullptr) return NoDevice("pan-tilt unit");
+  double pan = 0.0, tilt = 0.0;
+  if (request->has_angles()) {
+    pan = request->angles().pan();
+    tilt = request->angles().tilt();
+    if (absl::Status s = CheckAngle("angles.pan", pan); !s.ok()) return chassis::ToGrpcStatus(s);
+    if (absl::Status s = CheckAngle("angles.tilt", tilt); !s.ok()) return chassis::ToGrpcStatus(s);
+  } else if (request->has_look_at()) {
+    absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request->look_at(), "look_at");
+    if (!p_W.ok()) return chassis::ToGrpcStatus(p_W.status());
+    absl::StatusOr<hardware::LookAtAngles> angles = LookAt(*rig_, *p_W);
+    if (!angles.ok()) return chassis::ToGrpcStatus(angles.status());
+    pan = angles->pan;
+    tilt = angles->tilt;
+  } else if (rig_->range_sensor() != nullptr) {  // empty request: the default scan pose.
+    const hardware::ScanWindow window = rig_->range_sensor()->DefaultWindow();
+    pan = window.pan;
+    tilt = (window.tilt_min + window.tilt_max) / 2;
+  }
+  absl::StatusOr<double> device_time = ptu->MoveTo(pan, tilt);
+  if (!device_time.ok()) return chassis::ToGrpcStatus(device_time.status());
+  const hardware::PanTiltState reached = ptu->State();
+  response->mutable_reached()->set_pan(reached.pan);
+  response->mutable_reached()->set_tilt(reached.tilt);
+  response->set_device_time_ns(static_cast<int64_t>(*device_time * 1e9));
+  return grpc::Status::OK;
+}
+
+absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(const v1::ScanRequest& request) const {
+  hardware::RangeSensor* sensor = rig_->range_sensor();
+  hardware::PanTilt* ptu = rig_->pan_tilt();
+  if (request.use_look_at()) {
+    if (ptu == nullptr) return absl::FailedPreconditionError("use_look_at needs a pan-tilt unit; this rig has none");
+    const double extent = request.extent_m() == 0 ? kDefaultExtentM : request.extent_m();
+    if (!std::isfinite(extent) || extent < 0) {
+      return absl::InvalidArgumentError(absl::StrCat("extent_m must be >= 0, got ", request.extent_m()));
+    }
+    absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request.look_at(), "look_at");
+    if (!p_W.ok()) return p_W.status();
+    absl::StatusOr<hardware::LookAtAngles> angles = LookAt(*rig_, *p_W);
+    if (!angles.ok()) return angles.status();
+    const Eigen::Vector3d p_WS =
+        rig_->model().CalcLinkPose(AimedLink(*rig_), rig_->joints().Get().positions).translation();
+    const double half = std::atan2(extent / 2, (*p_W - p_WS).norm());
+    const robot_model::JointLimits limits = ptu->tilt_limits();
+    return hardware::ScanWindow{angles->pan, std::max(limits.lower, angles->tilt - half),
+                                std::min(limits.upper, angles->tilt + half)};
+  }
+  if (request.tilt_range() == 0) return sensor->DefaultWindow();
+  for (const auto& [name, value] : {std::pair{"tilt_center", request.tilt_center()},
+                                    std::pair{"tilt_range", request.tilt_range()}, std::pair{"pan", request.pan()}}) {
+    if (absl::Status s = CheckAngle(name, value); !s.ok()) return s;
+  }
+  if (request.tilt_range() < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("tilt_range must be > 0 (0: the default window), got ",
+                                                   request.tilt_range()));
+  }
+  const hardware::ScanWindow window{request.pan(), request.tilt_center() - request.tilt_range() / 2,
+                                    request.tilt_center() + request.tilt_range() / 2};
+  if (ptu != nullptr) {
+    const robot_model::JointLimits limits = ptu->tilt_limits();
+    if (window.tilt_min < limits.lower - 1e-9 || window.tilt_max > limits.upper + 1e-9) {
+      return absl::InvalidArgumentError(absl::StrCat("the tilt window [", window.tilt_min, ", ", window.tilt_max,
+                                                     "] rad leaves the tilt limits [", limits.lower, ", ",
+                                                     limits.upper, "] of joint '", ptu->tilt_joint(), "'"));
+    }
+  }
+  return window;
+}
+
+grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context, const v1::ScanRequest* request,
+                                          grpc::ServerWriter<v1::ScanChunk>* writer) {
+  hardware::RangeSensor* sensor = rig_->range_sensor();
+  if (sensor == nullptr) return NoDevice("3D sensor");
+  if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return chassis::ToGrpcStatus(s);
+  absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request);
+  if (!window.ok()) return chassis::ToGrpcStatus(window.status());
+  const std::string world_frame = rig_->model().link(rig_->model().root_link()).name;
+  bool first = true;
+  absl::StatusOr<double> device_time = sensor->Sweep(*window, [&](hardware::ScanLine line) {
+    if (context->IsCancelled()) return false;
+    v1::ScanChunk chunk;
+    v1::PointCloudChunk* cloud = chunk.mutable_cloud();
+    if (first) {
+      FillXyzLayout(cloud->mutable_layout());
+      cloud->mutable_layout()->mutable_header()->set_frame_id(sensor->frame_id());
+      cloud->mutable_layout()->mutable_header()->set_stamp_ns(line.stamp_ns);
+      cloud->mutable_layout()->set_height(1);
+      first = false;
+    }
+    AppendXyz(line.p_SP_S, cloud->mutable_data());
+    v1::TransformStamped* pose = cloud->mutable_sensor_pose();
+    pose->mutable_header()->set_frame_id(world_frame);
+    pose->mutable_header()->set_stamp_ns(line.stamp_ns);
+    pose->set_child_frame_id(sensor->frame_id());
+    chassis::ToProto(line.X_WS, pose->mutable_transform());
+    ToJointState(line.joints, chunk.mutable_joint_state());
+    return writer->Write(chunk);
+  });
+  if (!device_time.ok()) return chassis::ToGrpcStatus(device_time.status());
+  v1::ScanChunk last;
+  last.set_last(true);
+  last.set_device_time_ns(static_cast<int64_t>(*device_time * 1e9));
+  writer->Write(last);
+  return grpc::Status::OK;
+}
+
+grpc::Status HardwareGatewayService::ExecuteTrajectory(grpc::ServerContext* context,
+                                                       const v1::ExecuteTrajectoryRequest* request,
+                                                       grpc::ServerWriter<v1::TrajectoryProgress>* writer) {
+  hardware::Manipulator* arm = rig_->arm();
+  if (arm == nullptr) return NoDevice("arm");
+  absl::StatusOr<hardware::ArmTrajectory> trajectory = FromProto(request->trajectory());
+  if (!trajectory.ok()) return chassis::ToGrpcStatus(trajectory.status());
+  if (absl::Status s = arm->Validate(*trajectory); !s.ok()) return chassis::ToGrpcStatus(s);
+  if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return chassis::ToGrpcStatus(s);
+  std::vector<int> arm_indices;
+  for (const std::string& name : arm->joint_names()) arm_indices.push_back(*rig_->joints().Index(name));
+  const auto fill = [&](const hardware::JointSnapshot& all, v1::JointState* out) {
+    out->mutable_header()->set_stamp_ns(all.stamp_ns);
+    for (int index : arm_indices) {
+      out->add_name(all.names[index]);
+      out->add_position(all.positions[index]);
+      out->add_velocity(all.velocities[index]);
+    }
+  };
+  const absl::Status result = arm->Execute(*trajectory, [&](const hardware::ArmProgress& progress) {
+    if (context->IsCancelled()) return false;
+    v1::TrajectoryProgress message;
+    message.set_fraction(progress.fraction);
+    fill(progress.joints, message.mutable_joint_state());
+    return writer->Write(message);
+  });
+  if (!result.ok()) return chassis::ToGrpcStatus(result);
+  v1::TrajectoryProgress done;
+  done.set_fraction(1.0);
+  done.set_done(true);
+  fill(rig_->joints().Get(), done.mutable_joint_state());
+  writer->Write(done);
+  return grpc::Status::OK;
+}
+
+}  // namespace designate::gateway_service
