@@ -13,6 +13,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "libs/hardware_gateway/config_node.h"
 #include "libs/hardware_gateway/rig.h"
 
 namespace designate::hardware {
@@ -21,7 +22,7 @@ template <typename Device>
 class DriverRegistry {
  public:
   using Factory =
-      std::function<absl::StatusOr<std::unique_ptr<Device>>(const YAML::Node& config, RigContext& context)>;
+      std::function<absl::StatusOr<std::unique_ptr<Device>>(const ConfigNode& config, RigContext& context)>;
 
   static DriverRegistry& Get() {
     static auto* registry = new DriverRegistry();
@@ -33,14 +34,15 @@ class DriverRegistry {
   }
 
   /// The device from driver `name`; INVALID_ARGUMENT listing the drivers when it is unknown.
+  /// Factories name bad keys by the config node's path.
   absl::StatusOr<std::unique_ptr<Device>> Create(const std::string& kind, const std::string& name,
-                                                 const YAML::Node& config, RigContext& context) const {
+                                                 const ConfigNode& config, RigContext& context) const {
     const auto it = factories_.find(name);
     if (it == factories_.end()) {
       std::vector<std::string> names;
       for (const auto& [known, factory] : factories_) names.push_back(known);
-      return absl::InvalidArgumentError(absl::StrCat("unknown ", kind, " driver '", name,
-                                                     "' (available: ", absl::StrJoin(names, ", "), ")"));
+      return config.Error("driver", absl::StrCat("unknown ", kind, " driver '", name, "' (available: ",
+                                                 absl::StrJoin(names, ", "), ")"));
     }
     return it->second(config, context);
   }

@@ -183,10 +183,8 @@ absl::StatusOr<std::unique_ptr<Device>> MakeDevice(const std::string& kind, cons
   absl::StatusOr<std::string> driver = DriverOf(node);
   if (!driver.ok()) return driver.status();
   absl::StatusOr<std::unique_ptr<Device>> device =
-      DriverRegistry<Device>::Get().Create(kind, *driver, node.node(), context);
-  if (!device.ok()) {
-    return absl::Status(device.status().code(), absl::StrCat(node.path(), ": ", device.status().message()));
-  }
+      DriverRegistry<Device>::Get().Create(kind, *driver, node, context);
+  if (!device.ok()) return device.status();
   for (const DeviceEntry& entry : *devices) {
     if (entry.id == (*device)->id()) return node.Error("id", absl::StrCat("device id '", entry.id, "' repeats"));
   }

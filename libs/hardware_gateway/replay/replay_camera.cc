@@ -60,8 +60,7 @@ absl::StatusOr<std::string> LoadImageAsJpeg(const std::string& path, const perce
   return std::string(jpeg.begin(), jpeg.end());
 }
 
-absl::StatusOr<std::unique_ptr<Camera>> MakeReplayCamera(const YAML::Node& yaml, RigContext& context) {
-  const ConfigNode node(yaml, "");
+absl::StatusOr<std::unique_ptr<Camera>> MakeReplayCamera(const ConfigNode& node, RigContext& context) {
   if (absl::Status s = node.CheckKeys({"id", "driver", "frame_id", "image_file", "camera_info_file", "rate_hz"});
       !s.ok()) {
     return s;

@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "libs/hardware_gateway/config_node.h"
 #include "libs/hardware_gateway/driver_registry.h"
+#include "libs/hardware_gateway/replay/pcd_header.h"
 
 namespace designate::hardware {
 namespace {
@@ -65,6 +66,7 @@ absl::StatusOr<std::vector<Eigen::Vector3f>> LoadPcd(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, error)) {
     return absl::NotFoundError(absl::StrCat("pcd_file '", path, "' does not exist"));
   }
+  if (absl::Status s = CheckPcdFile(path); !s.ok()) return s;
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our error names the file instead.
@@ -90,8 +92,7 @@ absl::StatusOr<std::vector<Eigen::Vector3f>> LoadPcd(const std::string& path) {
   return points;
 }
 
-absl::StatusOr<std::unique_ptr<RangeSensor>> MakeReplayRangeSensor(const YAML::Node& yaml, RigContext& context) {
-  const ConfigNode node(yaml, "");
+absl::StatusOr<std::unique_ptr<RangeSensor>> MakeReplayRangeSensor(const ConfigNode& node, RigContext& context) {
   if (absl::Status s = node.CheckKeys({"id", "driver", "frame_id", "pcd_file", "pose_frame", "xyz", "rpy",
                                        "points_per_line"});
       !s.ok()) {

@@ -22,8 +22,7 @@ Rgb Shade(const RayHit& hit, const Eigen::Vector3d& d_W, const Lighting& lightin
 
 }  // namespace
 
-absl::StatusOr<SceneRenderer> SceneRenderer::Create(const perception::CameraCalibration& calibration,
-                                                    int supersample) {
+absl::Status SceneRenderer::Check(const perception::CameraCalibration& calibration, int supersample) {
   if (absl::StatusOr<perception::CameraModel> model = perception::CameraModel::Create(calibration); !model.ok()) {
     return model.status();
   }
@@ -34,6 +33,12 @@ absl::StatusOr<SceneRenderer> SceneRenderer::Create(const perception::CameraCali
   if (supersample < 1 || supersample > 4) {
     return absl::InvalidArgumentError(absl::StrCat("supersample must be 1..4, got ", supersample));
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<SceneRenderer> SceneRenderer::Create(const perception::CameraCalibration& calibration,
+                                                    int supersample) {
+  if (absl::Status s = Check(calibration, supersample); !s.ok()) return s;
   SceneRenderer renderer;
   renderer.width_ = calibration.width;
   renderer.height_ = calibration.height;

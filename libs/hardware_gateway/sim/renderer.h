@@ -32,6 +32,8 @@ class SceneRenderer {
   /// or its model is not plumb_bob or rational_polynomial.
   static absl::StatusOr<SceneRenderer> Create(const perception::CameraCalibration& calibration,
                                               int supersample = 1);
+  /// What Create() checks, without building the per-pixel rays (which takes a while).
+  static absl::Status Check(const perception::CameraCalibration& calibration, int supersample);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -206,8 +206,7 @@ class SimArm final : public Manipulator {
   std::atomic<bool> moving_{false};
 };
 
-absl::StatusOr<std::unique_ptr<Manipulator>> MakeSimArm(const YAML::Node& yaml, RigContext& context) {
-  const ConfigNode node(yaml, "");
+absl::StatusOr<std::unique_ptr<Manipulator>> MakeSimArm(const ConfigNode& node, RigContext& context) {
   if (absl::Status s = node.CheckKeys({"id", "driver", "control_period_s"}); !s.ok()) return s;
   absl::StatusOr<std::string> id = node.String("id", "arm");
   absl::StatusOr<double> period = node.Positive("control_period_s", 0.01);

@@ -1,5 +1,9 @@
 // The simulated camera (driver "sim"): renders the scene and the robot's own links from its
-// optical frame at the joint state of the capture time, and JPEG-encodes the frame.
+// optical frame at the joint state of the capture time, and JPEG-encodes the frame. The
+// per-pixel rays are built on the first capture, so a rig starts fast.
+#include <mutex>
+#include <optional>
+
 #include "absl/strings/str_cat.h"
 #include "libs/hardware_gateway/camera_info_yaml.h"
 #include "libs/hardware_gateway/config_node.h"
@@ -13,9 +17,9 @@ namespace {
 class SimCamera final : public Camera {
  public:
   SimCamera(std::string id, std::string frame_id, int frame_link, perception::CameraCalibration calibration,
-            SceneRenderer renderer, double rate_hz, int jpeg_quality, SimWorld* world, DeviceClock* clock)
+            int supersample, double rate_hz, int jpeg_quality, SimWorld* world, DeviceClock* clock)
       : id_(std::move(id)), frame_id_(std::move(frame_id)), frame_link_(frame_link),
-        calibration_(std::move(calibration)), renderer_(std::move(renderer)), rate_hz_(rate_hz),
+        calibration_(std::move(calibration)), supersample_(supersample), rate_hz_(rate_hz),
         jpeg_quality_(jpeg_quality), world_(world), clock_(clock) {
     lighting_.direction_W = world->scene().light_direction_W;
     lighting_.ambient = world->scene().ambient;
@@ -27,18 +31,25 @@ class SimCamera final : public Camera {
   double rate_hz() const override { return rate_hz_; }
 
   absl::StatusOr<CameraImage> Capture() override {
+    std::call_once(rays_built_, [this] {
+      absl::StatusOr<SceneRenderer> renderer = SceneRenderer::Create(calibration_, supersample_);
+      if (renderer.ok()) renderer_ = *std::move(renderer);  // checked when the camera was made.
+    });
+    if (!renderer_) return absl::InternalError(absl::StrCat("camera '", id_, "' has no renderer"));
     const JointSnapshot joints = world_->joints().Get();
     const int64_t stamp = clock_->NowNs();
     const Eigen::Isometry3d X_WC = world_->model().CalcLinkPose(frame_link_, joints.positions);
-    const std::vector<uint8_t> bgr = renderer_.Render(world_->At(joints.positions), X_WC, lighting_);
-    return CameraImage{renderer_.EncodeJpeg(bgr, jpeg_quality_), renderer_.width(), renderer_.height(), stamp};
+    const std::vector<uint8_t> bgr = renderer_->Render(world_->At(joints.positions), X_WC, lighting_);
+    return CameraImage{renderer_->EncodeJpeg(bgr, jpeg_quality_), renderer_->width(), renderer_->height(), stamp};
   }
 
  private:
   std::string id_, frame_id_;
   int frame_link_;
   perception::CameraCalibration calibration_;
-  SceneRenderer renderer_;
+  int supersample_;
+  std::once_flag rays_built_;
+  std::optional<SceneRenderer> renderer_;
   double rate_hz_;
   int jpeg_quality_;
   SimWorld* world_;
@@ -80,8 +91,7 @@ absl::StatusOr<perception::CameraCalibration> ReadCalibration(const ConfigNode& 
   return c;
 }
 
-absl::StatusOr<std::unique_ptr<Camera>> MakeSimCamera(const YAML::Node& yaml, RigContext& context) {
-  const ConfigNode node(yaml, "");
+absl::StatusOr<std::unique_ptr<Camera>> MakeSimCamera(const ConfigNode& node, RigContext& context) {
   if (absl::Status s = node.CheckKeys({"id", "driver", "frame_id", "width", "height", "fx", "fy", "cx", "cy",
                                        "distortion", "camera_info_file", "rate_hz", "jpeg_quality", "supersample"});
       !s.ok()) {
@@ -103,11 +113,10 @@ absl::StatusOr<std::unique_ptr<Camera>> MakeSimCamera(const YAML::Node& yaml, Ri
   if (!link.ok()) return node.Error("frame_id", absl::StrCat("'", *frame_id, "' is not a link of the URDF"));
   absl::StatusOr<perception::CameraCalibration> calibration = ReadCalibration(node, context);
   if (!calibration.ok()) return calibration.status();
-  absl::StatusOr<SceneRenderer> renderer = SceneRenderer::Create(*calibration, *supersample);
-  if (!renderer.ok()) return renderer.status();
+  if (absl::Status s = SceneRenderer::Check(*calibration, *supersample); !s.ok()) return node.Error("", std::string(s.message()));
   absl::StatusOr<SimWorld*> world = context.World();
   if (!world.ok()) return world.status();
-  return std::make_unique<SimCamera>(*id, *frame_id, *link, *calibration, *std::move(renderer), *rate, *quality,
+  return std::make_unique<SimCamera>(*id, *frame_id, *link, *calibration, *supersample, *rate, *quality,
                                      *world, context.clock);
 }
 

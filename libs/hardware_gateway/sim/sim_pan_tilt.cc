@@ -109,8 +109,7 @@ absl::StatusOr<Axis> ReadAxis(const ConfigNode& node, const char* key, RigContex
   return Axis{*joint, *index, j.limits};
 }
 
-absl::StatusOr<std::unique_ptr<PanTilt>> MakeSimPanTilt(const YAML::Node& yaml, RigContext& context) {
-  const ConfigNode node(yaml, "");
+absl::StatusOr<std::unique_ptr<PanTilt>> MakeSimPanTilt(const ConfigNode& node, RigContext& context) {
   if (absl::Status s = node.CheckKeys({"id", "driver", "pan_joint", "tilt_joint", "max_acceleration",
                                        "control_period_s"});
       !s.ok()) {

@@ -90,8 +90,7 @@ absl::Status ReadOptions(const ConfigNode& node, LidarOptions* o) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimTiltingLidar(const YAML::Node& yaml, RigContext& context) {
-  const ConfigNode node(yaml, "");
+absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimTiltingLidar(const ConfigNode& node, RigContext& context) {
   if (absl::Status s = node.CheckKeys({"id", "driver", "frame_id", "scan_speed", "default_tilt_center",
                                        "default_tilt_range", "default_pan", "beams", "fov_deg", "min_range_m",
                                        "max_range_m", "rate_hz", "noise_sigma_m", "dropout", "outliers",
