@@ -11,3 +11,5 @@ if(orocos_kdl_FOUND)
 else()
   message(STATUS "liborocos-kdl-dev not found: ik_benchmark is not built")
 endif()
+designate_executable(gateway_benchmark SOURCES gateway_benchmark.cc
+  DEPS designate_hardware designate_hardware_drivers)

@@ -103,7 +103,12 @@ int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
   gpr_set_log_function(LogGrpcCore);
 
   absl::StatusOr<ServiceBundle> bundle = spec.build(*config);
-  if (!bundle.ok()) return FailLine(spec.program, bundle.status().ToString(), 1);
+  if (!bundle.ok()) {
+    // A file the config names that is missing or malformed is a bad config too.
+    const absl::StatusCode code = bundle.status().code();
+    const bool config_error = code == absl::StatusCode::kInvalidArgument || code == absl::StatusCode::kNotFound;
+    return FailLine(spec.program, bundle.status().ToString(), config_error ? 2 : 1);
+  }
   std::function<void(RunningServer&)> on_started = std::move(bundle->on_started);
   absl::StatusOr<std::unique_ptr<RunningServer>> server =
       RunningServer::Start(config->server, std::move(bundle->services));

@@ -3,7 +3,8 @@
 // The shared main() of every server executable: flags (--listen, --config, --log-level,
 // --max-message-mb, and --gateway/--perception/--kinematics where peers are taken), the YAML
 // config they override, logging, the server, and a clean shutdown on SIGINT or SIGTERM.
-// A bad flag or config ends the process with one line on stderr naming the problem (exit 2);
+// A bad flag or config, or a file it names that is missing or malformed (a URDF, a scene, a
+// recording), ends the process with one line on stderr naming the problem (exit 2);
 // a failure to start, such as a port in use, exits 1.
 
 #include <functional>

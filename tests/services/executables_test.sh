@@ -107,6 +107,41 @@ if start designate-kinematics --config "$work/kinematics.yaml"; then
   echo "ok: config file with flag override and preloaded arm"
 fi
 
+# The gateway: the default sim rig with no config file serves frames; a replay config serves a
+# recorded cloud; a missing or malformed scene or replay file is one line naming it.
+if start designate-hardware-gateway; then
+  "$bin/designate-cli" --server "$addr" snapshot --camera mast_camera -o "$work/frame.jpg" > "$work/snap.txt" 2>&1 \
+    || fail "snapshot: $(cat "$work/snap.txt")"
+  grep -q "1280x720 frame of camera mast_camera" "$work/snap.txt" || fail "snapshot: $(cat "$work/snap.txt")"
+  [[ $(head -c 2 "$work/frame.jpg" | od -An -tx1 | tr -d ' ') == ffd8 ]] || fail "snapshot is not a JPEG"
+  "$bin/designate-cli" --server "$addr" snapshot --camera nose -o "$work/x.jpg" 2> "$work/err.txt" && fail "unknown camera"
+  grep -q "NOT_FOUND: unknown camera 'nose'" "$work/err.txt" || fail "unknown camera: $(cat "$work/err.txt")"
+  expect_clean_exit designate-hardware-gateway TERM
+  echo "ok: gateway on the built-in sim rig, snapshot"
+fi
+cat > "$work/replay.yaml" <<YAML
+hardware_gateway:
+  robot: {urdf_file: $shared/robots/kinova_jaco_j2n6s300.urdf, arm_base_link: j2n6s300_link_base,
+          arm_tip_link: j2n6s300_end_effector}
+  arm: {id: arm, driver: sim}
+  range_sensor: {id: kinect, driver: replay, frame_id: kinect, pcd_file: $shared/clouds/milk.pcd,
+                 pose_frame: j2n6s300_link_base, xyz: [0.5, 0, 0.5]}
+YAML
+if start designate-hardware-gateway --config "$work/replay.yaml"; then
+  "$bin/designate-cli" --server "$addr" robot-state > "$work/state.txt" 2>&1 || fail "replay state: $(cat "$work/state.txt")"
+  grep -q "j2n6s300_joint_1" "$work/state.txt" || fail "replay state: $(cat "$work/state.txt")"
+  expect_clean_exit designate-hardware-gateway TERM
+  echo "ok: gateway on a replay config"
+fi
+printf 'hardware_gateway:\n  scene: %s/no_scene.yaml\n' "$work" > "$work/noscene.yaml"
+expect_one_line_error "no_scene.yaml" "$bin/designate-hardware-gateway" --config "$work/noscene.yaml"
+printf 'objects: [{name: a, shape: cone, radius: 1}]\n' > "$work/cone.yaml"
+printf 'hardware_gateway:\n  scene: cone.yaml\n' > "$work/badscene.yaml"
+expect_one_line_error "cone.yaml: objects\[0\] 'a': unknown shape 'cone'" "$bin/designate-hardware-gateway" --config "$work/badscene.yaml"
+printf 'not a cloud\n' > "$work/junk.pcd"
+sed "s|$shared/clouds/milk.pcd|junk.pcd|" "$work/replay.yaml" > "$work/junkreplay.yaml"
+expect_one_line_error "junk.pcd' is not a valid PCD file" "$bin/designate-hardware-gateway" --config "$work/junkreplay.yaml"
+
 # The orchestrator takes its peers' addresses as flags.
 if start designate-orchestrator --gateway 127.0.0.1:1 --perception 127.0.0.1:2 --kinematics 127.0.0.1:3; then
   expect_clean_exit designate-orchestrator TERM
