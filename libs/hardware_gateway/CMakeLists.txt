@@ -10,7 +10,7 @@ designate_embed_assets(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/assets_data.cc"
 # The device interfaces, rig building and the pure simulation models.
 designate_library(designate_hardware
   SOURCES "${CMAKE_CURRENT_BINARY_DIR}/assets_data.cc" config_node.cc device_clock.cc joint_state_store.cc
-          rig.cc camera_info_yaml.cc calibration.cc look_at.cc image_codec.cc
+          rig.cc camera_info_yaml.cc calibration.cc image_codec.cc
           sim/shapes.cc sim/scene.cc sim/sim_world.cc sim/lidar_model.cc sim/renderer.cc replay/pcd_header.cc
   PUBLIC_DEPS designate_robot_model designate_perception Eigen3::Eigen yaml-cpp absl::status absl::statusor
               absl::strings

@@ -1,7 +1,7 @@
 // The gateway's motion RPCs: Aim, Scan and ExecuteTrajectory.
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "libs/hardware_gateway/look_at.h"
+#include "libs/robot_model/look_at.h"
 #include "services/chassis/convert.h"
 #include "services/chassis/status.h"
 #include "services/hardware_gateway/gateway_service.h"
@@ -26,11 +26,11 @@ int AimedLink(const hardware::Rig& rig) {
   return model.joint(*model.FindJoint(rig.pan_tilt()->tilt_joint())).child_link;
 }
 
-absl::StatusOr<hardware::LookAtAngles> LookAt(const hardware::Rig& rig, const Eigen::Vector3d& p_W) {
+absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig, const Eigen::Vector3d& p_W) {
   const hardware::JointStateStore& joints = const_cast<hardware::Rig&>(rig).joints();
   const int pan = *joints.Index(rig.pan_tilt()->pan_joint());
   const int tilt = *joints.Index(rig.pan_tilt()->tilt_joint());
-  return hardware::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig), p_W);
+  return robot_model::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig), p_W);
 }
 
 absl::Status CheckAngle(const char* name, double value) {
@@ -66,7 +66,7 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
   } else if (request->has_look_at()) {
     absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request->look_at(), "look_at");
     if (!p_W.ok()) return chassis::ToGrpcStatus(p_W.status());
-    absl::StatusOr<hardware::LookAtAngles> angles = LookAt(*rig_, *p_W);
+    absl::StatusOr<robot_model::LookAtAngles> angles = LookAt(*rig_, *p_W);
     if (!angles.ok()) return chassis::ToGrpcStatus(angles.status());
     pan = angles->pan;
     tilt = angles->tilt;
@@ -95,7 +95,7 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(const v1:
     }
     absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request.look_at(), "look_at");
     if (!p_W.ok()) return p_W.status();
-    absl::StatusOr<hardware::LookAtAngles> angles = LookAt(*rig_, *p_W);
+    absl::StatusOr<robot_model::LookAtAngles> angles = LookAt(*rig_, *p_W);
     if (!angles.ok()) return angles.status();
     const Eigen::Vector3d p_WS =
         rig_->model().CalcLinkPose(AimedLink(*rig_), rig_->joints().Get().positions).translation();

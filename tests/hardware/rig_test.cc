@@ -3,11 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "libs/hardware_gateway/look_at.h"
+#include "libs/robot_model/look_at.h"
 #include "libs/hardware_gateway/sim/motion_profile.h"
 #include "tests/hardware/rig_fixture.h"
 
-namespace designate::hardware {
+namespace designate::robot_model {
 namespace {
 
 using ::testing::HasSubstr;
@@ -185,7 +185,7 @@ TEST(RigTest, LookAtPutsTheBoresightThroughThePoint) {
   std::uniform_real_distribution<double> x(0.8, 4.0), y(-2.0, 2.0), z(-0.2, 1.2);
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::Vector3d p_W(x(rng), y(rng), z(rng));
-    absl::StatusOr<LookAtAngles> angles = SolveLookAt(model, rig->joints().Get().positions, pan, tilt, lidar, p_W);
+    absl::StatusOr<robot_model::LookAtAngles> angles = robot_model::SolveLookAt(model, rig->joints().Get().positions, pan, tilt, lidar, p_W);
     ASSERT_TRUE(angles.ok()) << angles.status() << " for " << p_W.transpose();
     Eigen::VectorXd q = rig->joints().Get().positions;
     q[pan] = angles->pan;
@@ -198,4 +198,4 @@ TEST(RigTest, LookAtPutsTheBoresightThroughThePoint) {
 }
 
 }  // namespace
-}  // namespace designate::hardware
+}  // namespace designate::robot_model

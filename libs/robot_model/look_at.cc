@@ -1,4 +1,4 @@
-#include "libs/hardware_gateway/look_at.h"
+#include "libs/robot_model/look_at.h"
 
 #include <cmath>
 
@@ -7,11 +7,11 @@
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/angles.h"
 
-namespace designate::hardware {
+namespace designate::robot_model {
 namespace {
 
 // Azimuth and elevation of the target seen from the aimed frame A (zero when on +x_A).
-Eigen::Vector2d Bearing(const robot_model::RobotModel& model, const Eigen::VectorXd& q, int link,
+Eigen::Vector2d Bearing(const RobotModel& model, const Eigen::VectorXd& q, int link,
                         const Eigen::Vector3d& p_W) {
   const Eigen::Vector3d p_A = model.CalcLinkPose(link, q).inverse() * p_W;
   return {std::atan2(p_A.y(), p_A.x()), std::atan2(p_A.z(), std::hypot(p_A.x(), p_A.y()))};
@@ -19,7 +19,7 @@ Eigen::Vector2d Bearing(const robot_model::RobotModel& model, const Eigen::Vecto
 
 }  // namespace
 
-absl::StatusOr<LookAtAngles> SolveLookAt(const robot_model::RobotModel& model, Eigen::VectorXd q,
+absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorXd q,
                                          int pan_index, int tilt_index, int aimed_link,
                                          const Eigen::Vector3d& p_WTarget_W) {
   if (!p_WTarget_W.allFinite()) return absl::InvalidArgumentError("the look-at point is not finite");
@@ -51,4 +51,4 @@ absl::StatusOr<LookAtAngles> SolveLookAt(const robot_model::RobotModel& model, E
   return LookAtAngles{geometry::WrapToPi(q[pan_index]), geometry::WrapToPi(q[tilt_index]), residual};
 }
 
-}  // namespace designate::hardware
+}  // namespace designate::robot_model

@@ -1,0 +1,104 @@
+#pragma once
+
+// The map of SPEC step 7: every inserted point, in one fixed frame M (the arm base frame by
+// default), indexed by a PCL octree whose voxel grid is anchored at multiples of the resolution
+// (a fixed bounding box defined before any point arrives, so the grid never shifts). Points
+// outside the box are dropped and counted. Scans are kept until Clear() or until they are older
+// than max_scan_age_s behind the newest scan (then the octree is rebuilt without them).
+//
+// Ray casting (SPEC step 8, ray_cast.h) reads the map through Cast(). PCL stays inside the .cc.
+//
+// Thread safety: none; the service serialises access.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace designate::perception {
+
+struct VoxelMapOptions {
+  double resolution_m = 0.0762;     // 3 in, the paper's.
+  double half_extent_m = 50.0;      // the box is [-h, h]^3 about M's origin (grid-aligned).
+  uint64_t max_points = 20'000'000; // inserting beyond this: RESOURCE_EXHAUSTED.
+  double max_scan_age_s = 0.0;      // 0: keep every scan.
+};
+
+struct MapStats {
+  double resolution_m = 0.0;
+  uint64_t points = 0;
+  uint64_t occupied_voxels = 0;
+  uint32_t scans = 0;
+  int64_t newest_scan_stamp_ns = 0;
+  Eigen::Vector3d min_bound = Eigen::Vector3d::Zero();  // of the points, M.
+  Eigen::Vector3d max_bound = Eigen::Vector3d::Zero();
+};
+
+enum class CastMode { kPaper, kRefined };
+
+struct CastOptions {
+  CastMode mode = CastMode::kRefined;
+  int min_points = 5;          // voxels with fewer are noise.
+  double resolution_m = 0.0;   // 0: the map's; otherwise the points are re-indexed at this one.
+};
+
+struct CastResult {
+  Eigen::Vector3d p_MPoi_M = Eigen::Vector3d::Zero();
+  double distance_m = 0.0;       // along the ray from its origin.
+  double confidence = 0.0;       // 0..1, refined mode (ray_cast.h); 1 in paper mode.
+  int voxels_crossed = 0;        // occupied voxels the ray passes through before the chosen one, and it.
+  int voxels_rejected = 0;       // of those, under min_points.
+  int points_in_voxel = 0;
+  Eigen::Vector3d voxel_center_M = Eigen::Vector3d::Zero();
+  int64_t point_index = -1;      // paper mode: the chosen map point.
+  bool refined = false;          // refined mode found a surface (else it fell back to the paper point).
+};
+
+class VoxelMap {
+ public:
+  /// INVALID_ARGUMENT for a resolution or extent that is not positive and finite, or a box of
+  /// more than 2^20 voxels a side.
+  static absl::StatusOr<std::unique_ptr<VoxelMap>> Create(const VoxelMapOptions& options);
+  ~VoxelMap();
+
+  /// Adds the points of one scan (already in M). Non-finite points: INVALID_ARGUMENT and nothing
+  /// is added; beyond max_points: RESOURCE_EXHAUSTED and nothing is added. Points outside the
+  /// box are dropped; the count is returned.
+  absl::StatusOr<uint64_t> Insert(const std::vector<Eigen::Vector3f>& p_M, int64_t stamp_ns);
+
+  void Clear();
+  MapStats Stats() const;
+  const VoxelMapOptions& options() const { return options_; }
+
+  /// The map point indices in each occupied leaf voxel the ray crosses, front to back (by the
+  /// distance along the ray at which it enters the voxel), with that distance and the voxel's
+  /// centre. Origin outside the box is fine (PCL's trap: handled by clipping to the box).
+  struct CrossedVoxel {
+    double t_enter = 0.0;
+    Eigen::Vector3d center_M = Eigen::Vector3d::Zero();
+    std::vector<int> indices;
+  };
+  std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M, const Eigen::Vector3d& direction_M,
+                                          double resolution_m = 0.0) const;
+
+  /// Indices of points within `radius` of `center` (for surface fits), at the map's resolution.
+  std::vector<int> PointsNear(const Eigen::Vector3d& center_M, double radius) const;
+
+  const Eigen::Vector3f& point(int index) const;
+  /// The box's lower corner: the grid's anchor (a multiple of the resolution).
+  Eigen::Vector3d grid_origin() const;
+
+ private:
+  explicit VoxelMap(const VoxelMapOptions& options);
+  void Rebuild();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  VoxelMapOptions options_;
+};
+
+}  // namespace designate::perception

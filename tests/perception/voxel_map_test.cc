@@ -1,0 +1,224 @@
+#include "libs/perception/voxel_map.h"
+
+#include <map>
+#include <random>
+#include <tuple>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "libs/perception/ray_cast.h"
+
+namespace designate::perception {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::unique_ptr<VoxelMap> MakeMap(double resolution = 0.1, double half_extent = 2.0) {
+  absl::StatusOr<std::unique_ptr<VoxelMap>> map =
+      VoxelMap::Create({.resolution_m = resolution, .half_extent_m = half_extent});
+  EXPECT_TRUE(map.ok()) << map.status();
+  return *std::move(map);
+}
+
+// Brute force over every point: group by voxel key, test each occupied voxel's box against the
+// ray, take the first (by entry distance) with min_points, and in it the point nearest the origin.
+struct BruteForce {
+  bool found = false;
+  Eigen::Vector3d center;
+  int point = -1;
+};
+
+BruteForce BruteForceCast(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& grid_origin,
+                          double res, const Eigen::Vector3d& o, const Eigen::Vector3d& d, int min_points) {
+  std::map<std::tuple<long, long, long>, std::vector<int>> voxels;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    const Eigen::Vector3d k = ((points[i].cast<double>() - grid_origin) / res).array().floor();
+    voxels[{static_cast<long>(k.x()), static_cast<long>(k.y()), static_cast<long>(k.z())}].push_back(i);
+  }
+  double best_t = std::numeric_limits<double>::infinity();
+  BruteForce result;
+  for (const auto& [key, indices] : voxels) {
+    if (static_cast<int>(indices.size()) < min_points) continue;
+    const Eigen::Vector3d lo = grid_origin + res * Eigen::Vector3d(std::get<0>(key), std::get<1>(key), std::get<2>(key));
+    const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(res);
+    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+    bool hit = true;
+    for (int a = 0; a < 3 && hit; ++a) {
+      double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      hit = t0 <= t1;
+    }
+    if (!hit || t0 >= best_t) continue;
+    best_t = t0;
+    result.found = true;
+    result.center = (lo + hi) / 2;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (int i : indices) {
+      const double d2 = (points[i].cast<double>() - o).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        result.point = i;
+      }
+    }
+  }
+  return result;
+}
+
+// Random clouds: a few dense patches and scattered points, kept off voxel boundaries so voxel
+// membership is unambiguous in float arithmetic.
+std::vector<Eigen::Vector3f> RandomCloud(std::mt19937& rng, double res) {
+  std::uniform_real_distribution<double> u(-1.5, 1.5), small(-0.15, 0.15);
+  std::vector<Eigen::Vector3f> points;
+  const auto keep = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d f = (p / res).array() - (p / res).array().floor();
+    if ((f.array() < 1e-3).any() || (f.array() > 1 - 1e-3).any()) return;
+    points.push_back(p.cast<float>());
+  };
+  for (int patch = 0; patch < 8; ++patch) {
+    const Eigen::Vector3d c(u(rng), u(rng), u(rng));
+    for (int i = 0; i < 400; ++i) keep(c + Eigen::Vector3d(small(rng), small(rng), small(rng)));
+  }
+  for (int i = 0; i < 2000; ++i) keep(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  return points;
+}
+
+TEST(VoxelMapTest, CastAgreesWithBruteForceOnRandomRaysAndClouds) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int rays = 0, hits = 0;
+  for (int cloud = 0; cloud < 10; ++cloud) {
+    const double res = cloud % 2 == 0 ? 0.1 : 0.0762;
+    std::unique_ptr<VoxelMap> map = MakeMap(res, 2.0);
+    const std::vector<Eigen::Vector3f> points = RandomCloud(rng, res);
+    ASSERT_TRUE(map->Insert(points, 1).ok());
+    ASSERT_EQ(map->Stats().points, points.size());
+    for (int r = 0; r < 110; ++r, ++rays) {
+      // Origins inside and outside the map's box (PCL's trap), towards the cloud.
+      const double reach = r % 3 == 0 ? 3.5 : 1.0;
+      const Eigen::Vector3d o = reach * Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      const Eigen::Vector3d d = (Eigen::Vector3d(u(rng), u(rng), u(rng)) - o).normalized();
+      const int min_points = 1 + r % 6;
+      const BruteForce expected = BruteForceCast(points, map->grid_origin(), res, o, d, min_points);
+      absl::StatusOr<CastResult> cast = CastRay(*map, o, d, {.mode = CastMode::kPaper, .min_points = min_points});
+      ASSERT_EQ(cast.ok(), expected.found) << "ray " << rays << ": " << cast.status();
+      if (!expected.found) {
+        EXPECT_EQ(cast.status().code(), absl::StatusCode::kNotFound);
+        continue;
+      }
+      ++hits;
+      EXPECT_LT((cast->voxel_center_M - expected.center).norm(), 1e-6) << "ray " << rays;
+      EXPECT_EQ(cast->point_index, expected.point) << "ray " << rays;
+    }
+  }
+  EXPECT_GE(rays, 1000);
+  EXPECT_GT(hits, 200);
+}
+
+TEST(VoxelMapTest, TheGridIsAnchoredAtMultiplesOfTheResolution) {
+  std::unique_ptr<VoxelMap> map = MakeMap(0.1, 2.0);
+  ASSERT_TRUE(map->Insert({Eigen::Vector3f(0.05f, 0.05f, 0.05f)}, 1).ok());
+  ASSERT_TRUE(map->Insert({Eigen::Vector3f(1.93f, -1.47f, 0.62f)}, 2).ok());  // does not shift the grid.
+  const auto voxels = map->CrossedVoxels(Eigen::Vector3d(-1, 0.05, 0.05), Eigen::Vector3d::UnitX());
+  ASSERT_EQ(voxels.size(), 1u);
+  EXPECT_TRUE(voxels[0].center_M.isApprox(Eigen::Vector3d(0.05, 0.05, 0.05), 1e-6));
+  EXPECT_NEAR(voxels[0].t_enter, 1.0, 1e-9);
+}
+
+std::vector<Eigen::Vector3f> NoisyWall(double x, int n, double sigma, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::normal_distribution<double> noise(0, sigma);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < n; ++i) points.emplace_back(x + noise(rng), u(rng), u(rng));
+  return points;
+}
+
+TEST(VoxelMapTest, IsolatedOutliersInFrontAreSkippedAndTheSurfaceIsFound) {
+  std::mt19937 rng(1);
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 5.0);
+  std::vector<Eigen::Vector3f> points = NoisyWall(2.0, 20000, 0.01, rng);
+  for (float x : {0.5f, 1.0f, 1.5f}) points.emplace_back(x, 0.02f, 0.02f);  // dust on the ray.
+  ASSERT_TRUE(map->Insert(points, 1).ok());
+  for (const CastMode mode : {CastMode::kPaper, CastMode::kRefined}) {
+    absl::StatusOr<CastResult> cast = CastRay(*map, Eigen::Vector3d(0, 0.02, 0.02), Eigen::Vector3d::UnitX(), {.mode = mode});
+    ASSERT_TRUE(cast.ok()) << cast.status();
+    EXPECT_GE(cast->voxels_rejected, 3);  // the dust, and maybe a sparse voxel of the wall's noise.
+    EXPECT_NEAR(cast->p_MPoi_M.x(), 2.0, mode == CastMode::kRefined ? 0.005 : 0.04);
+    if (mode == CastMode::kRefined) {
+      EXPECT_TRUE(cast->refined);
+      EXPECT_LT((cast->p_MPoi_M.tail<2>() - Eigen::Vector2d(0.02, 0.02)).norm(), 1e-9);  // on the ray.
+      EXPECT_GT(cast->confidence, 0.5);
+    }
+  }
+  // With min_points 1 the first dust grain wins.
+  absl::StatusOr<CastResult> noisy =
+      CastRay(*map, Eigen::Vector3d(0, 0.02, 0.02), Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper, .min_points = 1});
+  ASSERT_TRUE(noisy.ok());
+  EXPECT_NEAR(noisy->p_MPoi_M.x(), 0.5, 1e-6);
+}
+
+TEST(VoxelMapTest, ErrorsNameTheProblemAndRejectedInsertionsChangeNothing) {
+  std::unique_ptr<VoxelMap> map = MakeMap();
+  absl::StatusOr<CastResult> empty = CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), {});
+  EXPECT_EQ(empty.status().code(), absl::StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(map->Insert({Eigen::Vector3f(1.05f, 0.05f, 0.05f)}, 1).ok());
+  EXPECT_EQ(CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(CastRay(*map, Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d::UnitX(), {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  const absl::Status miss = CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), {}).status();
+  EXPECT_EQ(miss.code(), absl::StatusCode::kNotFound);
+  const absl::Status sparse = CastRay(*map, Eigen::Vector3d(0, 0.05, 0.05), Eigen::Vector3d::UnitX(), {}).status();
+  EXPECT_EQ(sparse.code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(sparse.message()), HasSubstr("crossed 1 occupied voxels, 1 of them under min_points 5"));
+
+  const MapStats before = map->Stats();
+  EXPECT_EQ(map->Insert({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(NAN, 0, 0)}, 2).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  absl::StatusOr<std::unique_ptr<VoxelMap>> small = VoxelMap::Create({.resolution_m = 0.1, .max_points = 3});
+  ASSERT_TRUE(small.ok());
+  ASSERT_TRUE((*small)->Insert({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.5f, 0, 0)}, 1).ok());
+  EXPECT_EQ((*small)->Insert({Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(2, 0, 0)}, 2).status().code(),
+            absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ((*small)->Stats().points, 2u);
+  EXPECT_EQ(map->Stats().points, before.points);
+  EXPECT_EQ(map->Stats().scans, before.scans);
+  // Points outside the box are dropped and counted.
+  absl::StatusOr<uint64_t> outside = map->Insert({Eigen::Vector3f(100, 0, 0)}, 3);
+  ASSERT_TRUE(outside.ok());
+  EXPECT_EQ(*outside, 1u);
+}
+
+TEST(VoxelMapTest, OldScansAgeOutAndClearEmpties) {
+  absl::StatusOr<std::unique_ptr<VoxelMap>> map = VoxelMap::Create({.resolution_m = 0.1, .max_scan_age_s = 1.0});
+  ASSERT_TRUE(map.ok());
+  ASSERT_TRUE((*map)->Insert({Eigen::Vector3f(1, 0, 0)}, 0).ok());
+  ASSERT_TRUE((*map)->Insert({Eigen::Vector3f(2, 0, 0), Eigen::Vector3f(2, 0.5f, 0)}, 500'000'000).ok());
+  EXPECT_EQ((*map)->Stats().points, 3u);
+  ASSERT_TRUE((*map)->Insert({Eigen::Vector3f(3, 0, 0)}, 2'000'000'000).ok());
+  const MapStats stats = (*map)->Stats();
+  EXPECT_EQ(stats.points, 1u);  // both older scans are more than 1 s behind the newest.
+  EXPECT_EQ(stats.scans, 1u);
+  EXPECT_EQ(stats.newest_scan_stamp_ns, 2'000'000'000);
+  (*map)->Clear();
+  EXPECT_EQ((*map)->Stats().points, 0u);
+}
+
+TEST(VoxelMapTest, AResolutionOverrideReindexesThePoints) {
+  std::mt19937 rng(2);
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 5.0);
+  ASSERT_TRUE(map->Insert(NoisyWall(2.0, 5000, 0.005, rng), 1).ok());
+  // The ray runs off the voxel boundaries (the grids of both resolutions have one at y = 0).
+  const Eigen::Vector3d o(0, 0.004, 0.004);
+  absl::StatusOr<CastResult> fine = CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper, .resolution_m = 0.03});
+  ASSERT_TRUE(fine.ok()) << fine.status();
+  EXPECT_NEAR(fine->voxel_center_M.y(), 0.015, 1e-6);
+  absl::StatusOr<CastResult> coarse = CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper});
+  ASSERT_TRUE(coarse.ok());
+  EXPECT_NEAR(coarse->voxel_center_M.y(), 0.0381, 1e-6);
+}
+
+}  // namespace
+}  // namespace designate::perception
