@@ -1,10 +1,18 @@
 // designate-allinone: the four services in one process on one port, the embedded default. The
 // orchestrator reaches the others through the server's in-process channel.
+#include <filesystem>
+
 #include "services/chassis/service_main.h"
 #include "services/hardware_gateway/gateway_service.h"
 #include "services/kinematics/build.h"
 #include "services/orchestrator/orchestrator_service.h"
 #include "services/perception/perception_service.h"
+
+namespace {
+std::string BaseDir(const designate::chassis::ChassisConfig& config) {
+  return config.source_path.empty() ? "" : std::filesystem::path(config.source_path).parent_path().string();
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace designate;
@@ -14,7 +22,7 @@ int main(int argc, char** argv) {
       {.program = "designate-allinone",
        .description = "All four designate services in one process on one port",
        .default_listen = "127.0.0.1:50050",
-       .config_sections = {"kinematics", "hardware_gateway"},
+       .config_sections = {"kinematics", "hardware_gateway", "perception"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          absl::StatusOr<chassis::NamedService> kinematics =
              kinematics_service::BuildKinematicsService(config.document);
@@ -23,7 +31,10 @@ int main(int argc, char** argv) {
          if (!gateway.ok()) return gateway.status();
          chassis::ServiceBundle bundle;
          bundle.services.push_back(*std::move(gateway));
-         bundle.services.push_back(perception_service::BuildPerceptionService());
+         absl::StatusOr<chassis::NamedService> perception =
+             perception_service::BuildPerceptionService(config.document, BaseDir(config), &peers);
+         if (!perception.ok()) return perception.status();
+         bundle.services.push_back(*std::move(perception));
          bundle.services.push_back(*std::move(kinematics));
          bundle.services.push_back(orchestrator_service::BuildOrchestratorService(&peers));
          bundle.on_started = [](chassis::RunningServer& server) {

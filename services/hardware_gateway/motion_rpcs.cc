@@ -153,6 +153,7 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context, const v1
     pose->set_child_frame_id(sensor->frame_id());
     chassis::ToProto(line.X_WS, pose->mutable_transform());
     ToJointState(line.joints, chunk.mutable_joint_state());
+    *cloud->mutable_joint_state() = chunk.joint_state();  // travels on with the cloud to perception.
     return writer->Write(chunk);
   });
   if (!device_time.ok()) return chassis::ToGrpcStatus(device_time.status());

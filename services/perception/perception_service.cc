@@ -1,8 +1,13 @@
 #include "services/perception/perception_service.h"
 
 #include "libs/perception/poi_estimate.h"
+#include "libs/perception/scan_window.h"
+#include "libs/robot_model/kinematic_chain.h"
 #include "services/chassis/convert.h"
 #include "services/chassis/status.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 
 namespace designate::perception_service {
 namespace {
@@ -37,7 +42,123 @@ v1::EstimatePoiResponse::Source ToProto(perception::PoiEstimate::Source source) 
   return v1::EstimatePoiResponse::SOURCE_UNSPECIFIED;
 }
 
+perception::CameraCalibration FromProto(const v1::CameraInfo& info) {
+  perception::CameraCalibration c;
+  c.width = static_cast<int>(info.width());
+  c.height = static_cast<int>(info.height());
+  c.distortion_model = info.distortion_model().empty() ? "plumb_bob" : info.distortion_model();
+  c.D.assign(info.d().begin(), info.d().end());
+  for (int i = 0; i < 9 && i < info.k_size(); ++i) c.K[i] = info.k(i);
+  if (info.r_size() == 9) std::copy(info.r().begin(), info.r().end(), c.R.begin());
+  if (info.p_size() == 12) std::copy(info.p().begin(), info.p().end(), c.P.begin());
+  return c;
+}
+
+absl::Status CheckCameraInfo(const v1::CameraInfo& info) {
+  if (info.k_size() != 9) return absl::InvalidArgumentError(absl::StrCat("camera_info.k needs 9 values, got ", info.k_size()));
+  if (info.r_size() != 0 && info.r_size() != 9) {
+    return absl::InvalidArgumentError(absl::StrCat("camera_info.r needs 9 values or none, got ", info.r_size()));
+  }
+  if (info.p_size() != 0 && info.p_size() != 12) {
+    return absl::InvalidArgumentError(absl::StrCat("camera_info.p needs 12 values or none, got ", info.p_size()));
+  }
+  return absl::OkStatus();
+}
+
+void ToRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const std::string& frame, v1::Ray* ray) {
+  ray->mutable_header()->set_frame_id(frame);
+  chassis::ToProto(origin, ray->mutable_origin());
+  chassis::ToProto(direction, ray->mutable_direction());
+}
+
 }  // namespace
+
+PerceptionService::PerceptionService(std::unique_ptr<robot_model::RobotModel> model, PerceptionSettings settings,
+                                     std::unique_ptr<perception::VoxelMap> map, const chassis::PeerChannels* gateway)
+    : model_(std::move(model)), settings_(std::move(settings)), gateway_(gateway), map_(std::move(map)) {
+  map_link_ = *model_->FindLink(settings_.map_frame);
+  if (settings_.self_filter) {
+    self_filter_ = std::make_unique<perception::SelfFilter>(
+        *perception::SelfFilter::Create(model_.get(), map_link_, settings_.filter));
+  }
+}
+
+PerceptionService::~PerceptionService() = default;
+
+absl::StatusOr<perception::CameraModel> PerceptionService::CameraFor(const v1::CameraInfo* info,
+                                                                     const std::string& camera_id) const {
+  v1::CameraInfo fetched;
+  if (info == nullptr) {
+    if (camera_id.empty()) return absl::InvalidArgumentError("give camera_info or camera_id");
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+        gateway_ == nullptr ? absl::FailedPreconditionError(absl::StrCat(
+                                  "camera_id '", camera_id,
+                                  "' needs the gateway, and this perception service has none configured; pass camera_info"))
+                            : gateway_->Get(chassis::Peer::kGateway);
+    if (!channel.ok()) return channel.status();
+    auto stub = v1::HardwareGateway::NewStub(*channel);
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + settings_.gateway_deadline);
+    v1::GetCameraInfoRequest request;
+    request.set_camera_id(camera_id);
+    if (grpc::Status s = stub->GetCameraInfo(&context, request, &fetched); !s.ok()) {
+      return chassis::FromGrpcStatus(s, "gateway");
+    }
+    info = &fetched;
+  }
+  if (absl::Status s = CheckCameraInfo(*info); !s.ok()) return s;
+  return perception::CameraModel::Create(FromProto(*info));
+}
+
+absl::StatusOr<Eigen::VectorXd> PerceptionService::PositionsFrom(const v1::JointState& state) const {
+  Eigen::VectorXd q = model_->DefaultPositions();
+  if (state.name_size() != state.position_size()) {
+    return absl::InvalidArgumentError(absl::StrCat("joint_state has ", state.name_size(), " names and ",
+                                                   state.position_size(), " positions"));
+  }
+  std::vector<std::string> names;
+  std::vector<double> values;
+  for (int i = 0; i < state.name_size(); ++i) {
+    absl::StatusOr<int> joint = model_->FindJoint(state.name(i));
+    if (!joint.ok()) return absl::NotFoundError(absl::StrCat("joint_state names '", state.name(i), "', not a joint of the robot"));
+    if (model_->joint(*joint).position_index < 0) continue;  // fixed or mimic: follows the others.
+    names.push_back(state.name(i));
+    values.push_back(state.position(i));
+  }
+  if (absl::Status s = model_->SetNamedPositions(names, values, &q); !s.ok()) return s;
+  return q;
+}
+
+absl::StatusOr<Eigen::Isometry3d> PerceptionService::PoseInMap(const v1::TransformStamped& X, const Eigen::VectorXd& q,
+                                                               const char* field) const {
+  absl::StatusOr<Eigen::Isometry3d> X_PC = chassis::FromProto(X.transform(), absl::StrCat(field, ".transform"));
+  if (!X_PC.ok()) return X_PC.status();
+  const std::string& parent = X.header().frame_id().empty() ? settings_.map_frame : X.header().frame_id();
+  absl::StatusOr<int> link = model_->FindLink(parent);
+  if (!link.ok()) {
+    return absl::NotFoundError(absl::StrCat(field, ".header.frame_id '", parent, "' is not a link of the robot"));
+  }
+  return Eigen::Isometry3d(model_->CalcRelativePose(map_link_, *link, q) * *X_PC);
+}
+
+grpc::Status PerceptionService::PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest* request,
+                                           v1::PixelToRayResponse* response) {
+  absl::StatusOr<perception::CameraModel> camera = CameraFor(
+      request->has_camera_info() ? &request->camera_info() : nullptr, request->camera_id());
+  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  absl::StatusOr<Eigen::Vector3d> ray_C =
+      camera->PixelToRay(Eigen::Vector2d(request->pixel().u(), request->pixel().v()));
+  if (!ray_C.ok()) return chassis::ToGrpcStatus(ray_C.status());
+  const std::string optical = request->has_camera_info() ? request->camera_info().header().frame_id() : "";
+  ToRay(Eigen::Vector3d::Zero(), *ray_C, optical, response->mutable_ray_camera());
+  if (request->has_x_target_camera()) {
+    absl::StatusOr<Eigen::Isometry3d> X_TC = chassis::FromProto(request->x_target_camera().transform(), "X_target_camera");
+    if (!X_TC.ok()) return chassis::ToGrpcStatus(X_TC.status());
+    ToRay(X_TC->translation(), X_TC->linear() * *ray_C, request->x_target_camera().header().frame_id(),
+          response->mutable_ray());
+  }
+  return grpc::Status::OK;
+}
 
 grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*, const v1::EstimatePoiRequest* request,
                                             v1::EstimatePoiResponse* response) {
@@ -54,8 +175,52 @@ grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*, const v1::Esti
   return grpc::Status::OK;
 }
 
-chassis::NamedService BuildPerceptionService() {
-  return {v1::Perception::service_full_name(), std::make_unique<PerceptionService>()};
+grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanScanRequest* request,
+                                         v1::PlanScanResponse* response) {
+  absl::StatusOr<Eigen::VectorXd> q = PositionsFrom(request->joint_state());
+  if (!q.ok()) return chassis::ToGrpcStatus(q.status());
+  const auto index_of = [&](const std::string& joint) -> absl::StatusOr<int> {
+    absl::StatusOr<int> j = model_->FindJoint(joint);
+    if (!j.ok() || model_->joint(*j).position_index < 0) {
+      return absl::FailedPreconditionError(absl::StrCat("the robot has no movable joint '", joint,
+                                                        "' to scan with (perception.pan_joint / tilt_joint)"));
+    }
+    return model_->joint(*j).position_index;
+  };
+  absl::StatusOr<int> pan = index_of(settings_.pan_joint), tilt = index_of(settings_.tilt_joint);
+  if (!pan.ok()) return chassis::ToGrpcStatus(pan.status());
+  if (!tilt.ok()) return chassis::ToGrpcStatus(tilt.status());
+  absl::StatusOr<int> sensor = model_->FindLink(settings_.sensor_frame);
+  if (!sensor.ok()) return chassis::ToGrpcStatus(sensor.status());
+  if (!request->ray().header().frame_id().empty() && request->ray().header().frame_id() != settings_.map_frame) {
+    return grpc::Status(grpc::StatusCode::NOT_FOUND, absl::StrCat("ray.header.frame_id '", request->ray().header().frame_id(),
+                                                                  "': PlanScan takes rays in the map frame '",
+                                                                  settings_.map_frame, "'"));
+  }
+  absl::StatusOr<Eigen::Vector3d> origin = chassis::FromProto(request->ray().origin(), "ray.origin");
+  absl::StatusOr<Eigen::Vector3d> direction = chassis::FromProto(request->ray().direction(), "ray.direction");
+  absl::StatusOr<Eigen::Vector3d> poi = chassis::FromProto(request->estimate().poi(), "estimate.poi");
+  for (const auto* v : {&origin, &direction, &poi}) {
+    if (!v->ok()) return chassis::ToGrpcStatus(v->status());
+  }
+  if (direction->norm() < 1e-12) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "ray.direction is zero");
+  const double margin = request->margin_m() == 0 ? settings_.scan_margin_m : request->margin_m();
+  perception::ScanWindowRequest window_request{.q = *q, .pan_index = *pan, .tilt_index = *tilt,
+                                               .sensor_link = *sensor, .map_link = map_link_,
+                                               .p_MEstimate_M = *poi, .p_MNear_M = *poi, .p_MFar_M = *poi,
+                                               .margin_m = margin};
+  if (request->estimate().segment_valid()) {
+    const Eigen::Vector3d u = direction->normalized();
+    window_request.p_MNear_M = *origin + request->estimate().segment_near_m() * u;
+    window_request.p_MFar_M = *origin + request->estimate().segment_far_m() * u;
+  }
+  absl::StatusOr<perception::ScanWindow> window = perception::PlanScanWindow(*model_, window_request);
+  if (!window.ok()) return chassis::ToGrpcStatus(window.status());
+  response->set_pan(window->pan);
+  response->set_tilt_center((window->tilt_min + window->tilt_max) / 2);
+  response->set_tilt_range(window->tilt_max - window->tilt_min);
+  response->set_clamped(window->clamped);
+  return grpc::Status::OK;
 }
 
 }  // namespace designate::perception_service

@@ -1,20 +1,76 @@
 #pragma once
 
-// gRPC adapter for perception (designate.v1.Perception). Implemented so far: EstimatePoi (SPEC
-// step 4, over libs/perception). PixelToRay, PlanScan, the octree map and ray casting answer
-// UNIMPLEMENTED until the rest of the perception issue lands.
+// gRPC adapter for perception (designate.v1.Perception) over libs/perception: pixel to ray, POI
+// estimate, scan window, the octree map with the robot self-filter, and ray casting. The map is
+// kept in the map frame M (a link of the robot's URDF, the arm base by default). Map RPCs are
+// in map_rpcs.cc; configuration in build.cc.
 
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
+#include "libs/perception/camera_model.h"
+#include "libs/perception/self_filter.h"
+#include "libs/perception/voxel_map.h"
+#include "libs/robot_model/robot_model.h"
+#include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
 
 namespace designate::perception_service {
 
-class PerceptionService final : public v1::Perception::Service {
- public:
-  grpc::Status EstimatePoi(grpc::ServerContext* context, const v1::EstimatePoiRequest* request,
-                           v1::EstimatePoiResponse* response) override;
+struct PerceptionSettings {
+  std::string map_frame;          // a URDF link.
+  perception::VoxelMapOptions map;
+  bool self_filter = true;
+  perception::SelfFilterOptions filter;
+  std::string pan_joint = "ptu_pan", tilt_joint = "ptu_tilt", sensor_frame = "lidar_link";
+  double scan_margin_m = 0.15;
+  uint64_t max_cloud_points = 10'000'000;  // one InsertCloud beyond this: RESOURCE_EXHAUSTED.
+  std::chrono::milliseconds gateway_deadline{2000};
 };
 
-chassis::NamedService BuildPerceptionService();
+class PerceptionService final : public v1::Perception::Service {
+ public:
+  /// `gateway` (may be null) answers camera ids; `model` is the robot's.
+  PerceptionService(std::unique_ptr<robot_model::RobotModel> model, PerceptionSettings settings,
+                    std::unique_ptr<perception::VoxelMap> map, const chassis::PeerChannels* gateway);
+  ~PerceptionService() override;
+
+  grpc::Status PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest*, v1::PixelToRayResponse*) override;
+  grpc::Status EstimatePoi(grpc::ServerContext*, const v1::EstimatePoiRequest*, v1::EstimatePoiResponse*) override;
+  grpc::Status PlanScan(grpc::ServerContext*, const v1::PlanScanRequest*, v1::PlanScanResponse*) override;
+  grpc::Status InsertCloud(grpc::ServerContext*, grpc::ServerReader<v1::PointCloudChunk>*,
+                           v1::InsertCloudResponse*) override;
+  grpc::Status CastRay(grpc::ServerContext*, const v1::CastRayRequest*, v1::CastRayResponse*) override;
+  grpc::Status Refine(grpc::ServerContext*, const v1::RefineRequest*, v1::CastRayResponse*) override;
+  grpc::Status ClearMap(grpc::ServerContext*, const v1::ClearMapRequest*, v1::ClearMapResponse*) override;
+  grpc::Status GetMapInfo(grpc::ServerContext*, const v1::GetMapInfoRequest*, v1::MapInfo*) override;
+
+ private:
+  absl::StatusOr<perception::CameraModel> CameraFor(const v1::CameraInfo* info, const std::string& camera_id) const;
+  absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const;
+  absl::StatusOr<Eigen::Isometry3d> PoseInMap(const v1::TransformStamped& X, const Eigen::VectorXd& q,
+                                              const char* field) const;
+  absl::StatusOr<perception::CastResult> Cast(const Eigen::Vector3d& o_M, const Eigen::Vector3d& d_M,
+                                              v1::CastRayRequest::Mode mode, uint32_t min_points, double resolution);
+  void FillMapInfo(v1::MapInfo* info) const;
+  void FillCast(const perception::CastResult& result, v1::CastRayResponse* response) const;
+
+  std::unique_ptr<robot_model::RobotModel> model_;
+  PerceptionSettings settings_;
+  int map_link_ = -1;
+  std::unique_ptr<perception::SelfFilter> self_filter_;
+  const chassis::PeerChannels* gateway_;
+  mutable std::mutex map_mutex_;
+  std::unique_ptr<perception::VoxelMap> map_;
+};
+
+/// The service from the config's `perception` section (none: the built-in rig's URDF, the arm
+/// base as map frame, default map settings). `peers` (may be null) reach the gateway.
+absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& document,
+                                                            const std::string& base_dir,
+                                                            const chassis::PeerChannels* peers);
 
 }  // namespace designate::perception_service

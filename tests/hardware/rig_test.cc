@@ -7,7 +7,7 @@
 #include "libs/hardware_gateway/sim/motion_profile.h"
 #include "tests/hardware/rig_fixture.h"
 
-namespace designate::robot_model {
+namespace designate::hardware {
 namespace {
 
 using ::testing::HasSubstr;
@@ -198,4 +198,4 @@ TEST(RigTest, LookAtPutsTheBoresightThroughThePoint) {
 }
 
 }  // namespace
-}  // namespace designate::robot_model
+}  // namespace designate::hardware

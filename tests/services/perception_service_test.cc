@@ -15,7 +15,7 @@ class PerceptionServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::vector<chassis::NamedService> services;
-    services.push_back(perception_service::BuildPerceptionService());
+    services.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
     server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
     stub_ = v1::Perception::NewStub(server_->InProcessChannel());
   }
@@ -62,13 +62,6 @@ TEST_F(PerceptionServiceTest, EstimatePoiBadNumbersAreInvalidArguments) {
   v1::EstimatePoiRequest no_radius = InsideLookingDown();
   no_radius.mutable_workspace()->set_radius(0);
   EXPECT_EQ(Estimate(no_radius, &response).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-}
-
-TEST_F(PerceptionServiceTest, RpcsOfTheRestOfThePerceptionIssueAnswerUnimplemented) {
-  grpc::ClientContext context;
-  v1::CastRayResponse response;
-  EXPECT_EQ(stub_->CastRay(&context, v1::CastRayRequest(), &response).error_code(),
-            grpc::StatusCode::UNIMPLEMENTED);
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ std::vector<ServerCase> Cases() {
        }, {"designate.v1.HardwareGateway"}},
       {"Perception", [] {
          std::vector<chassis::NamedService> s;
-         s.push_back(perception_service::BuildPerceptionService());
+         s.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
          return s;
        }, {"designate.v1.Perception"}},
       {"Kinematics", [kinematics] {
@@ -60,7 +60,7 @@ std::vector<ServerCase> Cases() {
       {"AllInOne", [kinematics] {
          std::vector<chassis::NamedService> s;
          s.push_back(*gateway_service::BuildHardwareGatewayService(chassis::ChassisConfig{}));
-         s.push_back(perception_service::BuildPerceptionService());
+         s.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
          s.push_back(kinematics());
          s.push_back(orchestrator_service::BuildOrchestratorService(TestPeers()));
          return s;

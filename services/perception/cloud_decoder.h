@@ -1,0 +1,36 @@
+#pragma once
+
+// Reads x, y, z out of PointCloud2-layout bytes (designate.v1.PointCloud), checking the layout
+// first so a malformed cloud is an INVALID_ARGUMENT naming the problem, never a crash: x, y and
+// z must be FLOAT32 or FLOAT64 scalars inside point_step; data must hold whole points.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "designate/v1/common.pb.h"
+
+namespace designate::perception_service {
+
+class XyzDecoder {
+ public:
+  static absl::StatusOr<XyzDecoder> Create(const v1::PointCloud& layout);
+
+  /// Appends the finite points of `data` to `out`, counting the others in `invalid`.
+  absl::Status Append(const std::string& data, std::vector<Eigen::Vector3f>* out, uint64_t* invalid) const;
+
+  uint32_t point_step() const { return point_step_; }
+
+ private:
+  struct Field {
+    uint32_t offset = 0;
+    bool is_double = false;
+  };
+  uint32_t point_step_ = 0;
+  bool big_endian_ = false;
+  Field xyz_[3];
+};
+
+}  // namespace designate::perception_service
