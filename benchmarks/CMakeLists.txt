@@ -13,3 +13,8 @@ else()
 endif()
 designate_executable(gateway_benchmark SOURCES gateway_benchmark.cc
   DEPS designate_hardware designate_hardware_drivers)
+designate_executable(perception_accuracy SOURCES perception_accuracy.cc
+  DEPS designate_perception designate_hardware designate_hardware_drivers)
+find_package(PCL REQUIRED COMPONENTS common octree)
+designate_executable(perception_speed SOURCES perception_speed.cc DEPS designate_perception ${PCL_OCTREE_LIBRARIES})
+target_include_directories(perception_speed PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,6 +1,7 @@
 #include "libs/perception/ray_cast.h"
 
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 
@@ -39,7 +40,7 @@ int ClosestToOrigin(const VoxelMap& map, const std::vector<int>& indices, const 
 bool RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                      const Eigen::Vector3d& voxel_center, double resolution, int min_points, CastResult* result) {
   const double radius = 1.5 * resolution;
-  const double sigma = 0.5 * resolution;  // weight falloff with distance from the ray.
+  const double sigma = 0.2 * resolution;  // weight falloff with distance from the ray.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   double total = 0;
   std::vector<std::pair<Eigen::Vector3d, double>> weighted;
@@ -47,7 +48,7 @@ bool RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen:
     const Eigen::Vector3d p = map.point(i).cast<double>();
     const Eigen::Vector3d v = p - o;
     const double off_ray = (v - v.dot(d) * d).norm();
-    if (off_ray > resolution) continue;
+    if (off_ray > 0.4 * resolution) continue;
     const double w = std::exp(-0.5 * off_ray * off_ray / (sigma * sigma));
     weighted.emplace_back(p, w);
     mean += w * p;
@@ -64,7 +65,9 @@ bool RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen:
   if (incidence < 0.05 || eigen.eigenvalues()[1] < 1e-12) return false;
   const double t = normal.dot(mean - o) / normal.dot(d);
   const Eigen::Vector3d p = o + t * d;
-  if (t <= 0 || (p - voxel_center).norm() > std::sqrt(3.0) * resolution) return false;
+  // The ray must meet the surface at this voxel (within half a voxel of its box), or it only
+  // grazed points of a surface that lies elsewhere.
+  if (t <= 0 || ((p - voxel_center).cwiseAbs().array() > resolution).any()) return false;
   const double rms = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
   result->p_MPoi_M = p;
   result->distance_m = t;
@@ -83,6 +86,7 @@ absl::StatusOr<CastResult> CastRay(const VoxelMap& map, const Eigen::Vector3d& o
   const Eigen::Vector3d d = direction_M.normalized();
   const double resolution = options.resolution_m > 0 ? options.resolution_m : map.options().resolution_m;
   CastResult result;
+  std::optional<CastResult> first_accepted;  // the paper answer, refined mode's fallback.
   for (const VoxelMap::CrossedVoxel& voxel : map.CrossedVoxels(origin_M, d, options.resolution_m)) {
     ++result.voxels_crossed;
     if (static_cast<int>(voxel.indices.size()) < options.min_points) {
@@ -94,12 +98,16 @@ absl::StatusOr<CastResult> CastRay(const VoxelMap& map, const Eigen::Vector3d& o
     result.point_index = ClosestToOrigin(map, voxel.indices, origin_M);
     result.p_MPoi_M = map.point(static_cast<int>(result.point_index)).cast<double>();
     result.distance_m = (result.p_MPoi_M - origin_M).dot(d);
-    result.confidence = 1.0;
-    if (options.mode == CastMode::kRefined &&
-        !RefineOnSurface(map, origin_M, d, voxel.center_M, resolution, options.min_points, &result)) {
-      result.confidence = 0.0;
-    }
-    return result;
+    result.confidence = options.mode == CastMode::kPaper ? 1.0 : 0.0;
+    if (options.mode == CastMode::kPaper) return result;
+    if (!first_accepted) first_accepted = result;
+    if (RefineOnSurface(map, origin_M, d, voxel.center_M, resolution, options.min_points, &result)) return result;
+    // The ray passed this voxel's surface by: look further along it.
+  }
+  if (first_accepted) {
+    first_accepted->voxels_crossed = result.voxels_crossed;
+    first_accepted->voxels_rejected = result.voxels_rejected;
+    return *first_accepted;
   }
   return absl::NotFoundError(absl::StrCat("the ray crossed ", result.voxels_crossed, " occupied voxels, ",
                                           result.voxels_rejected, " of them under min_points ", options.min_points,

@@ -8,9 +8,11 @@
 // - Refined mode: the same voxel, then a plane fitted (weighted PCA) to the map points near the
 //   ray around it, its neighbours included; the answer is the ray's intersection with that plane.
 //   Confidence (0..1) is the product of how planar the points are against the voxel size, how
-//   many there are against min_points, and how squarely the ray meets the plane. When the fit is
-//   degenerate or the intersection leaves the neighbourhood, the paper point is returned with
-//   refined = false and confidence 0.
+//   many there are against min_points, and how squarely the ray meets the plane. When the ray
+//   meets the fitted surface away from the voxel (it grazed points of a surface that lies
+//   elsewhere, such as the ground in front of an object), the next voxel along the ray is tried.
+//   When no voxel yields a surface, the paper point is returned with refined = false and
+//   confidence 0.
 
 #include <Eigen/Core>
 
