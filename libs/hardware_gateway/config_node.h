@@ -19,7 +19,7 @@ class ConfigNode {
 
   const std::string& path() const { return path_; }
   const YAML::Node& node() const { return node_; }
-  bool Has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+  bool Has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
   ConfigNode Child(const std::string& key) const { return {node_[key], path_ + "." + key}; }
 
   /// OK when the node is a mapping whose keys are all in `allowed`.

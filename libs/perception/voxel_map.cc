@@ -201,6 +201,18 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
   return crossed;
 }
 
+std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
+  std::vector<Eigen::Vector3d> centers;
+  for (auto it = impl_->octree->leaf_depth_begin(); it != impl_->octree->leaf_depth_end(); ++it) {
+    const auto& leaf = it.getLeafContainer();
+    if (static_cast<int>(leaf.getSize()) < min_points) continue;
+    Eigen::Vector3f lo, hi;
+    impl_->octree->getVoxelBounds(it, lo, hi);
+    centers.push_back(((lo + hi) / 2).cast<double>());
+  }
+  return centers;
+}
+
 std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double radius) const {
   std::vector<int> indices;
   std::vector<float> distances;

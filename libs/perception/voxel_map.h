@@ -86,6 +86,9 @@ class VoxelMap {
   std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M, const Eigen::Vector3d& direction_M,
                                           double resolution_m = 0.0) const;
 
+  /// Centres of the occupied voxels (map resolution) holding at least min_points points.
+  std::vector<Eigen::Vector3d> OccupiedVoxels(int min_points) const;
+
   /// Indices of points within `radius` of `center` (for surface fits), at the map's resolution.
   std::vector<int> PointsNear(const Eigen::Vector3d& center_M, double radius) const;
 

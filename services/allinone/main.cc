@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       {.program = "designate-allinone",
        .description = "All four designate services in one process on one port",
        .default_listen = "127.0.0.1:50050",
-       .config_sections = {"kinematics", "hardware_gateway", "perception"},
+       .config_sections = {"kinematics", "hardware_gateway", "perception", "orchestrator"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          absl::StatusOr<chassis::NamedService> kinematics =
              kinematics_service::BuildKinematicsService(config.document);
@@ -36,7 +36,10 @@ int main(int argc, char** argv) {
          if (!perception.ok()) return perception.status();
          bundle.services.push_back(*std::move(perception));
          bundle.services.push_back(*std::move(kinematics));
-         bundle.services.push_back(orchestrator_service::BuildOrchestratorService(&peers));
+         absl::StatusOr<chassis::NamedService> orchestrator =
+             orchestrator_service::BuildOrchestratorService(config.document, BaseDir(config), &peers);
+         if (!orchestrator.ok()) return orchestrator.status();
+         bundle.services.push_back(*std::move(orchestrator));
          bundle.on_started = [](chassis::RunningServer& server) {
            peers.SetAll(server.InProcessChannel());
          };

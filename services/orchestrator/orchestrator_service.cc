@@ -1,9 +1,270 @@
 #include "services/orchestrator/orchestrator_service.h"
 
-namespace designate::orchestrator_service {
+#include <filesystem>
 
-chassis::NamedService BuildOrchestratorService(const chassis::PeerChannels* peers) {
-  return {v1::Orchestrator::service_full_name(), std::make_unique<OrchestratorService>(peers)};
+#include "absl/strings/str_cat.h"
+#include "libs/hardware_gateway/config_node.h"
+#include "libs/robot_model/urdf_parser.h"
+#include "services/chassis/status.h"
+
+namespace designate::orchestrator_service {
+namespace {
+
+template <typename Service>
+absl::StatusOr<std::unique_ptr<typename Service::Stub>> StubFor(const chassis::PeerChannels* peers, chassis::Peer peer) {
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = peers->Get(peer);
+  if (!channel.ok()) return channel.status();
+  return Service::NewStub(*channel);
+}
+
+}  // namespace
+
+OrchestratorService::OrchestratorService(const chassis::PeerChannels* peers, OrchestratorSettings settings,
+                                         std::unique_ptr<AuditLog> audit)
+    : peers_(peers), settings_(std::move(settings)), audit_(std::move(audit)) {}
+
+OrchestratorService::~OrchestratorService() {
+  shutting_down_ = true;
+  {
+    std::lock_guard lock(state_context_mutex_);
+    if (state_context_ != nullptr) state_context_->TryCancel();
+  }
+  if (state_thread_.joinable()) state_thread_.join();
+}
+
+absl::StatusOr<std::unique_ptr<v1::HardwareGateway::Stub>> OrchestratorService::Gateway() const {
+  return StubFor<v1::HardwareGateway>(peers_, chassis::Peer::kGateway);
+}
+absl::StatusOr<std::unique_ptr<v1::Perception::Stub>> OrchestratorService::Perception() const {
+  return StubFor<v1::Perception>(peers_, chassis::Peer::kPerception);
+}
+absl::StatusOr<std::unique_ptr<v1::Kinematics::Stub>> OrchestratorService::Kinematics() const {
+  return StubFor<v1::Kinematics>(peers_, chassis::Peer::kKinematics);
+}
+
+void OrchestratorService::SetDeadline(grpc::ClientContext* context, double seconds) const {
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds)));
+}
+
+absl::Status OrchestratorService::StartSession(Session* session) {
+  auto gateway = Gateway();
+  auto kinematics = Kinematics();
+  if (!gateway.ok()) return gateway.status();
+  if (!kinematics.ok()) return kinematics.status();
+  {
+    grpc::ClientContext context;
+    SetDeadline(&context, settings_.call_timeout_s);
+    if (grpc::Status s = (*gateway)->GetRobotDescription(&context, {}, &session->description); !s.ok()) {
+      return chassis::FromGrpcStatus(s, "gateway");
+    }
+  }
+  {
+    grpc::ClientContext context;
+    SetDeadline(&context, 60.0);  // finding always-colliding link pairs takes a while.
+    v1::LoadRobotRequest load;
+    load.set_urdf(session->description.urdf());
+    load.set_base_link(session->description.arm_base_link());
+    load.set_tip_link(session->description.arm_tip_link());
+    *load.mutable_end_effector() = session->description.end_effector();
+    v1::LoadRobotResponse loaded;
+    if (grpc::Status s = (*kinematics)->LoadRobot(&context, load, &loaded); !s.ok()) {
+      return chassis::FromGrpcStatus(s, "kinematics");
+    }
+    *session->workspace.mutable_sphere() = loaded.workspace().sphere();
+    session->workspace = loaded.workspace();
+  }
+  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(session->description.urdf());
+  if (!model.ok()) return absl::Status(model.status().code(), absl::StrCat("the gateway's URDF: ", model.status().message()));
+  absl::StatusOr<std::unique_ptr<robot_model::TransformBuffer>> history =
+      robot_model::TransformBuffer::Create(*std::move(model), {.history_s = 120.0, .hold_latest_s = 0.5});
+  if (!history.ok()) return history.status();
+  session->history = *std::move(history);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
+  std::lock_guard lock(session_mutex_);
+  if (session_) return session_;
+  auto session = std::make_shared<Session>();
+  if (absl::Status s = StartSession(session.get()); !s.ok()) return s;
+  session_ = session;
+  if (state_thread_.joinable()) {
+    {
+      std::lock_guard context_lock(state_context_mutex_);
+      if (state_context_ != nullptr) state_context_->TryCancel();
+    }
+    state_thread_.join();
+  }
+  state_thread_ = std::thread([this, session] { FollowRobotState(session); });
+  return session;
+}
+
+void OrchestratorService::DropSession() {
+  std::lock_guard lock(session_mutex_);
+  session_.reset();
+}
+
+// Feeds the session's joint history from the gateway's state stream until shutdown, the session
+// is replaced, or the stream breaks.
+void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return;
+  grpc::ClientContext context;
+  {
+    std::lock_guard lock(state_context_mutex_);
+    if (shutting_down_) return;
+    state_context_ = &context;
+  }
+  v1::StreamRobotStateRequest request;
+  request.set_rate_hz(50);
+  auto reader = (*gateway)->StreamRobotState(&context, request);
+  v1::RobotState state;
+  while (!shutting_down_ && reader->Read(&state)) {
+    const auto& j = state.joints();
+    (void)session->history->AddJointState(j.header().stamp_ns(), {j.name().begin(), j.name().end()},
+                                          {j.position().begin(), j.position().end()});
+  }
+  context.TryCancel();
+  reader->Finish();
+  std::lock_guard lock(state_context_mutex_);
+  state_context_ = nullptr;
+}
+
+absl::Status OrchestratorService::TakeArm(const std::string& client) {
+  std::lock_guard lock(arm_mutex_);
+  if (!arm_holder_.empty()) {
+    return absl::FailedPreconditionError(absl::StrCat("the arm is held by client '", arm_holder_,
+                                                      "' until its designation ends; plan-only requests still run"));
+  }
+  arm_holder_ = client;
+  return absl::OkStatus();
+}
+
+void OrchestratorService::ReleaseArm(const std::string& client) {
+  std::lock_guard lock(arm_mutex_);
+  if (arm_holder_ == client) arm_holder_.clear();
+}
+
+grpc::Status OrchestratorService::ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest* request,
+                                              v1::ListCamerasResponse* response) {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  grpc::ClientContext context;
+  SetDeadline(&context, settings_.call_timeout_s);
+  grpc::Status s = (*gateway)->ListCameras(&context, *request, response);
+  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+}
+
+grpc::Status OrchestratorService::GetFrame(grpc::ServerContext*, const v1::GetFrameRequest* request, v1::Frame* frame) {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  grpc::ClientContext context;
+  SetDeadline(&context, settings_.call_timeout_s);
+  grpc::Status s = (*gateway)->GetFrame(&context, *request, frame);
+  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+}
+
+grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_context, const v1::StreamFramesRequest* request,
+                                               grpc::ServerWriter<v1::Frame>* writer) {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  grpc::ClientContext context;
+  auto reader = (*gateway)->StreamFrames(&context, *request);
+  v1::Frame frame;
+  while (!server_context->IsCancelled() && reader->Read(&frame)) {
+    if (!writer->Write(frame)) break;
+  }
+  context.TryCancel();
+  grpc::Status s = reader->Finish();
+  if (server_context->IsCancelled() || s.error_code() == grpc::StatusCode::CANCELLED) return grpc::Status::OK;
+  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+}
+
+grpc::Status OrchestratorService::Stop(grpc::ServerContext*, const v1::StopRequest* request, v1::StopResponse*) {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  grpc::ClientContext context;
+  SetDeadline(&context, settings_.call_timeout_s);
+  v1::GatewayStopRequest stop;
+  stop.set_reason(absl::StrCat("Stop from client '", request->client_id(), "'",
+                               request->reason().empty() ? "" : ": ", request->reason()));
+  v1::GatewayStopResponse stopped;
+  grpc::Status s = (*gateway)->Stop(&context, stop, &stopped);
+  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+}
+
+grpc::Status OrchestratorService::Resume(grpc::ServerContext*, const v1::OrchestratorResumeRequest*,
+                                         v1::OrchestratorResumeResponse*) {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  grpc::ClientContext context;
+  SetDeadline(&context, settings_.call_timeout_s);
+  v1::ResumeResponse resumed;
+  grpc::Status s = (*gateway)->Resume(&context, {}, &resumed);
+  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+}
+
+grpc::Status OrchestratorService::ListDesignations(grpc::ServerContext*, const v1::ListDesignationsRequest* request,
+                                                   v1::ListDesignationsResponse* response) {
+  absl::StatusOr<std::vector<AuditRecord>> records =
+      audit_->List(request->limit() == 0 ? 50 : static_cast<int>(request->limit()), request->client_id());
+  if (!records.ok()) return chassis::ToGrpcStatus(records.status());
+  for (const AuditRecord& r : *records) {
+    v1::DesignationRecord* out = response->add_designations();
+    out->set_designation_id(r.designation_id);
+    out->set_client_id(r.client_id);
+    out->set_started_ns(r.started_ns);
+    out->set_finished_ns(r.finished_ns);
+    out->mutable_request()->ParseFromString(r.request);
+    out->set_outcome(r.outcome);
+    out->set_message(r.message);
+    out->mutable_result()->ParseFromString(r.result);
+  }
+  return grpc::Status::OK;
+}
+
+absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node& document, const std::string& base_dir,
+                                                              const chassis::PeerChannels* peers) {
+  OrchestratorSettings settings;
+  try {
+    const hardware::ConfigNode node(document.IsMap() && document["orchestrator"] ? document["orchestrator"] : YAML::Node(), "orchestrator");
+    if (node.node() && !node.node().IsNull()) {
+      if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s", "scan_timeout_s",
+                                           "plan_time_s", "allowed_zone_extra_m"});
+          !s.ok()) {
+        return s;
+      }
+      absl::StatusOr<std::string> db = node.String("audit_db", settings.audit_db);
+      if (!db.ok()) return db.status();
+      settings.audit_db = *db;
+      struct Number {
+        const char* key;
+        double* value;
+        bool allow_zero;
+      };
+      for (const Number& n : {Number{"reuse_age_s", &settings.reuse_age_s, true},
+                              Number{"standoff_m", &settings.standoff_m, true},
+                              Number{"call_timeout_s", &settings.call_timeout_s, false},
+                              Number{"scan_timeout_s", &settings.scan_timeout_s, false},
+                              Number{"plan_time_s", &settings.plan_time_s, false},
+                              Number{"allowed_zone_extra_m", &settings.allowed_zone_extra_m, true}}) {
+        absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
+        if (!v.ok()) return v.status();
+        *n.value = *v;
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat("section 'orchestrator': ", e.what()));
+  }
+  std::string path = settings.audit_db;
+  if (path != ":memory:" && !base_dir.empty() && !std::filesystem::path(path).is_absolute()) {
+    path = (std::filesystem::path(base_dir) / path).string();
+  }
+  absl::StatusOr<std::unique_ptr<AuditLog>> audit = AuditLog::Open(path);
+  if (!audit.ok()) return audit.status();
+  return chassis::NamedService{v1::Orchestrator::service_full_name(),
+                               std::make_unique<OrchestratorService>(peers, settings, *std::move(audit))};
 }
 
 }  // namespace designate::orchestrator_service

@@ -1,26 +1,101 @@
 #pragma once
 
-// gRPC adapter for the OCU-facing API (designate.v1.Orchestrator). It holds channels to its three
-// peers; the Designate pipeline itself is the orchestrator issue, and until it lands every RPC
-// answers UNIMPLEMENTED.
+// gRPC adapter for the OCU-facing API (designate.v1.Orchestrator): the Designate pipeline of SPEC
+// steps 1-10 over the three peer services (designation.cc), frames relayed from the gateway, Stop
+// and Resume for anyone, one controlling OCU for the arm, and the SQLite audit log.
+//
+// The session (robot description, the arm loaded into kinematics, the workspace, and a joint
+// history fed by the gateway's state stream) is set up on first use and again after a peer
+// failure, so peers may start in any order.
 
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
 
+#include "designate/v1/hardware_gateway.grpc.pb.h"
+#include "designate/v1/kinematics.grpc.pb.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
+#include "designate/v1/perception.grpc.pb.h"
+#include "libs/robot_model/transform_buffer.h"
 #include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
+#include "services/orchestrator/audit_log.h"
 
 namespace designate::orchestrator_service {
+
+struct OrchestratorSettings {
+  std::string audit_db = "designations.db";
+  double reuse_age_s = 30.0;       // a map fresher than this, with a hit along the ray, skips the scan.
+  double standoff_m = 0.0508;      // default standoff (SPEC: 2 in).
+  double call_timeout_s = 10.0;    // every internal unary call.
+  double scan_timeout_s = 120.0;
+  double plan_time_s = 5.0;        // OMPL's budget.
+  double allowed_zone_extra_m = 0.12;  // the end effector may touch map voxels this far past the standoff.
+};
+
+/// What the session knows about the robot.
+struct Session {
+  v1::RobotDescription description;
+  v1::Workspace workspace;
+  std::unique_ptr<robot_model::TransformBuffer> history;
+  std::map<std::string, v1::CameraInfo> cameras;
+};
 
 class OrchestratorService final : public v1::Orchestrator::Service {
  public:
   /// `peers` must outlive the service.
-  explicit OrchestratorService(const chassis::PeerChannels* peers) : peers_(peers) {}
+  OrchestratorService(const chassis::PeerChannels* peers, OrchestratorSettings settings,
+                      std::unique_ptr<AuditLog> audit);
+  ~OrchestratorService() override;
+
+  grpc::Status ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*, v1::ListCamerasResponse*) override;
+  grpc::Status GetFrame(grpc::ServerContext*, const v1::GetFrameRequest*, v1::Frame*) override;
+  grpc::Status StreamFrames(grpc::ServerContext*, const v1::StreamFramesRequest*, grpc::ServerWriter<v1::Frame>*) override;
+  grpc::Status Designate(grpc::ServerContext*, const v1::DesignateRequest*,
+                         grpc::ServerWriter<v1::DesignateEvent>*) override;
+  grpc::Status Stop(grpc::ServerContext*, const v1::StopRequest*, v1::StopResponse*) override;
+  grpc::Status Resume(grpc::ServerContext*, const v1::OrchestratorResumeRequest*, v1::OrchestratorResumeResponse*) override;
+  grpc::Status ListDesignations(grpc::ServerContext*, const v1::ListDesignationsRequest*,
+                                v1::ListDesignationsResponse*) override;
+
+  // Peer stubs (UNAVAILABLE naming the peer when it has no channel).
+  absl::StatusOr<std::unique_ptr<v1::HardwareGateway::Stub>> Gateway() const;
+  absl::StatusOr<std::unique_ptr<v1::Perception::Stub>> Perception() const;
+  absl::StatusOr<std::unique_ptr<v1::Kinematics::Stub>> Kinematics() const;
+  const OrchestratorSettings& settings() const { return settings_; }
+  void SetDeadline(grpc::ClientContext* context, double seconds) const;
+
+  /// The session, set up now if it is not (or was dropped after a peer failure).
+  absl::StatusOr<std::shared_ptr<Session>> GetSession();
+  void DropSession();
 
  private:
-  [[maybe_unused]] const chassis::PeerChannels* peers_;
+  absl::Status StartSession(Session* session);
+  void FollowRobotState(std::shared_ptr<Session> session);
+  /// Takes the arm for `client` (execute); FAILED_PRECONDITION naming the holder otherwise.
+  absl::Status TakeArm(const std::string& client);
+  void ReleaseArm(const std::string& client);
+
+  const chassis::PeerChannels* peers_;
+  OrchestratorSettings settings_;
+  std::unique_ptr<AuditLog> audit_;
+  std::mutex session_mutex_;
+  std::shared_ptr<Session> session_;
+  std::atomic<bool> shutting_down_{false};
+  std::thread state_thread_;
+  std::mutex state_context_mutex_;
+  grpc::ClientContext* state_context_ = nullptr;
+  std::mutex arm_mutex_;
+  std::string arm_holder_;
+  std::atomic<uint64_t> counter_{0};
 };
 
-chassis::NamedService BuildOrchestratorService(const chassis::PeerChannels* peers);
+/// The service from the config's `orchestrator` section. UNAVAILABLE when the audit log cannot
+/// be opened.
+absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node& document, const std::string& base_dir,
+                                                              const chassis::PeerChannels* peers);
 
 }  // namespace designate::orchestrator_service

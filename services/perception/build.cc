@@ -73,7 +73,7 @@ absl::Status ReadSettings(const ConfigNode& node, PerceptionSettings* s) {
 absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& document, const std::string& base_dir,
                                                             const chassis::PeerChannels* peers) {
   try {
-    const ConfigNode node(document.IsMap() ? document["perception"] : YAML::Node(), "perception");
+    const ConfigNode node(document.IsMap() && document["perception"] ? document["perception"] : YAML::Node(), "perception");
     PerceptionSettings settings;
     settings.map_frame = "arm_base_link";
     if (absl::Status s = ReadSettings(node, &settings); !s.ok()) return s;

@@ -163,6 +163,17 @@ grpc::Status PerceptionService::GetMapInfo(grpc::ServerContext*, const v1::GetMa
   return grpc::Status::OK;
 }
 
+grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*, const v1::GetOccupiedVoxelsRequest* request,
+                                                 v1::VoxelSet* voxels) {
+  std::lock_guard lock(map_mutex_);
+  voxels->set_frame_id(settings_.map_frame);
+  voxels->set_resolution_m(map_->options().resolution_m);
+  for (const Eigen::Vector3d& c : map_->OccupiedVoxels(request->min_points() == 0 ? 5 : request->min_points())) {
+    chassis::ToProto(c, voxels->add_centers());
+  }
+  return grpc::Status::OK;
+}
+
 void PerceptionService::FillMapInfo(v1::MapInfo* info) const {
   const perception::MapStats stats = map_->Stats();
   info->set_frame_id(settings_.map_frame);

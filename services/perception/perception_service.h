@@ -47,6 +47,7 @@ class PerceptionService final : public v1::Perception::Service {
   grpc::Status Refine(grpc::ServerContext*, const v1::RefineRequest*, v1::CastRayResponse*) override;
   grpc::Status ClearMap(grpc::ServerContext*, const v1::ClearMapRequest*, v1::ClearMapResponse*) override;
   grpc::Status GetMapInfo(grpc::ServerContext*, const v1::GetMapInfoRequest*, v1::MapInfo*) override;
+  grpc::Status GetOccupiedVoxels(grpc::ServerContext*, const v1::GetOccupiedVoxelsRequest*, v1::VoxelSet*) override;
 
  private:
   absl::StatusOr<perception::CameraModel> CameraFor(const v1::CameraInfo* info, const std::string& camera_id) const;

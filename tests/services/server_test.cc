@@ -54,7 +54,7 @@ std::vector<ServerCase> Cases() {
        }, {"designate.v1.Kinematics"}},
       {"Orchestrator", [] {
          std::vector<chassis::NamedService> s;
-         s.push_back(orchestrator_service::BuildOrchestratorService(TestPeers()));
+         s.push_back(*orchestrator_service::BuildOrchestratorService(YAML::Load("orchestrator: {audit_db: \":memory:\"}"), "", TestPeers()));
          return s;
        }, {"designate.v1.Orchestrator"}},
       {"AllInOne", [kinematics] {
@@ -62,7 +62,7 @@ std::vector<ServerCase> Cases() {
          s.push_back(*gateway_service::BuildHardwareGatewayService(chassis::ChassisConfig{}));
          s.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
          s.push_back(kinematics());
-         s.push_back(orchestrator_service::BuildOrchestratorService(TestPeers()));
+         s.push_back(*orchestrator_service::BuildOrchestratorService(YAML::Load("orchestrator: {audit_db: \":memory:\"}"), "", TestPeers()));
          return s;
        }, {"designate.v1.HardwareGateway", "designate.v1.Perception", "designate.v1.Kinematics",
            "designate.v1.Orchestrator"}},

@@ -1,0 +1,187 @@
+// The Designate pipeline end to end over the four services in one in-process server, on the
+// built-in simulated rig at time_scale 0.
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "designate/v1/orchestrator.grpc.pb.h"
+#include "libs/hardware_gateway/assets.h"
+#include "libs/hardware_gateway/sim/scene.h"
+#include "libs/hardware_gateway/sim/shapes.h"
+#include "libs/perception/camera_model.h"
+#include "libs/robot_model/urdf_parser.h"
+#include "services/chassis/convert.h"
+#include "services/chassis/server.h"
+#include "services/hardware_gateway/gateway_service.h"
+#include "services/kinematics/build.h"
+#include "services/orchestrator/orchestrator_service.h"
+#include "services/perception/perception_service.h"
+
+namespace designate {
+namespace {
+
+using ::testing::HasSubstr;
+
+class DesignateTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    chassis::ChassisConfig config;
+    config.document = YAML::Load("{hardware_gateway: {time_scale: 0}, orchestrator: {audit_db: ':memory:'}}");
+    std::vector<chassis::NamedService> services;
+    services.push_back(*gateway_service::BuildHardwareGatewayService(config));
+    services.push_back(*perception_service::BuildPerceptionService(config.document, "", &peers_));
+    services.push_back(*kinematics_service::BuildKinematicsService(YAML::Node()));
+    services.push_back(*orchestrator_service::BuildOrchestratorService(config.document, "", &peers_));
+    server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    peers_.SetAll(server_->InProcessChannel());
+    stub_ = v1::Orchestrator::NewStub(server_->InProcessChannel());
+    gateway_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
+    model_ = std::make_unique<robot_model::RobotModel>(*robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf")));
+  }
+
+  v1::RobotState State() {
+    grpc::ClientContext context;
+    v1::RobotState state;
+    EXPECT_TRUE(gateway_->GetRobotState(&context, {}, &state).ok());
+    return state;
+  }
+  Eigen::VectorXd Q(const v1::RobotState& state) {
+    Eigen::VectorXd q = model_->DefaultPositions();
+    EXPECT_TRUE(model_->SetNamedPositions({state.joints().name().begin(), state.joints().name().end()},
+                                          {state.joints().position().begin(), state.joints().position().end()}, &q)
+                    .ok());
+    return q;
+  }
+
+  // The mast camera's pixel of a point in the rig's root frame W, and the true surface point
+  // along that pixel's ray.
+  struct Click {
+    v1::Pixel pixel;
+    Eigen::Vector3d truth_B;
+  };
+  Click ClickOn(const Eigen::Vector3d& p_W) {
+    grpc::ClientContext context;
+    v1::GetCameraInfoRequest request;
+    request.set_camera_id("mast_camera");
+    v1::CameraInfo info;
+    EXPECT_TRUE(gateway_->GetCameraInfo(&context, request, &info).ok());
+    perception::CameraCalibration c;
+    c.width = info.width();
+    c.height = info.height();
+    c.D.assign(info.d().begin(), info.d().end());
+    std::copy(info.k().begin(), info.k().end(), c.K.begin());
+    const perception::CameraModel camera = *perception::CameraModel::Create(c);
+    const Eigen::VectorXd q = Q(State());
+    const Eigen::Isometry3d X_WC = model_->CalcLinkPose(*model_->FindLink("mast_camera_optical_frame"), q);
+    const Eigen::Vector2d px = *camera.Project(X_WC.inverse() * p_W);
+    const Eigen::Vector3d d_W = X_WC.linear() * *camera.PixelToRay(px);
+    const hardware::Scene scene = *hardware::LoadScene("objects_on_ground");
+    const auto hit = hardware::ShapeSet(scene.ground, scene.objects).Cast(X_WC.translation(), d_W, 1e-4, 50);
+    EXPECT_TRUE(hit.has_value());
+    const Eigen::Isometry3d X_BW = model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q).inverse();
+    Click click;
+    click.pixel.set_u(px.x());
+    click.pixel.set_v(px.y());
+    click.truth_B = X_BW * (X_WC.translation() + hit->distance * d_W);
+    return click;
+  }
+
+  grpc::Status Designate(const v1::DesignateRequest& request, std::vector<v1::DesignateEvent>* events) {
+    grpc::ClientContext context;
+    auto reader = stub_->Designate(&context, request);
+    v1::DesignateEvent event;
+    while (reader->Read(&event)) events->push_back(event);
+    return reader->Finish();
+  }
+
+  chassis::PeerChannels peers_;
+  std::unique_ptr<chassis::RunningServer> server_;
+  std::unique_ptr<v1::Orchestrator::Stub> stub_;
+  std::unique_ptr<v1::HardwareGateway::Stub> gateway_;
+  std::unique_ptr<robot_model::RobotModel> model_;
+};
+
+TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
+  const Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top face.
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  *request.mutable_pixel() = click.pixel;
+  request.set_client_id("ocu-1");
+  const v1::RobotState before = State();
+  std::vector<v1::DesignateEvent> events;
+  grpc::Status status = Designate(request, &events);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  std::vector<v1::Stage> stages;
+  for (const auto& e : events) {
+    if (stages.empty() || stages.back() != e.stage()) stages.push_back(e.stage());
+  }
+  EXPECT_THAT(stages, ::testing::ElementsAre(v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK,
+                                             v1::PLAN, v1::DONE));
+  const v1::DesignateResult& result = events.back().result();
+  Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
+                          result.refined_poi().point().z());
+  EXPECT_LT((refined - click.truth_B).norm(), 0.02) << "refined " << refined.transpose() << " truth "
+                                                    << click.truth_B.transpose();
+  EXPECT_FALSE(result.executed());
+  EXPECT_GT(result.path().points_size(), 1);
+  const v1::RobotState after_plan = State();
+  for (int i = 0; i < before.joints().name_size(); ++i) {
+    if (before.joints().name(i).starts_with("arm_")) {
+      EXPECT_EQ(after_plan.joints().position(i), before.joints().position(i)) << before.joints().name(i);
+    }
+  }
+
+  request.set_execute(true);
+  events.clear();
+  status = Designate(request, &events);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const v1::DesignateResult& executed = events.back().result();
+  EXPECT_TRUE(executed.executed());
+  // FK of the arm's final joints puts the tool point within 1 cm of the goal.
+  const Eigen::VectorXd q = Q(State());
+  const Eigen::Isometry3d X_BT =
+      model_->CalcRelativePose(*model_->FindLink("arm_base_link"), *model_->FindLink("arm_end_effector"), q);
+  const Eigen::Vector3d goal(executed.goal_pose().position().x(), executed.goal_pose().position().y(),
+                             executed.goal_pose().position().z());
+  EXPECT_LT((X_BT.translation() - goal).norm(), 0.01);
+
+  grpc::ClientContext list_context;
+  v1::ListDesignationsRequest list;
+  v1::ListDesignationsResponse listed;
+  ASSERT_TRUE(stub_->ListDesignations(&list_context, list, &listed).ok());
+  ASSERT_EQ(listed.designations_size(), 2);
+  EXPECT_EQ(listed.designations(0).outcome(), "OK");
+  EXPECT_TRUE(listed.designations(0).result().executed());
+  EXPECT_EQ(listed.designations(1).client_id(), "ocu-1");
+}
+
+TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
+  const v1::RobotState before = State();
+  v1::DesignateRequest unknown;
+  unknown.set_camera_id("nose_camera");
+  unknown.set_execute(true);
+  std::vector<v1::DesignateEvent> events;
+  grpc::Status status = Designate(unknown, &events);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_THAT(status.error_message(), HasSubstr("RAY: gateway"));
+  v1::DesignateRequest outside;
+  outside.set_camera_id("mast_camera");
+  outside.mutable_pixel()->set_u(5000);
+  outside.set_execute(true);
+  status = Designate(outside, &events);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("RAY: perception"));
+  v1::DesignateRequest nan = outside;
+  nan.mutable_pixel()->set_u(NAN);
+  EXPECT_EQ(Designate(nan, &events).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(Q(State()), Q(before));
+  grpc::ClientContext list_context;
+  v1::ListDesignationsResponse listed;
+  ASSERT_TRUE(stub_->ListDesignations(&list_context, {}, &listed).ok());
+  EXPECT_EQ(listed.designations_size(), 3);
+  EXPECT_EQ(listed.designations(2).outcome(), "NOT_FOUND");
+}
+
+}  // namespace
+}  // namespace designate
