@@ -271,7 +271,7 @@ TEST_F(GatewayServiceTest, TrajectoriesRunToTheGoalAndBadOnesMoveNothing) {
   EXPECT_NEAR(Joint("arm_joint_2"), start - 0.3, 1e-12);
 
   const v1::RobotState before = State();
-  grpc::Status status = Execute(Move(+1.0, 5.0));  // past the 2.35 rad limit.
+  grpc::Status status = Execute(Move(+1.6, 8.0));  // past the 2.35 rad limit.
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("joint 'arm_joint_2' position"));
   status = Execute(Move(-1.0, 0.5));  // 2 rad/s.
