@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # README command 1: set up, build, and run the main job on the simulated robot.
 #   ./deploy/demo.sh
-# The Designate pipeline (click a pixel, the arm moves) is built issue by issue; until it lands this
-# runs what exists: the all-in-one server, its health and reflection, and step 9 of the pipeline
-# on the paper's arm (the Kinova Jaco 6-DoF from ../shared/robots): its workspace sphere, the goal
-# pose for a point in front of it, every IK solution, and a collision-checked path to the nearest.
+# Starts the four services as separate processes on loopback (gateway on the built-in simulated
+# EOD rig, perception, kinematics, orchestrator), designates the red box in the mast camera's
+# view with execute, prints every stage and the result, saves the annotated frame as
+# build/designation.png, shows the audit log, and stops the stack.
+# Environment: DESIGNATE_DEMO_PIXEL (default 440,560), DESIGNATE_DEMO_BASE_PORT (default 50050).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -14,33 +15,48 @@ echo "== building (first build takes a few minutes on 2 cores) =="
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.configure.log 2>&1 || { cat build.configure.log; exit 1; }
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)" > build/demo-build.log 2>&1 || { tail -40 build/demo-build.log; exit 1; }
 
-port=${DESIGNATE_DEMO_PORT:-50050}
-address=127.0.0.1:$port
-shared=${DESIGNATE_SHARED_DIR:-$root/../shared}
-log=$(mktemp)
-echo "== starting designate-allinone on $address =="
-build/bin/designate-allinone --listen "$address" > "$log" 2>&1 &
-server=$!
-trap 'kill $server 2>/dev/null; wait $server 2>/dev/null; rm -f "$log"' EXIT
-for _ in $(seq 100); do
-  grep -q "serving on" "$log" && break
-  kill -0 $server 2>/dev/null || { cat "$log"; exit 1; }
-  sleep 0.1
-done
+base=${DESIGNATE_DEMO_BASE_PORT:-50050}
+orchestrator=127.0.0.1:$base gateway=127.0.0.1:$((base + 1))
+perception=127.0.0.1:$((base + 2)) kinematics=127.0.0.1:$((base + 3))
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
 
-cli=(build/bin/designate-cli --server "$address")
-echo "== services (server reflection; grpcurl -plaintext $address list shows the same) =="
-"${cli[@]}" services
-echo "== health (grpc.health.v1) =="
+start() {  # name, args...
+  local name=$1; shift
+  build/bin/"$name" "$@" > "$work/$name.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 100); do
+    grep -q "serving on" "$work/$name.log" && { echo "   $name: $(grep -o 'serving on .*' "$work/$name.log")"; return; }
+    kill -0 "${pids[-1]}" 2>/dev/null || { cat "$work/$name.log"; exit 1; }
+    sleep 0.1
+  done
+  echo "$name did not start"; cat "$work/$name.log"; exit 1
+}
+printf 'orchestrator: {audit_db: %s/designations.db}\n' "$work" > "$work/orchestrator.yaml"
+printf 'peers: {gateway: %s}\n' "$gateway" > "$work/perception.yaml"
+echo "== starting the stack (simulated rig in real time) =="
+start designate-hardware-gateway --listen "$gateway"
+start designate-perception --listen "$perception" --config "$work/perception.yaml"
+start designate-kinematics --listen "$kinematics"
+start designate-orchestrator --listen "$orchestrator" --config "$work/orchestrator.yaml" \
+  --gateway "$gateway" --perception "$perception" --kinematics "$kinematics"
+
+cli=(build/bin/designate-cli --server "$orchestrator")
+echo "== health of the orchestrator (grpc.health.v1) =="
 "${cli[@]}" health
-echo "== the paper's arm: Kinova Jaco 6-DoF, reaching from 0.5 m up its base axis (pitch method 2) =="
-"${cli[@]}" load-robot --urdf "$shared/robots/kinova_jaco_j2n6s300.urdf" \
-  --base j2n6s300_link_base --tip j2n6s300_end_effector --aim-height 0.5
-echo "== step 9: goal pose, IK and a collision-checked path to a point 0.5 m out, 0.2 m left =="
-"${cli[@]}" reach --poi 0.5,0.2,0.1 --current 0,2.9,1.3,4.2,1.4,0
-echo "== stopping =="
-kill -INT $server
-wait $server
-trap - EXIT
-rm -f "$log"
-echo "demo done. Not built yet: the simulated rig, perception and the Designate RPC (see docs/status.md)."
+echo "== cameras =="
+"${cli[@]}" cameras
+pixel=${DESIGNATE_DEMO_PIXEL:-440,560}
+echo "== designate: the red box at pixel $pixel of mast_camera, with execute =="
+"${cli[@]}" designate --camera mast_camera --pixel "$pixel" --execute --client demo -o build/designation.png
+echo "== the audit log =="
+"${cli[@]}" history
+echo "== the camera after the move =="
+build/bin/designate-cli --server "$gateway" snapshot --camera mast_camera -o build/after.png
+echo "demo done: build/designation.png is the frame clicked, with the clicked pixel and both POIs."

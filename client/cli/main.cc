@@ -9,6 +9,7 @@
 #include "client/cli/common.h"
 #include "client/cli/gateway_commands.h"
 #include "client/cli/kinematics_commands.h"
+#include "client/cli/orchestrator_commands.h"
 #include "client/probe.h"
 
 namespace {
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
 
   designate::cli::AddKinematicsCommands(app, common, &result);
   designate::cli::AddGatewayCommands(app, common, &result);
+  designate::cli::AddOrchestratorCommands(app, common, &result);
 
   try {
     app.parse(argc, argv);

@@ -176,6 +176,11 @@ class DesignationRun {
     v1::PixelToRayResponse response;
     if (grpc::Status s = perception_->PixelToRay(&c, r, &response); !s.ok()) return Peer(v1::RAY, s, "perception");
     ray_ = response.ray();
+    *result_->mutable_camera_info() = info;
+    result_->mutable_camera_pose()->mutable_header()->set_frame_id(session_->description.arm_base_link());
+    result_->mutable_camera_pose()->mutable_header()->set_stamp_ns(stamp);
+    result_->mutable_camera_pose()->set_child_frame_id(info.header().frame_id());
+    chassis::ToProto(*X_BC, result_->mutable_camera_pose()->mutable_transform());
     v1::DesignateEvent event;
     event.set_stage(v1::RAY);
     event.set_message(absl::StrCat("ray from camera ", request_.camera_id().empty() ? "(first)" : request_.camera_id(),
@@ -384,13 +389,15 @@ class DesignationRun {
     const auto t0 = Clock::now();
     auto reader = gateway_->ExecuteTrajectory(&c, r);
     v1::TrajectoryProgress progress;
-    int messages = 0;
+    int reported = -1;
     bool done = false;
     while (reader->Read(&progress)) {
       if (context_->IsCancelled()) c.TryCancel();  // the OCU went away: the arm stops.
       done = progress.done();
-      if (++messages % 25 == 0 || done) {
-        Emit(v1::MOVE, absl::StrCat("moving: ", static_cast<int>(100 * progress.fraction()), "%"));
+      const int tenth = static_cast<int>(10 * progress.fraction());
+      if (tenth > reported) {
+        reported = tenth;
+        Emit(v1::MOVE, absl::StrCat("moving: ", 10 * tenth, "%"));
       }
     }
     const grpc::Status status = reader->Finish();

@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 start() {
   local exe=$1; shift
   : > "$work/$exe.log"
-  "$bin/$exe" --listen 127.0.0.1:0 "$@" > "$work/$exe.log" 2>&1 &
+  "$bin/$exe" --listen "${LISTEN:-127.0.0.1:0}" "$@" > "$work/$exe.log" 2>&1 &
   pid=$!
   addr=""
   for _ in $(seq 100); do
@@ -146,6 +146,55 @@ expect_one_line_error "junk.pcd' is not a valid PCD file" "$bin/designate-hardwa
 if start designate-orchestrator --gateway 127.0.0.1:1 --perception 127.0.0.1:2 --kinematics 127.0.0.1:3; then
   expect_clean_exit designate-orchestrator TERM
   echo "ok: orchestrator peer flags"
+fi
+
+# The four services as separate processes on loopback, the sim rig instant: designations through
+# the orchestrator with the CLI, a peer killed mid-way, and the audit log across a kill -9.
+printf 'hardware_gateway: {time_scale: 0}\n' > "$work/gateway.yaml"
+printf 'orchestrator: {audit_db: %s/audit.db}\n' "$work" > "$work/orchestrator.yaml"
+stack_ok=1
+start designate-hardware-gateway --config "$work/gateway.yaml" && gw_pid=$pid gw=$addr || stack_ok=0
+start designate-perception && pe_pid=$pid pe=$addr || stack_ok=0
+start designate-kinematics && ki_pid=$pid ki=$addr || stack_ok=0
+start_orchestrator() {
+  start designate-orchestrator --config "$work/orchestrator.yaml" --gateway "$gw" --perception "$pe" --kinematics "$ki" \
+    && or_pid=$pid or=$addr
+}
+if ((stack_ok)) && start_orchestrator; then
+  cli=("$bin/designate-cli" --server "$or")
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --client sys-1 -o "$work/plan.png" > "$work/d1.txt" 2>&1 \
+    || fail "plan-only designation: $(cat "$work/d1.txt")"
+  for stage in RAY ESTIMATE AIM SCAN REFINE GOAL IK PLAN DONE; do
+    grep -q "^\[$stage" "$work/d1.txt" || fail "plan-only designation printed no $stage stage: $(cat "$work/d1.txt")"
+  done
+  grep -q "not executed" "$work/d1.txt" || fail "plan-only designation executed: $(cat "$work/d1.txt")"
+  [[ -s $work/plan.png ]] || fail "no annotated image"
+  "${cli[@]}" designate --camera nose --pixel 1,1 > /dev/null 2> "$work/err.txt" && fail "unknown camera designated"
+  grep -q "NOT_FOUND: gateway: unknown camera 'nose'" "$work/err.txt" || fail "unknown camera: $(cat "$work/err.txt")"
+  "${cli[@]}" designate --camera mast_camera --pixel 99999,1 > /dev/null 2> "$work/err.txt" && fail "pixel outside designated"
+  grep -q "INVALID_ARGUMENT: RAY: perception" "$work/err.txt" || fail "pixel outside: $(cat "$work/err.txt")"
+  # Perception goes down: UNAVAILABLE naming it, nothing moves; after a restart the next one works.
+  "$bin/designate-cli" --server "$gw" robot-state > "$work/before.txt"
+  kill -9 $pe_pid; wait $pe_pid 2>/dev/null
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute -o "" > /dev/null 2> "$work/err.txt" \
+    && fail "designation without perception succeeded"
+  grep -q "UNAVAILABLE: RAY: perception" "$work/err.txt" || fail "perception down: $(cat "$work/err.txt")"
+  "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
+  diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null || fail "the arm moved without perception"
+  LISTEN=$pe start designate-perception && pe_pid=$pid
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute -o "" > "$work/d2.txt" 2>&1 \
+    || fail "designation after perception restarted: $(cat "$work/d2.txt")"
+  grep -q "executed" "$work/d2.txt" || fail "execute did not execute: $(cat "$work/d2.txt")"
+  # kill -9 the orchestrator: the audit log keeps every designation above.
+  kill -9 $or_pid; wait $or_pid 2>/dev/null
+  if start_orchestrator; then
+    "$bin/designate-cli" --server "$or" history > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
+    [[ $(wc -l < "$work/history.txt") -eq 4 ]] || fail "audit log after kill -9: $(cat "$work/history.txt")"
+    grep -q "UNAVAILABLE" "$work/history.txt" || fail "audit log lacks the failed designation: $(cat "$work/history.txt")"
+    kill -TERM $or_pid; wait $or_pid 2>/dev/null
+  fi
+  kill -TERM $gw_pid $pe_pid $ki_pid; wait $gw_pid $pe_pid $ki_pid 2>/dev/null
+  echo "ok: designations through four processes, perception down and back, audit log across kill -9"
 fi
 
 # A port already in use: exit 1 with one line.
