@@ -120,7 +120,7 @@ absl::Status ReadEndEffector(const ConfigNode& node, RigDescription* description
   return absl::OkStatus();
 }
 
-absl::Status ReadRobot(const ConfigNode& robot, const std::string& base_dir, RigContext* context,
+absl::Status ReadRobot(const ConfigNode& robot, RigContext* context,
                        RigDescription* description, std::unique_ptr<RobotModel>* model) {
   if (absl::Status s = robot.CheckKeys({"urdf_file", "arm_base_link", "arm_tip_link", "ground",
                                         "initial_joint_state", "static_transforms"});
@@ -165,7 +165,6 @@ absl::Status ReadRobot(const ConfigNode& robot, const std::string& base_dir, Rig
     description->p_WGround_W = *point;
     description->n_Ground_W = normal->normalized();
   }
-  (void)base_dir;
   return ReadStaticTransforms(robot, description);
 }
 
@@ -244,7 +243,7 @@ absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section, const s
     context.clock = rig->clock_.get();
     context.gate = &rig->gate_;
     context.description = &rig->description_;
-    if (absl::Status s = ReadRobot(top.Child("robot"), base_dir, &context, &rig->description_, &rig->model_);
+    if (absl::Status s = ReadRobot(top.Child("robot"), &context, &rig->description_, &rig->model_);
         !s.ok()) {
       return s;
     }

@@ -15,7 +15,7 @@ int64_t WallNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-const char* StageName(v1::Stage stage) { return v1::Stage_Name(stage).c_str(); }
+std::string StageName(v1::Stage stage) { return v1::Stage_Name(stage); }
 
 absl::Status AtStage(v1::Stage stage, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat(StageName(stage), ": ", status.message()));
@@ -94,7 +94,6 @@ class DesignationRun {
     gateway_ = gateway->get();
     perception_ = perception->get();
     kinematics_ = kinematics->get();
-    const std::string frame = session_->description.arm_base_link();
     if (absl::Status s = Ray(); !s.ok()) return s;
     if (absl::Status s = Estimate(); !s.ok()) return s;
     bool reuse = false;
