@@ -96,10 +96,14 @@ class DesignationRun {
     kinematics_ = kinematics->get();
     if (absl::Status s = Ray(); !s.ok()) return s;
     if (absl::Status s = Estimate(); !s.ok()) return s;
-    bool reuse = false;
-    if (absl::Status s = CheckReuse(&reuse); !s.ok()) return s;
-    if (!reuse) {
-      if (absl::Status s = AimAndScan(); !s.ok()) return s;
+    {
+      // One sweep at a time: a designation waits for another's sweep, then may reuse it.
+      std::unique_lock sensor = service_->LockSensor();
+      bool reuse = false;
+      if (absl::Status s = CheckReuse(&reuse); !s.ok()) return s;
+      if (!reuse) {
+        if (absl::Status s = AimAndScan(); !s.ok()) return s;
+      }
     }
     if (absl::Status s = Refine(); !s.ok()) return s;
     if (absl::Status s = Goal(standoff); !s.ok()) return s;

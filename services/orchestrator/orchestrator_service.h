@@ -68,6 +68,9 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   const OrchestratorSettings& settings() const { return settings_; }
   void SetDeadline(grpc::ClientContext* context, double seconds) const;
 
+  /// Held while a designation aims and sweeps the sensor.
+  std::unique_lock<std::mutex> LockSensor() { return std::unique_lock(sensor_mutex_); }
+
   /// The session, set up now if it is not (or was dropped after a peer failure).
   absl::StatusOr<std::shared_ptr<Session>> GetSession();
   void DropSession();
@@ -88,6 +91,7 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   std::thread state_thread_;
   std::mutex state_context_mutex_;
   grpc::ClientContext* state_context_ = nullptr;
+  std::mutex sensor_mutex_;
   std::mutex arm_mutex_;
   std::string arm_holder_;
   std::atomic<uint64_t> counter_{0};

@@ -1,6 +1,8 @@
 // The Designate pipeline end to end over the four services in one in-process server, on the
 // built-in simulated rig at time_scale 0.
 #include <cmath>
+#include <atomic>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -25,9 +27,11 @@ using ::testing::HasSubstr;
 
 class DesignateTest : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { Start(0.0); }
+  void Start(double time_scale) {
     chassis::ChassisConfig config;
-    config.document = YAML::Load("{hardware_gateway: {time_scale: 0}, orchestrator: {audit_db: ':memory:'}}");
+    config.document = YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
+                                 "}, orchestrator: {audit_db: ':memory:'}}");
     std::vector<chassis::NamedService> services;
     services.push_back(*gateway_service::BuildHardwareGatewayService(config));
     services.push_back(*perception_service::BuildPerceptionService(config.document, "", &peers_));
@@ -181,6 +185,80 @@ TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   ASSERT_TRUE(stub_->ListDesignations(&list_context, {}, &listed).ok());
   EXPECT_EQ(listed.designations_size(), 3);
   EXPECT_EQ(listed.designations(2).outcome(), "NOT_FOUND");
+}
+
+// Motions take a fifth of their real time here, so two executions overlap.
+class DesignateSlowTest : public DesignateTest {
+ protected:
+  void SetUp() override { Start(0.2); }
+};
+
+TEST_F(DesignateSlowTest, TwoClientsExecutingAtOnceOnlyOneMovesAndPlansStillRun) {
+  const Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));
+  const auto request_for = [&](const std::string& client) {
+    v1::DesignateRequest request;
+    request.set_camera_id("mast_camera");
+    *request.mutable_pixel() = click.pixel;
+    request.set_execute(true);
+    request.set_client_id(client);
+    return request;
+  };
+  grpc::Status first, second;
+  std::vector<v1::DesignateEvent> first_events, second_events;
+  std::thread a([&] { first = Designate(request_for("ocu-a"), &first_events); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // ocu-a holds the arm from its start.
+  second = Designate(request_for("ocu-b"), &second_events);
+  // Plan-only requests still run while ocu-a holds the arm.
+  v1::DesignateRequest plan = request_for("ocu-c");
+  plan.set_execute(false);
+  std::vector<v1::DesignateEvent> plan_events;
+  const grpc::Status planned = Designate(plan, &plan_events);
+  a.join();
+  EXPECT_TRUE(first.ok()) << first.error_message();
+  EXPECT_TRUE(planned.ok()) << "plan-only while another executes: " << planned.error_message();
+  EXPECT_EQ(second.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(second.error_message(), HasSubstr("held by client 'ocu-a'"));
+  ASSERT_FALSE(first_events.empty());
+  EXPECT_TRUE(first_events.back().result().executed());
+
+}
+
+// Stop from a client that holds nothing halts a running execution; Resume lets motion go on.
+TEST_F(DesignateSlowTest, StopFromAnyClientHaltsARunningExecution) {
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  *request.mutable_pixel() = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12)).pixel;
+  request.set_execute(true);
+  request.set_client_id("ocu-a");
+  std::atomic<bool> moving{false};
+  grpc::Status status;
+  std::thread a([&] {
+    grpc::ClientContext context;
+    auto reader = stub_->Designate(&context, request);
+    v1::DesignateEvent event;
+    while (reader->Read(&event)) {
+      if (event.stage() == v1::MOVE) moving = true;
+    }
+    status = reader->Finish();
+  });
+  for (int i = 0; i < 600 && !moving; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(moving) << "the execution never started moving";
+  grpc::ClientContext stop_context;
+  v1::StopRequest stop;
+  stop.set_client_id("ocu-z");
+  v1::StopResponse stopped;
+  ASSERT_TRUE(stub_->Stop(&stop_context, stop, &stopped).ok());
+  a.join();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::ABORTED) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("MOVE: gateway: arm 'arm' stopped by Stop"));
+  EXPECT_TRUE(State().stopped());
+  const Eigen::VectorXd halted = Q(State());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(Q(State()), halted);
+  grpc::ClientContext resume_context;
+  v1::OrchestratorResumeResponse resumed;
+  ASSERT_TRUE(stub_->Resume(&resume_context, {}, &resumed).ok());
+  EXPECT_FALSE(State().stopped());
 }
 
 }  // namespace
