@@ -18,3 +18,6 @@ designate_executable(perception_accuracy SOURCES perception_accuracy.cc
 find_package(PCL REQUIRED COMPONENTS common octree)
 designate_executable(perception_speed SOURCES perception_speed.cc DEPS designate_perception ${PCL_OCTREE_LIBRARIES})
 target_include_directories(perception_speed PRIVATE ${PCL_INCLUDE_DIRS})
+designate_executable(designate_benchmark SOURCES designate_benchmark.cc
+  DEPS designate_gateway_service designate_perception_service designate_kinematics_service
+       designate_orchestrator_service designate_hardware_drivers designate_perception)
