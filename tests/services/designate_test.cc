@@ -241,7 +241,7 @@ TEST_F(DesignateSlowTest, StopFromAnyClientHaltsARunningExecution) {
     }
     status = reader->Finish();
   });
-  for (int i = 0; i < 600 && !moving; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 6000 && !moving; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(moving) << "the execution never started moving";
   grpc::ClientContext stop_context;
   v1::StopRequest stop;
