@@ -28,6 +28,11 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 if(DESIGNATE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment and switches to its own aligned
+  # allocator, which cannot free memory that Debian's PCL (built without ASan, trusting malloc)
+  # allocated for Eigen-aligned containers (point clouds, voxel centre lists), and vice versa.
+  # Keep the release build's allocation scheme so both sides agree.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
