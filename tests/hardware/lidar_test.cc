@@ -133,9 +133,10 @@ TEST(LidarTest, ATiltSweepOverTheFloorReconstructsThePlane) {
         return true;
       });
   ASSERT_TRUE(device_time.ok()) << device_time.status();
-  // 0.4 rad at 0.35 rad/s: about 1.1 s (plus acceleration) of lines at 40 Hz, stamped 25 ms apart.
+  // 0.4 rad at 0.35 rad/s: about 1.1 s (plus acceleration) of lines at 40 Hz, stamped at least
+  // a lidar period apart (at time_scale 0 the stamps also carry the wall time spent computing).
   EXPECT_GT(stamps.size(), 40u);
-  EXPECT_NEAR((stamps[1] - stamps[0]) * 1e-9, 0.025, 1e-3);
+  for (size_t i = 1; i < stamps.size(); ++i) EXPECT_GE(stamps[i] - stamps[i - 1], 25'000'000 - 1000) << i;
   EXPECT_GT(tilts.back() - tilts.front(), 0.35);
   ASSERT_GT(floor.size(), 10000u);
   // Least-squares plane through the points.
