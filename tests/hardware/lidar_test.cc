@@ -134,9 +134,10 @@ TEST(LidarTest, ATiltSweepOverTheFloorReconstructsThePlane) {
       });
   ASSERT_TRUE(device_time.ok()) << device_time.status();
   // 0.4 rad at 0.35 rad/s: about 1.1 s (plus acceleration) of lines at 40 Hz, stamped at least
-  // a lidar period apart (at time_scale 0 the stamps also carry the wall time spent computing).
+  // a lidar period apart (at time_scale 0 the stamps also carry the wall time spent computing),
+  // except the last, taken when the tilt reaches the window's end.
   EXPECT_GT(stamps.size(), 40u);
-  for (size_t i = 1; i < stamps.size(); ++i) EXPECT_GE(stamps[i] - stamps[i - 1], 25'000'000 - 1000) << i;
+  for (size_t i = 1; i + 1 < stamps.size(); ++i) EXPECT_GE(stamps[i] - stamps[i - 1], 25'000'000 - 1000) << i;
   EXPECT_GT(tilts.back() - tilts.front(), 0.35);
   ASSERT_GT(floor.size(), 10000u);
   // Least-squares plane through the points.
