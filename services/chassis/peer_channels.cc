@@ -2,6 +2,7 @@
 
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
+#include <grpcpp/support/channel_arguments.h>
 
 #include "absl/strings/str_cat.h"
 
@@ -16,17 +17,41 @@ const char* PeerName(Peer peer) {
   return "unknown peer";
 }
 
+namespace {
+
+// A peer that restarts is found again within half a second (gRPC's default backoff grows to
+// two minutes, leaving a restarted peer unused long after it is back).
+std::shared_ptr<grpc::Channel> PeerChannel(const std::string& address) {
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 500);
+  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+}
+
+}  // namespace
+
 PeerChannels::PeerChannels(const PeerAddresses& addresses) {
-  channels_[static_cast<int>(Peer::kGateway)] =
-      grpc::CreateChannel(addresses.gateway, grpc::InsecureChannelCredentials());
-  channels_[static_cast<int>(Peer::kPerception)] =
-      grpc::CreateChannel(addresses.perception, grpc::InsecureChannelCredentials());
-  channels_[static_cast<int>(Peer::kKinematics)] =
-      grpc::CreateChannel(addresses.kinematics, grpc::InsecureChannelCredentials());
+  channels_[static_cast<int>(Peer::kGateway)] = PeerChannel(addresses.gateway);
+  channels_[static_cast<int>(Peer::kPerception)] = PeerChannel(addresses.perception);
+  channels_[static_cast<int>(Peer::kKinematics)] = PeerChannel(addresses.kinematics);
+  networked_ = true;
+}
+
+void PeerChannels::WaitForConnected(Peer peer, std::chrono::system_clock::time_point deadline) const {
+  std::shared_ptr<grpc::Channel> channel;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!networked_) return;  // in-process channels have no connectivity state.
+    channel = channels_[static_cast<int>(peer)];
+  }
+  if (channel == nullptr || channel->GetState(true) == GRPC_CHANNEL_READY) return;
+  channel->WaitForConnected(deadline);
 }
 
 void PeerChannels::SetAll(std::shared_ptr<grpc::Channel> channel) {
   std::lock_guard<std::mutex> lock(mutex_);
+  networked_ = false;
   for (auto& slot : channels_) slot = channel;
 }
 

@@ -6,6 +6,7 @@
 //
 // Thread safety: all methods may be called from any thread.
 
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -33,9 +34,14 @@ class PeerChannels {
   /// The peer's channel; UNAVAILABLE naming the peer when none is set yet.
   absl::StatusOr<std::shared_ptr<grpc::Channel>> Get(Peer peer) const;
 
+  /// Waits until `deadline` for a network peer's channel that is not connected (a peer that just
+  /// restarted) to connect; returns at once for connected and in-process channels.
+  void WaitForConnected(Peer peer, std::chrono::system_clock::time_point deadline) const;
+
  private:
   mutable std::mutex mutex_;
   std::shared_ptr<grpc::Channel> channels_[3];
+  bool networked_ = false;  // false for the all-in-one's in-process channel.
 };
 
 }  // namespace designate::chassis

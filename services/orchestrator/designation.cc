@@ -82,6 +82,7 @@ class DesignationRun {
     if (!std::isfinite(standoff) || standoff < 0) {
       return absl::InvalidArgumentError(absl::StrCat("standoff_m must be >= 0, got ", request_.standoff_m()));
     }
+    service_->WaitForPeers(std::chrono::milliseconds(2000));
     absl::StatusOr<std::shared_ptr<Session>> session = service_->GetSession();
     if (!session.ok()) return AtStage(v1::RAY, session.status());
     session_ = *session;

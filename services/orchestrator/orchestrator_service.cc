@@ -42,6 +42,13 @@ absl::StatusOr<std::unique_ptr<v1::Kinematics::Stub>> OrchestratorService::Kinem
   return StubFor<v1::Kinematics>(peers_, chassis::Peer::kKinematics);
 }
 
+void OrchestratorService::WaitForPeers(std::chrono::milliseconds patience) const {
+  const auto deadline = std::chrono::system_clock::now() + patience;
+  for (const chassis::Peer peer : {chassis::Peer::kGateway, chassis::Peer::kPerception, chassis::Peer::kKinematics}) {
+    peers_->WaitForConnected(peer, deadline);
+  }
+}
+
 void OrchestratorService::SetDeadline(grpc::ClientContext* context, double seconds) const {
   context->set_deadline(std::chrono::system_clock::now() +
                         std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds)));

@@ -68,6 +68,10 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   const OrchestratorSettings& settings() const { return settings_; }
   void SetDeadline(grpc::ClientContext* context, double seconds) const;
 
+  /// Gives peers that are not connected (one just restarted, say) up to `patience` to connect,
+  /// so a designation right after a peer comes back finds it; a peer still down fails fast after.
+  void WaitForPeers(std::chrono::milliseconds patience) const;
+
   /// Held while a designation aims and sweeps the sensor.
   std::unique_lock<std::mutex> LockSensor() { return std::unique_lock(sensor_mutex_); }
 
