@@ -17,6 +17,7 @@
 #include "libs/hardware_gateway/sim/shapes.h"
 #include "libs/perception/camera_model.h"
 #include "libs/robot_model/urdf_parser.h"
+#include "services/chassis/camera_info.h"
 #include "services/chassis/server.h"
 #include "services/hardware_gateway/gateway_service.h"
 #include "services/kinematics/build.h"
@@ -60,12 +61,7 @@ int main(int argc, char** argv) {
   info_request.set_camera_id("mast_camera");
   v1::CameraInfo info;
   if (!gateway->GetCameraInfo(&info_context, info_request, &info).ok()) return 1;
-  perception::CameraCalibration c;
-  c.width = info.width();
-  c.height = info.height();
-  c.D.assign(info.d().begin(), info.d().end());
-  std::copy(info.k().begin(), info.k().end(), c.K.begin());
-  const perception::CameraModel camera = *perception::CameraModel::Create(c);
+  const perception::CameraModel camera = *chassis::CameraModelFromProto(info);
   const robot_model::RobotModel model = *robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
   grpc::ClientContext state_context;
   v1::RobotState state;
@@ -77,7 +73,7 @@ int main(int argc, char** argv) {
   const hardware::Scene scene = *hardware::LoadScene("objects_on_ground");
   const hardware::ShapeSet shapes(scene.ground, scene.objects);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(0, c.width - 1), v(0, c.height - 1);
+  std::uniform_real_distribution<double> u(0, info.width() - 1), v(0, info.height() - 1);
 
   std::map<v1::Stage, std::pair<std::vector<double>, std::vector<double>>> times;  // device, compute (s)
   std::vector<double> device_total, compute_total;

@@ -2,12 +2,27 @@ designate_library(designate_client_probe
   SOURCES probe.cc
   PUBLIC_DEPS gRPC::grpc++ absl::status absl::statusor
   DEPS designate_proto designate_probe_proto absl::strings)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
+# The overlay (clicked pixel, POIs, goal) both clients draw, and the CLI's annotated image.
 designate_library(designate_client_annotate
-  SOURCES annotate.cc
-  PUBLIC_DEPS designate_proto absl::statusor
-  DEPS designate_perception designate_hardware absl::str_format opencv_core opencv_imgproc opencv_imgcodecs)
-target_include_directories(designate_client_annotate PRIVATE ${OpenCV_INCLUDE_DIRS})
+  SOURCES annotate.cc overlay.cc
+  PUBLIC_DEPS designate_proto absl::statusor opencv_core
+  DEPS designate_camera_info designate_chassis designate_hardware absl::str_format opencv_imgproc opencv_imgcodecs)
+target_include_directories(designate_client_annotate PUBLIC ${OpenCV_INCLUDE_DIRS})
 designate_executable(designate-cli
   SOURCES cli/main.cc cli/kinematics_commands.cc cli/gateway_commands.cc cli/orchestrator_commands.cc
   DEPS designate_client_probe designate_client_annotate designate_proto designate_hardware CLI11::CLI11)
+
+# designate-ocu: the session state machine is a library of its own so it is tested without a window.
+designate_library(designate_ocu_session
+  SOURCES ocu/session.cc
+  PUBLIC_DEPS designate_proto absl::status
+  DEPS absl::strings absl::str_format)
+designate_library(designate_ocu_view
+  SOURCES ocu/view.cc
+  PUBLIC_DEPS designate_ocu_session opencv_core
+  DEPS designate_client_annotate absl::strings opencv_imgproc opencv_imgcodecs)
+designate_executable(designate-ocu
+  SOURCES ocu/main.cc ocu/runner.cc
+  DEPS designate_ocu_session designate_ocu_view designate_proto gRPC::grpc++ CLI11::CLI11 absl::strings absl::statusor
+       opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)

@@ -18,6 +18,8 @@ packages=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libsqlite3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+  # the OCU window test: a virtual X server and a scripted operator
+  xvfb xauth xdotool
 )
 
 missing=()

@@ -179,6 +179,11 @@ std::optional<std::pair<int, Contact>> FindInvalidWaypoint(const CollisionChecke
   return std::nullopt;
 }
 
+namespace {
+// Joint distance (rad or m) under which two waypoints count as one.
+constexpr double kRepeatTolerance = 1e-9;
+}  // namespace
+
 std::vector<double> TimeParameterize(const ArmKinematics& arm,
                                      const std::vector<Eigen::VectorXd>& waypoints,
                                      double acceleration_limit) {
@@ -238,8 +243,13 @@ absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChe
       const double left_s = budget_s - std::chrono::duration<double>(Clock::now() - started).count();
       setup->simplifySolution(std::max(0.0, left_s));
     }
+    // OMPL's path repeats the start when the goal already holds it: repeated waypoints would take
+    // no time, and a trajectory's times must increase, so a repeat is dropped.
     for (const ob::State* state : setup->getSolutionPath().getStates()) {
-      result.path.waypoints.push_back(ToEigen(state, n));
+      Eigen::VectorXd q = ToEigen(state, n);
+      const bool repeat = !result.path.waypoints.empty() &&
+                          (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
+      if (!repeat) result.path.waypoints.push_back(std::move(q));
     }
     if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
       return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",

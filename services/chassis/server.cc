@@ -84,6 +84,9 @@ void RunningServer::Shutdown(std::chrono::milliseconds grace) {
   if (shut_down_ || !server_) return;
   shut_down_ = true;
   server_->GetHealthCheckService()->SetServingStatus(false);
+  for (NamedService& named : services_) {
+    if (named.before_shutdown) named.before_shutdown();
+  }
   server_->Shutdown(std::chrono::system_clock::now() + grace);
   server_->Wait();
 }

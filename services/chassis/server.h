@@ -7,6 +7,7 @@
 // Thread safety: Start, Shutdown and the destructor from one owning thread; the accessors from any.
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct ServerOptions {
 struct NamedService {
   std::string full_name;
   std::unique_ptr<grpc::Service> service;
+  /// Run by Shutdown before the server stops: a service with threads of its own that call other
+  /// servers (possibly this one, in process) ends them here, while channels still work.
+  std::function<void()> before_shutdown;
 };
 
 class RunningServer {
@@ -50,7 +54,7 @@ class RunningServer {
   /// A channel to this server that does not touch the network.
   std::shared_ptr<grpc::Channel> InProcessChannel();
 
-  /// Marks every service NOT_SERVING, then stops; calls still running after `grace` are
+  /// Marks every service NOT_SERVING, runs their before_shutdown, then stops; calls still running after `grace` are
   /// cancelled. Idempotent.
   void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
 

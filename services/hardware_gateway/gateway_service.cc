@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "services/chassis/camera_info.h"
 #include "services/chassis/convert.h"
 #include "services/chassis/status.h"
 #include "services/hardware_gateway/proto_convert.h"
@@ -21,19 +22,8 @@ v1::DeviceInfo::Kind KindOf(const std::string& kind) {
 }
 
 void FillCameraInfo(const hardware::Camera& camera, v1::CameraInfo* info) {
-  const perception::CameraCalibration& c = camera.calibration();
   info->mutable_header()->set_frame_id(camera.frame_id());
-  info->set_width(c.width);
-  info->set_height(c.height);
-  info->set_distortion_model(c.distortion_model);
-  for (double d : c.D) info->add_d(d);
-  for (double k : c.K) info->add_k(k);
-  for (double r : c.R) info->add_r(r);
-  const bool p_unset = std::all_of(c.P.begin(), c.P.end(), [](double v) { return v == 0.0; });
-  const std::array<double, 12> P =
-      p_unset ? std::array<double, 12>{c.K[0], c.K[1], c.K[2], 0, c.K[3], c.K[4], c.K[5], 0, c.K[6], c.K[7], c.K[8], 0}
-              : c.P;
-  for (double p : P) info->add_p(p);
+  chassis::ToProto(camera.calibration(), info);
 }
 
 }  // namespace

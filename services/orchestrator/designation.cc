@@ -100,10 +100,18 @@ class DesignationRun {
     {
       // One sweep at a time: a designation waits for another's sweep, then may reuse it.
       std::unique_lock sensor = service_->LockSensor();
+      v1::PlanScanResponse window;
       bool reuse = false;
-      if (absl::Status s = CheckReuse(&reuse); !s.ok()) return s;
+      {
+        StageTimer timer(v1::AIM, result_);
+        if (absl::Status s = PlanWindow(&window); !s.ok()) return s;
+        if (absl::Status s = CheckReuse(window, &reuse); !s.ok()) return s;
+        if (!reuse) {
+          if (absl::Status s = Aim(window, &timer); !s.ok()) return s;
+        }
+      }
       if (!reuse) {
-        if (absl::Status s = AimAndScan(); !s.ok()) return s;
+        if (absl::Status s = Scan(window); !s.ok()) return s;
       }
     }
     if (absl::Status s = Refine(); !s.ok()) return s;
@@ -215,51 +223,66 @@ class DesignationRun {
     return Cancelled(v1::ESTIMATE);
   }
 
-  // A map that holds a fresh scan with a hit along this ray makes the sweep unnecessary.
-  absl::Status CheckReuse(bool* reuse) {
-    *reuse = false;
-    if (service_->settings().reuse_age_s <= 0) return absl::OkStatus();
+  // The sensor window that covers the ray's reachable segment.
+  absl::Status PlanWindow(v1::PlanScanResponse* window) {
     grpc::ClientContext c;
     Deadline(&c);
-    v1::MapInfo info;
-    if (grpc::Status s = perception_->GetMapInfo(&c, {}, &info); !s.ok()) return Peer(v1::SCAN, s, "perception");
-    const int64_t age = now_.joints().header().stamp_ns() - info.newest_scan_stamp_ns();
-    if (info.points() == 0 || age > static_cast<int64_t>(service_->settings().reuse_age_s * 1e9)) return absl::OkStatus();
-    grpc::ClientContext cast_context;
-    Deadline(&cast_context);
-    v1::CastRayRequest cast;
-    *cast.mutable_ray() = ray_;
-    v1::CastRayResponse hit;
-    if (!perception_->CastRay(&cast_context, cast, &hit).ok()) return absl::OkStatus();
-    *reuse = true;
-    Emit(v1::SCAN, absl::StrCat("skipped the sweep: the map's newest scan is ", age / 1e9, " s old and has a hit along the ray"));
+    v1::PlanScanRequest r;
+    *r.mutable_ray() = ray_;
+    *r.mutable_estimate() = estimate_;
+    *r.mutable_joint_state() = now_.joints();
+    if (grpc::Status s = perception_->PlanScan(&c, r, window); !s.ok()) return Peer(v1::AIM, s, "perception");
     return absl::OkStatus();
   }
 
-  absl::Status AimAndScan() {
-    v1::PlanScanResponse window;
-    {
-      StageTimer timer(v1::AIM, result_);
-      grpc::ClientContext c;
-      Deadline(&c);
-      v1::PlanScanRequest r;
-      *r.mutable_ray() = ray_;
-      *r.mutable_estimate() = estimate_;
-      *r.mutable_joint_state() = now_.joints();
-      if (grpc::Status s = perception_->PlanScan(&c, r, &window); !s.ok()) return Peer(v1::AIM, s, "perception");
-      grpc::ClientContext aim_context;
-      Deadline(&aim_context, service_->settings().scan_timeout_s);
-      v1::AimRequest aim;
-      aim.mutable_angles()->set_pan(window.pan());
-      aim.mutable_angles()->set_tilt(window.tilt_center());
-      v1::AimResponse aimed;
-      const auto t0 = Clock::now();
-      if (grpc::Status s = gateway_->Aim(&aim_context, aim, &aimed); !s.ok()) return Peer(v1::AIM, s, "gateway");
-      timer.AddDevice(aimed.device_time_ns(), Since(t0));
-      Emit(v1::AIM, absl::StrCat("aimed the sensor: pan ", window.pan(), " rad, tilt ", window.tilt_center(),
-                                 " rad; sweeping ", window.tilt_range(), " rad"));
+  // The sweep is unnecessary when the last one covered this ray's window, is fresh, and the map
+  // (which a restart or ClearMap may have emptied since) has a hit along the ray. A hit from a
+  // sweep aimed elsewhere is not enough: it may be a grazed edge in front of the object.
+  absl::Status CheckReuse(const v1::PlanScanResponse& window, bool* reuse) {
+    *reuse = false;
+    const double max_age_s = service_->settings().reuse_age_s;
+    const OrchestratorService::SweepRecord& last = service_->last_sweep();
+    if (max_age_s <= 0 || !last.valid) return absl::OkStatus();
+    const double age_s = (now_.joints().header().stamp_ns() - last.stamp_ns) * 1e-9;
+    constexpr double kAngleTolerance = 1e-3;  // radians.
+    const double half = window.tilt_range() / 2;
+    const bool covered = std::abs(window.pan() - last.pan) <= kAngleTolerance &&
+                         window.tilt_center() - half >= last.tilt_min - kAngleTolerance &&
+                         window.tilt_center() + half <= last.tilt_max + kAngleTolerance;
+    if (age_s > max_age_s || !covered) return absl::OkStatus();
+    grpc::ClientContext c;
+    Deadline(&c);
+    v1::CastRayRequest cast;
+    *cast.mutable_ray() = ray_;
+    v1::CastRayResponse hit;
+    if (grpc::Status s = perception_->CastRay(&c, cast, &hit); !s.ok()) {
+      // Nothing along the ray, or an empty map (perception restarted): sweep.
+      if (s.error_code() == grpc::StatusCode::NOT_FOUND || s.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
+        return absl::OkStatus();
+      }
+      return Peer(v1::SCAN, s, "perception");
     }
-    if (absl::Status s = Cancelled(v1::AIM); !s.ok()) return s;
+    *reuse = true;
+    Emit(v1::SCAN, absl::StrCat("skipped the sweep: the last one, ", age_s, " s ago, covered this ray's window"));
+    return absl::OkStatus();
+  }
+
+  absl::Status Aim(const v1::PlanScanResponse& window, StageTimer* timer) {
+    grpc::ClientContext c;
+    Deadline(&c, service_->settings().scan_timeout_s);
+    v1::AimRequest aim;
+    aim.mutable_angles()->set_pan(window.pan());
+    aim.mutable_angles()->set_tilt(window.tilt_center());
+    v1::AimResponse aimed;
+    const auto t0 = Clock::now();
+    if (grpc::Status s = gateway_->Aim(&c, aim, &aimed); !s.ok()) return Peer(v1::AIM, s, "gateway");
+    timer->AddDevice(aimed.device_time_ns(), Since(t0));
+    Emit(v1::AIM, absl::StrCat("aimed the sensor: pan ", window.pan(), " rad, tilt ", window.tilt_center(),
+                               " rad; sweeping ", window.tilt_range(), " rad"));
+    return Cancelled(v1::AIM);
+  }
+
+  absl::Status Scan(const v1::PlanScanResponse& window) {
     StageTimer timer(v1::SCAN, result_);
     grpc::ClientContext scan_context, insert_context;
     Deadline(&scan_context, service_->settings().scan_timeout_s);
@@ -288,6 +311,12 @@ class DesignationRun {
     timer.AddDevice(device_ns, Since(t0));
     if (!scanned.ok()) return Peer(v1::SCAN, scanned, "gateway");
     if (!insert_status.ok()) return Peer(v1::SCAN, insert_status, "perception");
+    const double swept = std::max(window.tilt_range(), 0.02);
+    service_->last_sweep() = {.valid = true,
+                              .pan = window.pan(),
+                              .tilt_min = window.tilt_center() - swept / 2,
+                              .tilt_max = window.tilt_center() + swept / 2,
+                              .stamp_ns = now_.joints().header().stamp_ns()};
     Emit(v1::SCAN, absl::StrCat("swept ", inserted.points_received(), " points: ", inserted.points_inserted(),
                                 " into the map, ", inserted.points_self_filtered(), " on the robot itself"));
     return Cancelled(v1::SCAN);
@@ -301,7 +330,18 @@ class DesignationRun {
     *cast.mutable_ray() = ray_;
     cast.set_mode(v1::CastRayRequest::REFINED);
     v1::CastRayResponse hit;
-    if (grpc::Status s = perception_->CastRay(&c, cast, &hit); !s.ok()) return Peer(v1::REFINE, s, "perception");
+    if (grpc::Status s = perception_->CastRay(&c, cast, &hit); !s.ok()) {
+      // The sweep covered the ray inside the arm's reach only; when the ray leaves that reach
+      // before it meets the ground, finding nothing means the object is beyond reach.
+      if (s.error_code() == grpc::StatusCode::NOT_FOUND && estimate_.source() == v1::EstimatePoiResponse::SPHERE) {
+        return AtStage(v1::REFINE, absl::OutOfRangeError(absl::StrCat(
+                                       "nothing along the ray within the arm's reach (it leaves the workspace sphere "
+                                       "of radius ", session_->workspace.sphere().radius(), " m at ",
+                                       estimate_.segment_far_m(), " m): the object is out of reach (perception: ",
+                                       s.error_message(), ")")));
+      }
+      return Peer(v1::REFINE, s, "perception");
+    }
     refined_ = hit;
     result_->mutable_refined_poi()->mutable_header()->set_frame_id(hit.frame_id());
     *result_->mutable_refined_poi()->mutable_point() = hit.poi();
@@ -387,6 +427,11 @@ class DesignationRun {
     grpc::ClientContext c;
     const auto& points = result_->path().points();
     const double duration = points.empty() ? 0.0 : points.rbegin()->time_from_start_ns() * 1e-9;
+    if (points.size() <= 1) {  // the planner found the arm at the goal already.
+      Emit(v1::MOVE, "the arm is already at the goal: nothing to move");
+      result_->set_executed(true);
+      return absl::OkStatus();
+    }
     Deadline(&c, duration + service_->settings().call_timeout_s);
     v1::ExecuteTrajectoryRequest r;
     *r.mutable_trajectory() = result_->path();

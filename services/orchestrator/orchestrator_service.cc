@@ -23,7 +23,10 @@ OrchestratorService::OrchestratorService(const chassis::PeerChannels* peers, Orc
                                          std::unique_ptr<AuditLog> audit)
     : peers_(peers), settings_(std::move(settings)), audit_(std::move(audit)) {}
 
-OrchestratorService::~OrchestratorService() {
+OrchestratorService::~OrchestratorService() { StopBackgroundWork(); }
+
+void OrchestratorService::StopBackgroundWork() {
+  std::lock_guard session_lock(session_mutex_);  // no new session (and state thread) from here on.
   shutting_down_ = true;
   {
     std::lock_guard lock(state_context_mutex_);
@@ -92,6 +95,7 @@ absl::Status OrchestratorService::StartSession(Session* session) {
 
 absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
   std::lock_guard lock(session_mutex_);
+  if (shutting_down_) return absl::UnavailableError("the orchestrator is shutting down");
   if (session_) return session_;
   auto session = std::make_shared<Session>();
   if (absl::Status s = StartSession(session.get()); !s.ok()) return s;
@@ -270,8 +274,10 @@ absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node&
   }
   absl::StatusOr<std::unique_ptr<AuditLog>> audit = AuditLog::Open(path);
   if (!audit.ok()) return audit.status();
-  return chassis::NamedService{v1::Orchestrator::service_full_name(),
-                               std::make_unique<OrchestratorService>(peers, settings, *std::move(audit))};
+  auto service = std::make_unique<OrchestratorService>(peers, settings, *std::move(audit));
+  OrchestratorService* raw = service.get();
+  return chassis::NamedService{v1::Orchestrator::service_full_name(), std::move(service),
+                               [raw] { raw->StopBackgroundWork(); }};
 }
 
 }  // namespace designate::orchestrator_service

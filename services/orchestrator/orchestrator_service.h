@@ -51,6 +51,10 @@ class OrchestratorService final : public v1::Orchestrator::Service {
                       std::unique_ptr<AuditLog> audit);
   ~OrchestratorService() override;
 
+  /// Ends the robot-state follower thread and refuses new sessions: the server calls it before it
+  /// stops (NamedService::before_shutdown), while the gateway channel still works.
+  void StopBackgroundWork();
+
   grpc::Status ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*, v1::ListCamerasResponse*) override;
   grpc::Status GetFrame(grpc::ServerContext*, const v1::GetFrameRequest*, v1::Frame*) override;
   grpc::Status StreamFrames(grpc::ServerContext*, const v1::StreamFramesRequest*, grpc::ServerWriter<v1::Frame>*) override;
@@ -74,6 +78,14 @@ class OrchestratorService final : public v1::Orchestrator::Service {
 
   /// Held while a designation aims and sweeps the sensor.
   std::unique_lock<std::mutex> LockSensor() { return std::unique_lock(sensor_mutex_); }
+  /// The last sweep that went into the map (pan, tilt interval, robot-clock end stamp); read and
+  /// written only under LockSensor().
+  struct SweepRecord {
+    bool valid = false;
+    double pan = 0, tilt_min = 0, tilt_max = 0;  // radians.
+    int64_t stamp_ns = 0;
+  };
+  SweepRecord& last_sweep() { return last_sweep_; }
 
   /// The session, set up now if it is not (or was dropped after a peer failure).
   absl::StatusOr<std::shared_ptr<Session>> GetSession();
@@ -96,6 +108,7 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   std::mutex state_context_mutex_;
   grpc::ClientContext* state_context_ = nullptr;
   std::mutex sensor_mutex_;
+  SweepRecord last_sweep_;
   std::mutex arm_mutex_;
   std::string arm_holder_;
   std::atomic<uint64_t> counter_{0};

@@ -3,6 +3,7 @@
 #include "libs/perception/poi_estimate.h"
 #include "libs/perception/scan_window.h"
 #include "libs/robot_model/kinematic_chain.h"
+#include "services/chassis/camera_info.h"
 #include "services/chassis/convert.h"
 #include "services/chassis/status.h"
 
@@ -40,18 +41,6 @@ v1::EstimatePoiResponse::Source ToProto(perception::PoiEstimate::Source source) 
     case perception::PoiEstimate::Source::kReachFallback: return v1::EstimatePoiResponse::REACH_FALLBACK;
   }
   return v1::EstimatePoiResponse::SOURCE_UNSPECIFIED;
-}
-
-perception::CameraCalibration FromProto(const v1::CameraInfo& info) {
-  perception::CameraCalibration c;
-  c.width = static_cast<int>(info.width());
-  c.height = static_cast<int>(info.height());
-  c.distortion_model = info.distortion_model().empty() ? "plumb_bob" : info.distortion_model();
-  c.D.assign(info.d().begin(), info.d().end());
-  for (int i = 0; i < 9 && i < info.k_size(); ++i) c.K[i] = info.k(i);
-  if (info.r_size() == 9) std::copy(info.r().begin(), info.r().end(), c.R.begin());
-  if (info.p_size() == 12) std::copy(info.p().begin(), info.p().end(), c.P.begin());
-  return c;
 }
 
 absl::Status CheckCameraInfo(const v1::CameraInfo& info) {
@@ -107,7 +96,7 @@ absl::StatusOr<perception::CameraModel> PerceptionService::CameraFor(const v1::C
     info = &fetched;
   }
   if (absl::Status s = CheckCameraInfo(*info); !s.ok()) return s;
-  return perception::CameraModel::Create(FromProto(*info));
+  return perception::CameraModel::Create(chassis::CalibrationFromProto(*info));
 }
 
 absl::StatusOr<Eigen::VectorXd> PerceptionService::PositionsFrom(const v1::JointState& state) const {

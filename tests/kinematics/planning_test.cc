@@ -159,6 +159,21 @@ TEST(PathPlannerTest, BadOptionsAndAPastDeadline) {
   EXPECT_EQ(late->outcome, PlanOutcome::kTimeout);
 }
 
+TEST(PathPlannerTest, StartAtTheGoalGivesOneWaypointAndIncreasingTimes) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  for (const Eigen::VectorXd& goal : {Q(1.2, 0, 0), Q(1.2, 1e-12, 0)}) {
+    absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, Q(1.2, 0, 0), goal, PlannerOptions{});
+    ASSERT_TRUE(result.ok()) << result.status();
+    ASSERT_EQ(result->outcome, PlanOutcome::kExact) << result->message;
+    ASSERT_EQ(result->path.waypoints.size(), 1u) << "a repeated waypoint would take no time";
+    EXPECT_EQ(result->path.times_s, std::vector<double>{0.0});
+  }
+  absl::StatusOr<PlanResult> moved = PlanPath(planar.arm, *checker, Q(1.2, 0, 0), Q(1.0, 0.3, 0), PlannerOptions{});
+  ASSERT_TRUE(moved.ok()) << moved.status();
+  for (size_t i = 1; i < moved->path.times_s.size(); ++i) EXPECT_GT(moved->path.times_s[i], moved->path.times_s[i - 1]);
+}
+
 TEST(PathPlannerTest, EveryPlannerFindsTheWayAroundTheWall) {
   const Planar planar;
   const auto checker = planar.Checker(testing::Wall());

@@ -7,11 +7,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/match.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "libs/hardware_gateway/assets.h"
-#include "libs/hardware_gateway/sim/scene.h"
-#include "libs/hardware_gateway/sim/shapes.h"
-#include "libs/perception/camera_model.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "services/chassis/convert.h"
 #include "services/chassis/server.h"
@@ -19,6 +17,7 @@
 #include "services/kinematics/build.h"
 #include "services/orchestrator/orchestrator_service.h"
 #include "services/perception/perception_service.h"
+#include "tests/services/sim_truth.h"
 
 namespace designate {
 namespace {
@@ -44,52 +43,9 @@ class DesignateTest : public ::testing::Test {
     model_ = std::make_unique<robot_model::RobotModel>(*robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf")));
   }
 
-  v1::RobotState State() {
-    grpc::ClientContext context;
-    v1::RobotState state;
-    EXPECT_TRUE(gateway_->GetRobotState(&context, {}, &state).ok());
-    return state;
-  }
-  Eigen::VectorXd Q(const v1::RobotState& state) {
-    Eigen::VectorXd q = model_->DefaultPositions();
-    EXPECT_TRUE(model_->SetNamedPositions({state.joints().name().begin(), state.joints().name().end()},
-                                          {state.joints().position().begin(), state.joints().position().end()}, &q)
-                    .ok());
-    return q;
-  }
-
-  // The mast camera's pixel of a point in the rig's root frame W, and the true surface point
-  // along that pixel's ray.
-  struct Click {
-    v1::Pixel pixel;
-    Eigen::Vector3d truth_B;
-  };
-  Click ClickOn(const Eigen::Vector3d& p_W) {
-    grpc::ClientContext context;
-    v1::GetCameraInfoRequest request;
-    request.set_camera_id("mast_camera");
-    v1::CameraInfo info;
-    EXPECT_TRUE(gateway_->GetCameraInfo(&context, request, &info).ok());
-    perception::CameraCalibration c;
-    c.width = info.width();
-    c.height = info.height();
-    c.D.assign(info.d().begin(), info.d().end());
-    std::copy(info.k().begin(), info.k().end(), c.K.begin());
-    const perception::CameraModel camera = *perception::CameraModel::Create(c);
-    const Eigen::VectorXd q = Q(State());
-    const Eigen::Isometry3d X_WC = model_->CalcLinkPose(*model_->FindLink("mast_camera_optical_frame"), q);
-    const Eigen::Vector2d px = *camera.Project(X_WC.inverse() * p_W);
-    const Eigen::Vector3d d_W = X_WC.linear() * *camera.PixelToRay(px);
-    const hardware::Scene scene = *hardware::LoadScene("objects_on_ground");
-    const auto hit = hardware::ShapeSet(scene.ground, scene.objects).Cast(X_WC.translation(), d_W, 1e-4, 50);
-    EXPECT_TRUE(hit.has_value());
-    const Eigen::Isometry3d X_BW = model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q).inverse();
-    Click click;
-    click.pixel.set_u(px.x());
-    click.pixel.set_v(px.y());
-    click.truth_B = X_BW * (X_WC.translation() + hit->distance * d_W);
-    return click;
-  }
+  v1::RobotState State() { return testing::StateOf(*gateway_); }
+  Eigen::VectorXd Q(const v1::RobotState& state) { return testing::JointsOf(*model_, state); }
+  testing::Click ClickOn(const Eigen::Vector3d& p_W) { return testing::ClickOn(*gateway_, *model_, p_W); }
 
   grpc::Status Designate(const v1::DesignateRequest& request, std::vector<v1::DesignateEvent>* events) {
     grpc::ClientContext context;
@@ -107,7 +63,7 @@ class DesignateTest : public ::testing::Test {
 };
 
 TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
-  const Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top face.
+  const testing::Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top face.
   v1::DesignateRequest request;
   request.set_camera_id("mast_camera");
   *request.mutable_pixel() = click.pixel;
@@ -143,12 +99,9 @@ TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
   const v1::DesignateResult& executed = events.back().result();
   EXPECT_TRUE(executed.executed());
   // FK of the arm's final joints puts the tool point within 1 cm of the goal.
-  const Eigen::VectorXd q = Q(State());
-  const Eigen::Isometry3d X_BT =
-      model_->CalcRelativePose(*model_->FindLink("arm_base_link"), *model_->FindLink("arm_end_effector"), q);
   const Eigen::Vector3d goal(executed.goal_pose().position().x(), executed.goal_pose().position().y(),
                              executed.goal_pose().position().z());
-  EXPECT_LT((X_BT.translation() - goal).norm(), 0.01);
+  EXPECT_LT((testing::ToolPosition(*gateway_, *model_) - goal).norm(), 0.01);
 
   grpc::ClientContext list_context;
   v1::ListDesignationsRequest list;
@@ -187,6 +140,41 @@ TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   EXPECT_EQ(listed.designations(2).outcome(), "NOT_FOUND");
 }
 
+// The sweep is skipped only when the last one covered the new ray's window: the same click again
+// reuses the map, a click elsewhere sweeps anew (a hit from a sweep aimed elsewhere can be a grazed
+// edge in front of the object).
+TEST_F(DesignateTest, ReusesTheMapOnlyForARayTheLastSweepCovered) {
+  const auto stages_of = [&](const testing::Click& click, bool* reused) {
+    v1::DesignateRequest request;
+    request.set_camera_id("mast_camera");
+    *request.mutable_pixel() = click.pixel;
+    std::vector<v1::DesignateEvent> events;
+    const grpc::Status status = Designate(request, &events);
+    // The pipe lies at the edge of the arm's reach: IK may say OUT_OF_RANGE after the refine.
+    EXPECT_TRUE(status.ok() || absl::StartsWith(status.error_message(), "IK:")) << status.error_message();
+    std::vector<v1::Stage> stages;
+    *reused = false;
+    for (const auto& e : events) {
+      stages.push_back(e.stage());
+      *reused = *reused || absl::StrContains(e.message(), "skipped the sweep");
+      if (e.stage() == v1::REFINE) {
+        const Eigen::Vector3d p(e.point().point().x(), e.point().point().y(), e.point().point().z());
+        EXPECT_LT((p - click.truth_B).norm(), 0.02) << "refined " << p.transpose() << " truth " << click.truth_B.transpose();
+      }
+    }
+    return stages;
+  };
+  const testing::Click box = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));
+  const testing::Click pipe = ClickOn(Eigen::Vector3d(1.1, -0.3, 0.08));
+  bool reused = true;
+  EXPECT_THAT(stages_of(box, &reused), ::testing::Contains(v1::AIM));
+  EXPECT_FALSE(reused);
+  EXPECT_THAT(stages_of(box, &reused), ::testing::Not(::testing::Contains(v1::AIM)));
+  EXPECT_TRUE(reused) << "the same click right after its sweep";
+  EXPECT_THAT(stages_of(pipe, &reused), ::testing::Contains(v1::AIM));
+  EXPECT_FALSE(reused) << "another object, another window";
+}
+
 // Motions take a fifth of their real time here, so two executions overlap.
 class DesignateSlowTest : public DesignateTest {
  protected:
@@ -194,7 +182,7 @@ class DesignateSlowTest : public DesignateTest {
 };
 
 TEST_F(DesignateSlowTest, TwoClientsExecutingAtOnceOnlyOneMovesAndPlansStillRun) {
-  const Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));
+  const testing::Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));
   const auto request_for = [&](const std::string& client) {
     v1::DesignateRequest request;
     request.set_camera_id("mast_camera");

@@ -173,6 +173,10 @@ if ((stack_ok)) && start_orchestrator; then
   grep -q "NOT_FOUND: gateway: unknown camera 'nose'" "$work/err.txt" || fail "unknown camera: $(cat "$work/err.txt")"
   "${cli[@]}" designate --camera mast_camera --pixel 99999,1 > /dev/null 2> "$work/err.txt" && fail "pixel outside designated"
   grep -q "INVALID_ARGUMENT: RAY: perception" "$work/err.txt" || fail "pixel outside: $(cat "$work/err.txt")"
+  # Ground truth (tests/services/system_test.cc): refined POIs on the scene's objects within 2 cm,
+  # plan-only leaves the arm, FK after execute within 1 cm of the goal.
+  DESIGNATE_ORCHESTRATOR=$or DESIGNATE_GATEWAY=$gw "$bin/system_test" > "$work/system.txt" 2>&1 \
+    || fail "system_test against the four processes: $(cat "$work/system.txt")"
   # Perception goes down: UNAVAILABLE naming it, nothing moves; after a restart the next one works.
   "$bin/designate-cli" --server "$gw" robot-state > "$work/before.txt"
   kill -9 $pe_pid; wait $pe_pid 2>/dev/null
@@ -186,15 +190,64 @@ if ((stack_ok)) && start_orchestrator; then
     || fail "designation after perception restarted: $(cat "$work/d2.txt")"
   grep -q "executed" "$work/d2.txt" || fail "execute did not execute: $(cat "$work/d2.txt")"
   # kill -9 the orchestrator: the audit log keeps every designation above.
+  "${cli[@]}" history --limit 100 > "$work/history_before.txt" 2>&1 || fail "history: $(cat "$work/history_before.txt")"
   kill -9 $or_pid; wait $or_pid 2>/dev/null
   if start_orchestrator; then
-    "$bin/designate-cli" --server "$or" history > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
-    [[ $(wc -l < "$work/history.txt") -eq 4 ]] || fail "audit log after kill -9: $(cat "$work/history.txt")"
+    "$bin/designate-cli" --server "$or" history --limit 100 > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
+    [[ $(wc -l < "$work/history.txt") -eq 9 ]] || fail "audit log after kill -9 (5 system_test + 4 here): $(cat "$work/history.txt")"
+    cmp -s "$work/history_before.txt" "$work/history.txt" || fail "the audit log changed across kill -9"
     grep -q "UNAVAILABLE" "$work/history.txt" || fail "audit log lacks the failed designation: $(cat "$work/history.txt")"
     kill -TERM $or_pid; wait $or_pid 2>/dev/null
   fi
   kill -TERM $gw_pid $pe_pid $ki_pid; wait $gw_pid $pe_pid $ki_pid 2>/dev/null
   echo "ok: designations through four processes, perception down and back, audit log across kill -9"
+fi
+
+# Mid-designation faults need time to happen in: a second stack whose devices run at half their
+# real speed (the sweep lasts about half a second, the move a few seconds), sharing kinematics.
+wait_line() {  # waits up to 30 s for file $1 to hold a line starting with $2.
+  for _ in $(seq 1500); do grep -q "^$2" "$1" && return 0; sleep 0.02; done
+  return 1
+}
+printf 'hardware_gateway: {time_scale: 0.5}\n' > "$work/rt_gateway.yaml"
+printf 'orchestrator: {audit_db: %s/rt_audit.db}\n' "$work" > "$work/rt_orchestrator.yaml"
+rt_ok=1
+start designate-kinematics && ki_pid=$pid ki=$addr || rt_ok=0
+start designate-hardware-gateway --config "$work/rt_gateway.yaml" && gw_pid=$pid gw=$addr || rt_ok=0
+start designate-perception && pe_pid=$pid pe=$addr || rt_ok=0
+if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yaml" --gateway "$gw" --perception "$pe" \
+     --kinematics "$ki"; then
+  or_pid=$pid or=$addr
+  cli=("$bin/designate-cli" --server "$or")
+  # Perception killed while the sensor sweeps: UNAVAILABLE naming perception, the arm never moves.
+  "$bin/designate-cli" --server "$gw" robot-state > "$work/before.txt"
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client sys-k -o "" > "$work/k.txt" 2> "$work/k.err" &
+  k_pid=$!
+  if wait_line "$work/k.txt" "\[AIM"; then
+    kill -9 $pe_pid; wait $pe_pid 2>/dev/null
+    wait $k_pid && fail "a designation went through with perception killed mid-sweep: $(cat "$work/k.txt")"
+    grep -q "UNAVAILABLE: SCAN: perception" "$work/k.err" || fail "perception killed mid-sweep: $(cat "$work/k.err")"
+    "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
+    diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null \
+      || fail "the arm moved after perception was killed mid-designation"
+  else
+    fail "the designation never reached AIM: $(cat "$work/k.txt" "$work/k.err")"; wait $k_pid
+  fi
+  LISTEN=$pe start designate-perception && pe_pid=$pid
+  # Two clients execute at once: the first holds the arm, the second is refused naming it.
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client ocu-a -o "" > "$work/a.txt" 2>&1 &
+  a_pid=$!
+  if wait_line "$work/a.txt" "\[RAY"; then
+    "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client ocu-b -o "" > /dev/null 2> "$work/b.err" \
+      && fail "two clients executed at once"
+    grep -q "FAILED_PRECONDITION: .*held by client 'ocu-a'" "$work/b.err" || fail "second client: $(cat "$work/b.err")"
+  else
+    fail "the first client's designation never started: $(cat "$work/a.txt")"
+  fi
+  wait $a_pid || fail "the first client's execution failed: $(cat "$work/a.txt")"
+  grep -q "executed" "$work/a.txt" || fail "the first client did not move: $(cat "$work/a.txt")"
+  kill -TERM $or_pid $gw_pid $pe_pid $ki_pid; wait $or_pid $gw_pid $pe_pid $ki_pid 2>/dev/null
+  echo "ok: perception killed mid-sweep (nothing moved, recovered), two clients at once (exactly one moved)"
 fi
 
 # A port already in use: exit 1 with one line.

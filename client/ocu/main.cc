@@ -1,0 +1,259 @@
+// designate-ocu: an operator control unit in an OpenCV window. Live video from one of the robot's
+// cameras; click an object to plan a move of the arm to it, see the plan drawn on the frame you
+// clicked, press e to execute it and space to stop everything. Talks only to the orchestrator.
+// Every progress line also goes to stdout, so a session leaves a record.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <grpcpp/create_channel.h>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "client/ocu/runner.h"
+#include "client/ocu/session.h"
+#include "client/ocu/view.h"
+
+namespace {
+
+using namespace designate;  // NOLINT: a main.
+
+struct Flags {
+  std::string server = "127.0.0.1:50050";
+  std::string camera;
+  std::string client_id;
+  std::string snapshot_dir = ".";
+  double fps = 10.0;
+  double scale = 1.0;
+  double standoff_m = 0.0;
+  double timeout_s = 10.0;
+};
+
+constexpr char kWindow[] = "designate-ocu";
+
+struct Clicks {
+  std::mutex mutex;
+  std::vector<cv::Point2d> points;  // window pixels.
+};
+
+void OnMouse(int event, int x, int y, int, void* data) {
+  if (event != cv::EVENT_LBUTTONDOWN) return;
+  auto* clicks = static_cast<Clicks*>(data);
+  std::lock_guard<std::mutex> lock(clicks->mutex);
+  clicks->points.emplace_back(x, y);
+}
+
+std::string DefaultClientId() {
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  return absl::StrCat("designate-ocu@", host);
+}
+
+absl::StatusOr<std::vector<std::string>> Cameras(v1::Orchestrator::Stub& stub, double timeout_s) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(int64_t(timeout_s * 1000)));
+  v1::ListCamerasResponse response;
+  if (grpc::Status s = stub.ListCameras(&context, {}, &response); !s.ok()) return ocu::ToAbsl(s);
+  std::vector<std::string> ids;
+  for (const auto& c : response.cameras()) ids.push_back(c.id());
+  if (ids.empty()) return absl::NotFoundError("the robot has no cameras");
+  return ids;
+}
+
+// Prints the session's log lines that are new since the last call: the terminal (and a test) gets
+// the record of what the window showed.
+void Echo(const ocu::OcuSession& session, size_t* echoed) {
+  const auto& log = session.log();
+  const size_t first = session.log_total() - log.size();
+  for (size_t i = std::max(*echoed, first); i < session.log_total(); ++i) {
+    std::printf("ocu: %s\n", log[i - first].c_str());
+  }
+  std::fflush(stdout);
+  *echoed = session.log_total();
+}
+
+class Ocu {
+ public:
+  Ocu(const Flags& flags, std::shared_ptr<v1::Orchestrator::Stub> stub, std::vector<std::string> cameras)
+      : flags_(flags), stub_(std::move(stub)), cameras_(std::move(cameras)), runner_(stub_, 300.0) {
+    session_.set_client_id(flags.client_id);
+    session_.set_standoff_m(flags.standoff_m);
+    camera_index_ = 0;
+    for (size_t i = 0; i < cameras_.size(); ++i) {
+      if (cameras_[i] == flags.camera) camera_index_ = i;
+    }
+    feed_ = std::make_unique<ocu::FrameFeed>(stub_, cameras_[camera_index_], flags.fps);
+  }
+
+  int Run() {
+    cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+    cv::setMouseCallback(kWindow, OnMouse, &clicks_);
+    std::printf("ocu: connected to %s, camera %s (%zu cameras); click an object in the window\n",
+                flags_.server.c_str(), feed_->camera_id().c_str(), cameras_.size());
+    std::fflush(stdout);
+    while (true) {
+      Refresh();
+      for (const cv::Point2d& p : TakeClicks()) {
+        if (shown_.has_value()) Do(session_.OnClick(*shown_, p.x / flags_.scale, p.y / flags_.scale));
+      }
+      const int key = cv::waitKey(30);
+      if (key >= 0 && Do(session_.OnKey(key & 0xFF))) break;
+      if (cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) break;  // closed by the operator.
+    }
+    runner_.Cancel();
+    cv::destroyAllWindows();
+    return 0;
+  }
+
+ private:
+  std::vector<cv::Point2d> TakeClicks() {
+    std::lock_guard<std::mutex> lock(clicks_.mutex);
+    std::vector<cv::Point2d> out;
+    out.swap(clicks_.points);
+    return out;
+  }
+
+  // Applies queued designation progress and draws the window.
+  void Refresh() {
+    for (auto& update : runner_.Drain()) {
+      if (auto* event = std::get_if<v1::DesignateEvent>(&update)) {
+        session_.OnEvent(*event);
+      } else {
+        session_.OnFinished(std::get<absl::Status>(update));
+      }
+    }
+    if (std::optional<v1::Frame> frame = feed_->Latest(); frame.has_value() && frame->stamp_ns() != shown_stamp_) {
+      shown_stamp_ = frame->stamp_ns();
+      live_ = ocu::DecodeFrame(frame->jpeg());
+      if (!shown_.has_value()) {
+        std::printf("ocu: video from %s, %ux%u\n", frame->camera_id().c_str(), frame->width(), frame->height());
+      }
+      shown_ = std::move(frame);
+    }
+    view_ = ocu::ComposeView(live_, feed_->camera_id(), session_);
+    cv::Mat shown_view = view_;
+    if (flags_.scale != 1.0) cv::resize(view_, shown_view, cv::Size(), flags_.scale, flags_.scale, cv::INTER_AREA);
+    cv::imshow(kWindow, shown_view);
+    Echo(session_, &echoed_);
+  }
+
+  // Carries out a command; true means quit.
+  bool Do(ocu::Command command) {
+    switch (command) {
+      case ocu::Command::kNone: break;
+      case ocu::Command::kDesignate:
+        if (absl::Status s = runner_.Start(session_.request()); !s.ok()) session_.OnFinished(s);
+        break;
+      case ocu::Command::kCancel: runner_.Cancel(); break;
+      case ocu::Command::kStop: session_.OnStopped(CallStop()); break;
+      case ocu::Command::kResume: session_.OnResumed(CallResume()); break;
+      case ocu::Command::kSnapshot: Snapshot(); break;
+      case ocu::Command::kNextCamera:
+        camera_index_ = (camera_index_ + 1) % cameras_.size();
+        feed_ = std::make_unique<ocu::FrameFeed>(stub_, cameras_[camera_index_], flags_.fps);
+        live_ = cv::Mat();
+        shown_.reset();
+        std::printf("ocu: camera %s\n", cameras_[camera_index_].c_str());
+        break;
+      case ocu::Command::kQuit: return true;
+    }
+    return false;
+  }
+
+  void Deadline(grpc::ClientContext* context) const {
+    context->set_deadline(std::chrono::system_clock::now() +
+                          std::chrono::milliseconds(static_cast<int64_t>(flags_.timeout_s * 1000)));
+  }
+
+  absl::Status CallStop() {
+    grpc::ClientContext context;
+    Deadline(&context);
+    v1::StopRequest request;
+    request.set_client_id(flags_.client_id);
+    request.set_reason("designate-ocu: operator pressed STOP");
+    v1::StopResponse response;
+    return ocu::ToAbsl(stub_->Stop(&context, request, &response));
+  }
+
+  absl::Status CallResume() {
+    grpc::ClientContext context;
+    Deadline(&context);
+    v1::OrchestratorResumeRequest request;
+    request.set_client_id(flags_.client_id);
+    v1::OrchestratorResumeResponse response;
+    return ocu::ToAbsl(stub_->Resume(&context, request, &response));
+  }
+
+  void Snapshot() {
+    const std::string path =
+        (std::filesystem::path(flags_.snapshot_dir) / absl::StrCat("ocu-", ++snapshots_, ".png")).string();
+    const bool ok = cv::imwrite(path, view_);
+    std::printf("ocu: %s %s\n", ok ? "saved view to" : "could not write", path.c_str());
+    std::fflush(stdout);
+  }
+
+  const Flags flags_;
+  std::shared_ptr<v1::Orchestrator::Stub> stub_;
+  const std::vector<std::string> cameras_;
+  size_t camera_index_;
+  std::unique_ptr<ocu::FrameFeed> feed_;
+  ocu::DesignationRunner runner_;
+  ocu::OcuSession session_;
+  Clicks clicks_;
+  std::optional<v1::Frame> shown_;
+  int64_t shown_stamp_ = -1;
+  cv::Mat live_, view_;
+  size_t echoed_ = 0;
+  int snapshots_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  CLI::App app("designate-ocu: live video from the robot; click an object to plan a move of the arm to it, "
+               "e to execute the plan, SPACE to stop all motion, q to quit.\n"
+               "Needs a display (X11 or Xvfb) and a running orchestrator (or designate-allinone).",
+               "designate-ocu");
+  app.add_option("--server", flags.server, "orchestrator HOST:PORT (default 127.0.0.1:50050)");
+  app.add_option("--camera", flags.camera, "camera id to start with (default: the first; n switches)");
+  app.add_option("--client", flags.client_id, "who you are, for the audit log (default designate-ocu@HOST)");
+  app.add_option("--fps", flags.fps, "video frames per second to ask for (default 10)")->check(CLI::Range(0.1, 60.0));
+  app.add_option("--scale", flags.scale, "window size relative to the camera image (default 1)")
+      ->check(CLI::Range(0.1, 4.0));
+  app.add_option("--standoff", flags.standoff_m, "metres between end effector and object (default: the server's)")
+      ->check(CLI::Range(0.0, 2.0));
+  app.add_option("--snapshot-dir", flags.snapshot_dir, "where p saves the window as ocu-N.png (default .)");
+  app.add_option("--timeout-s", flags.timeout_s, "deadline of Stop, Resume and ListCameras, seconds (default 10)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (flags.client_id.empty()) flags.client_id = DefaultClientId();
+  auto stub = std::shared_ptr<v1::Orchestrator::Stub>(
+      v1::Orchestrator::NewStub(grpc::CreateChannel(flags.server, grpc::InsecureChannelCredentials())));
+  absl::StatusOr<std::vector<std::string>> cameras = Cameras(*stub, flags.timeout_s);
+  if (!cameras.ok()) {
+    std::fprintf(stderr, "designate-ocu: ListCameras on %s: %s\n", flags.server.c_str(),
+                 cameras.status().ToString().c_str());
+    return 1;
+  }
+  if (!flags.camera.empty() && std::find(cameras->begin(), cameras->end(), flags.camera) == cameras->end()) {
+    std::fprintf(stderr, "designate-ocu: no camera '%s' (the robot has %s)\n", flags.camera.c_str(),
+                 absl::StrJoin(*cameras, ", ").c_str());
+    return 2;
+  }
+  return Ocu(flags, std::move(stub), *std::move(cameras)).Run();
+}

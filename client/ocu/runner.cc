@@ -1,0 +1,113 @@
+#include "client/ocu/runner.h"
+
+#include <chrono>
+
+namespace designate::ocu {
+
+absl::Status ToAbsl(const grpc::Status& status) {
+  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
+}
+
+FrameFeed::FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id, double max_rate_hz)
+    : stub_(std::move(stub)), camera_id_(std::move(camera_id)), max_rate_hz_(max_rate_hz), thread_([this] { Run(); }) {}
+
+FrameFeed::~FrameFeed() {
+  done_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (context_ != nullptr) context_->TryCancel();
+  }
+  thread_.join();
+}
+
+std::optional<v1::Frame> FrameFeed::Latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_;
+}
+
+absl::Status FrameFeed::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return status_;
+}
+
+void FrameFeed::Run() {
+  v1::StreamFramesRequest request;
+  request.set_camera_id(camera_id_);
+  request.set_max_rate_hz(max_rate_hz_);
+  while (!done_) {
+    grpc::ClientContext context;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (done_) break;
+      context_ = &context;
+    }
+    auto reader = stub_->StreamFrames(&context, request);
+    v1::Frame frame;
+    while (reader->Read(&frame)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_ = frame;
+      status_ = absl::OkStatus();
+    }
+    const grpc::Status finished = reader->Finish();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      context_ = nullptr;
+      status_ = finished.ok() ? absl::UnavailableError("the frame stream ended") : ToAbsl(finished);
+    }
+    // Try again shortly: the orchestrator may be restarting.
+    for (int i = 0; i < 10 && !done_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+DesignationRunner::DesignationRunner(std::shared_ptr<v1::Orchestrator::Stub> stub, double deadline_s)
+    : stub_(std::move(stub)), deadline_s_(deadline_s) {}
+
+DesignationRunner::~DesignationRunner() {
+  Cancel();
+  Join();
+}
+
+void DesignationRunner::Join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+absl::Status DesignationRunner::Start(const v1::DesignateRequest& request) {
+  if (running_) return absl::FailedPreconditionError("a designation is still running");
+  Join();
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(deadline_s_ * 1000)));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    context_ = std::move(context);
+  }
+  running_ = true;
+  grpc::ClientContext* raw = context_.get();
+  thread_ = std::thread([this, request, raw] {
+    auto reader = stub_->Designate(raw, request);
+    v1::DesignateEvent event;
+    while (reader->Read(&event)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      updates_.emplace_back(event);
+    }
+    const absl::Status finished = ToAbsl(reader->Finish());
+    std::lock_guard<std::mutex> lock(mutex_);
+    updates_.emplace_back(finished);
+    running_ = false;
+  });
+  return absl::OkStatus();
+}
+
+void DesignationRunner::Cancel() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (running_ && context_ != nullptr) context_->TryCancel();
+}
+
+std::deque<DesignationRunner::Update> DesignationRunner::Drain() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::deque<Update> out;
+  out.swap(updates_);
+  return out;
+}
+
+}  // namespace designate::ocu

@@ -1,0 +1,83 @@
+#pragma once
+
+// designate-ocu's background work against the orchestrator: the live frame stream and one
+// designation stream at a time. Each runs on its own thread and hands its results to the window
+// thread through a lock, so the window never waits on the network.
+
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <variant>
+
+#include <grpcpp/client_context.h>
+
+#include "absl/status/status.h"
+#include "designate/v1/orchestrator.grpc.pb.h"
+
+namespace designate::ocu {
+
+/// The latest frame of one camera, kept fresh by StreamFrames; reconnects after a failure.
+class FrameFeed {
+ public:
+  FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id, double max_rate_hz);
+  ~FrameFeed();
+  FrameFeed(const FrameFeed&) = delete;
+  FrameFeed& operator=(const FrameFeed&) = delete;
+
+  /// The newest frame, if one has arrived since the feed started.
+  std::optional<v1::Frame> Latest() const;
+  /// OK while frames flow; the stream's last error otherwise.
+  absl::Status status() const;
+  const std::string& camera_id() const { return camera_id_; }
+
+ private:
+  void Run();
+
+  std::shared_ptr<v1::Orchestrator::Stub> stub_;
+  const std::string camera_id_;
+  const double max_rate_hz_;
+  mutable std::mutex mutex_;
+  std::optional<v1::Frame> latest_;
+  absl::Status status_ = absl::UnavailableError("no frame yet");
+  grpc::ClientContext* context_ = nullptr;  // the running stream's, under mutex_.
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+/// One Designate call at a time, its events queued for the window thread.
+class DesignationRunner {
+ public:
+  using Update = std::variant<v1::DesignateEvent, absl::Status>;  // a status ends the call.
+
+  DesignationRunner(std::shared_ptr<v1::Orchestrator::Stub> stub, double deadline_s);
+  ~DesignationRunner();  // cancels a running call (which stops the arm) and waits for it.
+  DesignationRunner(const DesignationRunner&) = delete;
+  DesignationRunner& operator=(const DesignationRunner&) = delete;
+
+  /// Starts `request`; FAILED_PRECONDITION when a call is still running.
+  absl::Status Start(const v1::DesignateRequest& request);
+  /// Cancels the running call, if any: the orchestrator stops the arm.
+  void Cancel();
+  /// The updates since the last call, oldest first.
+  std::deque<Update> Drain();
+
+ private:
+  void Join();
+
+  std::shared_ptr<v1::Orchestrator::Stub> stub_;
+  const double deadline_s_;
+  std::mutex mutex_;
+  std::deque<Update> updates_;
+  std::unique_ptr<grpc::ClientContext> context_;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+/// grpc::Status as absl::Status, the code kept.
+absl::Status ToAbsl(const grpc::Status& status);
+
+}  // namespace designate::ocu

@@ -1,0 +1,169 @@
+#include "client/ocu/session.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace designate::ocu {
+
+const char* ModeName(Mode mode) {
+  switch (mode) {
+    case Mode::kLive: return "LIVE";
+    case Mode::kPlanning: return "PLANNING";
+    case Mode::kPlanned: return "PLANNED";
+    case Mode::kExecuting: return "EXECUTING";
+    case Mode::kFailed: return "FAILED";
+  }
+  return "?";
+}
+
+Command OcuSession::OnClick(const v1::Frame& shown, double u, double v) {
+  if (running()) {
+    Log("busy: a designation is running (c cancels it, space stops all motion)");
+    return Command::kNone;
+  }
+  if (!std::isfinite(u) || !std::isfinite(v) || u < 0 || v < 0 || u >= shown.width() || v >= shown.height() ||
+      shown.jpeg().empty()) {
+    return Command::kNone;
+  }
+  clicked_ = ClickedFrame{shown, {}};
+  clicked_->pixel.set_u(u);
+  clicked_->pixel.set_v(v);
+  result_.reset();
+  return Designate(false);
+}
+
+Command OcuSession::Designate(bool execute) {
+  request_.Clear();
+  request_.set_camera_id(clicked_->frame.camera_id());
+  *request_.mutable_pixel() = clicked_->pixel;
+  request_.set_frame_stamp_ns(clicked_->frame.stamp_ns());
+  request_.set_execute(execute);
+  request_.set_standoff_m(standoff_m_);
+  request_.set_client_id(client_id_);
+  mode_ = execute ? Mode::kExecuting : Mode::kPlanning;
+  StartStages();
+  Log(absl::StrFormat("%s pixel (%.0f, %.0f) of %s", execute ? "execute" : "plan", clicked_->pixel.u(),
+                      clicked_->pixel.v(), clicked_->frame.camera_id()));
+  return Command::kDesignate;
+}
+
+Command OcuSession::OnKey(int key) {
+  switch (key) {
+    case ' ':
+      return Command::kStop;
+    case 'q':
+      return Command::kQuit;
+    case 'r':
+      return Command::kResume;
+    case 'p':
+      return Command::kSnapshot;
+    case 'e':
+    case '\r':
+    case '\n':
+      if (mode_ == Mode::kPlanned && result_.has_value()) return Designate(true);
+      Log(mode_ == Mode::kPlanned ? "nothing to execute" : "execute needs a plan on screen: click an object first");
+      return Command::kNone;
+    case 'c':
+    case 27:  // Esc
+      if (running()) return Command::kCancel;
+      mode_ = Mode::kLive;
+      clicked_.reset();
+      result_.reset();
+      stages_.clear();
+      return Command::kNone;
+    case 'n':
+      if (running()) {
+        Log("busy: finish or cancel the designation before switching cameras");
+        return Command::kNone;
+      }
+      return Command::kNextCamera;
+    default:
+      return Command::kNone;
+  }
+}
+
+void OcuSession::StartStages() {
+  stages_.clear();
+  for (v1::Stage s : {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK, v1::PLAN}) {
+    stages_.push_back({s});
+  }
+  if (request_.execute()) stages_.push_back({v1::MOVE});
+  stages_.push_back({v1::DONE});
+  stages_.front().state = StageProgress::State::kRunning;
+}
+
+void OcuSession::OnEvent(const v1::DesignateEvent& event) {
+  Log(absl::StrCat(v1::Stage_Name(event.stage()), ": ", event.message()));
+  // Stages up to the event's are done (a skipped sweep still reports SCAN); the next one runs.
+  bool reached = false;
+  for (StageProgress& s : stages_) {
+    if (reached) {
+      s.state = StageProgress::State::kRunning;
+      break;
+    }
+    s.state = StageProgress::State::kDone;
+    reached = s.stage == event.stage();
+  }
+  if (event.stage() == v1::DONE) result_ = event.result();
+}
+
+void OcuSession::OnFinished(const absl::Status& status) {
+  for (StageProgress& s : stages_) {
+    if (s.state == StageProgress::State::kRunning) s.state = status.ok() ? StageProgress::State::kDone
+                                                                         : StageProgress::State::kFailed;
+  }
+  if (!status.ok()) {
+    mode_ = Mode::kFailed;
+    Log(absl::StrCat("failed: ", absl::StatusCodeToString(status.code()), ": ", status.message()));
+    return;
+  }
+  if (!result_.has_value()) {
+    mode_ = Mode::kFailed;
+    Log("failed: the designation ended without a result");
+    return;
+  }
+  const bool executed = result_->executed();
+  Log(absl::StrCat(executed ? "executed " : "planned ", result_->designation_id(),
+                   executed ? "" : ": e executes it, c clears"));
+  mode_ = executed ? Mode::kLive : Mode::kPlanned;
+}
+
+void OcuSession::OnStopped(const absl::Status& status) {
+  if (status.ok()) {
+    stopped_ = true;
+    Log("STOPPED: all motion halted; r resumes");
+  } else {
+    Log(absl::StrCat("STOP FAILED: ", absl::StatusCodeToString(status.code()), ": ", status.message()));
+  }
+}
+
+void OcuSession::OnResumed(const absl::Status& status) {
+  if (status.ok()) {
+    stopped_ = false;
+    Log("motion allowed again");
+  } else {
+    Log(absl::StrCat("resume failed: ", absl::StatusCodeToString(status.code()), ": ", status.message()));
+  }
+}
+
+std::string OcuSession::Headline() const {
+  std::string what;
+  switch (mode_) {
+    case Mode::kLive: what = "click an object to plan a move to it"; break;
+    case Mode::kPlanning: what = "planning... (c cancels)"; break;
+    case Mode::kPlanned: what = "plan on screen: e executes, c clears, click plans again"; break;
+    case Mode::kExecuting: what = "arm moving (space STOPS, c cancels)"; break;
+    case Mode::kFailed: what = "failed (see below): click to try again, c clears"; break;
+  }
+  return absl::StrCat(stopped_ ? "[STOPPED] " : "", ModeName(mode_), ": ", what);
+}
+
+void OcuSession::Log(std::string line) {
+  log_.push_back(std::move(line));
+  ++log_total_;
+  if (log_.size() > kLogLimit) log_.erase(log_.begin());
+}
+
+}  // namespace designate::ocu

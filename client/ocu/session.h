@@ -1,0 +1,93 @@
+#pragma once
+
+// What designate-ocu's window is doing, as a plain state machine: operator input (clicks, keys)
+// in, commands out; designation progress in, what to draw out. No gRPC and no window here, so it
+// is tested without either (tests/client/ocu_session_test.cc).
+//
+//   LIVE --click--> PLANNING --DONE--> PLANNED --e--> EXECUTING --DONE--> LIVE
+//                      |                  |              |
+//                      +--error--> FAILED +--c--> LIVE   +--error--> FAILED --click/c--> ...
+//
+// A plan is always made first; `e` executes the plan on screen (the same camera, pixel and frame
+// stamp, now with execute = true). Space is STOP in every state and is never refused.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "designate/v1/orchestrator.pb.h"
+
+namespace designate::ocu {
+
+enum class Mode { kLive, kPlanning, kPlanned, kExecuting, kFailed };
+const char* ModeName(Mode mode);
+
+enum class Command { kNone, kDesignate, kCancel, kStop, kResume, kSnapshot, kNextCamera, kQuit };
+
+/// The frame the operator clicked on, kept while its designation is on screen.
+struct ClickedFrame {
+  v1::Frame frame;
+  v1::Pixel pixel;
+};
+
+/// One stage's progress: how far the stream got.
+struct StageProgress {
+  v1::Stage stage;
+  enum class State { kPending, kRunning, kDone, kFailed } state = State::kPending;
+};
+
+class OcuSession {
+ public:
+  /// A click at image pixel (u, v) of `shown` (the frame on screen). Starts a plan (kDesignate)
+  /// unless a designation is running or the click is outside the frame.
+  Command OnClick(const v1::Frame& shown, double u, double v);
+  /// A key code from cv::waitKey (the low byte).
+  Command OnKey(int key);
+
+  /// The request to send for kDesignate: plan-only for a click, execute for `e`.
+  const v1::DesignateRequest& request() const { return request_; }
+
+  void OnEvent(const v1::DesignateEvent& event);
+  void OnFinished(const absl::Status& status);
+  void OnStopped(const absl::Status& status);
+  void OnResumed(const absl::Status& status);
+
+  Mode mode() const { return mode_; }
+  bool running() const { return mode_ == Mode::kPlanning || mode_ == Mode::kExecuting; }
+  const std::optional<ClickedFrame>& clicked() const { return clicked_; }
+  /// The last DONE result (plan or execution), if the clicked frame's designation got that far.
+  const std::optional<v1::DesignateResult>& result() const { return result_; }
+  const std::vector<StageProgress>& stages() const { return stages_; }
+  /// The latest progress and outcome lines, oldest first (at most kLogLimit).
+  const std::vector<std::string>& log() const { return log_; }
+  /// How many lines were ever logged (log() holds the last of them).
+  size_t log_total() const { return log_total_; }
+  /// One line for the banner: the mode and what the operator can do now.
+  std::string Headline() const;
+  bool stopped() const { return stopped_; }
+
+  void set_client_id(std::string id) { client_id_ = std::move(id); }
+  void set_standoff_m(double standoff_m) { standoff_m_ = standoff_m; }
+
+  static constexpr size_t kLogLimit = 256;
+
+ private:
+  void StartStages();
+  void Log(std::string line);
+  Command Designate(bool execute);
+
+  Mode mode_ = Mode::kLive;
+  std::optional<ClickedFrame> clicked_;
+  std::optional<v1::DesignateResult> result_;
+  v1::DesignateRequest request_;
+  std::vector<StageProgress> stages_;
+  std::vector<std::string> log_;
+  std::string client_id_ = "designate-ocu";
+  double standoff_m_ = 0.0;
+  size_t log_total_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace designate::ocu

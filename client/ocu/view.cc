@@ -1,0 +1,91 @@
+#include "client/ocu/view.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "client/overlay.h"
+
+namespace designate::ocu {
+namespace {
+
+const cv::Scalar kWhite(255, 255, 255), kGrey(110, 110, 110), kGreen(60, 200, 60), kYellow(0, 210, 255),
+    kRed(40, 40, 230), kPanel(35, 35, 35);
+
+void Text(cv::Mat& image, const std::string& text, cv::Point at, const cv::Scalar& color, double scale = 0.55) {
+  cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
+}
+
+// The live video in a corner while the clicked frame is frozen on screen.
+void LiveInset(cv::Mat& video, const cv::Mat& live) {
+  if (live.empty()) return;
+  cv::Mat small;
+  cv::resize(live, small, cv::Size(video.cols / 4, video.rows / 4), 0, 0, cv::INTER_AREA);
+  const cv::Rect where(video.cols - small.cols - 10, 40, small.cols, small.rows);
+  small.copyTo(video(where));
+  cv::rectangle(video, where, kWhite, 1);
+  Text(video, "LIVE", where.tl() + cv::Point(6, 18), kWhite);
+}
+
+void Panel(cv::Mat& panel, const OcuSession& session) {
+  panel.setTo(kPanel);
+  int x = 10;
+  for (const StageProgress& s : session.stages()) {
+    const std::string name = v1::Stage_Name(s.stage);
+    const cv::Scalar color = s.state == StageProgress::State::kDone      ? kGreen
+                             : s.state == StageProgress::State::kRunning ? kYellow
+                             : s.state == StageProgress::State::kFailed  ? kRed
+                                                                         : kGrey;
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(name, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
+    cv::rectangle(panel, cv::Rect(x, 8, size.width + 14, 24), color, s.state == StageProgress::State::kPending ? 1 : -1);
+    Text(panel, name, {x + 7, 25}, s.state == StageProgress::State::kPending ? kGrey : cv::Scalar(0, 0, 0), 0.5);
+    x += size.width + 20;
+  }
+  int y = 52;
+  const auto& log = session.log();
+  constexpr size_t kShown = 4;
+  for (size_t i = log.size() > kShown ? log.size() - kShown : 0; i < log.size(); ++i) {
+    Text(panel, log[i].substr(0, 150), {10, y}, kWhite, 0.5);
+    y += 18;
+  }
+  Text(panel, "click: plan   e/Enter: execute   SPACE: STOP   r: resume   c/Esc: cancel/clear   n: next camera"
+              "   p: save view   q: quit",
+       {10, panel.rows - 8}, kGrey, 0.45);
+}
+
+}  // namespace
+
+cv::Mat DecodeFrame(const std::string& jpeg) {
+  if (jpeg.empty()) return {};
+  const cv::Mat raw(1, static_cast<int>(jpeg.size()), CV_8U, const_cast<char*>(jpeg.data()));
+  return cv::imdecode(raw, cv::IMREAD_COLOR);
+}
+
+cv::Mat ComposeView(const cv::Mat& live, const std::string& camera_id, const OcuSession& session) {
+  // Planning and the plan itself are shown on the frame that was clicked: the camera may have moved
+  // since (the sensor head aims), and the POIs were computed for that frame's pose.
+  const bool frozen = session.clicked().has_value() && session.mode() != Mode::kLive &&
+                      session.mode() != Mode::kExecuting;
+  cv::Mat video = frozen ? DecodeFrame(session.clicked()->frame.jpeg()) : live.clone();
+  if (video.empty()) video = cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  if (frozen) {
+    client::DrawClick(video, session.clicked()->pixel);
+    if (session.result().has_value()) client::DrawPois(video, *session.result());
+    LiveInset(video, live);
+  }
+  const cv::Scalar banner = session.stopped()                      ? kRed
+                            : session.mode() == Mode::kExecuting   ? cv::Scalar(0, 120, 200)
+                            : session.mode() == Mode::kFailed      ? cv::Scalar(0, 0, 140)
+                                                                   : cv::Scalar(0, 0, 0);
+  std::string headline = absl::StrCat(camera_id, "  ", session.Headline());
+  if (live.empty()) headline += "  (no video)";
+  client::DrawBanner(video, headline, banner);
+  cv::Mat view(video.rows + kPanelHeight, video.cols, CV_8UC3);
+  video.copyTo(view(cv::Rect(0, 0, video.cols, video.rows)));
+  cv::Mat panel = view(cv::Rect(0, video.rows, video.cols, kPanelHeight));
+  Panel(panel, session);
+  return view;
+}
+
+}  // namespace designate::ocu

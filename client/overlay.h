@@ -1,0 +1,28 @@
+#pragma once
+
+// Drawing a designation onto an image: the clicked pixel, and the estimated and refined POIs and
+// the goal projected back through the clicked camera's model at the frame's capture pose. Shared
+// by designate-cli's annotated image and designate-ocu's window. Clients only: OpenCV is fine here.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "designate/v1/orchestrator.pb.h"
+
+namespace designate::client {
+
+/// A cross at `clicked` (image pixels), labelled.
+void DrawClick(cv::Mat& image, const v1::Pixel& clicked);
+
+/// The POIs (and the goal position) of `result`, projected with result.camera_info() from
+/// result.camera_pose(). Points behind the camera or outside the image are left out.
+void DrawPois(cv::Mat& image, const v1::DesignateResult& result);
+
+/// A black band across the top of `image` holding `text` in white.
+void DrawBanner(cv::Mat& image, const std::string& text, const cv::Scalar& background = cv::Scalar(0, 0, 0));
+
+/// "designation ID  ik 6D  path N points  plan only|EXECUTED".
+std::string DescribeResult(const v1::DesignateResult& result);
+
+}  // namespace designate::client

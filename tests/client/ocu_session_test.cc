@@ -1,0 +1,232 @@
+// designate-ocu's state machine and view, without a window or a server.
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "client/ocu/session.h"
+#include "client/ocu/view.h"
+
+namespace designate::ocu {
+namespace {
+
+std::string Jpeg(const cv::Scalar& bgr, int width = 320, int height = 240) {
+  std::vector<uint8_t> bytes;
+  cv::imencode(".jpg", cv::Mat(height, width, CV_8UC3, bgr), bytes);
+  return {bytes.begin(), bytes.end()};
+}
+
+v1::Frame FrameOf(const cv::Scalar& bgr, int64_t stamp_ns = 1'700'000'000'000'000'000) {
+  v1::Frame f;
+  f.set_camera_id("mast_camera");
+  f.set_width(320);
+  f.set_height(240);
+  f.set_stamp_ns(stamp_ns);
+  f.set_jpeg(Jpeg(bgr));
+  return f;
+}
+
+v1::DesignateEvent Event(v1::Stage stage, bool executed = false) {
+  v1::DesignateEvent e;
+  e.set_stage(stage);
+  e.set_message("progress");
+  if (stage == v1::DONE) {
+    e.mutable_result()->set_designation_id("d-1");
+    e.mutable_result()->set_executed(executed);
+  }
+  return e;
+}
+
+StageProgress::State StateOf(const OcuSession& s, v1::Stage stage) {
+  for (const StageProgress& p : s.stages()) {
+    if (p.stage == stage) return p.state;
+  }
+  ADD_FAILURE() << "no stage " << v1::Stage_Name(stage);
+  return StageProgress::State::kPending;
+}
+
+void RunToDone(OcuSession& s, bool executed) {
+  for (v1::Stage stage : {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK, v1::PLAN}) {
+    s.OnEvent(Event(stage));
+  }
+  if (executed) s.OnEvent(Event(v1::MOVE));
+  s.OnEvent(Event(v1::DONE, executed));
+  s.OnFinished(absl::OkStatus());
+}
+
+TEST(OcuSessionTest, ClickPlansOnTheClickedFrame) {
+  OcuSession s;
+  s.set_client_id("op-1");
+  const v1::Frame frame = FrameOf({0, 0, 255}, 42);
+  ASSERT_EQ(s.OnClick(frame, 100.5, 60), Command::kDesignate);
+  EXPECT_EQ(s.mode(), Mode::kPlanning);
+  EXPECT_FALSE(s.request().execute());
+  EXPECT_EQ(s.request().camera_id(), "mast_camera");
+  EXPECT_EQ(s.request().frame_stamp_ns(), 42);
+  EXPECT_DOUBLE_EQ(s.request().pixel().u(), 100.5);
+  EXPECT_DOUBLE_EQ(s.request().pixel().v(), 60);
+  EXPECT_EQ(s.request().client_id(), "op-1");
+  EXPECT_EQ(StateOf(s, v1::RAY), StageProgress::State::kRunning);
+  EXPECT_EQ(StateOf(s, v1::PLAN), StageProgress::State::kPending);
+  for (const StageProgress& p : s.stages()) EXPECT_NE(p.stage, v1::MOVE) << "a plan has no MOVE stage";
+}
+
+TEST(OcuSessionTest, ClicksOutsideTheFrameAreIgnored) {
+  OcuSession s;
+  const v1::Frame frame = FrameOf({0, 0, 255});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (auto [u, v] : {std::pair{-1.0, 10.0}, {10.0, -0.5}, {320.0, 10.0}, {10.0, 240.0}, {nan, 10.0}}) {
+    EXPECT_EQ(s.OnClick(frame, u, v), Command::kNone) << u << ", " << v;
+    EXPECT_EQ(s.mode(), Mode::kLive);
+  }
+  v1::Frame no_video = frame;
+  no_video.clear_jpeg();
+  EXPECT_EQ(s.OnClick(no_video, 10, 10), Command::kNone);
+}
+
+TEST(OcuSessionTest, StagesAdvanceAsEventsStream) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  s.OnEvent(Event(v1::RAY));
+  s.OnEvent(Event(v1::ESTIMATE));
+  EXPECT_EQ(StateOf(s, v1::RAY), StageProgress::State::kDone);
+  EXPECT_EQ(StateOf(s, v1::ESTIMATE), StageProgress::State::kDone);
+  EXPECT_EQ(StateOf(s, v1::AIM), StageProgress::State::kRunning);
+  EXPECT_EQ(StateOf(s, v1::SCAN), StageProgress::State::kPending);
+  // A reused map reports SCAN without AIM: AIM counts as done too.
+  s.OnEvent(Event(v1::SCAN));
+  EXPECT_EQ(StateOf(s, v1::AIM), StageProgress::State::kDone);
+  EXPECT_EQ(StateOf(s, v1::REFINE), StageProgress::State::kRunning);
+}
+
+TEST(OcuSessionTest, BusyWhileRunning) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  EXPECT_EQ(s.OnClick(FrameOf({0, 0, 255}), 20, 20), Command::kNone);
+  EXPECT_DOUBLE_EQ(s.request().pixel().u(), 10);
+  EXPECT_EQ(s.OnKey('n'), Command::kNone) << "no camera switch mid-designation";
+  EXPECT_EQ(s.OnKey('e'), Command::kNone) << "no execute before the plan is done";
+  EXPECT_EQ(s.OnKey('c'), Command::kCancel);
+  EXPECT_EQ(s.OnKey(27), Command::kCancel);
+}
+
+TEST(OcuSessionTest, PlanThenExecuteTheSameClick) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}, 77), 150, 90), Command::kDesignate);
+  RunToDone(s, false);
+  EXPECT_EQ(s.mode(), Mode::kPlanned);
+  ASSERT_TRUE(s.result().has_value());
+  EXPECT_EQ(s.result()->designation_id(), "d-1");
+  ASSERT_EQ(s.OnKey('e'), Command::kDesignate);
+  EXPECT_EQ(s.mode(), Mode::kExecuting);
+  EXPECT_TRUE(s.request().execute());
+  EXPECT_EQ(s.request().frame_stamp_ns(), 77) << "the camera pose of the frame the operator clicked";
+  EXPECT_DOUBLE_EQ(s.request().pixel().u(), 150);
+  EXPECT_EQ(StateOf(s, v1::MOVE), StageProgress::State::kPending);
+  RunToDone(s, true);
+  EXPECT_EQ(s.mode(), Mode::kLive);
+  EXPECT_EQ(s.OnKey('e'), Command::kNone) << "an executed plan is not executed twice";
+}
+
+TEST(OcuSessionTest, FailureMarksTheRunningStage) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  s.OnEvent(Event(v1::RAY));
+  s.OnFinished(absl::UnavailableError("ESTIMATE: perception is unavailable"));
+  EXPECT_EQ(s.mode(), Mode::kFailed);
+  EXPECT_EQ(StateOf(s, v1::ESTIMATE), StageProgress::State::kFailed);
+  EXPECT_EQ(StateOf(s, v1::AIM), StageProgress::State::kPending);
+  EXPECT_NE(s.log().back().find("UNAVAILABLE"), std::string::npos) << s.log().back();
+  EXPECT_NE(s.log().back().find("perception"), std::string::npos) << s.log().back();
+  EXPECT_EQ(s.OnKey('e'), Command::kNone);
+  EXPECT_EQ(s.OnClick(FrameOf({0, 0, 255}), 12, 12), Command::kDesignate) << "a new click after a failure";
+}
+
+TEST(OcuSessionTest, DoneWithoutResultIsAFailure) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  s.OnFinished(absl::OkStatus());
+  EXPECT_EQ(s.mode(), Mode::kFailed);
+}
+
+TEST(OcuSessionTest, SpaceStopsInEveryMode) {
+  OcuSession s;
+  EXPECT_EQ(s.OnKey(' '), Command::kStop);
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  EXPECT_EQ(s.OnKey(' '), Command::kStop);
+  RunToDone(s, false);
+  EXPECT_EQ(s.OnKey(' '), Command::kStop);
+  ASSERT_EQ(s.OnKey('e'), Command::kDesignate);
+  EXPECT_EQ(s.OnKey(' '), Command::kStop);
+  s.OnFinished(absl::AbortedError("MOVE: stopped"));
+  EXPECT_EQ(s.OnKey(' '), Command::kStop);
+  s.OnStopped(absl::OkStatus());
+  EXPECT_TRUE(s.stopped());
+  EXPECT_NE(s.Headline().find("STOPPED"), std::string::npos);
+  s.OnResumed(absl::OkStatus());
+  EXPECT_FALSE(s.stopped());
+  s.OnStopped(absl::UnavailableError("orchestrator down"));
+  EXPECT_FALSE(s.stopped()) << "a failed Stop must not look like a stop";
+  EXPECT_NE(s.log().back().find("STOP FAILED"), std::string::npos);
+}
+
+TEST(OcuSessionTest, ClearReturnsToLive) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  RunToDone(s, false);
+  EXPECT_EQ(s.OnKey('c'), Command::kNone);
+  EXPECT_EQ(s.mode(), Mode::kLive);
+  EXPECT_FALSE(s.clicked().has_value());
+  EXPECT_FALSE(s.result().has_value());
+}
+
+TEST(OcuSessionTest, LogKeepsTheLatestLines) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  RunToDone(s, false);
+  EXPECT_EQ(s.log().size(), 1u + 9u + 1u);  // the click, nine events, the outcome.
+  EXPECT_EQ(s.log_total(), s.log().size());
+  EXPECT_NE(s.log().back().find("planned d-1"), std::string::npos) << s.log().back();
+  ASSERT_EQ(s.OnKey('e'), Command::kDesignate);
+  for (int i = 0; i < 300; ++i) s.OnClick(FrameOf({0, 0, 255}), 10, 10);  // each refusal is logged.
+  EXPECT_EQ(s.log().size(), OcuSession::kLogLimit);
+  EXPECT_EQ(s.log_total(), 312u);
+  EXPECT_NE(s.log().back().find("busy"), std::string::npos) << s.log().back();
+}
+
+// The colour of the view at (x, y), as B, G, R.
+cv::Vec3b At(const cv::Mat& view, int x, int y) { return view.at<cv::Vec3b>(y, x); }
+
+TEST(OcuViewTest, PlanIsShownOnTheClickedFrameWithLiveInset) {
+  OcuSession s;
+  const cv::Mat live(240, 320, CV_8UC3, cv::Scalar(255, 0, 0));  // blue.
+  const cv::Mat idle = ComposeView(live, "mast_camera", s);
+  ASSERT_EQ(idle.rows, 240 + kPanelHeight);
+  ASSERT_EQ(idle.cols, 320);
+  EXPECT_GT(At(idle, 20, 200)[0], 200) << "live video while idle";
+
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 100, 100), Command::kDesignate);  // clicked a red frame.
+  const cv::Mat planning = ComposeView(live, "mast_camera", s);
+  EXPECT_GT(At(planning, 20, 200)[2], 200) << "the clicked frame, frozen, while planning";
+  EXPECT_LT(At(planning, 20, 200)[0], 60);
+  EXPECT_GT(At(planning, 320 - 10 - 40, 40 + 30)[0], 200) << "the live inset in the top right corner";
+  EXPECT_GT(At(planning, 100, 100)[1], 200) << "the click's white cross";
+
+  RunToDone(s, false);
+  ASSERT_EQ(s.OnKey('e'), Command::kDesignate);
+  const cv::Mat executing = ComposeView(live, "mast_camera", s);
+  EXPECT_GT(At(executing, 20, 200)[0], 200) << "live video while the arm moves";
+}
+
+TEST(OcuViewTest, NoVideoStillDrawsAWindow) {
+  OcuSession s;
+  const cv::Mat view = ComposeView(cv::Mat(), "mast_camera", s);
+  EXPECT_EQ(view.rows, 480 + kPanelHeight);
+  EXPECT_TRUE(DecodeFrame("not a jpeg").empty());
+  EXPECT_TRUE(DecodeFrame("").empty());
+}
+
+}  // namespace
+}  // namespace designate::ocu
