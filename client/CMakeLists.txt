@@ -9,9 +9,14 @@ designate_library(designate_client_annotate
   PUBLIC_DEPS designate_proto absl::statusor opencv_core
   DEPS designate_camera_info designate_chassis designate_hardware absl::str_format opencv_imgproc opencv_imgcodecs)
 target_include_directories(designate_client_annotate PUBLIC ${OpenCV_INCLUDE_DIRS})
+designate_library(designate_client_channel
+  SOURCES channel.cc
+  PUBLIC_DEPS gRPC::grpc++ absl::statusor
+  DEPS designate_chassis)
 designate_executable(designate-cli
   SOURCES cli/main.cc cli/kinematics_commands.cc cli/gateway_commands.cc cli/orchestrator_commands.cc
-  DEPS designate_client_probe designate_client_annotate designate_proto designate_hardware CLI11::CLI11)
+  DEPS designate_client_probe designate_client_annotate designate_client_channel designate_proto designate_hardware
+       CLI11::CLI11)
 
 # designate-ocu: the session state machine is a library of its own so it is tested without a window.
 designate_library(designate_ocu_session
@@ -24,5 +29,10 @@ designate_library(designate_ocu_view
   DEPS designate_client_annotate absl::strings opencv_imgproc opencv_imgcodecs)
 designate_executable(designate-ocu
   SOURCES ocu/main.cc ocu/runner.cc
-  DEPS designate_ocu_session designate_ocu_view designate_proto gRPC::grpc++ CLI11::CLI11 absl::strings absl::statusor
+  DEPS designate_ocu_session designate_ocu_view designate_client_channel designate_proto gRPC::grpc++ CLI11::CLI11 absl::strings absl::statusor
        opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
+
+# The container health check: gRPC only, so it stays small in every image.
+designate_executable(designate-health
+  SOURCES health_main.cc
+  DEPS designate_client_probe designate_client_channel CLI11::CLI11)

@@ -4,24 +4,33 @@
 // failure is reported (one line on stderr, exit code 1).
 
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include <grpcpp/channel.h>
 #include <grpcpp/client_context.h>
-#include <grpcpp/create_channel.h>
 
 #include "absl/status/status.h"
+#include "client/channel.h"
 
 namespace designate::cli {
 
 struct Common {
   std::string server = "127.0.0.1:50050";
   double timeout_s = 10.0;
+  std::string ca, cert, key;  // mutual TLS (client/channel.h); all empty: plaintext.
 
+  /// The channel to --server; a TLS file that is missing or unreadable ends the program (exit 2).
   std::shared_ptr<grpc::Channel> Channel() const {
-    return grpc::CreateChannel(server, grpc::InsecureChannelCredentials());
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+        client::MakeChannel({.server = server, .ca = ca, .cert = cert, .key = key});
+    if (!channel.ok()) {
+      std::cerr << "designate-cli: " << channel.status().message() << std::endl;
+      std::exit(2);
+    }
+    return *channel;
   }
   std::chrono::milliseconds Timeout() const {
     return std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   Common common;
   app.add_option("--server", common.server, "server HOST:PORT (default 127.0.0.1:50050)");
   app.add_option("--timeout-s", common.timeout_s, "deadline of each call, seconds (default 10)");
+  app.add_option("--ca", common.ca, "mutual TLS: PEM of the CA that signed the server's certificate");
+  app.add_option("--cert", common.cert, "mutual TLS: this client's certificate (PEM)");
+  app.add_option("--key", common.key, "mutual TLS: this client's private key (PEM)");
   int result = 0;
 
   app.add_subcommand("services", "list the services the server offers (reflection)")

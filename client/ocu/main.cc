@@ -13,7 +13,6 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <grpcpp/create_channel.h>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,6 +20,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "client/channel.h"
 #include "client/ocu/runner.h"
 #include "client/ocu/session.h"
 #include "client/ocu/view.h"
@@ -38,6 +38,7 @@ struct Flags {
   double scale = 1.0;
   double standoff_m = 0.0;
   double timeout_s = 10.0;
+  std::string ca, cert, key;
 };
 
 constexpr char kWindow[] = "designate-ocu";
@@ -236,14 +237,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 2.0));
   app.add_option("--snapshot-dir", flags.snapshot_dir, "where p saves the window as ocu-N.png (default .)");
   app.add_option("--timeout-s", flags.timeout_s, "deadline of Stop, Resume and ListCameras, seconds (default 10)");
+  app.add_option("--ca", flags.ca, "mutual TLS: PEM of the CA that signed the server's certificate");
+  app.add_option("--cert", flags.cert, "mutual TLS: this OCU's certificate (PEM)");
+  app.add_option("--key", flags.key, "mutual TLS: this OCU's private key (PEM)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (flags.client_id.empty()) flags.client_id = DefaultClientId();
-  auto stub = std::shared_ptr<v1::Orchestrator::Stub>(
-      v1::Orchestrator::NewStub(grpc::CreateChannel(flags.server, grpc::InsecureChannelCredentials())));
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+      client::MakeChannel({.server = flags.server, .ca = flags.ca, .cert = flags.cert, .key = flags.key});
+  if (!channel.ok()) {
+    std::fprintf(stderr, "designate-ocu: %s\n", std::string(channel.status().message()).c_str());
+    return 2;
+  }
+  auto stub = std::shared_ptr<v1::Orchestrator::Stub>(v1::Orchestrator::NewStub(*channel));
   absl::StatusOr<std::vector<std::string>> cameras = Cameras(*stub, flags.timeout_s);
   if (!cameras.ok()) {
     std::fprintf(stderr, "designate-ocu: ListCameras on %s: %s\n", flags.server.c_str(),

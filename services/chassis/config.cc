@@ -35,29 +35,50 @@ void ReadIfPresent(const YAML::Node& section, const char* key, T* value) {
   if (section[key]) *value = section[key].as<T>();
 }
 
+// A `tls` mapping: its three paths, loaded (relative ones beside the config file).
+absl::StatusOr<TlsPem> ReadTls(const YAML::Node& node, const std::string& where, const char* ca_key,
+                               const std::string& base_dir) {
+  if (absl::Status s = CheckKeys(node, where, {"cert", "key", ca_key}); !s.ok()) return s;
+  TlsFiles files;
+  ReadIfPresent(node, "cert", &files.cert);
+  ReadIfPresent(node, "key", &files.key);
+  ReadIfPresent(node, ca_key, &files.ca);
+  return LoadTls(files, where + ".", base_dir, ca_key);
+}
+
 absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>& allowed_sections,
-                          ChassisConfig* config) {
+                          const std::string& base_dir, ChassisConfig* config) {
   std::vector<std::string> sections = {"server"};
   sections.insert(sections.end(), allowed_sections.begin(), allowed_sections.end());
   if (absl::Status s = CheckKeys(doc, "the file", sections); !s.ok()) return s;
   if (const YAML::Node server = doc["server"]) {
     if (absl::Status s = CheckKeys(server, "section 'server'",
-                                   {"listen", "max_message_mb", "log_level"});
+                                   {"listen", "max_message_mb", "log_level", "tls"});
         !s.ok()) {
       return s;
     }
     ReadIfPresent(server, "listen", &config->server.listen_address);
     ReadIfPresent(server, "max_message_mb", &config->server.max_message_mb);
     ReadIfPresent(server, "log_level", &config->log_level);
+    if (const YAML::Node tls = server["tls"]) {
+      absl::StatusOr<TlsPem> pem = ReadTls(tls, "server.tls", "client_ca", base_dir);
+      if (!pem.ok()) return pem.status();
+      config->server.tls = *std::move(pem);
+    }
   }
   if (const YAML::Node peers = doc["peers"]; peers && Contains(allowed_sections, "peers")) {
-    if (absl::Status s = CheckKeys(peers, "section 'peers'", {"gateway", "perception", "kinematics"});
+    if (absl::Status s = CheckKeys(peers, "section 'peers'", {"gateway", "perception", "kinematics", "tls"});
         !s.ok()) {
       return s;
     }
     ReadIfPresent(peers, "gateway", &config->peers.gateway);
     ReadIfPresent(peers, "perception", &config->peers.perception);
     ReadIfPresent(peers, "kinematics", &config->peers.kinematics);
+    if (const YAML::Node tls = peers["tls"]) {
+      absl::StatusOr<TlsPem> pem = ReadTls(tls, "peers.tls", "ca", base_dir);
+      if (!pem.ok()) return pem.status();
+      config->peers.tls = *std::move(pem);
+    }
   }
   return absl::OkStatus();
 }
@@ -93,8 +114,9 @@ absl::Status LoadConfigFile(const std::string& path,
     if (updated.document.IsNull()) {
       updated.document = YAML::Node(YAML::NodeType::Map);
     }
-    if (absl::Status s = ReadSections(updated.document, allowed_sections, &updated); !s.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": ", s.message()));
+    const std::string base_dir = std::filesystem::path(path).parent_path().string();
+    if (absl::Status s = ReadSections(updated.document, allowed_sections, base_dir, &updated); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat(path, ": ", s.message()));
     }
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": ", e.what()));

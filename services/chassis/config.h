@@ -7,14 +7,19 @@
 //     listen: 127.0.0.1:50052
 //     max_message_mb: 64
 //     log_level: info       # trace, debug, info, warn, error
-//   peers:                  # the orchestrator only
+//     tls: {cert: server.pem, key: server.key, client_ca: ca.pem}   # mutual TLS (chassis/tls.h)
+//   peers:                  # the orchestrator (and perception's gateway)
 //     gateway: 127.0.0.1:50051
 //     perception: 127.0.0.1:50052
 //     kinematics: 127.0.0.1:50053
+//     tls: {ca: ca.pem, cert: client.pem, key: client.key}          # TLS to the peers
+//
+// Relative TLS paths resolve beside the config file.
 //
 // A service may accept more sections of its own; an unknown section or key is an error, so a typo
 // does not pass silently.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +35,7 @@ struct PeerAddresses {
   std::string gateway = "127.0.0.1:50051";
   std::string perception = "127.0.0.1:50052";
   std::string kinematics = "127.0.0.1:50053";
+  std::optional<TlsPem> tls;  // mutual TLS to every peer when set.
 };
 
 struct ChassisConfig {

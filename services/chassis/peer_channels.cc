@@ -5,6 +5,7 @@
 #include <grpcpp/support/channel_arguments.h>
 
 #include "absl/strings/str_cat.h"
+#include "services/chassis/tls.h"
 
 namespace designate::chassis {
 
@@ -21,20 +22,20 @@ namespace {
 
 // A peer that restarts is found again within half a second (gRPC's default backoff grows to
 // two minutes, leaving a restarted peer unused long after it is back).
-std::shared_ptr<grpc::Channel> PeerChannel(const std::string& address) {
+std::shared_ptr<grpc::Channel> PeerChannel(const std::string& address, const std::optional<TlsPem>& tls) {
   grpc::ChannelArguments args;
   args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 500);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  return grpc::CreateCustomChannel(address, ChannelCredentialsFor(tls ? &*tls : nullptr), args);
 }
 
 }  // namespace
 
 PeerChannels::PeerChannels(const PeerAddresses& addresses) {
-  channels_[static_cast<int>(Peer::kGateway)] = PeerChannel(addresses.gateway);
-  channels_[static_cast<int>(Peer::kPerception)] = PeerChannel(addresses.perception);
-  channels_[static_cast<int>(Peer::kKinematics)] = PeerChannel(addresses.kinematics);
+  channels_[static_cast<int>(Peer::kGateway)] = PeerChannel(addresses.gateway, addresses.tls);
+  channels_[static_cast<int>(Peer::kPerception)] = PeerChannel(addresses.perception, addresses.tls);
+  channels_[static_cast<int>(Peer::kKinematics)] = PeerChannel(addresses.kinematics, addresses.tls);
   networked_ = true;
 }
 

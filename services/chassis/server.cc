@@ -47,7 +47,7 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   std::unique_ptr<RunningServer> running(new RunningServer());
   running->services_ = std::move(services);
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(),
+  builder.AddListeningPort(options.listen_address, ServerCredentialsFor(options.tls ? &*options.tls : nullptr),
                            &running->port_);
   // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port already in use and
   // silently share its traffic; a designate server must own its port or fail to start.

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,12 +19,14 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "services/chassis/tls.h"
 
 namespace designate::chassis {
 
 struct ServerOptions {
   std::string listen_address = "127.0.0.1:0";  // HOST:PORT; port 0 picks a free port.
   int max_message_mb = 64;                       // receive and send limit per message, MiB.
+  std::optional<TlsPem> tls;                     // mutual TLS when set (chassis/tls.h); plaintext otherwise.
 
   /// INVALID_ARGUMENT naming the option: an address without a port, a size outside 1..1024 MiB.
   absl::Status Validate() const;

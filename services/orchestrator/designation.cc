@@ -475,7 +475,7 @@ class DesignationRun {
 
 grpc::Status OrchestratorService::Designate(grpc::ServerContext* context, const v1::DesignateRequest* request,
                                             grpc::ServerWriter<v1::DesignateEvent>* writer) {
-  const std::string client = request->client_id().empty() ? context->peer() : request->client_id();
+  const std::string client = ClientOf(*context, request->client_id());
   v1::DesignateResult result;
   result.set_designation_id(absl::StrCat("d", WallNowNs(), "-", counter_++));
   AuditRecord record{.designation_id = result.designation_id(), .client_id = client, .started_ns = WallNowNs(),

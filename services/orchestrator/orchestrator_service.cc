@@ -6,6 +6,7 @@
 #include "libs/hardware_gateway/config_node.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "services/chassis/status.h"
+#include "services/chassis/tls.h"
 
 namespace designate::orchestrator_service {
 namespace {
@@ -192,13 +193,19 @@ grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_conte
   return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
 }
 
-grpc::Status OrchestratorService::Stop(grpc::ServerContext*, const v1::StopRequest* request, v1::StopResponse*) {
+std::string ClientOf(const grpc::ServerContext& context, const std::string& claimed) {
+  if (std::string subject = chassis::PeerCertificateSubject(context); !subject.empty()) return subject;
+  return claimed.empty() ? context.peer() : claimed;
+}
+
+grpc::Status OrchestratorService::Stop(grpc::ServerContext* server_context, const v1::StopRequest* request,
+                                       v1::StopResponse*) {
   auto gateway = Gateway();
   if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   v1::GatewayStopRequest stop;
-  stop.set_reason(absl::StrCat("Stop from client '", request->client_id(), "'",
+  stop.set_reason(absl::StrCat("Stop from client '", ClientOf(*server_context, request->client_id()), "'",
                                request->reason().empty() ? "" : ": ", request->reason()));
   v1::GatewayStopResponse stopped;
   grpc::Status s = (*gateway)->Stop(&context, stop, &stopped);

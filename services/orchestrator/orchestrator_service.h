@@ -44,6 +44,11 @@ struct Session {
   std::map<std::string, v1::CameraInfo> cameras;
 };
 
+/// Who is asking: the subject of the client's verified certificate when the call came over mutual
+/// TLS (a client cannot claim another identity then), else `claimed` (the request's client_id),
+/// else the peer address.
+std::string ClientOf(const grpc::ServerContext& context, const std::string& claimed);
+
 class OrchestratorService final : public v1::Orchestrator::Service {
  public:
   /// `peers` must outlive the service.

@@ -250,6 +250,18 @@ if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yam
   echo "ok: perception killed mid-sweep (nothing moved, recovered), two clients at once (exactly one moved)"
 fi
 
+# The configuration files deploy/ ships (compose, Kubernetes) are accepted by the executables.
+deploy_config=$(dirname "$0")/../../deploy/config
+sed "s|/var/lib/designate/|$work/|" "$deploy_config/orchestrator.yaml" > "$work/deploy_orchestrator.yaml"
+for pair in hardware-gateway:$deploy_config/gateway.yaml perception:$deploy_config/perception.yaml \
+            orchestrator:$work/deploy_orchestrator.yaml; do
+  exe=designate-${pair%%:*}
+  if start "$exe" --config "${pair#*:}"; then
+    kill -TERM $pid; wait $pid 2>/dev/null
+  fi
+done
+echo "ok: deploy/config files"
+
 # A port already in use: exit 1 with one line.
 if start designate-perception; then
   "$bin/designate-kinematics" --listen "$addr" 2> "$work/err.txt"; rc=$?

@@ -1,0 +1,20 @@
+#include "client/channel.h"
+
+#include <grpcpp/create_channel.h>
+
+#include "services/chassis/tls.h"
+
+namespace designate::client {
+
+absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelOptions& options) {
+  const chassis::TlsFiles files{.cert = options.cert, .key = options.key, .ca = options.ca};
+  if (!files.enabled()) return grpc::CreateChannel(options.server, grpc::InsecureChannelCredentials());
+  // --ca alone is TLS without a client certificate: designate servers refuse it at the handshake,
+  // but a server that only encrypts would take it.
+  absl::StatusOr<chassis::TlsPem> pem =
+      files.cert.empty() && files.key.empty() ? chassis::LoadTlsCa(files.ca, "--ca") : chassis::LoadTls(files, "--");
+  if (!pem.ok()) return pem.status();
+  return grpc::CreateChannel(options.server, chassis::ChannelCredentialsFor(&*pem));
+}
+
+}  // namespace designate::client

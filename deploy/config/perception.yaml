@@ -1,0 +1,2 @@
+peers:
+  gateway: gateway:50051   # camera ids in PixelToRay requests are looked up here.

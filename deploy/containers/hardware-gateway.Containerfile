@@ -1,0 +1,20 @@
+# designate-hardware-gateway for users with a registry: builds from this checkout on debian:bookworm, then
+# copies the executable and the shared libraries it loads into an image FROM scratch, laid out by
+# deploy/collect-rootfs.sh exactly as deploy/build-images.sh does without a registry.
+#   podman build -f deploy/containers/hardware-gateway.Containerfile -t designate-hardware-gateway .   (from the checkout)
+FROM docker.io/library/debian:bookworm AS build
+COPY . /src
+RUN /src/deploy/install-deps.sh \
+ && cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DDESIGNATE_BUILD_TESTS=OFF \
+ && cmake --build /build -j"$(nproc)" --target designate-hardware-gateway designate-health \
+ && /src/deploy/collect-rootfs.sh /rootfs /build/bin/designate-hardware-gateway /build/bin/designate-health
+
+FROM scratch
+COPY --from=build /rootfs/ /
+USER 10001:10001
+WORKDIR /var/lib/designate
+EXPOSE 50051
+HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \
+  CMD ["/usr/local/bin/designate-health", "--server", "127.0.0.1:50051"]
+ENTRYPOINT ["/usr/local/bin/designate-hardware-gateway"]
+CMD ["--listen", "0.0.0.0:50051"]
