@@ -23,16 +23,12 @@
 #include "services/kinematics/build.h"
 #include "services/orchestrator/orchestrator_service.h"
 #include "services/perception/perception_service.h"
+#include "benchmarks/stats.h"
 
 namespace {
 
 using namespace designate;
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
-}
 
 }  // namespace
 
@@ -116,15 +112,15 @@ int main(int argc, char** argv) {
   std::printf("\n\n| stage | device median s | device p95 s | compute median s | compute p95 s |\n");
   std::printf("|-------|-----------------|--------------|------------------|---------------|\n");
   for (const auto& [stage, t] : times) {
-    std::printf("| %-8s | %15.3f | %12.3f | %16.4f | %13.4f |\n", v1::Stage_Name(stage).c_str(), Quantile(t.first, 0.5),
-                Quantile(t.first, 0.95), Quantile(t.second, 0.5), Quantile(t.second, 0.95));
+    std::printf("| %-8s | %15.3f | %12.3f | %16.4f | %13.4f |\n", v1::Stage_Name(stage).c_str(), bench::Quantile(t.first, 0.5),
+                bench::Quantile(t.first, 0.95), bench::Quantile(t.second, 0.5), bench::Quantile(t.second, 0.95));
   }
-  std::printf("| %-8s | %15.3f | %12.3f | %16.4f | %13.4f |\n", "total", Quantile(device_total, 0.5),
-              Quantile(device_total, 0.95), Quantile(compute_total, 0.5), Quantile(compute_total, 0.95));
+  std::printf("| %-8s | %15.3f | %12.3f | %16.4f | %13.4f |\n", "total", bench::Quantile(device_total, 0.5),
+              bench::Quantile(device_total, 0.95), bench::Quantile(compute_total, 0.5), bench::Quantile(compute_total, 0.95));
   std::vector<double> ratio;
   for (size_t i = 0; i < device_total.size(); ++i) ratio.push_back(compute_total[i] / device_total[i]);
   std::printf("\ncompute / device time per designation: median %.1f%%, p95 %.1f%% (target: 5%% or less)\n",
-              100 * Quantile(ratio, 0.5), 100 * Quantile(ratio, 0.95));
+              100 * bench::Quantile(ratio, 0.5), 100 * bench::Quantile(ratio, 0.95));
   server->Shutdown();
   return 0;
 }

@@ -13,6 +13,7 @@
 #include "libs/hardware_gateway/sim/renderer.h"
 #include "libs/hardware_gateway/sim/scene.h"
 #include "libs/hardware_gateway/sim/sim_world.h"
+#include "benchmarks/stats.h"
 
 namespace {
 
@@ -21,14 +22,6 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-double P95(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(0.95 * v.size()))];
-}
 
 void LidarTable(Rig& rig, int lines) {
   std::printf("\nLidar simulation: %d lines of %d beams from the rig's lidar pose, tilting through the\n"
@@ -88,7 +81,7 @@ void CameraTable(Rig& rig, int frames) {
       total_ms.push_back(1e3 * total);
     }
     std::printf("| %4dx%-4d | %11d | %13.1f | %10.1f | %13.1f | %12.1f |\n", size.width, size.height,
-                size.supersample, Median(render_ms), P95(render_ms), Median(encode_ms), Median(total_ms));
+                size.supersample, designate::bench::Median(render_ms), designate::bench::Quantile(render_ms, 0.95), designate::bench::Median(encode_ms), designate::bench::Median(total_ms));
   }
 }
 

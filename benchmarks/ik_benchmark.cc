@@ -24,6 +24,7 @@
 #include "libs/geometry/rigid_transform.h"
 #include "libs/kinematics/ik_solver.h"
 #include "tests/kinematics/robots.h"
+#include "benchmarks/stats.h"
 
 namespace designate::benchmarks {
 namespace {
@@ -58,11 +59,6 @@ bool Reaches(const kinematics::ArmKinematics& arm, const Eigen::VectorXd& q,
          geometry::RotationDistance(X.linear(), target.linear()) <= 1e-4;
 }
 
-double Percentile(std::vector<double> values, double p) {
-  std::sort(values.begin(), values.end());
-  const size_t index = std::min(values.size() - 1, static_cast<size_t>(p * (values.size() - 1) + 0.5));
-  return values[index];
-}
 
 void Print(const Row& row) {
   std::vector<double> times;
@@ -74,8 +70,8 @@ void Print(const Row& row) {
     solutions += o.solutions;
   }
   std::printf("| %-10s | %-16s | %6.1f%% | %10.0f | %10.0f | %9.2f |\n", row.robot.c_str(),
-              row.solver.c_str(), 100.0 * successes / row.outcomes.size(), Percentile(times, 0.5),
-              Percentile(times, 0.99), solutions / row.outcomes.size());
+              row.solver.c_str(), 100.0 * successes / row.outcomes.size(), bench::Quantile(times, 0.5),
+              bench::Quantile(times, 0.99), solutions / row.outcomes.size());
 }
 
 KDL::JntArray ToJnt(const Eigen::VectorXd& q) {

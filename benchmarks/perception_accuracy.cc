@@ -17,6 +17,7 @@
 #include "libs/perception/camera_model.h"
 #include "libs/perception/ray_cast.h"
 #include "libs/perception/self_filter.h"
+#include "benchmarks/stats.h"
 
 namespace {
 
@@ -51,11 +52,6 @@ struct Row {
   int on_object = 0, found = 0, total = 0;
 };
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
-}
 
 }  // namespace
 
@@ -143,7 +139,7 @@ int main(int argc, char** argv) {
     const auto [n, r, m] = key;
     std::printf("| %8.0f mm | %7.0f%% | %8.4f m | %-7s | %9.1f | %6.1f | %6.1f | %8.1f%% | %4.1f%% |\n",
                 1e3 * noise_cases[n].sigma, 100 * noise_cases[n].outliers, resolutions[r],
-                m == 0 ? "paper" : "refined", Quantile(row.errors_mm, 0.5), Quantile(row.errors_mm, 0.95),
+                m == 0 ? "paper" : "refined", bench::Quantile(row.errors_mm, 0.5), bench::Quantile(row.errors_mm, 0.95),
                 row.errors_mm.empty() ? NAN : *std::max_element(row.errors_mm.begin(), row.errors_mm.end()),
                 100.0 * row.on_object / row.total, 100.0 * row.found / row.total);
   }

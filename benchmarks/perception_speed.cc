@@ -15,6 +15,7 @@
 #include <string>
 
 #include "libs/perception/ray_cast.h"
+#include "benchmarks/stats.h"
 
 namespace {
 
@@ -30,10 +31,6 @@ double RssMb() {
   return resident * 4096.0 / (1 << 20);
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
-}
 
 // A scene-like cloud: a ground plane and boxes' faces in a 20 m square, 1 cm noise.
 std::vector<Eigen::Vector3f> SceneCloud(size_t n, std::mt19937& rng) {
@@ -91,7 +88,7 @@ int main(int argc, char** argv) {
           ms.push_back(1e3 * Seconds(t0));
         }
         std::printf("| %7zu | ours, %s | %7.2f | %9.0f | %14.3f | %5d/%zu |\n", n,
-                    mode == CastMode::kPaper ? "paper" : "refined", build, memory, Median(ms), found, rays.size());
+                    mode == CastMode::kPaper ? "paper" : "refined", build, memory, designate::bench::Median(ms), found, rays.size());
       }
     }
     {  // Plain PCL: build, then every point of every intersected voxel; the nearest wins (no noise rejection).
@@ -117,7 +114,7 @@ int main(int argc, char** argv) {
         ms.push_back(1e3 * Seconds(t0));
       }
       std::printf("| %7zu | PCL getIntersectedVoxelIndices | %7.2f | %9.0f | %14.3f | %5d/%zu |\n", n, build, memory,
-                  Median(ms), found, rays.size());
+                  designate::bench::Median(ms), found, rays.size());
     }
     {  // Brute force: every point against the voxel boxes along the ray, no index.
       std::vector<double> ms;
@@ -144,7 +141,7 @@ int main(int argc, char** argv) {
         found += best_t < 1e17;
         ms.push_back(1e3 * Seconds(t0));
       }
-      std::printf("| %7zu | brute force (no min_points) | %7s | %9s | %14.1f | %5d/5 |\n", n, "-", "-", Median(ms), found);
+      std::printf("| %7zu | brute force (no min_points) | %7s | %9s | %14.1f | %5d/5 |\n", n, "-", "-", designate::bench::Median(ms), found);
     }
   }
   return 0;

@@ -13,6 +13,7 @@
 
 #include "libs/kinematics/path_planner.h"
 #include "tests/kinematics/robots.h"
+#include "benchmarks/stats.h"
 
 namespace designate::benchmarks {
 namespace {
@@ -47,11 +48,6 @@ std::optional<Eigen::VectorXd> RandomValid(const kinematics::ArmKinematics& arm,
   return std::nullopt;
 }
 
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<size_t>(p * (values.size() - 1) + 0.5))];
-}
 
 void Benchmark(const testing::ArmCase& arm_case, int scenes) {
   const testing::LoadedArm loaded = testing::LoadArm(arm_case);
@@ -94,7 +90,7 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
     const double n = std::max(1, successes[p]);
     std::printf("| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %10.2f |\n", robot.c_str(),
                 planners[p].c_str(), used, 100.0 * successes[p] / std::max(1, used),
-                Percentile(times[p], 0.5), Percentile(times[p], 0.95), waypoints[p] / n, durations[p] / n);
+                bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n, durations[p] / n);
   }
 }
 

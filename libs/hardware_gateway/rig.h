@@ -80,6 +80,7 @@ class Rig {
   const robot_model::RobotModel& model() const { return *model_; }
   DeviceClock& clock() { return *clock_; }
   JointStateStore& joints() { return *joints_; }
+  const JointStateStore& joints() const { return *joints_; }
   MotionGate& gate() { return gate_; }
   const std::vector<DeviceEntry>& devices() const { return devices_; }
 

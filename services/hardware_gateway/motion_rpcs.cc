@@ -27,7 +27,7 @@ int AimedLink(const hardware::Rig& rig) {
 }
 
 absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig, const Eigen::Vector3d& p_W) {
-  const hardware::JointStateStore& joints = const_cast<hardware::Rig&>(rig).joints();
+  const hardware::JointStateStore& joints = rig.joints();
   const int pan = *joints.Index(rig.pan_tilt()->pan_joint());
   const int tilt = *joints.Index(rig.pan_tilt()->tilt_joint());
   return robot_model::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig), p_W);

@@ -15,6 +15,7 @@
 #include "services/chassis/convert.h"
 #include "services/chassis/server.h"
 #include "services/hardware_gateway/gateway_service.h"
+#include "services/hardware_gateway/proto_convert.h"
 #include "services/perception/perception_service.h"
 
 namespace designate {
@@ -38,15 +39,7 @@ v1::PointCloudChunk Layout(const std::string& frame) {
   v1::PointCloudChunk chunk;
   v1::PointCloud* layout = chunk.mutable_layout();
   layout->mutable_header()->set_frame_id(frame);
-  const char* names[] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    v1::PointField* f = layout->add_fields();
-    f->set_name(names[i]);
-    f->set_offset(4 * i);
-    f->set_datatype(v1::PointField::FLOAT32);
-    f->set_count(1);
-  }
-  layout->set_point_step(12);
+  gateway_service::FillXyzLayout(layout);
   return chunk;
 }
 
