@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
+#include "designate/v1/orchestrator.grpc.pb.h"
 #include "libs/hardware_gateway/calibration.h"
 #include "libs/hardware_gateway/image_codec.h"
 
@@ -18,14 +19,25 @@ struct SnapshotFlags {
   std::string output = "frame.jpg";
 };
 
-int RunSnapshot(const Common& common, const SnapshotFlags& flags) {
-  auto stub = HardwareGateway::NewStub(common.Channel());
+// The orchestrator relays frames (an OCU reaches only it); the gateway serves them itself.
+grpc::Status GetFrame(const Common& common, const v1::GetFrameRequest& request, v1::Frame* frame) {
+  const std::shared_ptr<grpc::Channel> channel = common.Channel();
+  {
+    grpc::ClientContext context;
+    common.SetDeadline(&context);
+    const grpc::Status status = v1::Orchestrator::NewStub(channel)->GetFrame(&context, request, frame);
+    if (status.error_code() != grpc::StatusCode::UNIMPLEMENTED) return status;
+  }
   grpc::ClientContext context;
   common.SetDeadline(&context);
+  return HardwareGateway::NewStub(channel)->GetFrame(&context, request, frame);
+}
+
+int RunSnapshot(const Common& common, const SnapshotFlags& flags) {
   v1::GetFrameRequest request;
   request.set_camera_id(flags.camera);
   v1::Frame frame;
-  const grpc::Status status = stub->GetFrame(&context, request, &frame);
+  const grpc::Status status = GetFrame(common, request, &frame);
   if (!status.ok()) return Fail(status, "GetFrame");
   absl::StatusOr<std::string> bytes = hardware::EncodeForFile(frame.jpeg(), flags.output);
   if (!bytes.ok()) return Fail("snapshot: " + std::string(bytes.status().message()));
@@ -88,7 +100,7 @@ int RunCalibrate(const CalibrateFlags& flags) {
 
 void AddGatewayCommands(CLI::App& app, const Common& common, int* result) {
   static SnapshotFlags snapshot;
-  CLI::App* snap = app.add_subcommand("snapshot", "save one camera frame as a JPEG or PNG file (hardware gateway)");
+  CLI::App* snap = app.add_subcommand("snapshot", "save one camera frame as a JPEG or PNG file (orchestrator or hardware gateway)");
   snap->add_option("--camera", snapshot.camera, "camera id (default: the first camera)");
   snap->add_option("-o,--output", snapshot.output, "image file to write, .jpg or .png (default frame.jpg)");
   snap->callback([&common, result] { *result = RunSnapshot(common, snapshot); });

@@ -169,6 +169,8 @@ if ((stack_ok)) && start_orchestrator; then
   done
   grep -q "not executed" "$work/d1.txt" || fail "plan-only designation executed: $(cat "$work/d1.txt")"
   [[ -s $work/plan.png ]] || fail "no annotated image"
+  "${cli[@]}" snapshot --camera mast_camera -o "$work/relayed.jpg" > "$work/snap.txt" 2>&1 \
+    && [[ -s $work/relayed.jpg ]] || fail "snapshot through the orchestrator: $(cat "$work/snap.txt")"
   "${cli[@]}" designate --camera nose --pixel 1,1 > /dev/null 2> "$work/err.txt" && fail "unknown camera designated"
   grep -q "NOT_FOUND: gateway: unknown camera 'nose'" "$work/err.txt" || fail "unknown camera: $(cat "$work/err.txt")"
   "${cli[@]}" designate --camera mast_camera --pixel 99999,1 > /dev/null 2> "$work/err.txt" && fail "pixel outside designated"
