@@ -385,6 +385,7 @@ class DesignationRun {
     v1::SolveIkResponse solved;
     if (grpc::Status s = kinematics_->SolveIk(&c, r, &solved); !s.ok()) return Peer(v1::IK, s, "kinematics");
     if (solved.solutions_size() == 0) return AtStage(v1::IK, absl::OutOfRangeError("kinematics: no solution"));
+    solutions_.assign(solved.solutions().begin(), solved.solutions().end());
     *result_->mutable_joint_solution() = solved.solutions(0);
     result_->set_ik_mode(solved.mode_used());
     Emit(v1::IK, absl::StrCat(solved.solutions_size(), " solutions (", solved.mode_used(), "), the nearest ",
@@ -400,26 +401,38 @@ class DesignationRun {
       Deadline(&c);
       if (grpc::Status s = perception_->GetOccupiedVoxels(&c, {}, &voxels); !s.ok()) return Peer(v1::PLAN, s, "perception");
     }
-    grpc::ClientContext c;
-    Deadline(&c, service_->settings().plan_time_s + service_->settings().call_timeout_s);
-    v1::PlanPathRequest r;
-    *r.mutable_start() = current_;
-    *r.mutable_goal() = result_->joint_solution();
-    *r.mutable_voxels() = voxels;
-    *r.mutable_allowed_zone_center() = refined_.poi();
-    r.set_allowed_zone_radius_m(standoff + service_->settings().allowed_zone_extra_m);
-    r.set_max_planning_time_s(service_->settings().plan_time_s);
-    v1::PlanPathResponse planned;
-    if (grpc::Status s = kinematics_->PlanPath(&c, r, &planned); !s.ok()) return Peer(v1::PLAN, s, "kinematics");
-    if (planned.outcome() != v1::PlanPathResponse::EXACT) {
-      return AtStage(v1::PLAN, absl::AbortedError(absl::StrCat("kinematics: no collision-free path (",
-                                                              v1::PlanPathResponse::Outcome_Name(planned.outcome()),
-                                                              "): ", planned.message())));
+    // The nearest solution first; when its goal is in collision, or no path to it is found in
+    // time, the next ones (a different elbow or wrist may be free), up to kMaxSolutionsTried.
+    constexpr size_t kMaxSolutionsTried = 3;
+    std::string failures;
+    for (size_t k = 0; k < solutions_.size() && k < kMaxSolutionsTried; ++k) {
+      grpc::ClientContext c;
+      Deadline(&c, service_->settings().plan_time_s + service_->settings().call_timeout_s);
+      v1::PlanPathRequest r;
+      *r.mutable_start() = current_;
+      *r.mutable_goal() = solutions_[k];
+      *r.mutable_voxels() = voxels;
+      *r.mutable_allowed_zone_center() = refined_.poi();
+      r.set_allowed_zone_radius_m(standoff + service_->settings().allowed_zone_extra_m);
+      r.set_max_planning_time_s(service_->settings().plan_time_s);
+      v1::PlanPathResponse planned;
+      if (grpc::Status s = kinematics_->PlanPath(&c, r, &planned); !s.ok()) return Peer(v1::PLAN, s, "kinematics");
+      if (planned.outcome() == v1::PlanPathResponse::EXACT) {
+        *result_->mutable_joint_solution() = solutions_[k];
+        *result_->mutable_path() = planned.trajectory();
+        Emit(v1::PLAN, absl::StrCat("collision-checked path of ", planned.trajectory().points_size(),
+                                    " points to IK solution ", k + 1, " of ", solutions_.size(), ", against ",
+                                    voxels.centers_size(), " map voxels"));
+        return Cancelled(v1::PLAN);
+      }
+      absl::StrAppend(&failures, failures.empty() ? "" : "; ", "solution ", k + 1, ": ",
+                      v1::PlanPathResponse::Outcome_Name(planned.outcome()), " ", planned.message());
+      if (planned.outcome() == v1::PlanPathResponse::INVALID_START) break;  // no goal helps then.
+      if (absl::Status s = Cancelled(v1::PLAN); !s.ok()) return s;
+      Emit(v1::PLAN, absl::StrCat("no path to IK solution ", k + 1, " (",
+                                  v1::PlanPathResponse::Outcome_Name(planned.outcome()), ")"));
     }
-    *result_->mutable_path() = planned.trajectory();
-    Emit(v1::PLAN, absl::StrCat("collision-checked path of ", planned.trajectory().points_size(), " points against ",
-                                voxels.centers_size(), " map voxels"));
-    return Cancelled(v1::PLAN);
+    return AtStage(v1::PLAN, absl::AbortedError(absl::StrCat("kinematics: no collision-free path (", failures, ")")));
   }
 
   absl::Status Move() {
@@ -471,6 +484,7 @@ class DesignationRun {
   v1::EstimatePoiResponse estimate_;
   v1::CastRayResponse refined_;
   v1::JointState current_;
+  std::vector<v1::JointState> solutions_;  // IK's, nearest first.
 };
 
 grpc::Status OrchestratorService::Designate(grpc::ServerContext* context, const v1::DesignateRequest* request,
