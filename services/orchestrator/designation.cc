@@ -223,6 +223,10 @@ class DesignationRun {
     return Cancelled(v1::ESTIMATE);
   }
 
+  // The tilt range actually swept: the window's, but at least 0.02 rad, so that a window of
+  // nearly one line still sweeps several.
+  static double SweptRange(const v1::PlanScanResponse& window) { return std::max(window.tilt_range(), 0.02); }
+
   // The sensor window that covers the ray's reachable segment.
   absl::Status PlanWindow(v1::PlanScanResponse* window) {
     grpc::ClientContext c;
@@ -290,7 +294,7 @@ class DesignationRun {
     v1::ScanRequest scan;
     scan.set_pan(window.pan());
     scan.set_tilt_center(window.tilt_center());
-    scan.set_tilt_range(std::max(window.tilt_range(), 0.02));
+    scan.set_tilt_range(SweptRange(window));
     const auto t0 = Clock::now();
     auto reader = gateway_->Scan(&scan_context, scan);
     v1::InsertCloudResponse inserted;
@@ -311,7 +315,7 @@ class DesignationRun {
     timer.AddDevice(device_ns, Since(t0));
     if (!scanned.ok()) return Peer(v1::SCAN, scanned, "gateway");
     if (!insert_status.ok()) return Peer(v1::SCAN, insert_status, "perception");
-    const double swept = std::max(window.tilt_range(), 0.02);
+    const double swept = SweptRange(window);
     service_->last_sweep() = {.valid = true,
                               .pan = window.pan(),
                               .tilt_min = window.tilt_center() - swept / 2,
