@@ -62,8 +62,11 @@ int RunDesignate(const Common& common, const DesignateFlags& flags) {
     return Fail("--pixel must be U,V in pixels (e.g. 640,400), got '" + flags.pixel + "'");
   }
   auto stub = Orchestrator::NewStub(common.Channel());
+  // The frame to annotate, whose stamp then fixes the camera pose; without an image to write,
+  // the latest frame (stamp 0) spares a frame's transfer.
   v1::Frame frame;
-  {
+  frame.set_camera_id(flags.camera);
+  if (!flags.output.empty()) {
     grpc::ClientContext context;
     common.SetDeadline(&context);
     v1::GetFrameRequest request;

@@ -39,13 +39,15 @@ for _ in $(seq 100); do
   sleep 0.05
 done
 [[ -n $addr ]] || { echo "FAIL: the server did not start: $(cat "$work/server.log")"; exit 1; }
-cli=("$bin/designate-cli" --server "$addr")
+cli=("$bin/designate-cli" --server "$addr" --timeout-s 60)  # sanitizer builds render slowly
 
 # Bad flags are refused before any window opens.
 "$bin/designate-ocu" --server "$addr" --camera nose > /dev/null 2> "$work/err.txt"; rc=$?
 [[ $rc -eq 2 ]] && grep -q "no camera 'nose'" "$work/err.txt" || fail "unknown camera: exit $rc, $(cat "$work/err.txt")"
 
-"$bin/designate-ocu" --server "$addr" --camera mast_camera --client ocu-test --snapshot-dir "$work" \
+# Under a sanitizer build, the GUI libraries' own allocations kept until exit are not our leaks.
+LSAN_OPTIONS="suppressions=$(dirname "$0")/lsan_gui.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}" \
+  "$bin/designate-ocu" --server "$addr" --camera mast_camera --client ocu-test --snapshot-dir "$work" --fps 1 \
   > "$work/ocu.log" 2>&1 &
 ocu=$!
 wait_for "video from mast_camera, 1280x720" 30 || exit 1
@@ -83,7 +85,7 @@ cmp -s "$work/before.txt" "$work/after.txt" && fail "the arm's joints did not ch
 # Space stops all motion (the gateway then refuses to move); r allows it again.
 xdotool key space
 wait_for "ocu: STOPPED: all motion halted" 10
-"$bin/designate-cli" --server "$addr" designate --camera mast_camera --pixel 700,420 --execute -o "" \
+"${cli[@]}" designate --camera mast_camera --pixel 700,420 --execute -o "" \
   > /dev/null 2> "$work/err.txt" && fail "an execute went through after the OCU's STOP"
 grep -q "FAILED_PRECONDITION.*stopped" "$work/err.txt" || fail "execute after STOP: $(cat "$work/err.txt")"
 xdotool key r
