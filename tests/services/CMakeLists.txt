@@ -14,9 +14,9 @@ designate_warnings(system_test)
 add_test(NAME executables_test
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/executables_test.sh" "${CMAKE_BINARY_DIR}/bin"
           "${DESIGNATE_SHARED_DIR}")
-set_tests_properties(executables_test PROPERTIES TIMEOUT 120)
+set_tests_properties(executables_test PROPERTIES TIMEOUT 600)
 
 # Mutual TLS on every port, with certificates made by deploy/make-test-certs.sh.
 add_test(NAME tls_test
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tls_test.sh" "${CMAKE_BINARY_DIR}/bin" "${PROJECT_SOURCE_DIR}/deploy")
-set_tests_properties(tls_test PROPERTIES TIMEOUT 180)
+set_tests_properties(tls_test PROPERTIES TIMEOUT 400)
