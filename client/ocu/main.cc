@@ -108,8 +108,10 @@ class Ocu {
       for (const cv::Point2d& p : TakeClicks()) {
         if (shown_.has_value()) Do(session_.OnClick(*shown_, p.x / flags_.scale, p.y / flags_.scale));
       }
+      // Qt reports keys without text (arrows, F-keys) as 0x01xxxxxx: ignored, or their low byte
+      // would read as a letter. Other backends may add modifier bits above the low byte.
       const int key = cv::waitKey(30);
-      if (key >= 0 && Do(session_.OnKey(key & 0xFF))) break;
+      if (key >= 0 && key < 0x01000000 && Do(session_.OnKey(key & 0xFF))) break;
       if (cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) break;  // closed by the operator.
     }
     runner_.Cancel();
