@@ -32,13 +32,8 @@ for _ in $(seq 50); do [[ -s $work/display ]] && break; sleep 0.1; done
 export DISPLAY=:$(cat "$work/display")
 
 printf 'hardware_gateway: {time_scale: 0}\norchestrator: {audit_db: %s/audit.db}\n' "$work" > "$work/all.yaml"
-"$bin/designate-allinone" --listen 127.0.0.1:0 --config "$work/all.yaml" > "$work/server.log" 2>&1 &
-for _ in $(seq 100); do
-  addr=$(grep -o 'serving on [0-9.]*:[0-9]*' "$work/server.log" | awk '{print $3}')
-  [[ -n $addr ]] && break
-  sleep 0.05
-done
-[[ -n $addr ]] || { echo "FAIL: the server did not start: $(cat "$work/server.log")"; exit 1; }
+source "$(dirname "$0")/../support/start_server.sh"
+start designate-allinone --config "$work/all.yaml" || exit 1
 cli=("$bin/designate-cli" --server "$addr" --timeout-s 60)  # sanitizer builds render slowly
 
 # Bad flags are refused before any window opens.

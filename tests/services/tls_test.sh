@@ -16,21 +16,7 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 "$deploy/make-test-certs.sh" "$work/certs" ocu-alice > /dev/null || { echo "FAIL: make-test-certs.sh"; exit 1; }
 c=$work/certs
 
-# Starts $1 with the remaining flags on 127.0.0.1:0; sets pid and addr from its log.
-start() {
-  local exe=$1; shift
-  "$bin/$exe" --listen "${LISTEN:-127.0.0.1:0}" "$@" > "$work/$exe.log" 2>&1 &
-  pid=$!
-  addr=""
-  for _ in $(seq 100); do
-    addr=$(grep -o 'serving on [0-9.]*:[0-9]*' "$work/$exe.log" | awk '{print $3}')
-    [[ -n $addr ]] && return 0
-    kill -0 $pid 2>/dev/null || break
-    sleep 0.05
-  done
-  fail "$exe did not start: $(cat "$work/$exe.log")"
-  return 1
-}
+source "$(dirname "$0")/../support/start_server.sh"  # start EXE FLAGS...: sets pid, addr
 
 # Relative paths resolve beside the config file.
 cat > "$work/all.yaml" <<YAML
