@@ -144,7 +144,13 @@ class Ocu {
       }
       shown_ = std::move(frame);
     }
-    view_ = ocu::ComposeView(live_, feed_->camera_id(), session_);
+    // The clicked frame is decoded once per click, not once per redraw.
+    const v1::Frame* clicked = session_.clicked() ? &session_.clicked()->frame : nullptr;
+    if (clicked != nullptr && clicked->stamp_ns() != clicked_stamp_) {
+      clicked_stamp_ = clicked->stamp_ns();
+      clicked_image_ = ocu::DecodeFrame(clicked->jpeg());
+    }
+    view_ = ocu::ComposeView(live_, clicked_image_, feed_->camera_id(), session_);
     cv::Mat shown_view = view_;
     if (flags_.scale != 1.0) cv::resize(view_, shown_view, cv::Size(), flags_.scale, flags_.scale, cv::INTER_AREA);
     cv::imshow(kWindow, shown_view);
@@ -217,6 +223,8 @@ class Ocu {
   std::optional<v1::Frame> shown_;
   int64_t shown_stamp_ = -1;
   cv::Mat live_, view_;
+  cv::Mat clicked_image_;       // session_.clicked()'s frame, decoded,
+  int64_t clicked_stamp_ = -1;  // whose stamp this is.
   size_t echoed_ = 0;
   int snapshots_ = 0;
 };

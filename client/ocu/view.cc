@@ -62,12 +62,13 @@ cv::Mat DecodeFrame(const std::string& jpeg) {
   return cv::imdecode(raw, cv::IMREAD_COLOR);
 }
 
-cv::Mat ComposeView(const cv::Mat& live, const std::string& camera_id, const OcuSession& session) {
+cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::string& camera_id,
+                    const OcuSession& session) {
   // Planning and the plan itself are shown on the frame that was clicked: the camera may have moved
   // since (the sensor head aims), and the POIs were computed for that frame's pose.
   const bool frozen = session.clicked().has_value() && session.mode() != Mode::kLive &&
                       session.mode() != Mode::kExecuting;
-  cv::Mat video = frozen ? DecodeFrame(session.clicked()->frame.jpeg()) : live.clone();
+  cv::Mat video = frozen ? clicked.clone() : live.clone();
   if (video.empty()) video = cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
   if (frozen) {
     client::DrawClick(video, session.clicked()->pixel);

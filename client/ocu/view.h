@@ -14,8 +14,11 @@ namespace designate::ocu {
 inline constexpr int kPanelHeight = 130;
 
 /// The window's image: `live` (may be empty) and `session` drawn at the video's own size, the
-/// panel below it. A click at (x, y) of this image with y < the video's height is pixel (x, y).
-cv::Mat ComposeView(const cv::Mat& live, const std::string& camera_id, const OcuSession& session);
+/// panel below it. `clicked` is session.clicked()'s frame, decoded (the caller keeps it: the
+/// window redraws every 30 ms). A click at (x, y) of this image with y < the video's height is
+/// pixel (x, y).
+cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::string& camera_id,
+                    const OcuSession& session);
 
 /// `jpeg` decoded to BGR; empty when it does not decode.
 cv::Mat DecodeFrame(const std::string& jpeg);

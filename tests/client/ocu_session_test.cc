@@ -196,19 +196,22 @@ TEST(OcuSessionTest, LogKeepsTheLatestLines) {
   EXPECT_NE(s.log().back().find("busy"), std::string::npos) << s.log().back();
 }
 
+// The clicked frame, decoded, as the window keeps it.
+cv::Mat Clicked(const OcuSession& s) { return s.clicked() ? DecodeFrame(s.clicked()->frame.jpeg()) : cv::Mat(); }
+
 // The colour of the view at (x, y), as B, G, R.
 cv::Vec3b At(const cv::Mat& view, int x, int y) { return view.at<cv::Vec3b>(y, x); }
 
 TEST(OcuViewTest, PlanIsShownOnTheClickedFrameWithLiveInset) {
   OcuSession s;
   const cv::Mat live(240, 320, CV_8UC3, cv::Scalar(255, 0, 0));  // blue.
-  const cv::Mat idle = ComposeView(live, "mast_camera", s);
+  const cv::Mat idle = ComposeView(live, Clicked(s), "mast_camera", s);
   ASSERT_EQ(idle.rows, 240 + kPanelHeight);
   ASSERT_EQ(idle.cols, 320);
   EXPECT_GT(At(idle, 20, 200)[0], 200) << "live video while idle";
 
   ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 100, 100), Command::kDesignate);  // clicked a red frame.
-  const cv::Mat planning = ComposeView(live, "mast_camera", s);
+  const cv::Mat planning = ComposeView(live, Clicked(s), "mast_camera", s);
   EXPECT_GT(At(planning, 20, 200)[2], 200) << "the clicked frame, frozen, while planning";
   EXPECT_LT(At(planning, 20, 200)[0], 60);
   EXPECT_GT(At(planning, 320 - 10 - 40, 40 + 30)[0], 200) << "the live inset in the top right corner";
@@ -216,13 +219,13 @@ TEST(OcuViewTest, PlanIsShownOnTheClickedFrameWithLiveInset) {
 
   RunToDone(s, false);
   ASSERT_EQ(s.OnKey('e'), Command::kDesignate);
-  const cv::Mat executing = ComposeView(live, "mast_camera", s);
+  const cv::Mat executing = ComposeView(live, Clicked(s), "mast_camera", s);
   EXPECT_GT(At(executing, 20, 200)[0], 200) << "live video while the arm moves";
 }
 
 TEST(OcuViewTest, NoVideoStillDrawsAWindow) {
   OcuSession s;
-  const cv::Mat view = ComposeView(cv::Mat(), "mast_camera", s);
+  const cv::Mat view = ComposeView(cv::Mat(), Clicked(s), "mast_camera", s);
   EXPECT_EQ(view.rows, 480 + kPanelHeight);
   EXPECT_TRUE(DecodeFrame("not a jpeg").empty());
   EXPECT_TRUE(DecodeFrame("").empty());
