@@ -51,6 +51,7 @@ find_package(CLI11 CONFIG REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(libs)
+add_subdirectory(hardware_gateway)
 add_subdirectory(services)
 add_subdirectory(client)
 

@@ -20,4 +20,4 @@ designate_executable(perception_speed SOURCES perception_speed.cc DEPS designate
 target_include_directories(perception_speed PRIVATE ${PCL_INCLUDE_DIRS})
 designate_executable(designate_benchmark SOURCES designate_benchmark.cc
   DEPS designate_gateway_service designate_perception_service designate_kinematics_service
-       designate_orchestrator_service designate_hardware_drivers designate_perception designate_camera_info)
+       designate_orchestrator_service designate_hardware_drivers designate_perception designate_wire)

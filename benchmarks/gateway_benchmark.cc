@@ -1,34 +1,38 @@
 // Speed of the simulated rig: lidar lines and camera frames on the built-in rig and scenes.
 // Prints markdown tables; asserts nothing. Usage: gateway_benchmark [lines] [frames]
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
-#include "libs/hardware_gateway/rig.h"
-#include "libs/hardware_gateway/sim/lidar_model.h"
-#include "libs/hardware_gateway/sim/renderer.h"
-#include "libs/hardware_gateway/sim/scene.h"
-#include "libs/hardware_gateway/sim/sim_world.h"
 #include "benchmarks/stats.h"
+#include "hardware_gateway/rig.h"
+#include "hardware_gateway/sim/lidar_model.h"
+#include "hardware_gateway/sim/renderer.h"
+#include "hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/sim_world.h"
 
 namespace {
 
 using namespace designate::hardware;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
-
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
 
 void LidarTable(Rig& rig, int lines) {
-  std::printf("\nLidar simulation: %d lines of %d beams from the rig's lidar pose, tilting through the\n"
-              "default window (scene objects and the robot's own links in the world)\n\n",
-              lines, LidarOptions().beams);
-  std::printf("| scene             | shapes | points/s (sim) | lines/s (sim) | real-time factor |\n");
-  std::printf("|-------------------|--------|----------------|---------------|------------------|\n");
+  std::printf(
+      "\nLidar simulation: %d lines of %d beams from the rig's lidar pose, tilting through the\n"
+      "default window (scene objects and the robot's own links in the world)\n\n",
+      lines, LidarOptions().beams);
+  std::printf(
+      "| scene             | shapes | points/s (sim) | lines/s (sim) | real-time factor |\n");
+  std::printf(
+      "|-------------------|--------|----------------|---------------|------------------|\n");
   const designate::robot_model::RobotModel& model = rig.model();
   const int lidar = *model.FindLink("lidar_link");
   const int tilt = *rig.joints().Index("ptu_tilt");
@@ -43,26 +47,34 @@ void LidarTable(Rig& rig, int lines) {
       points += SimulateLine(shapes, model.CalcLinkPose(lidar, q), LidarOptions(), i).size();
     }
     const double s = Seconds(start);
-    std::printf("| %-17s | %6zu | %14.0f | %13.0f | %15.1fx |\n", name.c_str(), world.At(q).shapes().size(),
-                points / s, lines / s, lines / s / LidarOptions().rate_hz);
+    std::printf("| %-17s | %6zu | %14.0f | %13.0f | %15.1fx |\n", name.c_str(),
+                world.At(q).shapes().size(), points / s, lines / s,
+                lines / s / LidarOptions().rate_hz);
   }
 }
 
 void CameraTable(Rig& rig, int frames) {
-  std::printf("\nCamera frames: render the default scene from the mast camera, then JPEG-encode (quality 90);\n"
-              "%d frames each, milliseconds per frame\n\n", frames);
-  std::printf("| size      | supersample | render median | render p95 | encode median | total median |\n");
-  std::printf("|-----------|-------------|---------------|------------|---------------|--------------|\n");
+  std::printf(
+      "\nCamera frames: render the default scene from the mast camera, then JPEG-encode (quality "
+      "90);\n"
+      "%d frames each, milliseconds per frame\n\n",
+      frames);
+  std::printf(
+      "| size      | supersample | render median | render p95 | encode median | total median |\n");
+  std::printf(
+      "|-----------|-------------|---------------|------------|---------------|--------------|\n");
   const designate::robot_model::RobotModel& model = rig.model();
   const SimWorld world(*LoadScene("objects_on_ground"), &model, &rig.joints());
   const Eigen::VectorXd q = rig.joints().Get().positions;
   const ShapeSet shapes = world.At(q);
-  const Eigen::Isometry3d X_WC = model.CalcLinkPose(*model.FindLink("mast_camera_optical_frame"), q);
+  const Eigen::Isometry3d X_WC =
+      model.CalcLinkPose(*model.FindLink("mast_camera_optical_frame"), q);
   struct Size {
     int width, height, supersample;
   };
-  for (const Size size : {Size{640, 480, 1}, Size{1280, 720, 1}, Size{1280, 720, 2}, Size{1920, 1080, 1}}) {
-    designate::perception::CameraCalibration c;
+  for (const Size size :
+       {Size{640, 480, 1}, Size{1280, 720, 1}, Size{1280, 720, 2}, Size{1920, 1080, 1}}) {
+    designate::camera::CameraCalibration c;
     c.width = size.width;
     c.height = size.height;
     const double f = 0.72 * size.width;
@@ -80,8 +92,10 @@ void CameraTable(Rig& rig, int frames) {
       encode_ms.push_back(1e3 * (total - rendered));
       total_ms.push_back(1e3 * total);
     }
-    std::printf("| %4dx%-4d | %11d | %13.1f | %10.1f | %13.1f | %12.1f |\n", size.width, size.height,
-                size.supersample, designate::bench::Median(render_ms), designate::bench::Quantile(render_ms, 0.95), designate::bench::Median(encode_ms), designate::bench::Median(total_ms));
+    std::printf("| %4dx%-4d | %11d | %13.1f | %10.1f | %13.1f | %12.1f |\n", size.width,
+                size.height, size.supersample, designate::bench::Median(render_ms),
+                designate::bench::Quantile(render_ms, 0.95), designate::bench::Median(encode_ms),
+                designate::bench::Median(total_ms));
   }
 }
 

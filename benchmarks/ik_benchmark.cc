@@ -11,20 +11,19 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
-#include <random>
-#include <string>
-#include <vector>
-
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "benchmarks/kdl_chain.h"
+#include "benchmarks/stats.h"
 #include "libs/geometry/rigid_transform.h"
 #include "libs/kinematics/ik_solver.h"
 #include "tests/kinematics/robots.h"
-#include "benchmarks/stats.h"
 
 namespace designate::benchmarks {
 namespace {
@@ -59,7 +58,6 @@ bool Reaches(const kinematics::ArmKinematics& arm, const Eigen::VectorXd& q,
          geometry::RotationDistance(X.linear(), target.linear()) <= 1e-4;
 }
 
-
 void Print(const Row& row) {
   std::vector<double> times;
   int successes = 0;
@@ -70,8 +68,9 @@ void Print(const Row& row) {
     solutions += o.solutions;
   }
   std::printf("| %-10s | %-16s | %6.1f%% | %10.0f | %10.0f | %9.2f |\n", row.robot.c_str(),
-              row.solver.c_str(), 100.0 * successes / row.outcomes.size(), bench::Quantile(times, 0.5),
-              bench::Quantile(times, 0.99), solutions / row.outcomes.size());
+              row.solver.c_str(), 100.0 * successes / row.outcomes.size(),
+              bench::Quantile(times, 0.5), bench::Quantile(times, 0.99),
+              solutions / row.outcomes.size());
 }
 
 KDL::JntArray ToJnt(const Eigen::VectorXd& q) {
@@ -100,7 +99,8 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
   const kinematics::IkSolver solver(arm);
   absl::StatusOr<KDL::Chain> chain = ToKdlChain(loaded.model, loaded.chain);
   if (!chain.ok()) {
-    std::printf("| %-10s | KDL chain: %s |\n", arm_case.urdf.c_str(), chain.status().ToString().c_str());
+    std::printf("| %-10s | KDL chain: %s |\n", arm_case.urdf.c_str(),
+                chain.status().ToString().c_str());
     return;
   }
   KDL::JntArray q_min(arm.num_joints()), q_max(arm.num_joints());
@@ -124,7 +124,8 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
     const Eigen::Isometry3d target = arm.CalcToolPose(q_target);
     KDL::Frame kdl_target;
     fk.JntToCart(ToJnt(q_target), kdl_target);
-    worst_fk_mismatch = std::max(worst_fk_mismatch, (FromKdl(kdl_target).matrix() - target.matrix()).norm());
+    worst_fk_mismatch =
+        std::max(worst_fk_mismatch, (FromKdl(kdl_target).matrix() - target.matrix()).norm());
 
     kinematics::IkRequest request;
     request.X_BTool = target;
@@ -168,10 +169,14 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
 
 int main(int argc, char** argv) {
   const int poses = argc > 1 ? std::max(1, std::atoi(argv[1])) : 1000;
-  std::printf("IK on %d random reachable poses per robot (6D; success = within 1e-5 m, 1e-4 rad "
-              "and the joint limits)\n\n", poses);
-  std::printf("| robot      | solver           | success | median us  | p99 us     | solutions |\n");
-  std::printf("|------------|------------------|---------|------------|------------|-----------|\n");
+  std::printf(
+      "IK on %d random reachable poses per robot (6D; success = within 1e-5 m, 1e-4 rad "
+      "and the joint limits)\n\n",
+      poses);
+  std::printf(
+      "| robot      | solver           | success | median us  | p99 us     | solutions |\n");
+  std::printf(
+      "|------------|------------------|---------|------------|------------|-----------|\n");
   for (const auto& arm_case : designate::testing::SharedArms()) {
     designate::benchmarks::Benchmark(arm_case, poses);
   }

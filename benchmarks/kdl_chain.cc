@@ -32,9 +32,10 @@ absl::StatusOr<KDL::Chain> ToKdlChain(const robot_model::RobotModel& model,
     }
     // A revolute joint about the axis expressed in the parent frame, through the joint origin,
     // followed by the joint origin: together X_PJ * Rot(axis_J, q), as in the URDF.
-    const KDL::Vector axis_P = X_PJ.M * KDL::Vector(joint.axis_J.x(), joint.axis_J.y(), joint.axis_J.z());
-    kdl.addSegment(KDL::Segment(
-        joint.name, KDL::Joint(joint.name, X_PJ.p, axis_P, KDL::Joint::RotAxis), X_PJ));
+    const KDL::Vector axis_P =
+        X_PJ.M * KDL::Vector(joint.axis_J.x(), joint.axis_J.y(), joint.axis_J.z());
+    kdl.addSegment(KDL::Segment(joint.name,
+                                KDL::Joint(joint.name, X_PJ.p, axis_P, KDL::Joint::RotAxis), X_PJ));
   }
   return kdl;
 }

@@ -3,21 +3,21 @@
 // paper and refined modes. Error: the POI's 3D distance to the true surface point along the
 // click's ray. Prints a markdown table; asserts nothing.
 // Usage: perception_accuracy [clicks_per_scene]
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 
-#include <yaml-cpp/yaml.h>
-
-#include "libs/hardware_gateway/rig.h"
-#include "libs/hardware_gateway/sim/lidar_model.h"
-#include "libs/hardware_gateway/sim/scene.h"
-#include "libs/hardware_gateway/sim/sim_world.h"
-#include "libs/perception/camera_model.h"
+#include "benchmarks/stats.h"
+#include "hardware_gateway/rig.h"
+#include "hardware_gateway/sim/lidar_model.h"
+#include "hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/sim_world.h"
+#include "libs/camera/camera_model.h"
 #include "libs/perception/ray_cast.h"
 #include "libs/perception/self_filter.h"
-#include "benchmarks/stats.h"
 
 namespace {
 
@@ -35,8 +35,10 @@ bool NearShape(const Shape& s, const Eigen::Vector3d& p_W, double pad) {
   const Eigen::Vector3d p = s.X_WS.inverse() * p_W;
   switch (s.kind) {
     case Shape::Kind::kBox:
-    case Shape::Kind::kCheckerboard: return ((p.cwiseAbs() - s.size / 2).array() <= pad).all();
-    case Shape::Kind::kSphere: return p.norm() <= s.radius + pad;
+    case Shape::Kind::kCheckerboard:
+      return ((p.cwiseAbs() - s.size / 2).array() <= pad).all();
+    case Shape::Kind::kSphere:
+      return p.norm() <= s.radius + pad;
     case Shape::Kind::kCylinder:
       return std::abs(p.z()) <= s.length / 2 + pad && p.head<2>().norm() <= s.radius + pad;
     case Shape::Kind::kCapsule: {
@@ -52,19 +54,20 @@ struct Row {
   int on_object = 0, found = 0, total = 0;
 };
 
-
 }  // namespace
 
 int main(int argc, char** argv) {
   const int clicks_per_scene = argc > 1 ? std::atoi(argv[1]) : 250;
-  absl::StatusOr<std::unique_ptr<hardware::Rig>> rig = hardware::BuildRig(YAML::Load("{time_scale: 0}"), "");
+  absl::StatusOr<std::unique_ptr<hardware::Rig>> rig =
+      hardware::BuildRig(YAML::Load("{time_scale: 0}"), "");
   if (!rig.ok()) return 1;
   const robot_model::RobotModel& model = (*rig)->model();
   const Eigen::VectorXd q0 = (*rig)->joints().Get().positions;
   const int map_link = *model.FindLink("arm_base_link"), lidar = *model.FindLink("lidar_link");
   const int camera_link = *model.FindLink("mast_camera_optical_frame");
   const int tilt = *(*rig)->joints().Index("ptu_tilt");
-  const perception::CameraModel camera = *perception::CameraModel::Create((*(*rig)->FindCamera("mast_camera"))->calibration());
+  const camera::CameraModel camera =
+      *camera::CameraModel::Create((*(*rig)->FindCamera("mast_camera"))->calibration());
   const perception::SelfFilter filter = *perception::SelfFilter::Create(&model, map_link, {});
   const Eigen::Isometry3d X_MW = model.CalcLinkPose(map_link, q0).inverse();
   const Eigen::Isometry3d X_WC = model.CalcLinkPose(camera_link, q0);
@@ -72,9 +75,11 @@ int main(int argc, char** argv) {
   struct NoiseCase {
     double sigma, outliers;
   };
-  const NoiseCase noise_cases[] = {{0.0, 0.0}, {0.01, 0.0}, {0.03, 0.0}, {0.0, 0.01}, {0.01, 0.01}, {0.03, 0.01}};
+  const NoiseCase noise_cases[] = {{0.0, 0.0},  {0.01, 0.0},  {0.03, 0.0},
+                                   {0.0, 0.01}, {0.01, 0.01}, {0.03, 0.01}};
   const double resolutions[] = {0.0762, 0.03};
-  const perception::CastMode modes[] = {perception::CastMode::kPaper, perception::CastMode::kRefined};
+  const perception::CastMode modes[] = {perception::CastMode::kPaper,
+                                        perception::CastMode::kRefined};
   std::map<std::tuple<int, int, int>, Row> rows;  // (noise case, resolution, mode)
 
   for (const std::string scene_name : {"objects_on_ground", "bag_on_table"}) {
@@ -85,7 +90,8 @@ int main(int argc, char** argv) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0, camera.width() - 1), v(0, camera.height() - 1);
     std::vector<Click> clicks;
-    for (int attempt = 0; attempt < 200000 && static_cast<int>(clicks.size()) < clicks_per_scene; ++attempt) {
+    for (int attempt = 0; attempt < 200000 && static_cast<int>(clicks.size()) < clicks_per_scene;
+         ++attempt) {
       const Eigen::Vector3d ray_C = *camera.PixelToRay(Eigen::Vector2d(u(rng), v(rng)));
       const Eigen::Vector3d d_W = X_WC.linear() * ray_C;
       const auto hit = shapes.Cast(X_WC.translation(), d_W, 1e-4, 50);
@@ -105,7 +111,8 @@ int main(int argc, char** argv) {
       for (double t = 0.05; t <= 0.80; t += 0.35 / 40, ++line) {
         q[tilt] = t;
         const Eigen::Isometry3d X_WS = model.CalcLinkPose(lidar, q);
-        std::vector<Eigen::Vector3f> scan = hardware::SimulateLine(world.At(q), X_WS, lidar_options, 1000 * n + line);
+        std::vector<Eigen::Vector3f> scan =
+            hardware::SimulateLine(world.At(q), X_WS, lidar_options, 1000 * n + line);
         for (Eigen::Vector3f& p : scan) p = (X_MW * X_WS).cast<float>() * p;
         filter.Filter(q, &scan);
         points.insert(points.end(), scan.begin(), scan.end());
@@ -118,7 +125,8 @@ int main(int argc, char** argv) {
           for (const Click& click : clicks) {
             ++row.total;
             absl::StatusOr<perception::CastResult> cast = perception::CastRay(
-                *map, click.o_M, click.d_M, {.mode = modes[m], .resolution_m = r == 0 ? 0.0 : resolutions[r]});
+                *map, click.o_M, click.d_M,
+                {.mode = modes[m], .resolution_m = r == 0 ? 0.0 : resolutions[r]});
             if (!cast.ok()) continue;
             ++row.found;
             row.errors_mm.push_back(1e3 * (cast->p_MPoi_M - click.truth_M).norm());
@@ -129,19 +137,30 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("\nPOI accuracy: %d clicks per scene on objects_on_ground and bag_on_table (mast camera), one\n"
-              "simulated sweep per scene and noise case (tilt 0.05-0.80 rad, 0.5 deg lines), self-filtered,\n"
-              "min_points 5. Error: 3D distance to the true surface point along the click's ray. On object:\n"
-              "the POI within 2 cm of the clicked object's surface.\n\n", clicks_per_scene);
-  std::printf("| noise sigma | outliers | resolution | mode    | median mm | p95 mm | max mm | on object | found |\n");
-  std::printf("|-------------|----------|------------|---------|-----------|--------|--------|-----------|-------|\n");
+  std::printf(
+      "\nPOI accuracy: %d clicks per scene on objects_on_ground and bag_on_table (mast camera), "
+      "one\n"
+      "simulated sweep per scene and noise case (tilt 0.05-0.80 rad, 0.5 deg lines), "
+      "self-filtered,\n"
+      "min_points 5. Error: 3D distance to the true surface point along the click's ray. On "
+      "object:\n"
+      "the POI within 2 cm of the clicked object's surface.\n\n",
+      clicks_per_scene);
+  std::printf(
+      "| noise sigma | outliers | resolution | mode    | median mm | p95 mm | max mm | on object | "
+      "found |\n");
+  std::printf(
+      "|-------------|----------|------------|---------|-----------|--------|--------|-----------|-"
+      "------|\n");
   for (const auto& [key, row] : rows) {
     const auto [n, r, m] = key;
-    std::printf("| %8.0f mm | %7.0f%% | %8.4f m | %-7s | %9.1f | %6.1f | %6.1f | %8.1f%% | %4.1f%% |\n",
-                1e3 * noise_cases[n].sigma, 100 * noise_cases[n].outliers, resolutions[r],
-                m == 0 ? "paper" : "refined", bench::Quantile(row.errors_mm, 0.5), bench::Quantile(row.errors_mm, 0.95),
-                row.errors_mm.empty() ? NAN : *std::max_element(row.errors_mm.begin(), row.errors_mm.end()),
-                100.0 * row.on_object / row.total, 100.0 * row.found / row.total);
+    std::printf(
+        "| %8.0f mm | %7.0f%% | %8.4f m | %-7s | %9.1f | %6.1f | %6.1f | %8.1f%% | %4.1f%% |\n",
+        1e3 * noise_cases[n].sigma, 100 * noise_cases[n].outliers, resolutions[r],
+        m == 0 ? "paper" : "refined", bench::Quantile(row.errors_mm, 0.5),
+        bench::Quantile(row.errors_mm, 0.95),
+        row.errors_mm.empty() ? NAN : *std::max_element(row.errors_mm.begin(), row.errors_mm.end()),
+        100.0 * row.on_object / row.total, 100.0 * row.found / row.total);
   }
   return 0;
 }

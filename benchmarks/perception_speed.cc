@@ -14,15 +14,17 @@
 #include <random>
 #include <string>
 
-#include "libs/perception/ray_cast.h"
 #include "benchmarks/stats.h"
+#include "libs/perception/ray_cast.h"
 
 namespace {
 
 using namespace designate::perception;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
 
 double RssMb() {
   std::ifstream statm("/proc/self/statm");
@@ -30,7 +32,6 @@ double RssMb() {
   statm >> pages >> resident;
   return resident * 4096.0 / (1 << 20);
 }
-
 
 // A scene-like cloud: a ground plane and boxes' faces in a 20 m square, 1 cm noise.
 std::vector<Eigen::Vector3f> SceneCloud(size_t n, std::mt19937& rng) {
@@ -65,8 +66,11 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d target(u(rng), u(rng), 0.0);
     rays.push_back({o, (target - o).normalized()});
   }
-  std::printf("\nMap speed at resolution 0.0762 m: a ground plane and box walls in a 20 m square (1 cm noise);\n"
-              "200 rays from 2-6 m up towards the ground (brute force: 5 rays); one run, 2-core machine\n\n");
+  std::printf(
+      "\nMap speed at resolution 0.0762 m: a ground plane and box walls in a 20 m square (1 cm "
+      "noise);\n"
+      "200 rays from 2-6 m up towards the ground (brute force: 5 rays); one run, 2-core "
+      "machine\n\n");
   std::printf("| points | method | build s | memory MB | cast median ms | casts found |\n");
   std::printf("|--------|--------|---------|-----------|----------------|-------------|\n");
   for (const size_t n : {size_t{100'000}, size_t{1'000'000}, size_t{5'000'000}}) {
@@ -88,10 +92,12 @@ int main(int argc, char** argv) {
           ms.push_back(1e3 * Seconds(t0));
         }
         std::printf("| %7zu | ours, %s | %7.2f | %9.0f | %14.3f | %5d/%zu |\n", n,
-                    mode == CastMode::kPaper ? "paper" : "refined", build, memory, designate::bench::Median(ms), found, rays.size());
+                    mode == CastMode::kPaper ? "paper" : "refined", build, memory,
+                    designate::bench::Median(ms), found, rays.size());
       }
     }
-    {  // Plain PCL: build, then every point of every intersected voxel; the nearest wins (no noise rejection).
+    {  // Plain PCL: build, then every point of every intersected voxel; the nearest wins (no noise
+       // rejection).
       const double before = RssMb();
       const auto start = Clock::now();
       auto pcl_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
@@ -109,12 +115,14 @@ int main(int argc, char** argv) {
         pcl::Indices indices;
         octree.getIntersectedVoxelIndices(ray.o.cast<float>(), ray.d.cast<float>(), indices);
         double best = 1e18;
-        for (int i : indices) best = std::min(best, ((*pcl_cloud)[i].getVector3fMap().cast<double>() - ray.o).squaredNorm());
+        for (int i : indices)
+          best = std::min(best,
+                          ((*pcl_cloud)[i].getVector3fMap().cast<double>() - ray.o).squaredNorm());
         found += !indices.empty();
         ms.push_back(1e3 * Seconds(t0));
       }
-      std::printf("| %7zu | PCL getIntersectedVoxelIndices | %7.2f | %9.0f | %14.3f | %5d/%zu |\n", n, build, memory,
-                  designate::bench::Median(ms), found, rays.size());
+      std::printf("| %7zu | PCL getIntersectedVoxelIndices | %7.2f | %9.0f | %14.3f | %5d/%zu |\n",
+                  n, build, memory, designate::bench::Median(ms), found, rays.size());
     }
     {  // Brute force: every point against the voxel boxes along the ray, no index.
       std::vector<double> ms;
@@ -141,7 +149,8 @@ int main(int argc, char** argv) {
         found += best_t < 1e17;
         ms.push_back(1e3 * Seconds(t0));
       }
-      std::printf("| %7zu | brute force (no min_points) | %7s | %9s | %14.1f | %5d/5 |\n", n, "-", "-", designate::bench::Median(ms), found);
+      std::printf("| %7zu | brute force (no min_points) | %7s | %9s | %14.1f | %5d/5 |\n", n, "-",
+                  "-", designate::bench::Median(ms), found);
     }
   }
   return 0;

@@ -11,14 +11,15 @@
 #include <cstdio>
 #include <random>
 
+#include "benchmarks/stats.h"
 #include "libs/kinematics/path_planner.h"
 #include "tests/kinematics/robots.h"
-#include "benchmarks/stats.h"
 
 namespace designate::benchmarks {
 namespace {
 
-kinematics::Environment RandomClutter(const robot_model::WorkspaceSphere& sphere, std::mt19937& rng) {
+kinematics::Environment RandomClutter(const robot_model::WorkspaceSphere& sphere,
+                                      std::mt19937& rng) {
   kinematics::Environment environment;
   environment.resolution_m = 0.05;
   std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.10, 0.25);
@@ -40,7 +41,8 @@ kinematics::Environment RandomClutter(const robot_model::WorkspaceSphere& sphere
 }
 
 std::optional<Eigen::VectorXd> RandomValid(const kinematics::ArmKinematics& arm,
-                                           const kinematics::CollisionChecker& checker, std::mt19937& rng) {
+                                           const kinematics::CollisionChecker& checker,
+                                           std::mt19937& rng) {
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const Eigen::VectorXd q = testing::RandomArmPositions(arm, rng);
     if (checker.IsValid(q)) return q;
@@ -48,10 +50,10 @@ std::optional<Eigen::VectorXd> RandomValid(const kinematics::ArmKinematics& arm,
   return std::nullopt;
 }
 
-
 void Benchmark(const testing::ArmCase& arm_case, int scenes) {
   const testing::LoadedArm loaded = testing::LoadArm(arm_case);
-  const robot_model::WorkspaceSphere sphere = *robot_model::CalcWorkspaceSphere(loaded.model, loaded.chain);
+  const robot_model::WorkspaceSphere sphere =
+      *robot_model::CalcWorkspaceSphere(loaded.model, loaded.chain);
   const std::vector<std::string> planners = {"RRTConnect", "BKPIECE1", "RRT"};
   std::vector<std::vector<double>> times(planners.size());
   std::vector<int> successes(planners.size(), 0), timeouts(planners.size(), 0);
@@ -74,7 +76,8 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
       const auto began = std::chrono::steady_clock::now();
       absl::StatusOr<kinematics::PlanResult> result =
           kinematics::PlanPath(loaded.arm, **checker, *start, *goal, options);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
       if (result.ok() && result->outcome == kinematics::PlanOutcome::kExact) {
         ++successes[p];
         times[p].push_back(seconds);
@@ -88,9 +91,10 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
   const std::string robot = arm_case.urdf.substr(0, arm_case.urdf.find_first_of("_."));
   for (size_t p = 0; p < planners.size(); ++p) {
     const double n = std::max(1, successes[p]);
-    std::printf("| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %10.2f |\n", robot.c_str(),
-                planners[p].c_str(), used, 100.0 * successes[p] / std::max(1, used),
-                bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n, durations[p] / n);
+    std::printf("| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %10.2f |\n",
+                robot.c_str(), planners[p].c_str(), used, 100.0 * successes[p] / std::max(1, used),
+                bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n,
+                durations[p] / n);
   }
 }
 
@@ -99,10 +103,15 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
 
 int main(int argc, char** argv) {
   const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
-  std::printf("Planning among random clutter (6 voxel boxes per scene, 5 s per planner, segments "
-              "checked at 1 cm)\n\n");
-  std::printf("| robot    | planner    | scenes | success | median s  | p95 s     | waypoints | path s     |\n");
-  std::printf("|----------|------------|--------|---------|-----------|-----------|-----------|------------|\n");
+  std::printf(
+      "Planning among random clutter (6 voxel boxes per scene, 5 s per planner, segments "
+      "checked at 1 cm)\n\n");
+  std::printf(
+      "| robot    | planner    | scenes | success | median s  | p95 s     | waypoints | path s     "
+      "|\n");
+  std::printf(
+      "|----------|------------|--------|---------|-----------|-----------|-----------|------------"
+      "|\n");
   for (const auto& arm_case : designate::testing::SharedArms()) {
     designate::benchmarks::Benchmark(arm_case, scenes);
   }

@@ -4,21 +4,22 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "client/overlay.h"
-#include "libs/hardware_gateway/image_codec.h"
+#include "libs/camera/image_codec.h"
+#include "libs/camera/image_codec_cv.h"
 
 namespace designate::client {
 
 absl::StatusOr<std::string> AnnotateDesignation(const std::string& jpeg, const v1::Pixel& clicked,
-                                                const v1::DesignateResult& result, const std::string& file_name) {
-  const cv::Mat raw(1, static_cast<int>(jpeg.size()), CV_8U, const_cast<char*>(jpeg.data()));
-  cv::Mat image = cv::imdecode(raw, cv::IMREAD_COLOR);
+                                                const v1::DesignateResult& result,
+                                                const std::string& file_name) {
+  cv::Mat image = camera::DecodeImage(jpeg);
   if (image.empty()) return absl::InvalidArgumentError("the frame does not decode");
   DrawClick(image, clicked);
   DrawPois(image, result);
   DrawBanner(image, DescribeResult(result));
   std::vector<uint8_t> png;
   cv::imencode(".png", image, png);
-  return hardware::EncodeForFile(std::string(png.begin(), png.end()), file_name);
+  return camera::EncodeForFile(std::string(png.begin(), png.end()), file_name);
 }
 
 }  // namespace designate::client

@@ -12,6 +12,7 @@ namespace designate::client {
 
 /// PNG or JPEG bytes (by `file_name`'s extension) of `jpeg` with the overlay.
 absl::StatusOr<std::string> AnnotateDesignation(const std::string& jpeg, const v1::Pixel& clicked,
-                                                const v1::DesignateResult& result, const std::string& file_name);
+                                                const v1::DesignateResult& result,
+                                                const std::string& file_name);
 
 }  // namespace designate::client

@@ -2,19 +2,21 @@
 
 #include <grpcpp/create_channel.h>
 
-#include "services/chassis/tls.h"
+#include "proto/wire/tls.h"
 
 namespace designate::client {
 
 absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelOptions& options) {
-  const chassis::TlsFiles files{.cert = options.cert, .key = options.key, .ca = options.ca};
-  if (!files.enabled()) return grpc::CreateChannel(options.server, grpc::InsecureChannelCredentials());
+  const wire::TlsFiles files{.cert = options.cert, .key = options.key, .ca = options.ca};
+  if (!files.enabled())
+    return grpc::CreateChannel(options.server, grpc::InsecureChannelCredentials());
   // --ca alone is TLS without a client certificate: designate servers refuse it at the handshake,
   // but a server that only encrypts would take it.
-  absl::StatusOr<chassis::TlsPem> pem =
-      files.cert.empty() && files.key.empty() ? chassis::LoadTlsCa(files.ca, "--ca") : chassis::LoadTls(files, "--");
+  absl::StatusOr<wire::TlsPem> pem = files.cert.empty() && files.key.empty()
+                                         ? wire::LoadTlsCa(files.ca, "--ca")
+                                         : wire::LoadTls(files, "--");
   if (!pem.ok()) return pem.status();
-  return grpc::CreateChannel(options.server, chassis::ChannelCredentialsFor(&*pem));
+  return grpc::CreateChannel(options.server, wire::ChannelCredentialsFor(&*pem));
 }
 
 }  // namespace designate::client

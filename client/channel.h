@@ -4,10 +4,10 @@
 // the server's certificate), --cert and --key (the client's own certificate and key). With TLS on,
 // the orchestrator records the certificate's subject as the client's identity.
 
+#include <grpcpp/channel.h>
+
 #include <memory>
 #include <string>
-
-#include <grpcpp/channel.h>
 
 #include "absl/status/statusor.h"
 

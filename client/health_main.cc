@@ -2,9 +2,8 @@
 // it (or one of its services) is SERVING; exit 0 if so, 1 otherwise, with one line saying why.
 // Small on purpose (gRPC only): it goes into every service image.
 
-#include <cstdio>
-
 #include <CLI/CLI.hpp>
+#include <cstdio>
 
 #include "client/channel.h"
 #include "client/probe.h"
@@ -13,7 +12,8 @@ int main(int argc, char** argv) {
   designate::client::ChannelOptions options;
   std::string service;
   double timeout_s = 3.0;
-  CLI::App app("designate-health: exit 0 when the server's health service says SERVING", "designate-health");
+  CLI::App app("designate-health: exit 0 when the server's health service says SERVING",
+               "designate-health");
   app.add_option("--server", options.server, "server HOST:PORT (default 127.0.0.1:50050)");
   app.add_option("--service", service, "a service's full name (default: the whole server)");
   app.add_option("--timeout-s", timeout_s, "deadline, seconds (default 3)");
@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   absl::StatusOr<std::string> status = designate::client::CheckHealth(
       *channel, service, std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
   if (!status.ok()) {
-    std::fprintf(stderr, "designate-health: %s: %s\n", options.server.c_str(), status.status().ToString().c_str());
+    std::fprintf(stderr, "designate-health: %s: %s\n", options.server.c_str(),
+                 status.status().ToString().c_str());
     return 1;
   }
   std::printf("%s\n", status->c_str());

@@ -4,9 +4,8 @@
 // the goal projected back through the clicked camera's model at the frame's capture pose. Shared
 // by designate-cli's annotated image and designate-ocu's window. Clients only: OpenCV is fine here.
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "designate/v1/orchestrator.pb.h"
 
@@ -20,7 +19,8 @@ void DrawClick(cv::Mat& image, const v1::Pixel& clicked);
 void DrawPois(cv::Mat& image, const v1::DesignateResult& result);
 
 /// A black band across the top of `image` holding `text` in white.
-void DrawBanner(cv::Mat& image, const std::string& text, const cv::Scalar& background = cv::Scalar(0, 0, 0));
+void DrawBanner(cv::Mat& image, const std::string& text,
+                const cv::Scalar& background = cv::Scalar(0, 0, 0));
 
 /// "designation ID  ik 6D  path N points  plan only|EXECUTED".
 std::string DescribeResult(const v1::DesignateResult& result);

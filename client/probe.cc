@@ -1,14 +1,15 @@
 #include "client/probe.h"
 
-#include <algorithm>
-
 #include <grpcpp/client_context.h>
 #include <grpcpp/impl/rpc_method.h>
 #include <grpcpp/support/sync_stream.h>
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "designate/probe/reflection_probe.pb.h"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "proto/wire/status.h"
 
 namespace designate::client {
 namespace {
@@ -18,10 +19,6 @@ using probe::ReflectionResponse;
 
 constexpr char kReflectionMethod[] =
     "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo";
-
-absl::Status ToAbsl(const grpc::Status& status) {
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
-}
 
 /// One request/response exchange on the reflection stream. Generated stubs cannot be used here
 /// (see reflection_probe.proto), so this drives the stream the way generated code does.
@@ -41,16 +38,16 @@ absl::StatusOr<ReflectionResponse> AskReflection(const std::shared_ptr<grpc::Cha
   if (!exchanged) {
     context.TryCancel();
     grpc::Status status = stream->Finish();
-    return ToAbsl(status.ok() ? grpc::Status(grpc::StatusCode::UNKNOWN, "reflection stream ended")
-                              : status);
+    if (status.ok()) return absl::UnknownError("the reflection stream ended without an answer");
+    return wire::FromGrpcStatus(status);
   }
   ReflectionResponse extra;
   while (stream->Read(&extra)) {
   }
-  if (grpc::Status status = stream->Finish(); !status.ok()) return ToAbsl(status);
+  if (grpc::Status status = stream->Finish(); !status.ok()) return wire::FromGrpcStatus(status);
   if (response.has_error_response()) {
-    return absl::Status(static_cast<absl::StatusCode>(response.error_response().error_code()),
-                        response.error_response().error_message());
+    return wire::StatusFromCode(response.error_response().error_code(),
+                                response.error_response().error_message());
   }
   return response;
 }
@@ -92,7 +89,7 @@ absl::StatusOr<std::string> CheckHealth(const std::shared_ptr<grpc::Channel>& ch
   request.set_service(std::string(service));
   grpc::health::v1::HealthCheckResponse response;
   if (grpc::Status status = stub->Check(&context, request, &response); !status.ok()) {
-    return ToAbsl(status);
+    return wire::FromGrpcStatus(status);
   }
   return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
 }

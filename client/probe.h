@@ -3,12 +3,12 @@
 // Client-side checks any designate server answers: gRPC health (grpc.health.v1) and server
 // reflection (grpc.reflection.v1alpha). Used by designate-cli and the service tests.
 
+#include <grpcpp/channel.h>
+
 #include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <grpcpp/channel.h>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"

@@ -11,9 +11,13 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
 ./deploy/install-deps.sh
-echo "== building (first build takes a few minutes on 2 cores) =="
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.configure.log 2>&1 || { cat build.configure.log; exit 1; }
-cmake --build build -j"$(nproc 2>/dev/null || echo 2)" > build/demo-build.log 2>&1 || { tail -40 build/demo-build.log; exit 1; }
+echo "== building the demo's programs (the first build takes a while on 2 cores) =="
+# The same configuration as ./tests/run.sh (deploy/configure.sh), so the tests reuse this build;
+# only the five programs the demo runs are built here.
+./deploy/configure.sh build
+cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target designate-hardware-gateway designate-perception \
+  designate-kinematics designate-orchestrator designate-cli > build/demo-build.log 2>&1 \
+  || { tail -40 build/demo-build.log; exit 1; }
 
 base=${DESIGNATE_DEMO_BASE_PORT:-50050}
 orchestrator=127.0.0.1:$base gateway=127.0.0.1:$((base + 1))

@@ -8,7 +8,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake pkg-config ccache git ca-certificates openssl
+  build-essential cmake pkg-config ccache git ca-certificates openssl clang-format
   # RPC
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libabsl-dev
   # maths, perception, kinematics

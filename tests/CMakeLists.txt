@@ -19,8 +19,10 @@ target_compile_definitions(designate_test_support INTERFACE
 
 add_subdirectory(robot_model)
 add_subdirectory(services)
+add_subdirectory(orchestration)
 add_subdirectory(kinematics)
 add_subdirectory(perception)
 add_subdirectory(hardware)
 add_subdirectory(client)
 add_subdirectory(deploy)
+add_subdirectory(layout)

@@ -12,8 +12,7 @@ cd "$root"
 jobs=$(nproc 2>/dev/null || echo 2)
 build_and_test() {
   local dir=$1; shift
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDESIGNATE_WERROR=ON "$@" > "$dir.configure.log" 2>&1 \
-    || { cat "$dir.configure.log"; return 1; }
+  ./deploy/configure.sh "$dir" "$@"
   cmake --build "$dir" -j"$jobs"
   ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600
 }

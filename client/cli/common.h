@@ -3,14 +3,14 @@
 // What every designate-cli subcommand shares: the server address, the call deadline, and how a
 // failure is reported (one line on stderr, exit code 1).
 
+#include <grpcpp/channel.h>
+#include <grpcpp/client_context.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <grpcpp/channel.h>
-#include <grpcpp/client_context.h>
 
 #include "absl/status/status.h"
 #include "client/channel.h"

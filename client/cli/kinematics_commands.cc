@@ -20,7 +20,8 @@ void PrintWorkspace(const v1::Workspace& workspace) {
 
 void PrintJoints(const char* label, const v1::JointState& state) {
   std::printf("%s", label);
-  for (int i = 0; i < state.position_size(); ++i) std::printf(" %s=%.4f", state.name(i).c_str(), state.position(i));
+  for (int i = 0; i < state.position_size(); ++i)
+    std::printf(" %s=%.4f", state.name(i).c_str(), state.position(i));
   std::printf("\n");
 }
 
@@ -43,9 +44,11 @@ int RunLoadRobot(const Common& common, const LoadFlags& flags) {
   v1::LoadRobotResponse response;
   grpc::ClientContext context;
   common.SetDeadline(&context);
-  grpc::Status status = Kinematics::NewStub(common.Channel())->LoadRobot(&context, request, &response);
+  grpc::Status status =
+      Kinematics::NewStub(common.Channel())->LoadRobot(&context, request, &response);
   if (!status.ok()) return Fail(status, "LoadRobot");
-  std::printf("loaded %s (%u links); arm joints:", response.robot_name().c_str(), response.link_count());
+  std::printf("loaded %s (%u links); arm joints:", response.robot_name().c_str(),
+              response.link_count());
   for (const std::string& joint : response.joint_names()) std::printf(" %s", joint.c_str());
   std::printf("\n");
   PrintWorkspace(response.workspace());
@@ -56,8 +59,8 @@ int RunWorkspace(const Common& common) {
   v1::Workspace response;
   grpc::ClientContext context;
   common.SetDeadline(&context);
-  grpc::Status status =
-      Kinematics::NewStub(common.Channel())->GetWorkspace(&context, v1::GetWorkspaceRequest(), &response);
+  grpc::Status status = Kinematics::NewStub(common.Channel())
+                            ->GetWorkspace(&context, v1::GetWorkspaceRequest(), &response);
   if (!status.ok()) return Fail(status, "GetWorkspace");
   PrintWorkspace(response);
   return 0;
@@ -101,8 +104,8 @@ int RunReach(const Common& common, const ReachFlags& flags) {
   }
   const auto& goal = solutions.goal().position();
   std::printf("goal (tool point) at (%.4f, %.4f, %.4f) m; IK %s: %d solutions, nearest %.3f away\n",
-              goal.x(), goal.y(), goal.z(), solutions.mode_used().c_str(), solutions.solutions_size(),
-              solutions.distances(0));
+              goal.x(), goal.y(), goal.z(), solutions.mode_used().c_str(),
+              solutions.solutions_size(), solutions.distances(0));
   PrintJoints("nearest:", solutions.solutions(0));
   v1::PlanPathRequest plan;
   *plan.mutable_start() = current;
@@ -112,6 +115,12 @@ int RunReach(const Common& common, const ReachFlags& flags) {
   common.SetDeadline(&context);
   grpc::Status status = stub->PlanPath(&context, plan, &path);
   if (!status.ok()) return Fail(status, "PlanPath");
+  if (path.outcome() != v1::PlanPathResponse::EXACT) {
+    std::fprintf(stderr, "PlanPath: no path (%s): %s\n",
+                 v1::PlanPathResponse::Outcome_Name(path.outcome()).c_str(),
+                 path.message().c_str());
+    return 1;
+  }
   const auto& points = path.trajectory().points();
   std::printf("path: %d waypoints, %.2f s at the joints' velocity limits, planned in %.3f s\n",
               points.size(), points.empty() ? 0.0 : points.rbegin()->time_from_start_ns() * 1e-9,
@@ -138,8 +147,13 @@ void AddKinematicsCommands(CLI::App& app, const Common& common, int* result) {
   static ReachFlags reach_flags;
   CLI::App* reach = app.add_subcommand(
       "reach", "goal pose, IK and a collision-checked path to a point (arm base frame)");
-  reach->add_option("--poi", reach_flags.poi, "X,Y,Z in metres")->required()->expected(3)->delimiter(',');
-  reach->add_option("--current", reach_flags.current, "the arm's joints now, base to tip, comma separated")
+  reach->add_option("--poi", reach_flags.poi, "X,Y,Z in metres")
+      ->required()
+      ->expected(3)
+      ->delimiter(',');
+  reach
+      ->add_option("--current", reach_flags.current,
+                   "the arm's joints now, base to tip, comma separated")
       ->required()
       ->delimiter(',');
   reach->callback([&common, result] { *result = RunReach(common, reach_flags); });

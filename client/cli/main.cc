@@ -2,9 +2,8 @@
 // (--server HOST:PORT, the all-in-one or orchestrator by default) and exits non-zero with one line
 // on stderr when the server says no.
 
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 
 #include "client/cli/common.h"
 #include "client/cli/gateway_commands.h"
@@ -44,22 +43,26 @@ int RunHealth(const Common& common) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("designate-cli: talk to designate servers (video designation of manipulation "
-               "targets).\nStart a server first, e.g. build/bin/designate-allinone.",
-               "designate-cli");
+  CLI::App app(
+      "designate-cli: talk to designate servers (video designation of manipulation "
+      "targets).\nStart a server first, e.g. build/bin/designate-allinone.",
+      "designate-cli");
   app.require_subcommand(1);
   Common common;
   app.add_option("--server", common.server, "server HOST:PORT (default 127.0.0.1:50050)");
   app.add_option("--timeout-s", common.timeout_s, "deadline of each call, seconds (default 10)");
-  app.add_option("--ca", common.ca, "mutual TLS: PEM of the CA that signed the server's certificate");
+  app.add_option("--ca", common.ca,
+                 "mutual TLS: PEM of the CA that signed the server's certificate");
   app.add_option("--cert", common.cert, "mutual TLS: this client's certificate (PEM)");
   app.add_option("--key", common.key, "mutual TLS: this client's private key (PEM)");
   int result = 0;
 
-  app.add_subcommand("services", "list the services the server offers (reflection)")
-      ->callback([&] { result = RunServices(common); });
-  app.add_subcommand("health", "health of the server and of each of its services")
-      ->callback([&] { result = RunHealth(common); });
+  app.add_subcommand("services", "list the services the server offers (reflection)")->callback([&] {
+    result = RunServices(common);
+  });
+  app.add_subcommand("health", "health of the server and of each of its services")->callback([&] {
+    result = RunHealth(common);
+  });
 
   designate::cli::AddKinematicsCommands(app, common, &result);
   designate::cli::AddGatewayCommands(app, common, &result);

@@ -18,7 +18,8 @@ int RunCameras(const Common& common) {
   grpc::ClientContext context;
   common.SetDeadline(&context);
   v1::ListCamerasResponse cameras;
-  if (grpc::Status s = stub->ListCameras(&context, {}, &cameras); !s.ok()) return Fail(s, "ListCameras");
+  if (grpc::Status s = stub->ListCameras(&context, {}, &cameras); !s.ok())
+    return Fail(s, "ListCameras");
   for (const auto& c : cameras.cameras()) {
     std::printf("%-16s %ux%u  %s\n", c.id().c_str(), c.width(), c.height(), c.frame_id().c_str());
   }
@@ -32,8 +33,8 @@ struct DesignateFlags {
 };
 
 void PrintPoint(const char* label, const v1::PointStamped& p) {
-  std::printf("  %-13s (%.4f, %.4f, %.4f) m in %s\n", label, p.point().x(), p.point().y(), p.point().z(),
-              p.header().frame_id().c_str());
+  std::printf("  %-13s (%.4f, %.4f, %.4f) m in %s\n", label, p.point().x(), p.point().y(),
+              p.point().z(), p.header().frame_id().c_str());
 }
 
 void PrintResult(const v1::DesignateResult& r) {
@@ -43,12 +44,14 @@ void PrintResult(const v1::DesignateResult& r) {
   const auto& g = r.goal_pose().position();
   std::printf("  %-13s (%.4f, %.4f, %.4f) m\n", "goal", g.x(), g.y(), g.z());
   std::printf("  %-13s %s:", "joints", r.ik_mode().c_str());
-  for (int i = 0; i < r.joint_solution().name_size(); ++i) std::printf(" %.3f", r.joint_solution().position(i));
-  std::printf("\n  %-13s %d waypoints, %s\n", "path", r.path().points_size(), r.executed() ? "executed" : "not executed");
+  for (int i = 0; i < r.joint_solution().name_size(); ++i)
+    std::printf(" %.3f", r.joint_solution().position(i));
+  std::printf("\n  %-13s %d waypoints, %s\n", "path", r.path().points_size(),
+              r.executed() ? "executed" : "not executed");
   int64_t device = 0, compute = 0;
   for (const auto& t : r.stage_times()) {
-    std::printf("    %-9s device %8.3f s  compute %8.4f s\n", v1::Stage_Name(t.stage()).c_str(), t.device_time_ns() * 1e-9,
-                t.compute_time_ns() * 1e-9);
+    std::printf("    %-9s device %8.3f s  compute %8.4f s\n", v1::Stage_Name(t.stage()).c_str(),
+                t.device_time_ns() * 1e-9, t.compute_time_ns() * 1e-9);
     device += t.device_time_ns();
     compute += t.compute_time_ns();
   }
@@ -71,7 +74,8 @@ int RunDesignate(const Common& common, const DesignateFlags& flags) {
     common.SetDeadline(&context);
     v1::GetFrameRequest request;
     request.set_camera_id(flags.camera);
-    if (grpc::Status s = stub->GetFrame(&context, request, &frame); !s.ok()) return Fail(s, "GetFrame");
+    if (grpc::Status s = stub->GetFrame(&context, request, &frame); !s.ok())
+      return Fail(s, "GetFrame");
   }
   v1::DesignateRequest request;
   request.set_camera_id(frame.camera_id());
@@ -94,7 +98,8 @@ int RunDesignate(const Common& common, const DesignateFlags& flags) {
   if (grpc::Status s = reader->Finish(); !s.ok()) return Fail(s, "Designate");
   PrintResult(result);
   if (!flags.output.empty()) {
-    absl::StatusOr<std::string> image = client::AnnotateDesignation(frame.jpeg(), request.pixel(), result, flags.output);
+    absl::StatusOr<std::string> image =
+        client::AnnotateDesignation(frame.jpeg(), request.pixel(), result, flags.output);
     if (!image.ok()) return Fail("annotated image: " + std::string(image.status().message()));
     std::ofstream(flags.output, std::ios::binary) << *image;
     std::printf("annotated frame: %s\n", flags.output.c_str());
@@ -110,7 +115,8 @@ int RunStop(const Common& common, const std::string& client, bool resume) {
     v1::OrchestratorResumeRequest request;
     request.set_client_id(client);
     v1::OrchestratorResumeResponse response;
-    if (grpc::Status s = stub->Resume(&context, request, &response); !s.ok()) return Fail(s, "Resume");
+    if (grpc::Status s = stub->Resume(&context, request, &response); !s.ok())
+      return Fail(s, "Resume");
     std::printf("motion allowed again\n");
     return 0;
   }
@@ -130,12 +136,14 @@ int RunHistory(const Common& common, int limit) {
   v1::ListDesignationsRequest request;
   request.set_limit(limit);
   v1::ListDesignationsResponse response;
-  if (grpc::Status s = stub->ListDesignations(&context, request, &response); !s.ok()) return Fail(s, "ListDesignations");
+  if (grpc::Status s = stub->ListDesignations(&context, request, &response); !s.ok())
+    return Fail(s, "ListDesignations");
   for (const auto& d : response.designations()) {
     std::printf("%s  %-14s %-8s %-19s pixel (%.0f, %.0f) on %s%s  %s\n", d.designation_id().c_str(),
-                d.client_id().c_str(), d.request().execute() ? "execute" : "plan", d.outcome().c_str(),
-                d.request().pixel().u(), d.request().pixel().v(), d.request().camera_id().c_str(),
-                d.result().executed() ? " (moved)" : "", d.message().c_str());
+                d.client_id().c_str(), d.request().execute() ? "execute" : "plan",
+                d.outcome().c_str(), d.request().pixel().u(), d.request().pixel().v(),
+                d.request().camera_id().c_str(), d.result().executed() ? " (moved)" : "",
+                d.message().c_str());
   }
   return 0;
 }
@@ -143,33 +151,37 @@ int RunHistory(const Common& common, int limit) {
 }  // namespace
 
 void AddOrchestratorCommands(CLI::App& app, const Common& common, int* result) {
-  app.add_subcommand("cameras", "list the cameras you can designate from")->callback([&common, result] {
-    *result = RunCameras(common);
-  });
+  app.add_subcommand("cameras", "list the cameras you can designate from")
+      ->callback([&common, result] { *result = RunCameras(common); });
 
   static DesignateFlags designate;
-  CLI::App* d = app.add_subcommand("designate",
-                                   "click a pixel: the robot finds the object there and plans (or, with --execute, "
-                                   "moves) its arm to a safe offset from it; prints each stage and the result");
-  d->add_option("--camera", designate.camera, "camera id (designate-cli cameras; default: the first)");
-  d->add_option("--pixel", designate.pixel, "the clicked pixel U,V (pixels, origin top-left)")->required();
-  d->add_flag("--execute", designate.execute, "move the arm along the planned path (default: plan only)");
-  d->add_option("--standoff", designate.standoff_m, "metres between the end effector and the object (default 0.0508)");
+  CLI::App* d = app.add_subcommand(
+      "designate",
+      "click a pixel: the robot finds the object there and plans (or, with --execute, "
+      "moves) its arm to a safe offset from it; prints each stage and the result");
+  d->add_option("--camera", designate.camera,
+                "camera id (designate-cli cameras; default: the first)");
+  d->add_option("--pixel", designate.pixel, "the clicked pixel U,V (pixels, origin top-left)")
+      ->required();
+  d->add_flag("--execute", designate.execute,
+              "move the arm along the planned path (default: plan only)");
+  d->add_option("--standoff", designate.standoff_m,
+                "metres between the end effector and the object (default 0.0508)");
   d->add_option("--client", designate.client, "who is asking (default designate-cli)");
   d->add_option("-o,--output", designate.output,
                 "annotated frame to write, .png or .jpg (default designation.png; empty: none)");
   d->callback([&common, result] { *result = RunDesignate(common, designate); });
 
   static std::string stop_client = "designate-cli";
-  app.add_subcommand("stop", "halt all motion now, whoever started it")->callback([&common, result] {
-    *result = RunStop(common, stop_client, false);
-  });
+  app.add_subcommand("stop", "halt all motion now, whoever started it")
+      ->callback([&common, result] { *result = RunStop(common, stop_client, false); });
   app.add_subcommand("resume", "allow motion again after stop")->callback([&common, result] {
     *result = RunStop(common, stop_client, true);
   });
 
   static int limit = 20;
-  CLI::App* h = app.add_subcommand("history", "the latest designations from the audit log, newest first");
+  CLI::App* h =
+      app.add_subcommand("history", "the latest designations from the audit log, newest first");
   h->add_option("--limit", limit, "how many (default 20)");
   h->callback([&common, result] { *result = RunHistory(common, limit); });
 }

@@ -5,17 +5,16 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
-#include <vector>
-
-#include <CLI/CLI.hpp>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
@@ -63,7 +62,8 @@ std::string DefaultClientId() {
 
 absl::StatusOr<std::vector<std::string>> Cameras(v1::Orchestrator::Stub& stub, double timeout_s) {
   grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(int64_t(timeout_s * 1000)));
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::milliseconds(int64_t(timeout_s * 1000)));
   v1::ListCamerasResponse response;
   if (grpc::Status s = stub.ListCameras(&context, {}, &response); !s.ok()) return ocu::ToAbsl(s);
   std::vector<std::string> ids;
@@ -86,7 +86,8 @@ void Echo(const ocu::OcuSession& session, size_t* echoed) {
 
 class Ocu {
  public:
-  Ocu(const Flags& flags, std::shared_ptr<v1::Orchestrator::Stub> stub, std::vector<std::string> cameras)
+  Ocu(const Flags& flags, std::shared_ptr<v1::Orchestrator::Stub> stub,
+      std::vector<std::string> cameras)
       : flags_(flags), stub_(std::move(stub)), cameras_(std::move(cameras)), runner_(stub_, 300.0) {
     session_.set_client_id(flags.client_id);
     session_.set_standoff_m(flags.standoff_m);
@@ -106,13 +107,15 @@ class Ocu {
     while (true) {
       Refresh();
       for (const cv::Point2d& p : TakeClicks()) {
-        if (shown_.has_value()) Do(session_.OnClick(*shown_, p.x / flags_.scale, p.y / flags_.scale));
+        if (shown_.has_value())
+          Do(session_.OnClick(*shown_, p.x / flags_.scale, p.y / flags_.scale));
       }
       // Qt reports keys without text (arrows, F-keys) as 0x01xxxxxx: ignored, or their low byte
       // would read as a letter. Other backends may add modifier bits above the low byte.
       const int key = cv::waitKey(30);
       if (key >= 0 && key < 0x01000000 && Do(session_.OnKey(key & 0xFF))) break;
-      if (cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) break;  // closed by the operator.
+      if (cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1)
+        break;  // closed by the operator.
     }
     runner_.Cancel();
     cv::destroyAllWindows();
@@ -136,11 +139,13 @@ class Ocu {
         session_.OnFinished(std::get<absl::Status>(update));
       }
     }
-    if (std::optional<v1::Frame> frame = feed_->Latest(); frame.has_value() && frame->stamp_ns() != shown_stamp_) {
+    if (std::optional<v1::Frame> frame = feed_->Latest();
+        frame.has_value() && frame->stamp_ns() != shown_stamp_) {
       shown_stamp_ = frame->stamp_ns();
       live_ = ocu::DecodeFrame(frame->jpeg());
       if (!shown_.has_value()) {
-        std::printf("ocu: video from %s, %ux%u\n", frame->camera_id().c_str(), frame->width(), frame->height());
+        std::printf("ocu: video from %s, %ux%u\n", frame->camera_id().c_str(), frame->width(),
+                    frame->height());
       }
       shown_ = std::move(frame);
     }
@@ -152,7 +157,8 @@ class Ocu {
     }
     view_ = ocu::ComposeView(live_, clicked_image_, feed_->camera_id(), session_);
     cv::Mat shown_view = view_;
-    if (flags_.scale != 1.0) cv::resize(view_, shown_view, cv::Size(), flags_.scale, flags_.scale, cv::INTER_AREA);
+    if (flags_.scale != 1.0)
+      cv::resize(view_, shown_view, cv::Size(), flags_.scale, flags_.scale, cv::INTER_AREA);
     cv::imshow(kWindow, shown_view);
     Echo(session_, &echoed_);
   }
@@ -160,14 +166,23 @@ class Ocu {
   // Carries out a command; true means quit.
   bool Do(ocu::Command command) {
     switch (command) {
-      case ocu::Command::kNone: break;
+      case ocu::Command::kNone:
+        break;
       case ocu::Command::kDesignate:
         if (absl::Status s = runner_.Start(session_.request()); !s.ok()) session_.OnFinished(s);
         break;
-      case ocu::Command::kCancel: runner_.Cancel(); break;
-      case ocu::Command::kStop: session_.OnStopped(CallStop()); break;
-      case ocu::Command::kResume: session_.OnResumed(CallResume()); break;
-      case ocu::Command::kSnapshot: Snapshot(); break;
+      case ocu::Command::kCancel:
+        runner_.Cancel();
+        break;
+      case ocu::Command::kStop:
+        session_.OnStopped(CallStop());
+        break;
+      case ocu::Command::kResume:
+        session_.OnResumed(CallResume());
+        break;
+      case ocu::Command::kSnapshot:
+        Snapshot();
+        break;
       case ocu::Command::kNextCamera:
         camera_index_ = (camera_index_ + 1) % cameras_.size();
         feed_ = std::make_unique<ocu::FrameFeed>(stub_, cameras_[camera_index_], flags_.fps);
@@ -175,7 +190,8 @@ class Ocu {
         shown_.reset();
         std::printf("ocu: camera %s\n", cameras_[camera_index_].c_str());
         break;
-      case ocu::Command::kQuit: return true;
+      case ocu::Command::kQuit:
+        return true;
     }
     return false;
   }
@@ -206,7 +222,8 @@ class Ocu {
 
   void Snapshot() {
     const std::string path =
-        (std::filesystem::path(flags_.snapshot_dir) / absl::StrCat("ocu-", ++snapshots_, ".png")).string();
+        (std::filesystem::path(flags_.snapshot_dir) / absl::StrCat("ocu-", ++snapshots_, ".png"))
+            .string();
     const bool ok = cv::imwrite(path, view_);
     std::printf("ocu: %s %s\n", ok ? "saved view to" : "could not write", path.c_str());
     std::fflush(stdout);
@@ -233,21 +250,29 @@ class Ocu {
 
 int main(int argc, char** argv) {
   Flags flags;
-  CLI::App app("designate-ocu: live video from the robot; click an object to plan a move of the arm to it, "
-               "e to execute the plan, SPACE to stop all motion, q to quit.\n"
-               "Needs a display (X11 or Xvfb) and a running orchestrator (or designate-allinone).",
-               "designate-ocu");
+  CLI::App app(
+      "designate-ocu: live video from the robot; click an object to plan a move of the arm to it, "
+      "e to execute the plan, SPACE to stop all motion, q to quit.\n"
+      "Needs a display (X11 or Xvfb) and a running orchestrator (or designate-allinone).",
+      "designate-ocu");
   app.add_option("--server", flags.server, "orchestrator HOST:PORT (default 127.0.0.1:50050)");
-  app.add_option("--camera", flags.camera, "camera id to start with (default: the first; n switches)");
-  app.add_option("--client", flags.client_id, "who you are, for the audit log (default designate-ocu@HOST)");
-  app.add_option("--fps", flags.fps, "video frames per second to ask for (default 10)")->check(CLI::Range(0.1, 60.0));
+  app.add_option("--camera", flags.camera,
+                 "camera id to start with (default: the first; n switches)");
+  app.add_option("--client", flags.client_id,
+                 "who you are, for the audit log (default designate-ocu@HOST)");
+  app.add_option("--fps", flags.fps, "video frames per second to ask for (default 10)")
+      ->check(CLI::Range(0.1, 60.0));
   app.add_option("--scale", flags.scale, "window size relative to the camera image (default 1)")
       ->check(CLI::Range(0.1, 4.0));
-  app.add_option("--standoff", flags.standoff_m, "metres between end effector and object (default: the server's)")
+  app.add_option("--standoff", flags.standoff_m,
+                 "metres between end effector and object (default: the server's)")
       ->check(CLI::Range(0.0, 2.0));
-  app.add_option("--snapshot-dir", flags.snapshot_dir, "where p saves the window as ocu-N.png (default .)");
-  app.add_option("--timeout-s", flags.timeout_s, "deadline of Stop, Resume and ListCameras, seconds (default 10)");
-  app.add_option("--ca", flags.ca, "mutual TLS: PEM of the CA that signed the server's certificate");
+  app.add_option("--snapshot-dir", flags.snapshot_dir,
+                 "where p saves the window as ocu-N.png (default .)");
+  app.add_option("--timeout-s", flags.timeout_s,
+                 "deadline of Stop, Resume and ListCameras, seconds (default 10)");
+  app.add_option("--ca", flags.ca,
+                 "mutual TLS: PEM of the CA that signed the server's certificate");
   app.add_option("--cert", flags.cert, "mutual TLS: this OCU's certificate (PEM)");
   app.add_option("--key", flags.key, "mutual TLS: this OCU's private key (PEM)");
   try {
@@ -256,8 +281,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   if (flags.client_id.empty()) flags.client_id = DefaultClientId();
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-      client::MakeChannel({.server = flags.server, .ca = flags.ca, .cert = flags.cert, .key = flags.key});
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::MakeChannel(
+      {.server = flags.server, .ca = flags.ca, .cert = flags.cert, .key = flags.key});
   if (!channel.ok()) {
     std::fprintf(stderr, "designate-ocu: %s\n", std::string(channel.status().message()).c_str());
     return 2;
@@ -269,7 +294,8 @@ int main(int argc, char** argv) {
                  cameras.status().ToString().c_str());
     return 1;
   }
-  if (!flags.camera.empty() && std::find(cameras->begin(), cameras->end(), flags.camera) == cameras->end()) {
+  if (!flags.camera.empty() &&
+      std::find(cameras->begin(), cameras->end(), flags.camera) == cameras->end()) {
     std::fprintf(stderr, "designate-ocu: no camera '%s' (the robot has %s)\n", flags.camera.c_str(),
                  absl::StrJoin(*cameras, ", ").c_str());
     return 2;

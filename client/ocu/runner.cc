@@ -8,8 +8,12 @@ absl::Status ToAbsl(const grpc::Status& status) {
   return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
 }
 
-FrameFeed::FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id, double max_rate_hz)
-    : stub_(std::move(stub)), camera_id_(std::move(camera_id)), max_rate_hz_(max_rate_hz), thread_([this] { Run(); }) {}
+FrameFeed::FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id,
+                     double max_rate_hz)
+    : stub_(std::move(stub)),
+      camera_id_(std::move(camera_id)),
+      max_rate_hz_(max_rate_hz),
+      thread_([this] { Run(); }) {}
 
 FrameFeed::~FrameFeed() {
   done_ = true;
@@ -55,11 +59,13 @@ void FrameFeed::Run() {
       status_ = finished.ok() ? absl::UnavailableError("the frame stream ended") : ToAbsl(finished);
     }
     // Try again shortly: the orchestrator may be restarting.
-    for (int i = 0; i < 10 && !done_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int i = 0; i < 10 && !done_; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 }
 
-DesignationRunner::DesignationRunner(std::shared_ptr<v1::Orchestrator::Stub> stub, double deadline_s)
+DesignationRunner::DesignationRunner(std::shared_ptr<v1::Orchestrator::Stub> stub,
+                                     double deadline_s)
     : stub_(std::move(stub)), deadline_s_(deadline_s) {}
 
 DesignationRunner::~DesignationRunner() {

@@ -4,6 +4,8 @@
 // designation stream at a time. Each runs on its own thread and hands its results to the window
 // thread through a lock, so the window never waits on the network.
 
+#include <grpcpp/client_context.h>
+
 #include <atomic>
 #include <deque>
 #include <memory>
@@ -13,8 +15,6 @@
 #include <thread>
 #include <variant>
 
-#include <grpcpp/client_context.h>
-
 #include "absl/status/status.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
 
@@ -23,7 +23,8 @@ namespace designate::ocu {
 /// The latest frame of one camera, kept fresh by StreamFrames; reconnects after a failure.
 class FrameFeed {
  public:
-  FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id, double max_rate_hz);
+  FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id,
+            double max_rate_hz);
   ~FrameFeed();
   FrameFeed(const FrameFeed&) = delete;
   FrameFeed& operator=(const FrameFeed&) = delete;

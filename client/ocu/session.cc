@@ -9,11 +9,16 @@ namespace designate::ocu {
 
 const char* ModeName(Mode mode) {
   switch (mode) {
-    case Mode::kLive: return "LIVE";
-    case Mode::kPlanning: return "PLANNING";
-    case Mode::kPlanned: return "PLANNED";
-    case Mode::kExecuting: return "EXECUTING";
-    case Mode::kFailed: return "FAILED";
+    case Mode::kLive:
+      return "LIVE";
+    case Mode::kPlanning:
+      return "PLANNING";
+    case Mode::kPlanned:
+      return "PLANNED";
+    case Mode::kExecuting:
+      return "EXECUTING";
+    case Mode::kFailed:
+      return "FAILED";
   }
   return "?";
 }
@@ -23,8 +28,8 @@ Command OcuSession::OnClick(const v1::Frame& shown, double u, double v) {
     Log("busy: a designation is running (c cancels it, space stops all motion)");
     return Command::kNone;
   }
-  if (!std::isfinite(u) || !std::isfinite(v) || u < 0 || v < 0 || u >= shown.width() || v >= shown.height() ||
-      shown.jpeg().empty()) {
+  if (!std::isfinite(u) || !std::isfinite(v) || u < 0 || v < 0 || u >= shown.width() ||
+      v >= shown.height() || shown.jpeg().empty()) {
     return Command::kNone;
   }
   clicked_ = ClickedFrame{shown, {}};
@@ -44,8 +49,8 @@ Command OcuSession::Designate(bool execute) {
   request_.set_client_id(client_id_);
   mode_ = execute ? Mode::kExecuting : Mode::kPlanning;
   StartStages();
-  Log(absl::StrFormat("%s pixel (%.0f, %.0f) of %s", execute ? "execute" : "plan", clicked_->pixel.u(),
-                      clicked_->pixel.v(), clicked_->frame.camera_id()));
+  Log(absl::StrFormat("%s pixel (%.0f, %.0f) of %s", execute ? "execute" : "plan",
+                      clicked_->pixel.u(), clicked_->pixel.v(), clicked_->frame.camera_id()));
   return Command::kDesignate;
 }
 
@@ -63,7 +68,8 @@ Command OcuSession::OnKey(int key) {
     case '\r':
     case '\n':
       if (mode_ == Mode::kPlanned && result_.has_value()) return Designate(true);
-      Log(mode_ == Mode::kPlanned ? "nothing to execute" : "execute needs a plan on screen: click an object first");
+      Log(mode_ == Mode::kPlanned ? "nothing to execute"
+                                  : "execute needs a plan on screen: click an object first");
       return Command::kNone;
     case 'c':
     case 27:  // Esc
@@ -86,7 +92,8 @@ Command OcuSession::OnKey(int key) {
 
 void OcuSession::StartStages() {
   stages_.clear();
-  for (v1::Stage s : {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK, v1::PLAN}) {
+  for (v1::Stage s :
+       {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK, v1::PLAN}) {
     stages_.push_back({s});
   }
   if (request_.execute()) stages_.push_back({v1::MOVE});
@@ -111,8 +118,8 @@ void OcuSession::OnEvent(const v1::DesignateEvent& event) {
 
 void OcuSession::OnFinished(const absl::Status& status) {
   for (StageProgress& s : stages_) {
-    if (s.state == StageProgress::State::kRunning) s.state = status.ok() ? StageProgress::State::kDone
-                                                                         : StageProgress::State::kFailed;
+    if (s.state == StageProgress::State::kRunning)
+      s.state = status.ok() ? StageProgress::State::kDone : StageProgress::State::kFailed;
   }
   if (!status.ok()) {
     mode_ = Mode::kFailed;
@@ -135,7 +142,8 @@ void OcuSession::OnStopped(const absl::Status& status) {
     stopped_ = true;
     Log("STOPPED: all motion halted; r resumes");
   } else {
-    Log(absl::StrCat("STOP FAILED: ", absl::StatusCodeToString(status.code()), ": ", status.message()));
+    Log(absl::StrCat("STOP FAILED: ", absl::StatusCodeToString(status.code()), ": ",
+                     status.message()));
   }
 }
 
@@ -144,18 +152,29 @@ void OcuSession::OnResumed(const absl::Status& status) {
     stopped_ = false;
     Log("motion allowed again");
   } else {
-    Log(absl::StrCat("resume failed: ", absl::StatusCodeToString(status.code()), ": ", status.message()));
+    Log(absl::StrCat("resume failed: ", absl::StatusCodeToString(status.code()), ": ",
+                     status.message()));
   }
 }
 
 std::string OcuSession::Headline() const {
   std::string what;
   switch (mode_) {
-    case Mode::kLive: what = "click an object to plan a move to it"; break;
-    case Mode::kPlanning: what = "planning... (c cancels)"; break;
-    case Mode::kPlanned: what = "plan on screen: e executes, c clears, click plans again"; break;
-    case Mode::kExecuting: what = "arm moving (space STOPS, c cancels)"; break;
-    case Mode::kFailed: what = "failed (see below): click to try again, c clears"; break;
+    case Mode::kLive:
+      what = "click an object to plan a move to it";
+      break;
+    case Mode::kPlanning:
+      what = "planning... (c cancels)";
+      break;
+    case Mode::kPlanned:
+      what = "plan on screen: e executes, c clears, click plans again";
+      break;
+    case Mode::kExecuting:
+      what = "arm moving (space STOPS, c cancels)";
+      break;
+    case Mode::kFailed:
+      what = "failed (see below): click to try again, c clears";
+      break;
   }
   return absl::StrCat(stopped_ ? "[STOPPED] " : "", ModeName(mode_), ": ", what);
 }

@@ -5,14 +5,16 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/overlay.h"
+#include "libs/camera/image_codec_cv.h"
 
 namespace designate::ocu {
 namespace {
 
-const cv::Scalar kWhite(255, 255, 255), kGrey(110, 110, 110), kGreen(60, 200, 60), kYellow(0, 210, 255),
-    kRed(40, 40, 230), kPanel(35, 35, 35);
+const cv::Scalar kWhite(255, 255, 255), kGrey(110, 110, 110), kGreen(60, 200, 60),
+    kYellow(0, 210, 255), kRed(40, 40, 230), kPanel(35, 35, 35);
 
-void Text(cv::Mat& image, const std::string& text, cv::Point at, const cv::Scalar& color, double scale = 0.55) {
+void Text(cv::Mat& image, const std::string& text, cv::Point at, const cv::Scalar& color,
+          double scale = 0.55) {
   cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
 }
 
@@ -38,8 +40,10 @@ void Panel(cv::Mat& panel, const OcuSession& session) {
                                                                          : kGrey;
     int baseline = 0;
     const cv::Size size = cv::getTextSize(name, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline);
-    cv::rectangle(panel, cv::Rect(x, 8, size.width + 14, 24), color, s.state == StageProgress::State::kPending ? 1 : -1);
-    Text(panel, name, {x + 7, 25}, s.state == StageProgress::State::kPending ? kGrey : cv::Scalar(0, 0, 0), 0.5);
+    cv::rectangle(panel, cv::Rect(x, 8, size.width + 14, 24), color,
+                  s.state == StageProgress::State::kPending ? 1 : -1);
+    Text(panel, name, {x + 7, 25},
+         s.state == StageProgress::State::kPending ? kGrey : cv::Scalar(0, 0, 0), 0.5);
     x += size.width + 20;
   }
   int y = 52;
@@ -49,18 +53,16 @@ void Panel(cv::Mat& panel, const OcuSession& session) {
     Text(panel, log[i].substr(0, 150), {10, y}, kWhite, 0.5);
     y += 18;
   }
-  Text(panel, "click: plan   e/Enter: execute   SPACE: STOP   r: resume   c/Esc: cancel/clear   n: next camera"
-              "   p: save view   q: quit",
+  Text(panel,
+       "click: plan   e/Enter: execute   SPACE: STOP   r: resume   c/Esc: cancel/clear   n: next "
+       "camera"
+       "   p: save view   q: quit",
        {10, panel.rows - 8}, kGrey, 0.45);
 }
 
 }  // namespace
 
-cv::Mat DecodeFrame(const std::string& jpeg) {
-  if (jpeg.empty()) return {};
-  const cv::Mat raw(1, static_cast<int>(jpeg.size()), CV_8U, const_cast<char*>(jpeg.data()));
-  return cv::imdecode(raw, cv::IMREAD_COLOR);
-}
+cv::Mat DecodeFrame(const std::string& jpeg) { return camera::DecodeImage(jpeg); }
 
 cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::string& camera_id,
                     const OcuSession& session) {
@@ -75,10 +77,10 @@ cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::stri
     if (session.result().has_value()) client::DrawPois(video, *session.result());
     LiveInset(video, live);
   }
-  const cv::Scalar banner = session.stopped()                      ? kRed
-                            : session.mode() == Mode::kExecuting   ? cv::Scalar(0, 120, 200)
-                            : session.mode() == Mode::kFailed      ? cv::Scalar(0, 0, 140)
-                                                                   : cv::Scalar(0, 0, 0);
+  const cv::Scalar banner = session.stopped()                    ? kRed
+                            : session.mode() == Mode::kExecuting ? cv::Scalar(0, 120, 200)
+                            : session.mode() == Mode::kFailed    ? cv::Scalar(0, 0, 140)
+                                                                 : cv::Scalar(0, 0, 0);
   std::string headline = absl::StrCat(camera_id, "  ", session.Headline());
   if (live.empty()) headline += "  (no video)";
   client::DrawBanner(video, headline, banner);

@@ -4,11 +4,10 @@
 // p_AoQ_A = X_AB * p_BoQ_B and X_AC = X_AB * X_BC. Eigen::Isometry3d is the storage type; these
 // helpers build, check and compare them. Units: metres and radians.
 
-#include "absl/strings/string_view.h"
-
 #include <Eigen/Geometry>
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 
 namespace designate::geometry {
 

@@ -165,9 +165,8 @@ Eigen::VectorXd ArmKinematics::NearestEquivalent(const Eigen::VectorXd& q,
 bool ArmKinematics::SameConfiguration(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
                                       double tolerance) const {
   for (int i = 0; i < num_joints(); ++i) {
-    const double difference = is_prismatic(i)
-                                  ? q_b[i] - q_a[i]
-                                  : geometry::ShortestAngularDisplacement(q_a[i], q_b[i]);
+    const double difference =
+        is_prismatic(i) ? q_b[i] - q_a[i] : geometry::ShortestAngularDisplacement(q_a[i], q_b[i]);
     if (std::abs(difference) > tolerance) return false;
   }
   return true;

@@ -9,11 +9,10 @@
 //
 // Thread safety: immutable after Create(); const methods may run concurrently.
 
+#include <Eigen/Geometry>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "absl/status/statusor.h"
 #include "libs/robot_model/kinematic_chain.h"
@@ -58,7 +57,8 @@ class ArmKinematics {
 
   /// The same configuration (each revolute angle moved by whole turns, staying within limits)
   /// that is nearest to q_reference under Distance().
-  Eigen::VectorXd NearestEquivalent(const Eigen::VectorXd& q, const Eigen::VectorXd& q_reference) const;
+  Eigen::VectorXd NearestEquivalent(const Eigen::VectorXd& q,
+                                    const Eigen::VectorXd& q_reference) const;
 
   /// True when q_a and q_b put every link in the same place: equal up to whole turns of revolute
   /// joints, to `tolerance` (rad or m).

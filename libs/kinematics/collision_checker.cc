@@ -1,9 +1,5 @@
 #include "libs/kinematics/collision_checker.h"
 
-#include <algorithm>
-#include <cmath>
-#include <random>
-
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/broadphase/default_broadphase_callbacks.h>
 #include <fcl/geometry/shape/box.h>
@@ -12,7 +8,12 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 #include "absl/strings/str_cat.h"
+#include "libs/geometry/guarded.h"
 
 namespace designate::kinematics {
 namespace {
@@ -34,7 +35,8 @@ struct Shape {
 Eigen::Isometry3d AlongSegment(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = 0.5 * (from + to);
-  X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), to - from).toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), to - from).toRotationMatrix();
   return X;
 }
 
@@ -48,8 +50,8 @@ Shape MeshCapsule(const RobotModel& model, const Link& link, double radius) {
   if (end.norm() < 1e-6) {
     return {std::make_shared<fcl::Sphered>(radius), Eigen::Isometry3d::Identity(), radius};
   }
-  return {std::make_shared<fcl::Capsuled>(radius, end.norm()), AlongSegment(Eigen::Vector3d::Zero(), end),
-          end.norm() + radius};
+  return {std::make_shared<fcl::Capsuled>(radius, end.norm()),
+          AlongSegment(Eigen::Vector3d::Zero(), end), end.norm() + radius};
 }
 
 Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& shape,
@@ -66,7 +68,8 @@ Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& s
       return {std::make_shared<fcl::Cylinderd>(r, l), shape.X_LG, offset + std::hypot(r, l / 2)};
     }
     case CollisionShape::Kind::kSphere:
-      return {std::make_shared<fcl::Sphered>(shape.radius + pad), shape.X_LG, offset + shape.radius + pad};
+      return {std::make_shared<fcl::Sphered>(shape.radius + pad), shape.X_LG,
+              offset + shape.radius + pad};
     case CollisionShape::Kind::kMesh:
       break;
   }
@@ -88,8 +91,9 @@ std::vector<int> JointsBetween(const RobotModel& model, int a, int b) {
 absl::Status CollisionOptions::Validate() const {
   if (!std::isfinite(padding_m) || padding_m < 0 || !std::isfinite(mesh_capsule_radius_m) ||
       mesh_capsule_radius_m <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("padding_m must be >= 0 and mesh_capsule_radius_m > 0, got ",
-                                                   padding_m, " and ", mesh_capsule_radius_m));
+    return absl::InvalidArgumentError(
+        absl::StrCat("padding_m must be >= 0 and mesh_capsule_radius_m > 0, got ", padding_m,
+                     " and ", mesh_capsule_radius_m));
   }
   if (always_colliding_samples < 0) {
     return absl::InvalidArgumentError("always_colliding_samples must be >= 0");
@@ -99,14 +103,16 @@ absl::Status CollisionOptions::Validate() const {
 
 absl::Status Environment::Validate() const {
   if (!std::isfinite(resolution_m) || resolution_m <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("voxel resolution must be > 0, got ", resolution_m));
+    return absl::InvalidArgumentError(
+        absl::StrCat("voxel resolution must be > 0, got ", resolution_m));
   }
   if (!allowed_center_B.allFinite() || !std::isfinite(allowed_radius_m) || allowed_radius_m < 0) {
     return absl::InvalidArgumentError("allowed zone centre must be finite and its radius >= 0");
   }
   for (size_t i = 0; i < voxel_centers_B.size(); ++i) {
     if (!voxel_centers_B[i].allFinite()) {
-      return absl::InvalidArgumentError(absl::StrCat("voxel ", i, " has a centre that is not finite"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("voxel ", i, " has a centre that is not finite"));
     }
   }
   return absl::OkStatus();
@@ -122,11 +128,11 @@ struct CollisionChecker::Impl {
   ArmKinematics arm;
   double padding_m;
   Eigen::VectorXd q_model;
-  std::vector<int> arm_positions;            // model position index of each arm joint.
-  std::vector<std::vector<Shape>> shapes;    // per link.
-  std::vector<bool> moves_with_arm;          // per link.
-  std::vector<std::pair<int, int>> pairs;    // link pairs checked for self-collision.
-  std::vector<double> lever;                 // per arm joint, m.
+  std::vector<int> arm_positions;          // model position index of each arm joint.
+  std::vector<std::vector<Shape>> shapes;  // per link.
+  std::vector<bool> moves_with_arm;        // per link.
+  std::vector<std::pair<int, int>> pairs;  // link pairs checked for self-collision.
+  std::vector<double> lever;               // per arm joint, m.
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> voxels;
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> environment;
 
@@ -156,7 +162,8 @@ struct CollisionChecker::Impl {
     return placed;
   }
 
-  static bool Collide(std::vector<fcl::CollisionObjectd>& a, std::vector<fcl::CollisionObjectd>& b) {
+  static bool Collide(std::vector<fcl::CollisionObjectd>& a,
+                      std::vector<fcl::CollisionObjectd>& b) {
     fcl::CollisionRequestd request;
     for (auto& object_a : a) {
       for (auto& object_b : b) {
@@ -187,7 +194,8 @@ void CollisionChecker::Impl::AddShapes(const robot_model::KinematicChain& chain,
     for (const CollisionShape& shape : model.link(l).collisions) {
       shapes[l].push_back(ToShape(model, model.link(l), shape, options));
     }
-    for (int j : model.JointsFromRoot(l)) moves_with_arm[l] = moves_with_arm[l] || IsArmJoint(chain, j);
+    for (int j : model.JointsFromRoot(l))
+      moves_with_arm[l] = moves_with_arm[l] || IsArmJoint(chain, j);
   }
 }
 
@@ -200,10 +208,11 @@ std::vector<std::pair<int, int>> CollisionChecker::Impl::CandidatePairs(
     const robot_model::KinematicChain& chain, const CollisionOptions& options) const {
   auto ignored = [&](int a, int b) {
     const std::string &name_a = model.link(a).name, &name_b = model.link(b).name;
-    return std::any_of(options.ignored_pairs.begin(), options.ignored_pairs.end(), [&](const auto& pair) {
-      return (pair.first == name_a && pair.second == name_b) ||
-             (pair.first == name_b && pair.second == name_a);
-    });
+    return std::any_of(options.ignored_pairs.begin(), options.ignored_pairs.end(),
+                       [&](const auto& pair) {
+                         return (pair.first == name_a && pair.second == name_b) ||
+                                (pair.first == name_b && pair.second == name_a);
+                       });
   };
   std::vector<std::pair<int, int>> candidates;
   const int num_links = static_cast<int>(model.links().size());
@@ -222,8 +231,8 @@ std::vector<std::pair<int, int>> CollisionChecker::Impl::CandidatePairs(
   return candidates;
 }
 
-void CollisionChecker::Impl::KeepPairsThatCanSeparate(const std::vector<std::pair<int, int>>& candidates,
-                                                      const CollisionOptions& options) {
+void CollisionChecker::Impl::KeepPairsThatCanSeparate(
+    const std::vector<std::pair<int, int>>& candidates, const CollisionOptions& options) {
   std::vector<int> hits(candidates.size(), 0);
   std::mt19937 rng(options.seed);
   for (int sample = 0; sample < options.always_colliding_samples; ++sample) {
@@ -269,7 +278,8 @@ void CollisionChecker::Impl::AddEnvironment(const Environment& scene) {
   const auto cube = std::make_shared<fcl::Boxd>(size, size, size);
   for (const Eigen::Vector3d& center : scene.voxel_centers_B) {
     if ((center - scene.allowed_center_B).norm() <= scene.allowed_radius_m) continue;
-    voxels.push_back(std::make_unique<fcl::CollisionObjectd>(cube, Eigen::Matrix3d::Identity(), center));
+    voxels.push_back(
+        std::make_unique<fcl::CollisionObjectd>(cube, Eigen::Matrix3d::Identity(), center));
   }
   if (voxels.empty()) return;
   environment = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
@@ -279,29 +289,41 @@ void CollisionChecker::Impl::AddEnvironment(const Environment& scene) {
 
 absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
     const RobotModel& model, const robot_model::KinematicChain& chain, const ArmKinematics& arm,
-    const Eigen::VectorXd& q_model, const Environment& environment, const CollisionOptions& options) {
+    const Eigen::VectorXd& q_model, const Environment& environment,
+    const CollisionOptions& options) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   if (absl::Status s = environment.Validate(); !s.ok()) return s;
   if (absl::Status s = model.ValidatePositions(q_model); !s.ok()) return s;
-  auto impl = std::make_unique<Impl>(
-      Impl{model, arm, options.padding_m, q_model, {}, {}, {}, {}, {}, {}, {}});
-  for (int j : chain.movable_joints) {
-    if (model.joint(j).position_index >= 0) impl->arm_positions.push_back(model.joint(j).position_index);
-  }
-  impl->AddShapes(chain, options);
-  impl->KeepPairsThatCanSeparate(impl->CandidatePairs(chain, options), options);
-  impl->CalcLeverArms(chain);
-  impl->AddEnvironment(environment);
-  return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
+  return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
+    auto impl = std::make_unique<Impl>(
+        Impl{model, arm, options.padding_m, q_model, {}, {}, {}, {}, {}, {}, {}});
+    for (int j : chain.movable_joints) {
+      if (model.joint(j).position_index >= 0)
+        impl->arm_positions.push_back(model.joint(j).position_index);
+    }
+    impl->AddShapes(chain, options);
+    impl->KeepPairsThatCanSeparate(impl->CandidatePairs(chain, options), options);
+    impl->CalcLeverArms(chain);
+    impl->AddEnvironment(environment);
+    return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
+  });
 }
 
 absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::WithScene(
     const Eigen::VectorXd& q_model, const Environment& environment) const {
   if (absl::Status s = environment.Validate(); !s.ok()) return s;
   if (absl::Status s = impl_->model.ValidatePositions(q_model); !s.ok()) return s;
-  auto impl = std::make_unique<Impl>(Impl{impl_->model, impl_->arm, impl_->padding_m, q_model,
-                                          impl_->arm_positions, impl_->shapes, impl_->moves_with_arm,
-                                          impl_->pairs, impl_->lever, {}, {}});
+  auto impl = std::make_unique<Impl>(Impl{impl_->model,
+                                          impl_->arm,
+                                          impl_->padding_m,
+                                          q_model,
+                                          impl_->arm_positions,
+                                          impl_->shapes,
+                                          impl_->moves_with_arm,
+                                          impl_->pairs,
+                                          impl_->lever,
+                                          {},
+                                          {}});
   impl->AddEnvironment(environment);
   return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
 }

@@ -21,13 +21,12 @@
 //
 // Thread safety: immutable after Create(); const methods may run concurrently.
 
+#include <Eigen/Geometry>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "absl/status/statusor.h"
 #include "libs/kinematics/arm_kinematics.h"

@@ -14,8 +14,8 @@ const Eigen::Vector3d kZ_B = Eigen::Vector3d::UnitZ();
 
 absl::Status EndEffectorSpec::Validate() const {
   if (pitch_method != PitchMethod::kFixedPitch && pitch_method != PitchMethod::kAimingPoint) {
-    return absl::InvalidArgumentError(absl::StrCat("pitch method must be 1 or 2, got ",
-                                                   static_cast<int>(pitch_method)));
+    return absl::InvalidArgumentError(
+        absl::StrCat("pitch method must be 1 or 2, got ", static_cast<int>(pitch_method)));
   }
   if (!std::isfinite(pitch_value)) {
     return absl::InvalidArgumentError(absl::StrCat("pitch value is not finite: ", pitch_value));
@@ -44,9 +44,9 @@ absl::StatusOr<GoalPose> CalcGoalPose(const Eigen::Vector3d& p_BoPoi_B, const En
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   const Eigen::Vector3d x_axis = kZ_B.cross(p_BoPoi_B);
   if (x_axis.norm() < 1e-9) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "POI (", p_BoPoi_B.x(), ", ", p_BoPoi_B.y(), ", ", p_BoPoi_B.z(),
-        ") lies on the base Z axis, where the goal's X axis (z_B x p) is undefined"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("POI (", p_BoPoi_B.x(), ", ", p_BoPoi_B.y(), ", ", p_BoPoi_B.z(),
+                     ") lies on the base Z axis, where the goal's X axis (z_B x p) is undefined"));
   }
   const Eigen::Vector3d X_E = x_axis.normalized();
   Eigen::Vector3d Z_E;

@@ -53,9 +53,12 @@ Residual CalcResidual(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d
 
 const char* IkModeName(IkMode mode) {
   switch (mode) {
-    case IkMode::kAuto: return "AUTO";
-    case IkMode::kPose6D: return "6D";
-    case IkMode::kPositionDirection5D: return "5D";
+    case IkMode::kAuto:
+      return "AUTO";
+    case IkMode::kPose6D:
+      return "6D";
+    case IkMode::kPositionDirection5D:
+      return "5D";
   }
   return "?";
 }
@@ -63,7 +66,8 @@ const char* IkModeName(IkMode mode) {
 absl::Status IkOptions::Validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(pitch_tolerance_rad)) {
-    return absl::InvalidArgumentError(absl::StrCat("pitch_tolerance_rad must be > 0, got ", pitch_tolerance_rad));
+    return absl::InvalidArgumentError(
+        absl::StrCat("pitch_tolerance_rad must be > 0, got ", pitch_tolerance_rad));
   }
   if (!positive(position_tolerance_m) || !positive(orientation_tolerance_rad)) {
     return absl::InvalidArgumentError("position and orientation tolerances must be > 0");
@@ -123,11 +127,13 @@ bool IkSolver::Converge(const IkRequest& request, const IkOptions& options, IkMo
       damped.diagonal().array() += lambda;
       candidate = *q + damped.ldlt().solve(g);
       for (int i = 0; i < n; ++i) {
-        candidate[i] = arm_.is_continuous(i) ? geometry::WrapToPi(candidate[i])
-                                             : std::clamp(candidate[i], arm_.lower()[i], arm_.upper()[i]);
+        candidate[i] = arm_.is_continuous(i)
+                           ? geometry::WrapToPi(candidate[i])
+                           : std::clamp(candidate[i], arm_.lower()[i], arm_.upper()[i]);
       }
       // Only the pose for a trial step; the Jacobian once a step is taken.
-      const Residual trial = CalcResidual(request.X_BTool, arm_.CalcToolPose(candidate), mode, nullptr);
+      const Residual trial =
+          CalcResidual(request.X_BTool, arm_.CalcToolPose(candidate), mode, nullptr);
       if (trial.e.squaredNorm() < r.e.squaredNorm()) {
         q->swap(candidate);
         arm_.CalcToolPoseAndJacobian(*q, &X, &J);
@@ -166,8 +172,8 @@ IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options,
     q = arm_.NearestEquivalent(q, request.q_current);
     if (!arm_.WithinLimits(q)) continue;
     if (mode == IkMode::kPositionDirection5D) {
-      const double pitch_miss = std::abs(geometry::WrapToPi(
-          PitchOf(arm_.CalcToolPose(q).linear()) - request.desired_pitch_rad));
+      const double pitch_miss = std::abs(
+          geometry::WrapToPi(PitchOf(arm_.CalcToolPose(q).linear()) - request.desired_pitch_rad));
       if (pitch_miss > options.pitch_tolerance_rad) {
         ++closest->missed_pitch;
         closest->smallest_pitch_miss = std::min(closest->smallest_pitch_miss, pitch_miss);
@@ -226,12 +232,12 @@ absl::StatusOr<IkResult> IkSolver::Solve(const IkRequest& request, const IkOptio
                     closest_5d.smallest_pitch_miss, " rad (tolerance ", options.pitch_tolerance_rad,
                     ")");
   } else if (std::isfinite(closest_5d.position_error)) {
-    absl::StrAppend(&detail, "; 5D: the closest attempt was ", closest_5d.position_error,
-                    " m and ", closest_5d.orientation_error, " rad (X axis) from the target");
+    absl::StrAppend(&detail, "; 5D: the closest attempt was ", closest_5d.position_error, " m and ",
+                    closest_5d.orientation_error, " rad (X axis) from the target");
   }
   return absl::OutOfRangeError(absl::StrCat("no IK solution within joint limits (mode ",
-                                            IkModeName(options.mode), ", ", restarts,
-                                            " restarts)", detail));
+                                            IkModeName(options.mode), ", ", restarts, " restarts)",
+                                            detail));
 }
 
 }  // namespace designate::kinematics

@@ -17,11 +17,10 @@
 //
 // Thread safety: Solve() is const and keeps its state local; one solver may serve many threads.
 
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "absl/status/statusor.h"
 #include "libs/kinematics/arm_kinematics.h"
@@ -37,10 +36,10 @@ struct IkOptions {
   double pitch_tolerance_rad = 10.0 * 3.14159265358979323846 / 180.0;  // 5D culling.
   double position_tolerance_m = 1e-6;
   double orientation_tolerance_rad = 1e-6;
-  int max_iterations = 100;       // per restart.
+  int max_iterations = 100;  // per restart.
   int max_restarts = 400;
-  int stall_restarts = 100;       // stop after this many restarts in a row found nothing new.
-  int max_solutions = 0;          // stop once this many are found; 0 = all.
+  int stall_restarts = 100;          // stop after this many restarts in a row found nothing new.
+  int max_solutions = 0;             // stop once this many are found; 0 = all.
   double distinct_tolerance = 1e-3;  // rad or m, per joint.
   double spread_distance = 0.25;     // SPEC distance between samples of a continuum.
   uint32_t seed = 1;                 // random restarts are reproducible.
@@ -57,15 +56,15 @@ struct IkRequest {
 };
 
 struct IkSolution {
-  Eigen::VectorXd q;     // within limits, at the turn nearest q_current.
-  double distance = 0;   // SPEC distance from q_current.
+  Eigen::VectorXd q;    // within limits, at the turn nearest q_current.
+  double distance = 0;  // SPEC distance from q_current.
 };
 
 struct IkResult {
   std::vector<IkSolution> solutions;  // nearest to q_current first; never empty on success.
   IkMode mode_used = IkMode::kPose6D;
-  int restarts = 0;                   // seeds tried, over all modes.
-  bool complete = true;               // false when the deadline cut the enumeration short.
+  int restarts = 0;      // seeds tried, over all modes.
+  bool complete = true;  // false when the deadline cut the enumeration short.
 };
 
 class IkSolver {
@@ -83,8 +82,8 @@ class IkSolver {
   struct Attempt;
   IkResult SolveMode(const IkRequest& request, const IkOptions& options, IkMode mode,
                      Attempt* closest) const;
-  bool Converge(const IkRequest& request, const IkOptions& options, IkMode mode,
-                Eigen::VectorXd* q, Attempt* closest) const;
+  bool Converge(const IkRequest& request, const IkOptions& options, IkMode mode, Eigen::VectorXd* q,
+                Attempt* closest) const;
 
   ArmKinematics arm_;
 };

@@ -1,11 +1,5 @@
 #include "libs/kinematics/path_planner.h"
 
-#include <algorithm>
-#include <cmath>
-#include <functional>
-#include <map>
-#include <mutex>
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -20,7 +14,14 @@
 #include <ompl/geometric/planners/sbl/SBL.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <mutex>
+
 #include "absl/strings/str_cat.h"
+#include "libs/geometry/guarded.h"
 
 namespace designate::kinematics {
 namespace {
@@ -58,8 +59,9 @@ int StepsOn(const CollisionChecker& checker, const Eigen::VectorXd& a, const Eig
   return std::max(1, static_cast<int>(std::ceil(checker.MotionBound(b - a) / max_step_m)));
 }
 
-std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker, const Eigen::VectorXd& a,
-                                            const Eigen::VectorXd& b, double max_step_m,
+std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker,
+                                            const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                            double max_step_m,
                                             double* last_valid_fraction = nullptr) {
   const int steps = StepsOn(checker, a, b, max_step_m);
   for (int k = 1; k <= steps; ++k) {
@@ -103,7 +105,8 @@ class DenseMotionValidator final : public ob::MotionValidator {
 };
 
 /// A joint-space problem from q_start to q_goal with our validity and segment checks.
-std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm, const CollisionChecker& checker,
+std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm,
+                                           const CollisionChecker& checker,
                                            const Eigen::VectorXd& q_start,
                                            const Eigen::VectorXd& q_goal,
                                            const PlannerOptions& options) {
@@ -120,7 +123,8 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm, const Colli
   const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
   setup->setStateValidityChecker(
       [&checker, n](const ob::State* state) { return checker.IsValid(ToEigen(state, n)); });
-  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
+  si->setMotionValidator(
+      std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
   setup->setPlanner(Planners().at(options.planner)(si));
   ob::ScopedState<> start(space), goal(space);
   for (int i = 0; i < n; ++i) {
@@ -140,36 +144,43 @@ void QuietOmpl() {
 
 const char* PlanOutcomeName(PlanOutcome outcome) {
   switch (outcome) {
-    case PlanOutcome::kExact: return "EXACT";
-    case PlanOutcome::kApproximate: return "APPROXIMATE";
-    case PlanOutcome::kTimeout: return "TIMEOUT";
-    case PlanOutcome::kInvalidStart: return "INVALID_START";
-    case PlanOutcome::kInvalidGoal: return "INVALID_GOAL";
+    case PlanOutcome::kExact:
+      return "EXACT";
+    case PlanOutcome::kApproximate:
+      return "APPROXIMATE";
+    case PlanOutcome::kTimeout:
+      return "TIMEOUT";
+    case PlanOutcome::kInvalidStart:
+      return "INVALID_START";
+    case PlanOutcome::kInvalidGoal:
+      return "INVALID_GOAL";
   }
   return "?";
 }
 
 absl::Status PlannerOptions::Validate() const {
   if (!Planners().contains(planner)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "unknown planner '", planner,
-        "' (RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown planner '", planner,
+                     "' (RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL)"));
   }
   if (!std::isfinite(max_planning_time_s) || max_planning_time_s <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("max_planning_time_s must be > 0, got ", max_planning_time_s));
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_planning_time_s must be > 0, got ", max_planning_time_s));
   }
   if (!std::isfinite(max_step_m) || max_step_m <= 0) {
     return absl::InvalidArgumentError(absl::StrCat("max_step_m must be > 0, got ", max_step_m));
   }
   if (!std::isfinite(acceleration_limit) || acceleration_limit <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("acceleration_limit must be > 0, got ", acceleration_limit));
+    return absl::InvalidArgumentError(
+        absl::StrCat("acceleration_limit must be > 0, got ", acceleration_limit));
   }
   return absl::OkStatus();
 }
 
 std::optional<std::pair<int, Contact>> FindInvalidWaypoint(const CollisionChecker& checker,
-                                                          const std::vector<Eigen::VectorXd>& path,
-                                                          double max_step_m) {
+                                                           const std::vector<Eigen::VectorXd>& path,
+                                                           double max_step_m) {
   for (size_t i = 0; i < path.size(); ++i) {
     std::optional<Contact> contact =
         i == 0 ? checker.FindContact(path[0])
@@ -203,13 +214,14 @@ std::vector<double> TimeParameterize(const ArmKinematics& arm,
   return times;
 }
 
-absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
-                                    const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
-                                    const PlannerOptions& options, Clock::time_point deadline) {
+static absl::StatusOr<PlanResult> PlanPathUnguarded(
+    const ArmKinematics& arm, const CollisionChecker& checker, const Eigen::VectorXd& q_start,
+    const Eigen::VectorXd& q_goal, const PlannerOptions& options, Clock::time_point deadline) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   const int n = arm.num_joints();
   if (q_start.size() != n || q_goal.size() != n || !q_start.allFinite() || !q_goal.allFinite()) {
-    return absl::InvalidArgumentError(absl::StrCat("start and goal must be ", n, " finite joint positions"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("start and goal must be ", n, " finite joint positions"));
   }
   if (options.max_step_m > 2 * checker.padding_m() + 1e-12) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -229,9 +241,8 @@ absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChe
   }
   QuietOmpl();
   std::unique_ptr<og::SimpleSetup> setup = MakeSetup(arm, checker, q_start, q_goal, options);
-  const double budget_s = std::min(
-      options.max_planning_time_s,
-      std::chrono::duration<double>(deadline - Clock::now()).count());
+  const double budget_s = std::min(options.max_planning_time_s,
+                                   std::chrono::duration<double>(deadline - Clock::now()).count());
   const Clock::time_point started = Clock::now();
   if (budget_s <= 0) {
     result.outcome = PlanOutcome::kTimeout;
@@ -240,30 +251,41 @@ absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChe
   const ob::PlannerStatus status = setup->solve(budget_s);
   if (status == ob::PlannerStatus::EXACT_SOLUTION) {
     if (options.simplify) {
-      const double left_s = budget_s - std::chrono::duration<double>(Clock::now() - started).count();
+      const double left_s =
+          budget_s - std::chrono::duration<double>(Clock::now() - started).count();
       setup->simplifySolution(std::max(0.0, left_s));
     }
     // OMPL's path repeats the start when the goal already holds it: repeated waypoints would take
     // no time, and a trajectory's times must increase, so a repeat is dropped.
     for (const ob::State* state : setup->getSolutionPath().getStates()) {
       Eigen::VectorXd q = ToEigen(state, n);
-      const bool repeat = !result.path.waypoints.empty() &&
-                          (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
+      const bool repeat =
+          !result.path.waypoints.empty() &&
+          (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
       if (!repeat) result.path.waypoints.push_back(std::move(q));
     }
     if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
-      return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
-                                              invalid->first, ": ", invalid->second.Describe()));
+      return absl::InternalError(
+          absl::StrCat("the planned path failed its final check at waypoint ", invalid->first, ": ",
+                       invalid->second.Describe()));
     }
     result.path.times_s = TimeParameterize(arm, result.path.waypoints, options.acceleration_limit);
     result.outcome = PlanOutcome::kExact;
   } else {
     result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? PlanOutcome::kApproximate
                                                                        : PlanOutcome::kTimeout;
-    result.message = absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
+    result.message =
+        absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
   }
   result.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
   return result;
+}
+
+absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
+                                    const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                                    const PlannerOptions& options, Clock::time_point deadline) {
+  return geometry::Guarded(
+      "OMPL", [&] { return PlanPathUnguarded(arm, checker, q_start, q_goal, options, deadline); });
 }
 
 }  // namespace designate::kinematics

@@ -18,12 +18,11 @@
 // braking), long enough that every joint stays within its velocity limit and the acceleration
 // limit (URDFs carry none: `acceleration_limit` applies to every joint).
 
+#include <Eigen/Core>
 #include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/statusor.h"
 #include "libs/kinematics/arm_kinematics.h"
@@ -32,10 +31,11 @@
 namespace designate::kinematics {
 
 struct PlannerOptions {
-  std::string planner = "RRTConnect";  // RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL
+  std::string planner =
+      "RRTConnect";  // RRTConnect, RRT, RRTstar, PRM, KPIECE1, BKPIECE1, LBKPIECE1, EST, SBL
   double max_planning_time_s = 5.0;
-  double max_step_m = 0.01;           // largest motion of any link point between checks.
-  double acceleration_limit = 1.0;    // rad/s^2 or m/s^2, every joint.
+  double max_step_m = 0.01;         // largest motion of any link point between checks.
+  double acceleration_limit = 1.0;  // rad/s^2 or m/s^2, every joint.
   bool simplify = true;
 
   absl::Status Validate() const;
@@ -51,24 +51,23 @@ struct TimedPath {
 
 struct PlanResult {
   PlanOutcome outcome = PlanOutcome::kTimeout;
-  TimedPath path;          // set only for kExact.
-  std::string message;     // what collided, for invalid start or goal.
+  TimedPath path;       // set only for kExact.
+  std::string message;  // what collided, for invalid start or goal.
   double planning_time_s = 0;
 };
 
 /// INVALID_ARGUMENT for bad options, an unknown planner name, joint vectors of the wrong size, or
 /// a max_step_m more than twice the checker's padding.
-absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
-                                    const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
-                                    const PlannerOptions& options,
-                                    std::chrono::steady_clock::time_point deadline =
-                                        std::chrono::steady_clock::time_point::max());
+absl::StatusOr<PlanResult> PlanPath(
+    const ArmKinematics& arm, const CollisionChecker& checker, const Eigen::VectorXd& q_start,
+    const Eigen::VectorXd& q_goal, const PlannerOptions& options,
+    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 /// The first waypoint index whose segment (from the previous waypoint) or state is invalid, with
 /// what collided; nullopt when the whole path is valid at `max_step_m`.
 std::optional<std::pair<int, Contact>> FindInvalidWaypoint(const CollisionChecker& checker,
-                                                          const std::vector<Eigen::VectorXd>& path,
-                                                          double max_step_m);
+                                                           const std::vector<Eigen::VectorXd>& path,
+                                                           double max_step_m);
 
 /// Rest-to-rest times for a path within the arm's velocity limits and `acceleration_limit`.
 std::vector<double> TimeParameterize(const ArmKinematics& arm,

@@ -13,10 +13,10 @@ namespace {
 constexpr double kParallel = 1e-12;
 
 absl::Status Validate(const PoiEstimateInput& in) {
-  for (const auto& [v, name] : {std::pair{&in.L0, "ray origin"}, std::pair{&in.u, "ray direction"},
-                                std::pair{&in.sphere_center, "sphere centre"},
-                                std::pair{&in.ground_point, "ground point"},
-                                std::pair{&in.ground_normal, "ground normal"}}) {
+  for (const auto& [v, name] :
+       {std::pair{&in.L0, "ray origin"}, std::pair{&in.u, "ray direction"},
+        std::pair{&in.sphere_center, "sphere centre"}, std::pair{&in.ground_point, "ground point"},
+        std::pair{&in.ground_normal, "ground normal"}}) {
     if (absl::Status s = geometry::CheckFinite(*v, name); !s.ok()) return s;
   }
   if (in.u.norm() < 1e-12) return absl::InvalidArgumentError("ray direction is zero");
@@ -32,9 +32,12 @@ absl::Status Validate(const PoiEstimateInput& in) {
 
 const char* PoiSourceName(PoiEstimate::Source source) {
   switch (source) {
-    case PoiEstimate::Source::kSphere: return "SPHERE";
-    case PoiEstimate::Source::kGround: return "GROUND";
-    case PoiEstimate::Source::kReachFallback: return "REACH_FALLBACK";
+    case PoiEstimate::Source::kSphere:
+      return "SPHERE";
+    case PoiEstimate::Source::kGround:
+      return "GROUND";
+    case PoiEstimate::Source::kReachFallback:
+      return "REACH_FALLBACK";
   }
   return "?";
 }

@@ -23,23 +23,23 @@
 namespace designate::perception {
 
 struct PoiEstimateInput {
-  Eigen::Vector3d L0 = Eigen::Vector3d::Zero();  // ray origin (the camera centre), m.
-  Eigen::Vector3d u = Eigen::Vector3d::UnitZ();  // ray direction; normalised here.
-  Eigen::Vector3d sphere_center = Eigen::Vector3d::Zero();  // c: the arm's lowest joint, m.
-  double sphere_radius = 1.0;                               // r: the arm's reach, m.
-  Eigen::Vector3d ground_point = Eigen::Vector3d::Zero();   // V0, m.
-  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ(); // n; normalised here.
+  Eigen::Vector3d L0 = Eigen::Vector3d::Zero();              // ray origin (the camera centre), m.
+  Eigen::Vector3d u = Eigen::Vector3d::UnitZ();              // ray direction; normalised here.
+  Eigen::Vector3d sphere_center = Eigen::Vector3d::Zero();   // c: the arm's lowest joint, m.
+  double sphere_radius = 1.0;                                // r: the arm's reach, m.
+  Eigen::Vector3d ground_point = Eigen::Vector3d::Zero();    // V0, m.
+  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();  // n; normalised here.
 };
 
 struct PoiEstimate {
   enum class Source { kSphere, kGround, kReachFallback };
   Source source = Source::kReachFallback;
-  double s = 0.0;                  // distance along the ray, m.
+  double s = 0.0;                                   // distance along the ray, m.
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // L(s).
-  bool clamped = false;            // moved onto the in-sphere segment.
-  bool segment_valid = false;      // the ray crosses the sphere in front of L0.
-  double segment_near = 0.0;       // m along the ray (0 when L0 is inside the sphere).
-  double segment_far = 0.0;        // m along the ray.
+  bool clamped = false;                             // moved onto the in-sphere segment.
+  bool segment_valid = false;                       // the ray crosses the sphere in front of L0.
+  double segment_near = 0.0;  // m along the ray (0 when L0 is inside the sphere).
+  double segment_far = 0.0;   // m along the ray.
 };
 
 const char* PoiSourceName(PoiEstimate::Source source);

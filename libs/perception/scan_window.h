@@ -16,7 +16,7 @@
 namespace designate::perception {
 
 struct ScanWindowRequest {
-  Eigen::VectorXd q;                 // the robot now.
+  Eigen::VectorXd q;                    // the robot now.
   int pan_index = -1, tilt_index = -1;  // the PTU's entries in q.
   int sensor_link = -1, map_link = -1;
   Eigen::Vector3d p_MEstimate_M = Eigen::Vector3d::Zero();
@@ -27,11 +27,12 @@ struct ScanWindowRequest {
 
 struct ScanWindow {
   double pan = 0.0, tilt_min = 0.0, tilt_max = 0.0;  // rad.
-  bool clamped = false;  // cut at a tilt limit.
+  bool clamped = false;                              // cut at a tilt limit.
 };
 
 /// INVALID_ARGUMENT for indices that are not the model's or values that are not finite;
 /// FAILED_PRECONDITION when the sensor cannot be aimed at the estimate.
-absl::StatusOr<ScanWindow> PlanScanWindow(const robot_model::RobotModel& model, const ScanWindowRequest& request);
+absl::StatusOr<ScanWindow> PlanScanWindow(const robot_model::RobotModel& model,
+                                          const ScanWindowRequest& request);
 
 }  // namespace designate::perception

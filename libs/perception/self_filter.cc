@@ -9,11 +9,13 @@ namespace designate::perception {
 absl::StatusOr<SelfFilter> SelfFilter::Create(const robot_model::RobotModel* model, int map_link,
                                               const SelfFilterOptions& options) {
   if (!(options.padding_m >= 0) || !(options.mesh_capsule_radius_m > 0)) {
-    return absl::InvalidArgumentError(absl::StrCat("self-filter padding must be >= 0 and the mesh capsule radius > 0, got ",
-                                                   options.padding_m, " and ", options.mesh_capsule_radius_m));
+    return absl::InvalidArgumentError(
+        absl::StrCat("self-filter padding must be >= 0 and the mesh capsule radius > 0, got ",
+                     options.padding_m, " and ", options.mesh_capsule_radius_m));
   }
   if (map_link < 0 || map_link >= static_cast<int>(model->links().size())) {
-    return absl::InvalidArgumentError(absl::StrCat("map link index ", map_link, " is not a link of the model"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("map link index ", map_link, " is not a link of the model"));
   }
   SelfFilter filter;
   filter.model_ = model;
@@ -22,7 +24,8 @@ absl::StatusOr<SelfFilter> SelfFilter::Create(const robot_model::RobotModel* mod
   for (int l = 0; l < static_cast<int>(model->links().size()); ++l) {
     const robot_model::Link& link = model->link(l);
     for (const robot_model::CollisionShape& c : link.collisions) {
-      Solid s{.kind = Solid::Kind::kBox, .link = l, .X_LS = c.X_LG, .half = Eigen::Vector3d::Zero()};
+      Solid s{
+          .kind = Solid::Kind::kBox, .link = l, .X_LS = c.X_LG, .half = Eigen::Vector3d::Zero()};
       switch (c.kind) {
         case robot_model::CollisionShape::Kind::kBox:
           s.half = c.box_size / 2 + Eigen::Vector3d::Constant(pad);
@@ -50,7 +53,9 @@ absl::StatusOr<SelfFilter> SelfFilter::Create(const robot_model::RobotModel* mod
           s.half_length = end.norm() / 2;
           s.X_LS = Eigen::Isometry3d::Identity();
           if (end.norm() > 1e-9) {
-            s.X_LS.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), end.normalized()).toRotationMatrix();
+            s.X_LS.linear() =
+                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), end.normalized())
+                    .toRotationMatrix();
           }
           s.X_LS.translation() = end / 2;
           s.bound = s.radius + s.half_length;

@@ -8,9 +8,8 @@
 // Frames: points are in the map frame M, a link of the model (the arm base by default); joint
 // positions are the model's q. Thread safety: immutable after Create(); Filter() is const.
 
-#include <vector>
-
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "libs/robot_model/robot_model.h"
@@ -39,9 +38,9 @@ class SelfFilter {
     enum class Kind { kBox, kCylinder, kSphere, kCapsule } kind;
     int link;
     Eigen::Isometry3d X_LS;
-    Eigen::Vector3d half;  // box half extents (padded).
+    Eigen::Vector3d half;                // box half extents (padded).
     double radius = 0, half_length = 0;  // padded.
-    double bound = 0;  // bounding sphere radius about S's origin.
+    double bound = 0;                    // bounding sphere radius about S's origin.
   };
   struct Posed {
     const Solid* solid;

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "absl/strings/str_cat.h"
+#include "libs/geometry/guarded.h"
 
 namespace designate::perception {
 namespace {
@@ -62,19 +63,22 @@ struct VoxelMap::Impl {
   }
 };
 
-VoxelMap::VoxelMap(const VoxelMapOptions& options) : impl_(std::make_unique<Impl>()), options_(options) {}
+VoxelMap::VoxelMap(const VoxelMapOptions& options)
+    : impl_(std::make_unique<Impl>()), options_(options) {}
 VoxelMap::~VoxelMap() = default;
 
 absl::StatusOr<std::unique_ptr<VoxelMap>> VoxelMap::Create(const VoxelMapOptions& options) {
-  if (!std::isfinite(options.resolution_m) || options.resolution_m <= 0 || !std::isfinite(options.half_extent_m) ||
-      options.half_extent_m <= 0 || !(options.max_scan_age_s >= 0)) {
-    return absl::InvalidArgumentError(absl::StrCat("the map needs a resolution and half extent > 0 and an age >= 0, got ",
-                                                   options.resolution_m, ", ", options.half_extent_m, " and ",
-                                                   options.max_scan_age_s));
+  if (!std::isfinite(options.resolution_m) || options.resolution_m <= 0 ||
+      !std::isfinite(options.half_extent_m) || options.half_extent_m <= 0 ||
+      !(options.max_scan_age_s >= 0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the map needs a resolution and half extent > 0 and an age >= 0, got ",
+        options.resolution_m, ", ", options.half_extent_m, " and ", options.max_scan_age_s));
   }
   const double cells = std::ceil(options.half_extent_m / options.resolution_m);
   if (2 * cells > (1 << 20)) {
-    return absl::InvalidArgumentError(absl::StrCat("a ", 2 * options.half_extent_m, " m box at ", options.resolution_m,
+    return absl::InvalidArgumentError(absl::StrCat("a ", 2 * options.half_extent_m, " m box at ",
+                                                   options.resolution_m,
                                                    " m is more than 2^20 voxels a side"));
   }
   std::unique_ptr<VoxelMap> map(new VoxelMap(options));
@@ -94,28 +98,36 @@ void VoxelMap::Clear() {
   impl_->ResetBounds();
 }
 
-absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_M, int64_t stamp_ns) {
+absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_M,
+                                          int64_t stamp_ns) {
   for (size_t i = 0; i < p_M.size(); ++i) {
     if (!p_M[i].allFinite()) {
       return absl::InvalidArgumentError(absl::StrCat("point ", i, " is not finite"));
     }
   }
   if (impl_->cloud->size() + p_M.size() > options_.max_points) {
-    return absl::ResourceExhaustedError(absl::StrCat("the map holds ", impl_->cloud->size(), " points; ", p_M.size(),
-                                                     " more would pass its limit of ", options_.max_points));
+    return absl::ResourceExhaustedError(
+        absl::StrCat("the map holds ", impl_->cloud->size(), " points; ", p_M.size(),
+                     " more would pass its limit of ", options_.max_points));
   }
   const Eigen::Vector3f lo = impl_->lo.cast<float>(), hi = impl_->hi.cast<float>();
   Scan scan{stamp_ns, impl_->cloud->size(), impl_->cloud->size()};
   uint64_t outside = 0;
-  for (const Eigen::Vector3f& p : p_M) {
-    if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
-      ++outside;
-      continue;
+  const absl::Status added = geometry::Guarded("PCL", [&] {
+    for (const Eigen::Vector3f& p : p_M) {
+      if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
+        ++outside;
+        continue;
+      }
+      impl_->octree->addPointToCloud(pcl::PointXYZ(p.x(), p.y(), p.z()), impl_->cloud);
+      impl_->min_point = impl_->min_point.cwiseMin(p);
+      impl_->max_point = impl_->max_point.cwiseMax(p);
     }
-    impl_->octree->addPointToCloud(pcl::PointXYZ(p.x(), p.y(), p.z()), impl_->cloud);
-    impl_->min_point = impl_->min_point.cwiseMin(p);
-    impl_->max_point = impl_->max_point.cwiseMax(p);
-  }
+    return absl::OkStatus();
+  });
+  // A failure inside PCL (out of memory, say) keeps the points added before it, unrecorded as a
+  // scan: ClearMap empties them.
+  if (!added.ok()) return added;
   scan.end = impl_->cloud->size();
   impl_->scans.push_back(scan);
   impl_->other_resolutions.clear();
@@ -123,7 +135,8 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
     int64_t newest = 0;
     for (const Scan& s : impl_->scans) newest = std::max(newest, s.stamp_ns);
     const int64_t cutoff = newest - static_cast<int64_t>(options_.max_scan_age_s * 1e9);
-    if (std::any_of(impl_->scans.begin(), impl_->scans.end(), [&](const Scan& s) { return s.stamp_ns < cutoff; })) {
+    if (std::any_of(impl_->scans.begin(), impl_->scans.end(),
+                    [&](const Scan& s) { return s.stamp_ns < cutoff; })) {
       std::vector<Scan> kept;
       for (const Scan& s : impl_->scans) {
         if (s.stamp_ns >= cutoff) kept.push_back(s);
@@ -152,7 +165,8 @@ MapStats VoxelMap::Stats() const {
   stats.points = impl_->cloud->size();
   stats.occupied_voxels = impl_->octree->getLeafCount();
   stats.scans = static_cast<uint32_t>(impl_->scans.size());
-  for (const Scan& s : impl_->scans) stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
+  for (const Scan& s : impl_->scans)
+    stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
   if (stats.points > 0) {
     stats.min_bound = impl_->min_point.cast<double>();
     stats.max_bound = impl_->max_point.cast<double>();
@@ -189,15 +203,18 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
     CrossedVoxel voxel;
     voxel.center_M = c.getVector3fMap().cast<double>();
     double enter = 0, exit = 0;
-    if (!ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit)) continue;
+    if (!ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit))
+      continue;
     voxel.t_enter = enter;
-    const_cast<Octree*>(tree)->voxelSearch(c, voxel.indices);  // PCL declares it non-const; it reads only.
+    const_cast<Octree*>(tree)->voxelSearch(
+        c, voxel.indices);  // PCL declares it non-const; it reads only.
     if (voxel.indices.empty()) continue;
     std::sort(voxel.indices.begin(), voxel.indices.end());  // PCL leaves them unsorted.
     crossed.push_back(std::move(voxel));
   }
-  std::stable_sort(crossed.begin(), crossed.end(),
-                   [](const CrossedVoxel& a, const CrossedVoxel& b) { return a.t_enter < b.t_enter; });
+  std::stable_sort(
+      crossed.begin(), crossed.end(),
+      [](const CrossedVoxel& a, const CrossedVoxel& b) { return a.t_enter < b.t_enter; });
   return crossed;
 }
 

@@ -10,12 +10,11 @@
 //
 // Thread safety: none; the service serialises access.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -23,10 +22,10 @@
 namespace designate::perception {
 
 struct VoxelMapOptions {
-  double resolution_m = 0.0762;     // 3 in, the paper's.
-  double half_extent_m = 50.0;      // the box is [-h, h]^3 about M's origin (grid-aligned).
-  uint64_t max_points = 20'000'000; // inserting beyond this: RESOURCE_EXHAUSTED.
-  double max_scan_age_s = 0.0;      // 0: keep every scan.
+  double resolution_m = 0.0762;      // 3 in, the paper's.
+  double half_extent_m = 50.0;       // the box is [-h, h]^3 about M's origin (grid-aligned).
+  uint64_t max_points = 20'000'000;  // inserting beyond this: RESOURCE_EXHAUSTED.
+  double max_scan_age_s = 0.0;       // 0: keep every scan.
 };
 
 struct MapStats {
@@ -43,20 +42,20 @@ enum class CastMode { kPaper, kRefined };
 
 struct CastOptions {
   CastMode mode = CastMode::kRefined;
-  int min_points = 5;          // voxels with fewer are noise.
-  double resolution_m = 0.0;   // 0: the map's; otherwise the points are re-indexed at this one.
+  int min_points = 5;         // voxels with fewer are noise.
+  double resolution_m = 0.0;  // 0: the map's; otherwise the points are re-indexed at this one.
 };
 
 struct CastResult {
   Eigen::Vector3d p_MPoi_M = Eigen::Vector3d::Zero();
-  double distance_m = 0.0;       // along the ray from its origin.
-  double confidence = 0.0;       // 0..1, refined mode (ray_cast.h); 1 in paper mode.
-  int voxels_crossed = 0;        // occupied voxels the ray passes through before the chosen one, and it.
-  int voxels_rejected = 0;       // of those, under min_points.
+  double distance_m = 0.0;  // along the ray from its origin.
+  double confidence = 0.0;  // 0..1, refined mode (ray_cast.h); 1 in paper mode.
+  int voxels_crossed = 0;   // occupied voxels the ray passes through before the chosen one, and it.
+  int voxels_rejected = 0;  // of those, under min_points.
   int points_in_voxel = 0;
   Eigen::Vector3d voxel_center_M = Eigen::Vector3d::Zero();
-  int64_t point_index = -1;      // paper mode: the chosen map point.
-  bool refined = false;          // refined mode found a surface (else it fell back to the paper point).
+  int64_t point_index = -1;  // paper mode: the chosen map point.
+  bool refined = false;      // refined mode found a surface (else it fell back to the paper point).
 };
 
 class VoxelMap {
@@ -83,7 +82,8 @@ class VoxelMap {
     Eigen::Vector3d center_M = Eigen::Vector3d::Zero();
     std::vector<int> indices;
   };
-  std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M, const Eigen::Vector3d& direction_M,
+  std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M,
+                                          const Eigen::Vector3d& direction_M,
                                           double resolution_m = 0.0) const;
 
   /// Centres of the occupied voxels (map resolution) holding at least min_points points.

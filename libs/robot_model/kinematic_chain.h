@@ -2,12 +2,11 @@
 
 // A serial chain of a RobotModel from a base link B down to a tip link T: the arm of the SPEC.
 
-#include "absl/strings/string_view.h"
+#include <Eigen/Geometry>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::robot_model {
@@ -27,8 +26,8 @@ absl::StatusOr<KinematicChain> GetChain(const RobotModel& model, absl::string_vi
 /// The arm's workspace sphere of the SPEC ("Estimating the POI"): the centre is the origin of the
 /// chain's lowest movable joint, and the radius the arm's maximum reach, the sum of the lengths of
 /// the joint-origin translations from there to the tip, plus the stroke of any prismatic joint
-/// (max |limit|) from the lowest joint on. Expressed in the base link frame B; constant, because no movable
-/// joint precedes the lowest one.
+/// (max |limit|) from the lowest joint on. Expressed in the base link frame B; constant, because no
+/// movable joint precedes the lowest one.
 struct WorkspaceSphere {
   Eigen::Vector3d p_BoC_B = Eigen::Vector3d::Zero();  // centre, metres.
   double radius = 0.0;                                // metres.

@@ -1,8 +1,7 @@
 #include "libs/robot_model/look_at.h"
 
-#include <cmath>
-
 #include <Eigen/LU>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/angles.h"
@@ -19,10 +18,11 @@ Eigen::Vector2d Bearing(const RobotModel& model, const Eigen::VectorXd& q, int l
 
 }  // namespace
 
-absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorXd q,
-                                         int pan_index, int tilt_index, int aimed_link,
+absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorXd q, int pan_index,
+                                         int tilt_index, int aimed_link,
                                          const Eigen::Vector3d& p_WTarget_W) {
-  if (!p_WTarget_W.allFinite()) return absl::InvalidArgumentError("the look-at point is not finite");
+  if (!p_WTarget_W.allFinite())
+    return absl::InvalidArgumentError("the look-at point is not finite");
   if ((model.CalcLinkPose(aimed_link, q).translation() - p_WTarget_W).norm() < 0.01) {
     return absl::InvalidArgumentError("the look-at point is within 1 cm of the aimed sensor");
   }
@@ -45,10 +45,12 @@ absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorX
   const Eigen::Vector3d p_A = model.CalcLinkPose(aimed_link, q).inverse() * p_WTarget_W;
   const double residual = std::acos(std::clamp(p_A.normalized().x(), -1.0, 1.0));
   if (residual > 1e-3) {
-    return absl::FailedPreconditionError(absl::StrCat("the pan-tilt unit cannot point at the look-at point (",
-                                                      residual, " rad off after solving)"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("the pan-tilt unit cannot point at the look-at point (", residual,
+                     " rad off after solving)"));
   }
-  return LookAtAngles{geometry::WrapToPi(q[pan_index]), geometry::WrapToPi(q[tilt_index]), residual};
+  return LookAtAngles{geometry::WrapToPi(q[pan_index]), geometry::WrapToPi(q[tilt_index]),
+                      residual};
 }
 
 }  // namespace designate::robot_model

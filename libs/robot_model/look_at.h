@@ -21,8 +21,8 @@ struct LookAtAngles {
 /// in it; aimed_link's +x is the boresight. INVALID_ARGUMENT when the point is not finite or
 /// lies within 1 cm of the aimed frame's origin; FAILED_PRECONDITION when no angles reach it
 /// (the residual stays above 1 mrad), naming the residual. Angles are not clamped to limits.
-absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorXd q,
-                                         int pan_index, int tilt_index, int aimed_link,
+absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorXd q, int pan_index,
+                                         int tilt_index, int aimed_link,
                                          const Eigen::Vector3d& p_WTarget_W);
 
 }  // namespace designate::robot_model

@@ -28,9 +28,9 @@ absl::Status CheckJointValues(const Joint& joint) {
   }
   // urdfdom leaves a fixed joint's axis zero; only movable joints need one.
   if (joint.is_movable() && (!joint.axis_J.allFinite() || joint.axis_J.norm() < 1e-12)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "joint '", joint.name, "': axis must be finite and non-zero, got (", joint.axis_J.x(),
-        ", ", joint.axis_J.y(), ", ", joint.axis_J.z(), ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("joint '", joint.name, "': axis must be finite and non-zero, got (",
+                     joint.axis_J.x(), ", ", joint.axis_J.y(), ", ", joint.axis_J.z(), ")"));
   }
   const JointLimits& lim = joint.limits;
   if (std::isnan(lim.lower) || std::isnan(lim.upper) || std::isnan(lim.velocity) ||
@@ -41,8 +41,8 @@ absl::Status CheckJointValues(const Joint& joint) {
     return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "': lower limit ",
                                                    lim.lower, " exceeds upper limit ", lim.upper));
   }
-  if (joint.mimic && (!std::isfinite(joint.mimic->multiplier) ||
-                      !std::isfinite(joint.mimic->offset))) {
+  if (joint.mimic &&
+      (!std::isfinite(joint.mimic->multiplier) || !std::isfinite(joint.mimic->offset))) {
     return absl::InvalidArgumentError(
         absl::StrCat("joint '", joint.name, "': mimic multiplier or offset is not finite"));
   }
@@ -53,10 +53,14 @@ absl::Status CheckJointValues(const Joint& joint) {
 
 absl::string_view JointTypeName(JointType type) {
   switch (type) {
-    case JointType::kFixed: return "fixed";
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
   }
   return "unknown";
 }
@@ -86,7 +90,8 @@ absl::Status RobotModel::Index() {
     links_[i].parent_joint = -1;
     links_[i].child_joints.clear();
     if (!link_index_.emplace(links_[i].name, i).second) {
-      return absl::InvalidArgumentError(absl::StrCat("link '", links_[i].name, "' is declared twice"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("link '", links_[i].name, "' is declared twice"));
     }
   }
   const int num_links = static_cast<int>(links_.size());
@@ -97,8 +102,8 @@ absl::Status RobotModel::Index() {
     }
     if (joint.parent_link < 0 || joint.parent_link >= num_links || joint.child_link < 0 ||
         joint.child_link >= num_links) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("joint '", joint.name, "' names a parent or child link that does not exist"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "joint '", joint.name, "' names a parent or child link that does not exist"));
     }
     Link& child = links_[joint.child_link];
     if (child.parent_joint >= 0) {
@@ -162,8 +167,8 @@ absl::Status RobotModel::CheckTree() const {
     if (!reached[i]) on_cycle.push_back(links_[i].name);
   }
   if (!on_cycle.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "the joints form a cycle through links ", absl::StrJoin(on_cycle, ", ")));
+    return absl::InvalidArgumentError(
+        absl::StrCat("the joints form a cycle through links ", absl::StrJoin(on_cycle, ", ")));
   }
   return absl::OkStatus();
 }
@@ -179,9 +184,8 @@ absl::Status RobotModel::CheckMimics() const {
             absl::StrCat("joint '", joint.name, "' mimics a joint that does not exist"));
       }
       if (!joints_[source].is_movable()) {
-        return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name,
-                                                       "' mimics fixed joint '",
-                                                       joints_[source].name, "'"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            "joint '", joint.name, "' mimics fixed joint '", joints_[source].name, "'"));
       }
       if (!joints_[source].mimic) break;
       if (steps > num_joints) {
@@ -270,8 +274,8 @@ absl::Status RobotModel::SetNamedPositions(const std::vector<std::string>& names
                                            const std::vector<double>& values,
                                            Eigen::VectorXd* q) const {
   if (names.size() != values.size()) {
-    return absl::InvalidArgumentError(absl::StrCat(names.size(), " joint names but ",
-                                                   values.size(), " positions"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(names.size(), " joint names but ", values.size(), " positions"));
   }
   Eigen::VectorXd updated = *q;
   for (size_t i = 0; i < names.size(); ++i) {
@@ -279,9 +283,9 @@ absl::Status RobotModel::SetNamedPositions(const std::vector<std::string>& names
     if (!j.ok()) return j.status();
     const Joint& joint = joints_[*j];
     if (joint.position_index < 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "joint '", joint.name, "' is ", joint.mimic ? "a mimic joint" : "fixed",
-          " and takes no position"));
+      return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "' is ",
+                                                     joint.mimic ? "a mimic joint" : "fixed",
+                                                     " and takes no position"));
     }
     if (!std::isfinite(values[i])) {
       return absl::InvalidArgumentError(
@@ -311,7 +315,8 @@ Eigen::Isometry3d RobotModel::CalcJointTransform(int joint_index, const Eigen::V
       break;
     case JointType::kRevolute:
     case JointType::kContinuous:
-      X_JC.linear() = Eigen::AngleAxisd(JointPosition(joint_index, q), joint.axis_J).toRotationMatrix();
+      X_JC.linear() =
+          Eigen::AngleAxisd(JointPosition(joint_index, q), joint.axis_J).toRotationMatrix();
       break;
     case JointType::kPrismatic:
       X_JC.translation() = JointPosition(joint_index, q) * joint.axis_J;
@@ -342,7 +347,8 @@ Eigen::Isometry3d RobotModel::CalcRelativePose(int link_a, int link_b,
 
 std::vector<int> RobotModel::JointsFromRoot(int link_index) const {
   std::vector<int> joints;
-  for (int j = links_[link_index].parent_joint; j >= 0; j = links_[joints_[j].parent_link].parent_joint) {
+  for (int j = links_[link_index].parent_joint; j >= 0;
+       j = links_[joints_[j].parent_link].parent_joint) {
     joints.push_back(j);
   }
   std::reverse(joints.begin(), joints.end());

@@ -18,17 +18,16 @@
 // Thread safety: a RobotModel is immutable after Create(); const methods may be called from any
 // number of threads.
 
+#include <Eigen/Geometry>
 #include <limits>
 #include <optional>
 #include <string>
-#include "absl/strings/string_view.h"
 #include <unordered_map>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 
 namespace designate::robot_model {
 
@@ -39,8 +38,8 @@ absl::string_view JointTypeName(JointType type);
 /// Position, velocity and effort limits of a joint, as declared in the URDF. Continuous and fixed
 /// joints have infinite position limits. A velocity or effort the URDF leaves out is infinite.
 struct JointLimits {
-  double lower = -std::numeric_limits<double>::infinity();  // rad or m.
-  double upper = std::numeric_limits<double>::infinity();   // rad or m.
+  double lower = -std::numeric_limits<double>::infinity();    // rad or m.
+  double upper = std::numeric_limits<double>::infinity();     // rad or m.
   double velocity = std::numeric_limits<double>::infinity();  // rad/s or m/s.
   double effort = std::numeric_limits<double>::infinity();    // N*m or N.
 };

@@ -71,8 +71,8 @@ absl::Status TransformBuffer::AddStaticTransform(absl::string_view parent, absl:
   if (frames_.contains(parent_name)) {
     for (const std::string& ancestor : AncestryLocked(parent_name)) {
       if (ancestor == child_name) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "static transform '", parent, "' -> '", child, "' would close a cycle of frames"));
+        return absl::InvalidArgumentError(absl::StrCat("static transform '", parent, "' -> '",
+                                                       child, "' would close a cycle of frames"));
       }
     }
   } else {
@@ -109,7 +109,8 @@ absl::StatusOr<Eigen::VectorXd> TransformBuffer::PositionsAtLocked(int64_t stamp
     return absl::FailedPreconditionError("no joint state has been received yet");
   }
   const int64_t oldest = states_.begin()->first, newest = states_.rbegin()->first;
-  if (stamp_ns == 0 || (stamp_ns >= newest && stamp_ns <= newest + SecondsToNs(options_.hold_latest_s))) {
+  if (stamp_ns == 0 ||
+      (stamp_ns >= newest && stamp_ns <= newest + SecondsToNs(options_.hold_latest_s))) {
     return states_.rbegin()->second;
   }
   if (stamp_ns < oldest || stamp_ns > newest) {

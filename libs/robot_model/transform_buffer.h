@@ -17,19 +17,18 @@
 //
 // Thread safety: every method may be called from any thread; the buffer locks internally.
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
-#include "absl/strings/string_view.h"
 #include <unordered_map>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::robot_model {
@@ -46,14 +45,14 @@ struct TransformBufferOptions {
 class TransformBuffer {
  public:
   /// INVALID_ARGUMENT when the options are invalid.
-  static absl::StatusOr<std::unique_ptr<TransformBuffer>> Create(RobotModel model,
-                                                                 TransformBufferOptions options = {});
+  static absl::StatusOr<std::unique_ptr<TransformBuffer>> Create(
+      RobotModel model, TransformBufferOptions options = {});
 
   const RobotModel& model() const { return model_; }
 
-  /// Declares frame `child` fixed at X_PC in frame `parent`. The child is a new frame, or the URDF's
-  /// root link (to hang the robot under, say, "world"); restating a static transform updates it.
-  /// INVALID_ARGUMENT when the child is a non-root URDF link, already has another parent, the
+  /// Declares frame `child` fixed at X_PC in frame `parent`. The child is a new frame, or the
+  /// URDF's root link (to hang the robot under, say, "world"); restating a static transform updates
+  /// it. INVALID_ARGUMENT when the child is a non-root URDF link, already has another parent, the
   /// transform would close a cycle, or X_PC is not finite.
   absl::Status AddStaticTransform(absl::string_view parent, absl::string_view child,
                                   const Eigen::Isometry3d& X_PC);
@@ -102,7 +101,7 @@ class TransformBuffer {
   const TransformBufferOptions options_;
   mutable std::mutex mutex_;
   std::unordered_map<std::string, std::optional<ParentEdge>> frames_;  // frame -> edge up.
-  std::map<int64_t, Eigen::VectorXd> states_;                           // stamp -> q.
+  std::map<int64_t, Eigen::VectorXd> states_;                          // stamp -> q.
 };
 
 }  // namespace designate::robot_model

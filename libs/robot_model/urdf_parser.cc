@@ -1,16 +1,16 @@
 #include "libs/robot_model/urdf_parser.h"
 
-#include <cmath>
-#include <limits>
-#include <optional>
-#include <fstream>
-#include <mutex>
-#include <sstream>
-#include <unordered_map>
-
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -42,8 +42,10 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   // urdfdom builds the quaternion from the rpy text; a NaN there stays NaN and is caught by
   // RobotModel::Create.
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z).normalized().toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   return X;
 }
 
@@ -53,14 +55,19 @@ double PositiveOrInfinity(double value) {
 
 absl::StatusOr<JointType> ToJointType(const urdf::Joint& joint) {
   switch (joint.type) {
-    case urdf::Joint::FIXED: return JointType::kFixed;
-    case urdf::Joint::REVOLUTE: return JointType::kRevolute;
-    case urdf::Joint::CONTINUOUS: return JointType::kContinuous;
-    case urdf::Joint::PRISMATIC: return JointType::kPrismatic;
+    case urdf::Joint::FIXED:
+      return JointType::kFixed;
+    case urdf::Joint::REVOLUTE:
+      return JointType::kRevolute;
+    case urdf::Joint::CONTINUOUS:
+      return JointType::kContinuous;
+    case urdf::Joint::PRISMATIC:
+      return JointType::kPrismatic;
     default:
-      return absl::InvalidArgumentError(absl::StrCat(
-          "joint '", joint.name, "': only fixed, revolute, continuous and prismatic joints are "
-          "supported (floating and planar joints are not)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("joint '", joint.name,
+                       "': only fixed, revolute, continuous and prismatic joints are "
+                       "supported (floating and planar joints are not)"));
   }
 }
 
@@ -123,7 +130,8 @@ absl::StatusOr<Joint> ToJoint(const urdf::Joint& urdf_joint,
   if (parent == link_index.end() || child == link_index.end()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "joint '", joint.name, "' names unknown ", parent == link_index.end() ? "parent" : "child",
-        " link '", parent == link_index.end() ? urdf_joint.parent_link_name : urdf_joint.child_link_name,
+        " link '",
+        parent == link_index.end() ? urdf_joint.parent_link_name : urdf_joint.child_link_name,
         "'"));
   }
   joint.parent_link = parent->second;
@@ -171,10 +179,9 @@ absl::StatusOr<RobotModel> FromUrdfdom(const urdf::ModelInterface& urdf) {
 /// urdfdom reports malformed XML only as tinyxml's terse "Error document empty"; say where.
 absl::Status CheckWellFormedXml(const TiXmlDocument& document) {
   if (!document.Error()) return absl::OkStatus();
-  return absl::InvalidArgumentError(absl::StrCat("URDF rejected: not well-formed XML (",
-                                                 document.ErrorDesc(), " at line ",
-                                                 document.ErrorRow(), ", column ",
-                                                 document.ErrorCol(), ")"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("URDF rejected: not well-formed XML (", document.ErrorDesc(), " at line ",
+                   document.ErrorRow(), ", column ", document.ErrorCol(), ")"));
 }
 
 const char* ChildLinkAttribute(const TiXmlElement& joint, const char* tag) {
@@ -197,9 +204,9 @@ absl::Status CheckJointsFormATree(const TiXmlDocument& document) {
     const char* child = ChildLinkAttribute(*joint, "child");
     if (name == nullptr || parent == nullptr || child == nullptr) continue;
     if (auto [it, inserted] = joint_of.emplace(child, name); !inserted) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "URDF rejected: link '", child, "' is the child of two joints: '", it->second, "' and '",
-          name, "' (the joints do not form a tree)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("URDF rejected: link '", child, "' is the child of two joints: '",
+                       it->second, "' and '", name, "' (the joints do not form a tree)"));
     }
     parent_of.emplace(child, parent);
   }
@@ -248,8 +255,7 @@ absl::StatusOr<RobotModel> LoadUrdfFile(const std::string& path) {
   text << file.rdbuf();
   absl::StatusOr<RobotModel> model = ParseUrdf(text.str());
   if (!model.ok()) {
-    return absl::Status(model.status().code(),
-                        absl::StrCat(path, ": ", model.status().message()));
+    return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
   }
   return model;
 }

@@ -12,9 +12,9 @@
 // output handler is process-wide).
 
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::robot_model {

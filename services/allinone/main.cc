@@ -10,7 +10,9 @@
 
 namespace {
 std::string BaseDir(const designate::chassis::ChassisConfig& config) {
-  return config.source_path.empty() ? "" : std::filesystem::path(config.source_path).parent_path().string();
+  return config.source_path.empty()
+             ? ""
+             : std::filesystem::path(config.source_path).parent_path().string();
 }
 }  // namespace
 
@@ -27,7 +29,8 @@ int main(int argc, char** argv) {
          absl::StatusOr<chassis::NamedService> kinematics =
              kinematics_service::BuildKinematicsService(config.document);
          if (!kinematics.ok()) return kinematics.status();
-         absl::StatusOr<chassis::NamedService> gateway = gateway_service::BuildHardwareGatewayService(config);
+         absl::StatusOr<chassis::NamedService> gateway =
+             gateway_service::BuildHardwareGatewayService(config);
          if (!gateway.ok()) return gateway.status();
          chassis::ServiceBundle bundle;
          bundle.services.push_back(*std::move(gateway));
@@ -37,7 +40,8 @@ int main(int argc, char** argv) {
          bundle.services.push_back(*std::move(perception));
          bundle.services.push_back(*std::move(kinematics));
          absl::StatusOr<chassis::NamedService> orchestrator =
-             orchestrator_service::BuildOrchestratorService(config.document, BaseDir(config), &peers);
+             orchestrator_service::BuildOrchestratorService(config.document, BaseDir(config),
+                                                            &peers);
          if (!orchestrator.ok()) return orchestrator.status();
          bundle.services.push_back(*std::move(orchestrator));
          bundle.on_started = [](chassis::RunningServer& server) {

@@ -22,9 +22,8 @@ absl::Status CheckKeys(const YAML::Node& section, const std::string& where,
   for (const auto& entry : section) {
     const std::string key = entry.first.as<std::string>();
     if (!Contains(allowed, key)) {
-      return absl::InvalidArgumentError(absl::StrCat("unknown key '", key, "' in ", where,
-                                                     " (expected: ", absl::StrJoin(allowed, ", "),
-                                                     ")"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "unknown key '", key, "' in ", where, " (expected: ", absl::StrJoin(allowed, ", "), ")"));
     }
   }
   return absl::OkStatus();
@@ -36,14 +35,14 @@ void ReadIfPresent(const YAML::Node& section, const char* key, T* value) {
 }
 
 // A `tls` mapping: its three paths, loaded (relative ones beside the config file).
-absl::StatusOr<TlsPem> ReadTls(const YAML::Node& node, const std::string& where, const char* ca_key,
-                               const std::string& base_dir) {
+absl::StatusOr<wire::TlsPem> ReadTls(const YAML::Node& node, const std::string& where,
+                                     const char* ca_key, const std::string& base_dir) {
   if (absl::Status s = CheckKeys(node, where, {"cert", "key", ca_key}); !s.ok()) return s;
-  TlsFiles files;
+  wire::TlsFiles files;
   ReadIfPresent(node, "cert", &files.cert);
   ReadIfPresent(node, "key", &files.key);
   ReadIfPresent(node, ca_key, &files.ca);
-  return LoadTls(files, where + ".", base_dir, ca_key);
+  return wire::LoadTls(files, where + ".", base_dir, ca_key);
 }
 
 absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>& allowed_sections,
@@ -52,8 +51,8 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
   sections.insert(sections.end(), allowed_sections.begin(), allowed_sections.end());
   if (absl::Status s = CheckKeys(doc, "the file", sections); !s.ok()) return s;
   if (const YAML::Node server = doc["server"]) {
-    if (absl::Status s = CheckKeys(server, "section 'server'",
-                                   {"listen", "max_message_mb", "log_level", "tls"});
+    if (absl::Status s =
+            CheckKeys(server, "section 'server'", {"listen", "max_message_mb", "log_level", "tls"});
         !s.ok()) {
       return s;
     }
@@ -61,13 +60,14 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
     ReadIfPresent(server, "max_message_mb", &config->server.max_message_mb);
     ReadIfPresent(server, "log_level", &config->log_level);
     if (const YAML::Node tls = server["tls"]) {
-      absl::StatusOr<TlsPem> pem = ReadTls(tls, "server.tls", "client_ca", base_dir);
+      absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "server.tls", "client_ca", base_dir);
       if (!pem.ok()) return pem.status();
       config->server.tls = *std::move(pem);
     }
   }
   if (const YAML::Node peers = doc["peers"]; peers && Contains(allowed_sections, "peers")) {
-    if (absl::Status s = CheckKeys(peers, "section 'peers'", {"gateway", "perception", "kinematics", "tls"});
+    if (absl::Status s =
+            CheckKeys(peers, "section 'peers'", {"gateway", "perception", "kinematics", "tls"});
         !s.ok()) {
       return s;
     }
@@ -75,7 +75,7 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
     ReadIfPresent(peers, "perception", &config->peers.perception);
     ReadIfPresent(peers, "kinematics", &config->peers.kinematics);
     if (const YAML::Node tls = peers["tls"]) {
-      absl::StatusOr<TlsPem> pem = ReadTls(tls, "peers.tls", "ca", base_dir);
+      absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "peers.tls", "ca", base_dir);
       if (!pem.ok()) return pem.status();
       config->peers.tls = *std::move(pem);
     }
@@ -91,9 +91,9 @@ absl::Status ChassisConfig::Validate() const {
     return absl::InvalidArgumentError(absl::StrCat("log level '", log_level, "' is not one of ",
                                                    absl::StrJoin(kLogLevels, ", ")));
   }
-  for (const auto& [name, address] : {std::pair{"gateway", &peers.gateway},
-                                      std::pair{"perception", &peers.perception},
-                                      std::pair{"kinematics", &peers.kinematics}}) {
+  for (const auto& [name, address] :
+       {std::pair{"gateway", &peers.gateway}, std::pair{"perception", &peers.perception},
+        std::pair{"kinematics", &peers.kinematics}}) {
     if (address->empty()) {
       return absl::InvalidArgumentError(absl::StrCat("peer address '", name, "' is empty"));
     }
@@ -115,7 +115,8 @@ absl::Status LoadConfigFile(const std::string& path,
       updated.document = YAML::Node(YAML::NodeType::Map);
     }
     const std::string base_dir = std::filesystem::path(path).parent_path().string();
-    if (absl::Status s = ReadSections(updated.document, allowed_sections, base_dir, &updated); !s.ok()) {
+    if (absl::Status s = ReadSections(updated.document, allowed_sections, base_dir, &updated);
+        !s.ok()) {
       return absl::Status(s.code(), absl::StrCat(path, ": ", s.message()));
     }
   } catch (const YAML::Exception& e) {

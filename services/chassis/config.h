@@ -19,11 +19,11 @@
 // A service may accept more sections of its own; an unknown section or key is an error, so a typo
 // does not pass silently.
 
+#include <yaml-cpp/yaml.h>
+
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -35,7 +35,7 @@ struct PeerAddresses {
   std::string gateway = "127.0.0.1:50051";
   std::string perception = "127.0.0.1:50052";
   std::string kinematics = "127.0.0.1:50053";
-  std::optional<TlsPem> tls;  // mutual TLS to every peer when set.
+  std::optional<wire::TlsPem> tls;  // mutual TLS to every peer when set.
 };
 
 struct ChassisConfig {
@@ -43,7 +43,8 @@ struct ChassisConfig {
   std::string log_level = "info";
   PeerAddresses peers;
   YAML::Node document;  // the whole file (null without one), for services' own sections.
-  std::string source_path;  // the file's path; empty without one (relative paths resolve beside it).
+  std::string
+      source_path;  // the file's path; empty without one (relative paths resolve beside it).
 
   /// INVALID_ARGUMENT naming the value: bad server options, an unknown log level, an empty peer.
   absl::Status Validate() const;

@@ -5,15 +5,18 @@
 #include <grpcpp/support/channel_arguments.h>
 
 #include "absl/strings/str_cat.h"
-#include "services/chassis/tls.h"
+#include "proto/wire/tls.h"
 
 namespace designate::chassis {
 
 const char* PeerName(Peer peer) {
   switch (peer) {
-    case Peer::kGateway: return "hardware gateway";
-    case Peer::kPerception: return "perception";
-    case Peer::kKinematics: return "kinematics";
+    case Peer::kGateway:
+      return "hardware gateway";
+    case Peer::kPerception:
+      return "perception";
+    case Peer::kKinematics:
+      return "kinematics";
   }
   return "unknown peer";
 }
@@ -22,12 +25,14 @@ namespace {
 
 // A peer that restarts is found again within half a second (gRPC's default backoff grows to
 // two minutes, leaving a restarted peer unused long after it is back).
-std::shared_ptr<grpc::Channel> PeerChannel(const std::string& address, const std::optional<TlsPem>& tls) {
+std::shared_ptr<grpc::Channel> PeerChannel(const std::string& address,
+                                           const std::optional<wire::TlsPem>& tls) {
   grpc::ChannelArguments args;
   args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 500);
-  return grpc::CreateCustomChannel(address, ChannelCredentialsFor(tls ? &*tls : nullptr), args);
+  return grpc::CreateCustomChannel(address, wire::ChannelCredentialsFor(tls ? &*tls : nullptr),
+                                   args);
 }
 
 }  // namespace
@@ -39,7 +44,8 @@ PeerChannels::PeerChannels(const PeerAddresses& addresses) {
   networked_ = true;
 }
 
-void PeerChannels::WaitForConnected(Peer peer, std::chrono::system_clock::time_point deadline) const {
+void PeerChannels::WaitForConnected(Peer peer,
+                                    std::chrono::system_clock::time_point deadline) const {
   std::shared_ptr<grpc::Channel> channel;
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -6,12 +6,12 @@
 //
 // Thread safety: all methods may be called from any thread.
 
+#include <grpcpp/channel.h>
+
 #include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
-
-#include <grpcpp/channel.h>
 
 #include "absl/status/statusor.h"
 #include "services/chassis/config.h"

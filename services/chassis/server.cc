@@ -25,8 +25,8 @@ absl::Status ServerOptions::Validate() const {
   std::string host;
   int port = 0;
   if (!SplitHostPort(listen_address, &host, &port)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "listen address '", listen_address, "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
+    return absl::InvalidArgumentError(absl::StrCat("listen address '", listen_address,
+                                                   "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
   }
   if (max_message_mb < 1 || max_message_mb > 1024) {
     return absl::InvalidArgumentError(
@@ -47,7 +47,8 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   std::unique_ptr<RunningServer> running(new RunningServer());
   running->services_ = std::move(services);
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen_address, ServerCredentialsFor(options.tls ? &*options.tls : nullptr),
+  builder.AddListeningPort(options.listen_address,
+                           wire::ServerCredentialsFor(options.tls ? &*options.tls : nullptr),
                            &running->port_);
   // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port already in use and
   // silently share its traffic; a designate server must own its port or fail to start.

@@ -6,6 +6,10 @@
 //
 // Thread safety: Start, Shutdown and the destructor from one owning thread; the accessors from any.
 
+#include <grpcpp/channel.h>
+#include <grpcpp/impl/codegen/service_type.h>
+#include <grpcpp/server.h>
+
 #include <chrono>
 #include <functional>
 #include <memory>
@@ -13,20 +17,16 @@
 #include <string>
 #include <vector>
 
-#include <grpcpp/channel.h>
-#include <grpcpp/impl/codegen/service_type.h>
-#include <grpcpp/server.h>
-
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "services/chassis/tls.h"
+#include "proto/wire/tls.h"
 
 namespace designate::chassis {
 
 struct ServerOptions {
   std::string listen_address = "127.0.0.1:0";  // HOST:PORT; port 0 picks a free port.
-  int max_message_mb = 64;                       // receive and send limit per message, MiB.
-  std::optional<TlsPem> tls;                     // mutual TLS when set (chassis/tls.h); plaintext otherwise.
+  int max_message_mb = 64;                     // receive and send limit per message, MiB.
+  std::optional<wire::TlsPem> tls;  // mutual TLS when set (chassis/tls.h); plaintext otherwise.
 
   /// INVALID_ARGUMENT naming the option: an address without a port, a size outside 1..1024 MiB.
   absl::Status Validate() const;
@@ -57,8 +57,8 @@ class RunningServer {
   /// A channel to this server that does not touch the network.
   std::shared_ptr<grpc::Channel> InProcessChannel();
 
-  /// Marks every service NOT_SERVING, runs their before_shutdown, then stops; calls still running after `grace` are
-  /// cancelled. Idempotent.
+  /// Marks every service NOT_SERVING, runs their before_shutdown, then stops; calls still running
+  /// after `grace` are cancelled. Idempotent.
   void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
 
  private:

@@ -1,11 +1,11 @@
 #include "services/chassis/service_main.h"
 
-#include <csignal>
-#include <iostream>
-
-#include <CLI/CLI.hpp>
 #include <grpc/support/log.h>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
 
 #include "absl/strings/str_replace.h"
 
@@ -27,9 +27,11 @@ int FailLine(const std::string& program, absl::string_view message, int code) {
 
 void AddFlags(CLI::App& app, const ServiceMainSpec& spec, Flags* flags) {
   app.add_option("--config", flags->config_path, "YAML configuration file (flags override it)");
-  app.add_option("--listen", flags->listen, "HOST:PORT to serve on (default " + spec.default_listen + ")");
+  app.add_option("--listen", flags->listen,
+                 "HOST:PORT to serve on (default " + spec.default_listen + ")");
   app.add_option("--log-level", flags->log_level, "trace, debug, info, warn, error or off");
-  app.add_option("--max-message-mb", flags->max_message_mb, "largest gRPC message, MiB (default 64)");
+  app.add_option("--max-message-mb", flags->max_message_mb,
+                 "largest gRPC message, MiB (default 64)");
   if (spec.takes_peers) {
     app.add_option("--gateway", flags->peers.gateway, "hardware gateway HOST:PORT");
     app.add_option("--perception", flags->peers.perception, "perception service HOST:PORT");
@@ -70,9 +72,15 @@ sigset_t BlockShutdownSignals() {
 /// failed bind, are warnings here: the chassis reports the failure itself, on one line).
 void LogGrpcCore(gpr_log_func_args* args) {
   switch (args->severity) {
-    case GPR_LOG_SEVERITY_ERROR: spdlog::warn("grpc: {}", args->message); break;
-    case GPR_LOG_SEVERITY_INFO: spdlog::debug("grpc: {}", args->message); break;
-    default: spdlog::trace("grpc: {}", args->message); break;
+    case GPR_LOG_SEVERITY_ERROR:
+      spdlog::warn("grpc: {}", args->message);
+      break;
+    case GPR_LOG_SEVERITY_INFO:
+      spdlog::debug("grpc: {}", args->message);
+      break;
+    default:
+      spdlog::trace("grpc: {}", args->message);
+      break;
   }
 }
 
@@ -106,7 +114,8 @@ int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
   if (!bundle.ok()) {
     // A file the config names that is missing or malformed is a bad config too.
     const absl::StatusCode code = bundle.status().code();
-    const bool config_error = code == absl::StatusCode::kInvalidArgument || code == absl::StatusCode::kNotFound;
+    const bool config_error =
+        code == absl::StatusCode::kInvalidArgument || code == absl::StatusCode::kNotFound;
     return FailLine(spec.program, bundle.status().ToString(), config_error ? 2 : 1);
   }
   std::function<void(RunningServer&)> on_started = std::move(bundle->on_started);

@@ -5,9 +5,9 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
-#include "services/chassis/camera_info.h"
-#include "services/chassis/convert.h"
-#include "services/chassis/status.h"
+#include "proto/wire/camera_info.h"
+#include "proto/wire/convert.h"
+#include "proto/wire/status.h"
 #include "services/hardware_gateway/proto_convert.h"
 
 namespace designate::gateway_service {
@@ -23,15 +23,17 @@ v1::DeviceInfo::Kind KindOf(const std::string& kind) {
 
 void FillCameraInfo(const hardware::Camera& camera, v1::CameraInfo* info) {
   info->mutable_header()->set_frame_id(camera.frame_id());
-  chassis::ToProto(camera.calibration(), info);
+  wire::ToProto(camera.calibration(), info);
 }
 
 }  // namespace
 
-HardwareGatewayService::HardwareGatewayService(std::unique_ptr<hardware::Rig> rig) : rig_(std::move(rig)) {}
+HardwareGatewayService::HardwareGatewayService(std::unique_ptr<hardware::Rig> rig)
+    : rig_(std::move(rig)) {}
 HardwareGatewayService::~HardwareGatewayService() = default;
 
-grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*, const v1::GetRobotDescriptionRequest*,
+grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*,
+                                                         const v1::GetRobotDescriptionRequest*,
                                                          v1::RobotDescription* response) {
   const hardware::RigDescription& d = rig_->description();
   response->set_urdf(d.urdf);
@@ -51,23 +53,25 @@ grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*, c
                                                         : v1::EndEffectorDescription::AIMING_POINT);
   ee->set_pitch_value(d.end_effector.pitch_value);
   ee->set_tip_link(d.end_effector.tip_link);
-  chassis::ToProto(d.end_effector.X_TE, ee->mutable_tool_offset());
+  wire::ToProto(d.end_effector.X_TE, ee->mutable_tool_offset());
   for (const hardware::StaticTransform& t : d.static_transforms) {
     v1::TransformStamped* out = response->add_static_transforms();
     out->mutable_header()->set_frame_id(t.parent);
     out->set_child_frame_id(t.child);
-    chassis::ToProto(t.X_PC, out->mutable_transform());
+    wire::ToProto(t.X_PC, out->mutable_transform());
   }
   // The ground in the arm base frame B at the current joint state.
   const robot_model::RobotModel& model = rig_->model();
   const Eigen::Isometry3d X_BW =
-      model.CalcLinkPose(*model.FindLink(d.arm_base_link), rig_->joints().Get().positions).inverse();
-  chassis::ToProto(Eigen::Vector3d(X_BW * d.p_WGround_W), response->mutable_ground_point());
-  chassis::ToProto(Eigen::Vector3d(X_BW.linear() * d.n_Ground_W), response->mutable_ground_normal());
+      model.CalcLinkPose(*model.FindLink(d.arm_base_link), rig_->joints().Get().positions)
+          .inverse();
+  wire::ToProto(Eigen::Vector3d(X_BW * d.p_WGround_W), response->mutable_ground_point());
+  wire::ToProto(Eigen::Vector3d(X_BW.linear() * d.n_Ground_W), response->mutable_ground_normal());
   return grpc::Status::OK;
 }
 
-grpc::Status HardwareGatewayService::ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*,
+grpc::Status HardwareGatewayService::ListCameras(grpc::ServerContext*,
+                                                 const v1::ListCamerasRequest*,
                                                  v1::ListCamerasResponse* response) {
   for (const auto& camera : rig_->cameras()) {
     v1::CameraSummary* summary = response->add_cameras();
@@ -79,10 +83,11 @@ grpc::Status HardwareGatewayService::ListCameras(grpc::ServerContext*, const v1:
   return grpc::Status::OK;
 }
 
-grpc::Status HardwareGatewayService::GetCameraInfo(grpc::ServerContext*, const v1::GetCameraInfoRequest* request,
+grpc::Status HardwareGatewayService::GetCameraInfo(grpc::ServerContext*,
+                                                   const v1::GetCameraInfoRequest* request,
                                                    v1::CameraInfo* response) {
   absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
-  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
   FillCameraInfo(**camera, response);
   return grpc::Status::OK;
 }
@@ -103,27 +108,31 @@ absl::Status CaptureInto(hardware::Camera& camera, v1::Frame* frame) {
 
 }  // namespace
 
-grpc::Status HardwareGatewayService::GetFrame(grpc::ServerContext*, const v1::GetFrameRequest* request,
+grpc::Status HardwareGatewayService::GetFrame(grpc::ServerContext*,
+                                              const v1::GetFrameRequest* request,
                                               v1::Frame* response) {
   absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
-  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
-  return chassis::ToGrpcStatus(CaptureInto(**camera, response));
+  if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
+  return wire::ToGrpcStatus(CaptureInto(**camera, response));
 }
 
-grpc::Status HardwareGatewayService::StreamFrames(grpc::ServerContext* context, const v1::StreamFramesRequest* request,
+grpc::Status HardwareGatewayService::StreamFrames(grpc::ServerContext* context,
+                                                  const v1::StreamFramesRequest* request,
                                                   grpc::ServerWriter<v1::Frame>* writer) {
   absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
-  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
   const double max_rate = request->max_rate_hz();
   if (!std::isfinite(max_rate) || max_rate < 0) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, absl::StrCat("max_rate_hz must be >= 0, got ", max_rate));
+    return wire::ToGrpcStatus(
+        absl::InvalidArgumentError(absl::StrCat("max_rate_hz must be >= 0, got ", max_rate)));
   }
-  const double rate = max_rate > 0 ? std::min(max_rate, (*camera)->rate_hz()) : (*camera)->rate_hz();
+  const double rate =
+      max_rate > 0 ? std::min(max_rate, (*camera)->rate_hz()) : (*camera)->rate_hz();
   const auto period = std::chrono::duration<double>(1.0 / rate);
   auto next = std::chrono::steady_clock::now();
   while (!context->IsCancelled()) {
     v1::Frame frame;
-    if (absl::Status s = CaptureInto(**camera, &frame); !s.ok()) return chassis::ToGrpcStatus(s);
+    if (absl::Status s = CaptureInto(**camera, &frame); !s.ok()) return wire::ToGrpcStatus(s);
     if (!writer->Write(frame)) break;
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
@@ -138,7 +147,8 @@ void HardwareGatewayService::FillRobotState(v1::RobotState* state) const {
   state->set_ptu_moving(rig_->pan_tilt() != nullptr && rig_->pan_tilt()->State().moving);
 }
 
-grpc::Status HardwareGatewayService::GetRobotState(grpc::ServerContext*, const v1::GetRobotStateRequest*,
+grpc::Status HardwareGatewayService::GetRobotState(grpc::ServerContext*,
+                                                   const v1::GetRobotStateRequest*,
                                                    v1::RobotState* response) {
   FillRobotState(response);
   return grpc::Status::OK;
@@ -149,10 +159,11 @@ grpc::Status HardwareGatewayService::StreamRobotState(grpc::ServerContext* conte
                                                       grpc::ServerWriter<v1::RobotState>* writer) {
   const double rate = request->rate_hz() == 0 ? 30.0 : request->rate_hz();
   if (!std::isfinite(rate) || rate <= 0 || rate > 1000) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                        absl::StrCat("rate_hz must be in (0, 1000] (0: 30 Hz), got ", request->rate_hz()));
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("rate_hz must be in (0, 1000] (0: 30 Hz), got ", request->rate_hz())));
   }
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate));
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / rate));
   auto next = std::chrono::steady_clock::now();
   while (!context->IsCancelled()) {
     v1::RobotState state;
@@ -164,22 +175,27 @@ grpc::Status HardwareGatewayService::StreamRobotState(grpc::ServerContext* conte
   return grpc::Status::OK;
 }
 
-grpc::Status HardwareGatewayService::Stop(grpc::ServerContext*, const v1::GatewayStopRequest* request,
+grpc::Status HardwareGatewayService::Stop(grpc::ServerContext*,
+                                          const v1::GatewayStopRequest* request,
                                           v1::GatewayStopResponse*) {
   rig_->gate().Stop(request->reason());
   return grpc::Status::OK;
 }
 
-grpc::Status HardwareGatewayService::Resume(grpc::ServerContext*, const v1::ResumeRequest*, v1::ResumeResponse*) {
+grpc::Status HardwareGatewayService::Resume(grpc::ServerContext*, const v1::ResumeRequest*,
+                                            v1::ResumeResponse*) {
   rig_->gate().Resume();
   return grpc::Status::OK;
 }
 
-absl::StatusOr<chassis::NamedService> BuildHardwareGatewayService(const chassis::ChassisConfig& config) {
+absl::StatusOr<chassis::NamedService> BuildHardwareGatewayService(
+    const chassis::ChassisConfig& config) {
   YAML::Node section;
-  if (config.document.IsMap() && config.document["hardware_gateway"]) section = config.document["hardware_gateway"];
+  if (config.document.IsMap() && config.document["hardware_gateway"])
+    section = config.document["hardware_gateway"];
   const std::string base_dir =
-      config.source_path.empty() ? "" : std::filesystem::path(config.source_path).parent_path().string();
+      config.source_path.empty() ? ""
+                                 : std::filesystem::path(config.source_path).parent_path().string();
   absl::StatusOr<std::unique_ptr<hardware::Rig>> rig = hardware::BuildRig(section, base_dir);
   if (!rig.ok()) return rig.status();
   return chassis::NamedService{v1::HardwareGateway::service_full_name(),

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
-#include "libs/hardware_gateway/rig.h"
+#include "hardware_gateway/rig.h"
 #include "services/chassis/config.h"
 #include "services/chassis/server.h"
 
@@ -19,26 +19,32 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
 
   grpc::Status GetRobotDescription(grpc::ServerContext*, const v1::GetRobotDescriptionRequest*,
                                    v1::RobotDescription*) override;
-  grpc::Status ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*, v1::ListCamerasResponse*) override;
-  grpc::Status GetCameraInfo(grpc::ServerContext*, const v1::GetCameraInfoRequest*, v1::CameraInfo*) override;
+  grpc::Status ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*,
+                           v1::ListCamerasResponse*) override;
+  grpc::Status GetCameraInfo(grpc::ServerContext*, const v1::GetCameraInfoRequest*,
+                             v1::CameraInfo*) override;
   grpc::Status GetFrame(grpc::ServerContext*, const v1::GetFrameRequest*, v1::Frame*) override;
   grpc::Status StreamFrames(grpc::ServerContext*, const v1::StreamFramesRequest*,
                             grpc::ServerWriter<v1::Frame>*) override;
-  grpc::Status GetRobotState(grpc::ServerContext*, const v1::GetRobotStateRequest*, v1::RobotState*) override;
+  grpc::Status GetRobotState(grpc::ServerContext*, const v1::GetRobotStateRequest*,
+                             v1::RobotState*) override;
   grpc::Status StreamRobotState(grpc::ServerContext*, const v1::StreamRobotStateRequest*,
                                 grpc::ServerWriter<v1::RobotState>*) override;
   grpc::Status Aim(grpc::ServerContext*, const v1::AimRequest*, v1::AimResponse*) override;
-  grpc::Status Scan(grpc::ServerContext*, const v1::ScanRequest*, grpc::ServerWriter<v1::ScanChunk>*) override;
+  grpc::Status Scan(grpc::ServerContext*, const v1::ScanRequest*,
+                    grpc::ServerWriter<v1::ScanChunk>*) override;
   grpc::Status ExecuteTrajectory(grpc::ServerContext*, const v1::ExecuteTrajectoryRequest*,
                                  grpc::ServerWriter<v1::TrajectoryProgress>*) override;
-  grpc::Status Stop(grpc::ServerContext*, const v1::GatewayStopRequest*, v1::GatewayStopResponse*) override;
+  grpc::Status Stop(grpc::ServerContext*, const v1::GatewayStopRequest*,
+                    v1::GatewayStopResponse*) override;
   grpc::Status Resume(grpc::ServerContext*, const v1::ResumeRequest*, v1::ResumeResponse*) override;
 
   hardware::Rig& rig() { return *rig_; }
 
  private:
   void FillRobotState(v1::RobotState* state) const;
-  absl::StatusOr<Eigen::Vector3d> PointInWorld(const v1::PointStamped& point, const char* field) const;
+  absl::StatusOr<Eigen::Vector3d> PointInWorld(const v1::PointStamped& point,
+                                               const char* field) const;
   absl::StatusOr<hardware::ScanWindow> WindowFor(const v1::ScanRequest& request) const;
 
   std::unique_ptr<hardware::Rig> rig_;
@@ -46,6 +52,7 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
 
 /// The service over the rig the config's hardware_gateway section describes (none: the built-in
 /// simulated EOD rig). Errors name the key or file.
-absl::StatusOr<chassis::NamedService> BuildHardwareGatewayService(const chassis::ChassisConfig& config);
+absl::StatusOr<chassis::NamedService> BuildHardwareGatewayService(
+    const chassis::ChassisConfig& config);
 
 }  // namespace designate::gateway_service

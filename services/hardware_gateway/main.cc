@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
        .default_listen = "127.0.0.1:50051",
        .config_sections = {"hardware_gateway"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
-         absl::StatusOr<chassis::NamedService> gateway = gateway_service::BuildHardwareGatewayService(config);
+         absl::StatusOr<chassis::NamedService> gateway =
+             gateway_service::BuildHardwareGatewayService(config);
          if (!gateway.ok()) return gateway.status();
          chassis::ServiceBundle bundle;
          bundle.services.push_back(*std::move(gateway));

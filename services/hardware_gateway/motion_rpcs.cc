@@ -2,8 +2,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "libs/robot_model/look_at.h"
-#include "services/chassis/convert.h"
-#include "services/chassis/status.h"
+#include "proto/wire/convert.h"
+#include "proto/wire/status.h"
 #include "services/hardware_gateway/gateway_service.h"
 #include "services/hardware_gateway/proto_convert.h"
 
@@ -13,7 +13,7 @@ namespace {
 constexpr double kDefaultExtentM = 1.0;  // Scan look_at with extent_m = 0.
 
 grpc::Status NoDevice(const char* what) {
-  return grpc::Status(grpc::StatusCode::NOT_FOUND, absl::StrCat("this rig has no ", what));
+  return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat("this rig has no ", what)));
 }
 
 // The link whose +x the PTU aims: the range sensor's frame when it is a URDF link, else the tilt
@@ -26,11 +26,13 @@ int AimedLink(const hardware::Rig& rig) {
   return model.joint(*model.FindJoint(rig.pan_tilt()->tilt_joint())).child_link;
 }
 
-absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig, const Eigen::Vector3d& p_W) {
+absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig,
+                                                 const Eigen::Vector3d& p_W) {
   const hardware::JointStateStore& joints = rig.joints();
   const int pan = *joints.Index(rig.pan_tilt()->pan_joint());
   const int tilt = *joints.Index(rig.pan_tilt()->tilt_joint());
-  return robot_model::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig), p_W);
+  return robot_model::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig),
+                                  p_W);
 }
 
 absl::Status CheckAngle(const char* name, double value) {
@@ -42,13 +44,15 @@ absl::Status CheckAngle(const char* name, double value) {
 
 absl::StatusOr<Eigen::Vector3d> HardwareGatewayService::PointInWorld(const v1::PointStamped& point,
                                                                      const char* field) const {
-  absl::StatusOr<Eigen::Vector3d> p_F = chassis::FromProto(point.point(), absl::StrCat(field, ".point"));
+  absl::StatusOr<Eigen::Vector3d> p_F =
+      wire::FromProto(point.point(), absl::StrCat(field, ".point"));
   if (!p_F.ok()) return p_F.status();
-  const std::string frame =
-      point.header().frame_id().empty() ? rig_->description().arm_base_link : point.header().frame_id();
+  const std::string frame = point.header().frame_id().empty() ? rig_->description().arm_base_link
+                                                              : point.header().frame_id();
   absl::StatusOr<int> link = rig_->model().FindLink(frame);
   if (!link.ok()) {
-    return absl::NotFoundError(absl::StrCat(field, ".header.frame_id '", frame, "' is not a link of the robot"));
+    return absl::NotFoundError(
+        absl::StrCat(field, ".header.frame_id '", frame, "' is not a link of the robot"));
   }
   return Eigen::Vector3d(rig_->model().CalcLinkPose(*link, rig_->joints().Get().positions) * *p_F);
 }
@@ -61,13 +65,13 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
   if (request->has_angles()) {
     pan = request->angles().pan();
     tilt = request->angles().tilt();
-    if (absl::Status s = CheckAngle("angles.pan", pan); !s.ok()) return chassis::ToGrpcStatus(s);
-    if (absl::Status s = CheckAngle("angles.tilt", tilt); !s.ok()) return chassis::ToGrpcStatus(s);
+    if (absl::Status s = CheckAngle("angles.pan", pan); !s.ok()) return wire::ToGrpcStatus(s);
+    if (absl::Status s = CheckAngle("angles.tilt", tilt); !s.ok()) return wire::ToGrpcStatus(s);
   } else if (request->has_look_at()) {
     absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request->look_at(), "look_at");
-    if (!p_W.ok()) return chassis::ToGrpcStatus(p_W.status());
+    if (!p_W.ok()) return wire::ToGrpcStatus(p_W.status());
     absl::StatusOr<robot_model::LookAtAngles> angles = LookAt(*rig_, *p_W);
-    if (!angles.ok()) return chassis::ToGrpcStatus(angles.status());
+    if (!angles.ok()) return wire::ToGrpcStatus(angles.status());
     pan = angles->pan;
     tilt = angles->tilt;
   } else if (rig_->range_sensor() != nullptr) {  // empty request: the default scan pose.
@@ -76,7 +80,7 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
     tilt = (window.tilt_min + window.tilt_max) / 2;
   }
   absl::StatusOr<double> device_time = ptu->MoveTo(pan, tilt);
-  if (!device_time.ok()) return chassis::ToGrpcStatus(device_time.status());
+  if (!device_time.ok()) return wire::ToGrpcStatus(device_time.status());
   const hardware::PanTiltState reached = ptu->State();
   response->mutable_reached()->set_pan(reached.pan);
   response->mutable_reached()->set_tilt(reached.tilt);
@@ -84,14 +88,17 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
   return grpc::Status::OK;
 }
 
-absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(const v1::ScanRequest& request) const {
+absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
+    const v1::ScanRequest& request) const {
   hardware::RangeSensor* sensor = rig_->range_sensor();
   hardware::PanTilt* ptu = rig_->pan_tilt();
   if (request.use_look_at()) {
-    if (ptu == nullptr) return absl::FailedPreconditionError("use_look_at needs a pan-tilt unit; this rig has none");
+    if (ptu == nullptr)
+      return absl::FailedPreconditionError("use_look_at needs a pan-tilt unit; this rig has none");
     const double extent = request.extent_m() == 0 ? kDefaultExtentM : request.extent_m();
     if (!std::isfinite(extent) || extent < 0) {
-      return absl::InvalidArgumentError(absl::StrCat("extent_m must be >= 0, got ", request.extent_m()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("extent_m must be >= 0, got ", request.extent_m()));
     }
     absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request.look_at(), "look_at");
     if (!p_W.ok()) return p_W.status();
@@ -105,34 +112,37 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(const v1:
                                 std::min(limits.upper, angles->tilt + half)};
   }
   if (request.tilt_range() == 0) return sensor->DefaultWindow();
-  for (const auto& [name, value] : {std::pair{"tilt_center", request.tilt_center()},
-                                    std::pair{"tilt_range", request.tilt_range()}, std::pair{"pan", request.pan()}}) {
+  for (const auto& [name, value] :
+       {std::pair{"tilt_center", request.tilt_center()},
+        std::pair{"tilt_range", request.tilt_range()}, std::pair{"pan", request.pan()}}) {
     if (absl::Status s = CheckAngle(name, value); !s.ok()) return s;
   }
   if (request.tilt_range() < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("tilt_range must be > 0 (0: the default window), got ",
-                                                   request.tilt_range()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("tilt_range must be > 0 (0: the default window), got ", request.tilt_range()));
   }
   const hardware::ScanWindow window{request.pan(), request.tilt_center() - request.tilt_range() / 2,
                                     request.tilt_center() + request.tilt_range() / 2};
   if (ptu != nullptr) {
     const robot_model::JointLimits limits = ptu->tilt_limits();
     if (window.tilt_min < limits.lower - 1e-9 || window.tilt_max > limits.upper + 1e-9) {
-      return absl::InvalidArgumentError(absl::StrCat("the tilt window [", window.tilt_min, ", ", window.tilt_max,
-                                                     "] rad leaves the tilt limits [", limits.lower, ", ",
-                                                     limits.upper, "] of joint '", ptu->tilt_joint(), "'"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("the tilt window [", window.tilt_min, ", ", window.tilt_max,
+                       "] rad leaves the tilt limits [", limits.lower, ", ", limits.upper,
+                       "] of joint '", ptu->tilt_joint(), "'"));
     }
   }
   return window;
 }
 
-grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context, const v1::ScanRequest* request,
+grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
+                                          const v1::ScanRequest* request,
                                           grpc::ServerWriter<v1::ScanChunk>* writer) {
   hardware::RangeSensor* sensor = rig_->range_sensor();
   if (sensor == nullptr) return NoDevice("3D sensor");
-  if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return chassis::ToGrpcStatus(s);
+  if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return wire::ToGrpcStatus(s);
   absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request);
-  if (!window.ok()) return chassis::ToGrpcStatus(window.status());
+  if (!window.ok()) return wire::ToGrpcStatus(window.status());
   const std::string world_frame = rig_->model().link(rig_->model().root_link()).name;
   bool first = true;
   absl::StatusOr<double> device_time = sensor->Sweep(*window, [&](hardware::ScanLine line) {
@@ -151,12 +161,13 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context, const v1
     pose->mutable_header()->set_frame_id(world_frame);
     pose->mutable_header()->set_stamp_ns(line.stamp_ns);
     pose->set_child_frame_id(sensor->frame_id());
-    chassis::ToProto(line.X_WS, pose->mutable_transform());
+    wire::ToProto(line.X_WS, pose->mutable_transform());
     ToJointState(line.joints, chunk.mutable_joint_state());
-    *cloud->mutable_joint_state() = chunk.joint_state();  // travels on with the cloud to perception.
+    *cloud->mutable_joint_state() =
+        chunk.joint_state();  // travels on with the cloud to perception.
     return writer->Write(chunk);
   });
-  if (!device_time.ok()) return chassis::ToGrpcStatus(device_time.status());
+  if (!device_time.ok()) return wire::ToGrpcStatus(device_time.status());
   v1::ScanChunk last;
   last.set_last(true);
   last.set_device_time_ns(static_cast<int64_t>(*device_time * 1e9));
@@ -164,17 +175,18 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context, const v1
   return grpc::Status::OK;
 }
 
-grpc::Status HardwareGatewayService::ExecuteTrajectory(grpc::ServerContext* context,
-                                                       const v1::ExecuteTrajectoryRequest* request,
-                                                       grpc::ServerWriter<v1::TrajectoryProgress>* writer) {
+grpc::Status HardwareGatewayService::ExecuteTrajectory(
+    grpc::ServerContext* context, const v1::ExecuteTrajectoryRequest* request,
+    grpc::ServerWriter<v1::TrajectoryProgress>* writer) {
   hardware::Manipulator* arm = rig_->arm();
   if (arm == nullptr) return NoDevice("arm");
   absl::StatusOr<hardware::ArmTrajectory> trajectory = FromProto(request->trajectory());
-  if (!trajectory.ok()) return chassis::ToGrpcStatus(trajectory.status());
-  if (absl::Status s = arm->Validate(*trajectory); !s.ok()) return chassis::ToGrpcStatus(s);
-  if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return chassis::ToGrpcStatus(s);
+  if (!trajectory.ok()) return wire::ToGrpcStatus(trajectory.status());
+  if (absl::Status s = arm->Validate(*trajectory); !s.ok()) return wire::ToGrpcStatus(s);
+  if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return wire::ToGrpcStatus(s);
   std::vector<int> arm_indices;
-  for (const std::string& name : arm->joint_names()) arm_indices.push_back(*rig_->joints().Index(name));
+  for (const std::string& name : arm->joint_names())
+    arm_indices.push_back(*rig_->joints().Index(name));
   const auto fill = [&](const hardware::JointSnapshot& all, v1::JointState* out) {
     out->mutable_header()->set_stamp_ns(all.stamp_ns);
     for (int index : arm_indices) {
@@ -190,7 +202,7 @@ grpc::Status HardwareGatewayService::ExecuteTrajectory(grpc::ServerContext* cont
     fill(progress.joints, message.mutable_joint_state());
     return writer->Write(message);
   });
-  if (!result.ok()) return chassis::ToGrpcStatus(result);
+  if (!result.ok()) return wire::ToGrpcStatus(result);
   v1::TrajectoryProgress done;
   done.set_fraction(1.0);
   done.set_done(true);

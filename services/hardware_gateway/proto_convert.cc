@@ -22,8 +22,9 @@ absl::StatusOr<hardware::ArmTrajectory> FromProto(const v1::JointTrajectory& tra
   for (int p = 0; p < trajectory.points_size(); ++p) {
     const v1::JointTrajectoryPoint& point = trajectory.points(p);
     if (point.positions_size() != n) {
-      return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ", point.positions_size(),
-                                                     " positions for ", n, " joint names"));
+      return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ",
+                                                     point.positions_size(), " positions for ", n,
+                                                     " joint names"));
     }
     out.times_s.push_back(static_cast<double>(point.time_from_start_ns()) * 1e-9);
     out.positions.push_back(Eigen::Map<const Eigen::VectorXd>(point.positions().data(), n));
@@ -48,7 +49,8 @@ void FillXyzLayout(v1::PointCloud* layout) {
 void AppendXyz(const std::vector<Eigen::Vector3f>& points, std::string* data) {
   const size_t start = data->size();
   data->resize(start + points.size() * 12);
-  for (size_t i = 0; i < points.size(); ++i) std::memcpy(&(*data)[start + 12 * i], points[i].data(), 12);
+  for (size_t i = 0; i < points.size(); ++i)
+    std::memcpy(&(*data)[start + 12 * i], points[i].data(), 12);
 }
 
 }  // namespace designate::gateway_service

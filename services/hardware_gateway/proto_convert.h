@@ -3,7 +3,7 @@
 // Conversions between the gateway's protos and the hardware library's types.
 
 #include "designate/v1/hardware_gateway.pb.h"
-#include "libs/hardware_gateway/devices.h"
+#include "hardware_gateway/devices.h"
 
 namespace designate::gateway_service {
 

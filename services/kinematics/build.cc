@@ -26,7 +26,8 @@ absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
   }
   const std::string path = section["urdf_file"].as<std::string>();
   std::ifstream file(path);
-  if (!file) return absl::NotFoundError(absl::StrCat("kinematics.urdf_file '", path, "' cannot be read"));
+  if (!file)
+    return absl::NotFoundError(absl::StrCat("kinematics.urdf_file '", path, "' cannot be read"));
   std::ostringstream text;
   text << file.rdbuf();
   request.set_urdf(text.str());

@@ -1,17 +1,17 @@
 #include "services/kinematics/kinematics_service.h"
 
 #include "absl/strings/str_cat.h"
-#include "services/chassis/convert.h"
-#include "services/chassis/status.h"
+#include "proto/wire/convert.h"
+#include "proto/wire/status.h"
 
 namespace designate::kinematics_service {
 namespace {
 
-using chassis::ToGrpcStatus;
+using wire::ToGrpcStatus;
 
 void FillWorkspace(const LoadedArm& arm, v1::Workspace* out) {
   out->set_frame_id(arm.model.link(arm.chain.base_link).name);
-  chassis::ToProto(arm.workspace.p_BoC_B, out->mutable_sphere()->mutable_center());
+  wire::ToProto(arm.workspace.p_BoC_B, out->mutable_sphere()->mutable_center());
   out->mutable_sphere()->set_radius(arm.workspace.radius);
   out->set_lowest_joint(arm.model.joint(arm.workspace.lowest_joint).name);
   for (const std::string& name : arm.solver.arm().joint_names()) out->add_joint_names(name);
@@ -19,7 +19,7 @@ void FillWorkspace(const LoadedArm& arm, v1::Workspace* out) {
 
 absl::StatusOr<kinematics::GoalPose> GoalFor(const LoadedArm& arm, const v1::Point& poi,
                                              double standoff_m, double vertical_offset_m) {
-  absl::StatusOr<Eigen::Vector3d> p_BoPoi_B = chassis::FromProto(poi, "poi");
+  absl::StatusOr<Eigen::Vector3d> p_BoPoi_B = wire::FromProto(poi, "poi");
   if (!p_BoPoi_B.ok()) return p_BoPoi_B.status();
   kinematics::GoalPoseOptions options;
   if (standoff_m != 0.0) options.standoff_m = standoff_m;
@@ -30,10 +30,14 @@ absl::StatusOr<kinematics::GoalPose> GoalFor(const LoadedArm& arm, const v1::Poi
 absl::StatusOr<kinematics::IkMode> ToMode(v1::SolveIkRequest::Mode mode) {
   switch (mode) {
     case v1::SolveIkRequest::MODE_UNSPECIFIED:
-    case v1::SolveIkRequest::AUTO: return kinematics::IkMode::kAuto;
-    case v1::SolveIkRequest::POSE_6D: return kinematics::IkMode::kPose6D;
-    case v1::SolveIkRequest::POSITION_DIRECTION_5D: return kinematics::IkMode::kPositionDirection5D;
-    default: return absl::InvalidArgumentError(absl::StrCat("unknown IK mode ", mode));
+    case v1::SolveIkRequest::AUTO:
+      return kinematics::IkMode::kAuto;
+    case v1::SolveIkRequest::POSE_6D:
+      return kinematics::IkMode::kPose6D;
+    case v1::SolveIkRequest::POSITION_DIRECTION_5D:
+      return kinematics::IkMode::kPositionDirection5D;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("unknown IK mode ", mode));
   }
 }
 
@@ -42,7 +46,7 @@ absl::StatusOr<std::pair<kinematics::IkRequest, kinematics::IkOptions>> ToIk(
     const LoadedArm& arm, const v1::SolveIkRequest& request, const grpc::ServerContext& context) {
   kinematics::IkRequest ik;
   if (request.has_pose()) {
-    absl::StatusOr<Eigen::Isometry3d> X_BTool = chassis::FromProto(request.pose(), "pose");
+    absl::StatusOr<Eigen::Isometry3d> X_BTool = wire::FromProto(request.pose(), "pose");
     if (!X_BTool.ok()) return X_BTool.status();
     ik.X_BTool = *X_BTool;
     ik.desired_pitch_rad = kinematics::PitchOf(X_BTool->linear());
@@ -105,11 +109,11 @@ grpc::Status KinematicsService::ComputeGoalPose(grpc::ServerContext*,
                                                 v1::ComputeGoalPoseResponse* response) {
   absl::StatusOr<std::shared_ptr<const LoadedArm>> loaded = arm();
   if (!loaded.ok()) return ToGrpcStatus(loaded.status());
-  absl::StatusOr<kinematics::GoalPose> goal = GoalFor(
-      **loaded, request->poi(), request->standoff_m(), request->vertical_offset_m());
+  absl::StatusOr<kinematics::GoalPose> goal =
+      GoalFor(**loaded, request->poi(), request->standoff_m(), request->vertical_offset_m());
   if (!goal.ok()) return ToGrpcStatus(goal.status());
-  chassis::ToProto(goal->X_BTool, response->mutable_goal());
-  chassis::ToProto(goal->X_BTip, response->mutable_tip_goal());
+  wire::ToProto(goal->X_BTool, response->mutable_goal());
+  wire::ToProto(goal->X_BTip, response->mutable_tip_goal());
   response->set_pitch(goal->pitch_rad);
   return grpc::Status::OK;
 }
@@ -134,7 +138,7 @@ grpc::Status KinematicsService::SolveIk(grpc::ServerContext* context,
     response->add_distances(solution.distance);
   }
   response->set_mode_used(kinematics::IkModeName(result->mode_used));
-  chassis::ToProto(ik->first.X_BTool, response->mutable_goal());
+  wire::ToProto(ik->first.X_BTool, response->mutable_goal());
   return grpc::Status::OK;
 }
 

@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "libs/robot_model/urdf_parser.h"
-#include "services/chassis/convert.h"
+#include "proto/wire/convert.h"
 
 namespace designate::kinematics_service {
 namespace {
@@ -12,9 +12,9 @@ namespace {
 absl::StatusOr<kinematics::EndEffectorSpec> ToSpec(const v1::EndEffectorDescription& description,
                                                    const std::string& tip_link) {
   if (!description.tip_link().empty() && description.tip_link() != tip_link) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "end_effector.tip_link '", description.tip_link(), "' differs from tip_link '", tip_link,
-        "': give the tool offset in the arm's tip link"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("end_effector.tip_link '", description.tip_link(), "' differs from tip_link '",
+                     tip_link, "': give the tool offset in the arm's tip link"));
   }
   kinematics::EndEffectorSpec spec;
   switch (description.pitch_method()) {
@@ -31,7 +31,7 @@ absl::StatusOr<kinematics::EndEffectorSpec> ToSpec(const v1::EndEffectorDescript
   }
   spec.pitch_value = description.pitch_value();
   absl::StatusOr<Eigen::Isometry3d> X_TipTool =
-      chassis::FromProto(description.tool_offset(), "end_effector.tool_offset");
+      wire::FromProto(description.tool_offset(), "end_effector.tool_offset");
   if (!X_TipTool.ok()) return X_TipTool.status();
   spec.X_TipTool = *X_TipTool;
   if (absl::Status s = spec.Validate(); !s.ok()) return s;
@@ -54,7 +54,8 @@ absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& r
   absl::StatusOr<robot_model::WorkspaceSphere> workspace =
       robot_model::CalcWorkspaceSphere(*model, *chain);
   if (!workspace.ok()) return absl::InvalidArgumentError(workspace.status().message());
-  absl::StatusOr<kinematics::EndEffectorSpec> spec = ToSpec(request.end_effector(), request.tip_link());
+  absl::StatusOr<kinematics::EndEffectorSpec> spec =
+      ToSpec(request.end_effector(), request.tip_link());
   if (!spec.ok()) return spec.status();
   absl::StatusOr<kinematics::ArmKinematics> arm =
       kinematics::ArmKinematics::Create(*model, *chain, spec->X_TipTool);
@@ -81,9 +82,8 @@ absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& r
 absl::StatusOr<Eigen::VectorXd> ArmPositions(const LoadedArm& arm, const v1::JointState& state,
                                              absl::string_view field) {
   if (state.name_size() != state.position_size()) {
-    return absl::InvalidArgumentError(absl::StrCat(field, " has ", state.name_size(),
-                                                   " names but ", state.position_size(),
-                                                   " positions"));
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", state.name_size(), " names but ",
+                                                   state.position_size(), " positions"));
   }
   const std::vector<std::string>& names = arm.solver.arm().joint_names();
   Eigen::VectorXd q(names.size());

@@ -3,11 +3,10 @@
 // The arm the kinematics service works on: a robot, its arm chain, the end effector, and the IK
 // solver built for them, made from a LoadRobot request.
 
-#include <memory>
+#include <grpcpp/server_context.h>
 
 #include <chrono>
-
-#include <grpcpp/server_context.h>
+#include <memory>
 
 #include "designate/v1/kinematics.pb.h"
 #include "libs/kinematics/collision_checker.h"

@@ -1,27 +1,29 @@
 // KinematicsService::PlanPath and CheckPath: proto to libs/kinematics/path_planner and back.
 #include "absl/strings/str_cat.h"
 #include "libs/kinematics/path_planner.h"
-#include "services/chassis/convert.h"
-#include "services/chassis/status.h"
+#include "proto/wire/convert.h"
+#include "proto/wire/status.h"
 #include "services/kinematics/kinematics_service.h"
 
 namespace designate::kinematics_service {
 namespace {
 
-using chassis::ToGrpcStatus;
+using wire::ToGrpcStatus;
 
 absl::Status CheckVoxelFrame(const LoadedArm& arm, const v1::VoxelSet& voxels) {
   const std::string& base = arm.model.link(arm.chain.base_link).name;
   if (!voxels.frame_id().empty() && voxels.frame_id() != base) {
     return absl::InvalidArgumentError(absl::StrCat("voxels are in frame '", voxels.frame_id(),
-                                                   "'; give them in the arm base frame '", base, "'"));
+                                                   "'; give them in the arm base frame '", base,
+                                                   "'"));
   }
   return absl::OkStatus();
 }
 
 /// The environment a request describes: its voxels, minus the allowed zone.
 template <typename Request>
-absl::StatusOr<kinematics::Environment> EnvironmentOf(const LoadedArm& arm, const Request& request) {
+absl::StatusOr<kinematics::Environment> EnvironmentOf(const LoadedArm& arm,
+                                                      const Request& request) {
   if (request.use_perception_map()) {
     return absl::UnimplementedError(
         "use_perception_map: the perception map is not available yet; send the voxels instead");
@@ -29,10 +31,11 @@ absl::StatusOr<kinematics::Environment> EnvironmentOf(const LoadedArm& arm, cons
   kinematics::Environment environment;
   if (!request.has_voxels()) return environment;
   if (absl::Status s = CheckVoxelFrame(arm, request.voxels()); !s.ok()) return s;
-  if (request.voxels().resolution_m() != 0.0) environment.resolution_m = request.voxels().resolution_m();
+  if (request.voxels().resolution_m() != 0.0)
+    environment.resolution_m = request.voxels().resolution_m();
   for (int i = 0; i < request.voxels().centers_size(); ++i) {
     absl::StatusOr<Eigen::Vector3d> center =
-        chassis::FromProto(request.voxels().centers(i), absl::StrCat("voxels.centers[", i, "]"));
+        wire::FromProto(request.voxels().centers(i), absl::StrCat("voxels.centers[", i, "]"));
     if (!center.ok()) return center.status();
     environment.voxel_centers_B.push_back(*center);
   }
@@ -61,6 +64,22 @@ void FillTrajectory(const LoadedArm& arm, const kinematics::TimedPath& path,
   }
 }
 
+v1::PlanPathResponse::Outcome OutcomeToProto(kinematics::PlanOutcome outcome) {
+  switch (outcome) {
+    case kinematics::PlanOutcome::kExact:
+      return v1::PlanPathResponse::EXACT;
+    case kinematics::PlanOutcome::kApproximate:
+      return v1::PlanPathResponse::APPROXIMATE;
+    case kinematics::PlanOutcome::kTimeout:
+      return v1::PlanPathResponse::TIMEOUT;
+    case kinematics::PlanOutcome::kInvalidStart:
+      return v1::PlanPathResponse::INVALID_START;
+    case kinematics::PlanOutcome::kInvalidGoal:
+      return v1::PlanPathResponse::INVALID_GOAL;
+  }
+  return v1::PlanPathResponse::OUTCOME_UNSPECIFIED;
+}
+
 absl::StatusOr<std::vector<Eigen::VectorXd>> Waypoints(const LoadedArm& arm,
                                                        const v1::JointTrajectory& trajectory) {
   std::vector<Eigen::VectorXd> waypoints;
@@ -68,7 +87,8 @@ absl::StatusOr<std::vector<Eigen::VectorXd>> Waypoints(const LoadedArm& arm,
     v1::JointState state;
     *state.mutable_name() = trajectory.joint_names();
     *state.mutable_position() = trajectory.points(i).positions();
-    absl::StatusOr<Eigen::VectorXd> q = ArmPositions(arm, state, absl::StrCat("trajectory.points[", i, "]"));
+    absl::StatusOr<Eigen::VectorXd> q =
+        ArmPositions(arm, state, absl::StrCat("trajectory.points[", i, "]"));
     if (!q.ok()) return q.status();
     waypoints.push_back(*std::move(q));
   }
@@ -90,7 +110,8 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   if (!goal.ok()) return ToGrpcStatus(goal.status());
   absl::StatusOr<kinematics::Environment> environment = EnvironmentOf(arm, *request);
   if (!environment.ok()) return ToGrpcStatus(environment.status());
-  absl::StatusOr<Eigen::Vector3d> zone = chassis::FromProto(request->allowed_zone_center(), "allowed_zone_center");
+  absl::StatusOr<Eigen::Vector3d> zone =
+      wire::FromProto(request->allowed_zone_center(), "allowed_zone_center");
   if (!zone.ok()) return ToGrpcStatus(zone.status());
   environment->allowed_center_B = *zone;
   environment->allowed_radius_m = request->allowed_zone_radius_m();
@@ -98,27 +119,21 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   if (!checker.ok()) return ToGrpcStatus(checker.status());
   kinematics::PlannerOptions options;
   if (!request->planner().empty()) options.planner = request->planner();
-  if (request->max_planning_time_s() != 0.0) options.max_planning_time_s = request->max_planning_time_s();
-  absl::StatusOr<kinematics::PlanResult> result =
-      kinematics::PlanPath(arm.solver.arm(), **checker, *start, *goal, options, SteadyDeadline(*context));
+  if (request->max_planning_time_s() != 0.0)
+    options.max_planning_time_s = request->max_planning_time_s();
+  absl::StatusOr<kinematics::PlanResult> result = kinematics::PlanPath(
+      arm.solver.arm(), **checker, *start, *goal, options, SteadyDeadline(*context));
   if (!result.ok()) return ToGrpcStatus(result.status());
   response->set_planning_time_s(result->planning_time_s);
   response->set_message(result->message);
-  switch (result->outcome) {
-    case kinematics::PlanOutcome::kExact:
-      response->set_outcome(v1::PlanPathResponse::EXACT);
-      FillTrajectory(arm, result->path, response->mutable_trajectory());
-      return grpc::Status::OK;
-    case kinematics::PlanOutcome::kInvalidStart:
-    case kinematics::PlanOutcome::kInvalidGoal:
-      return ToGrpcStatus(absl::FailedPreconditionError(result->message));
-    case kinematics::PlanOutcome::kApproximate:
-    case kinematics::PlanOutcome::kTimeout:
-      break;
+  // Every planner outcome is an answer the caller branches on (the orchestrator tries the next IK
+  // solution on INVALID_GOAL or TIMEOUT): a trajectory comes only with EXACT, and an approximate
+  // path is never returned.
+  response->set_outcome(OutcomeToProto(result->outcome));
+  if (result->outcome == kinematics::PlanOutcome::kExact) {
+    FillTrajectory(arm, result->path, response->mutable_trajectory());
   }
-  return ToGrpcStatus(absl::DeadlineExceededError(absl::StrCat(
-      kinematics::PlanOutcomeName(result->outcome), ": ", result->message,
-      " (an approximate path is never returned)")));
+  return grpc::Status::OK;
 }
 
 grpc::Status KinematicsService::CheckPath(grpc::ServerContext*, const v1::CheckPathRequest* request,
@@ -135,8 +150,8 @@ grpc::Status KinematicsService::CheckPath(grpc::ServerContext*, const v1::CheckP
   *first.mutable_position() = request->trajectory().points(0).positions();
   auto checker = Checker(arm, first, *std::move(environment));
   if (!checker.ok()) return ToGrpcStatus(checker.status());
-  const auto invalid =
-      kinematics::FindInvalidWaypoint(**checker, *waypoints, kinematics::PlannerOptions().max_step_m);
+  const auto invalid = kinematics::FindInvalidWaypoint(**checker, *waypoints,
+                                                       kinematics::PlannerOptions().max_step_m);
   response->set_valid(!invalid.has_value());
   response->set_first_invalid_point(invalid ? invalid->first : -1);
   if (invalid) {

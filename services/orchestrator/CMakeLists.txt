@@ -1,6 +1,6 @@
 find_package(SQLite3 REQUIRED)
 designate_library(designate_orchestrator_service
-  SOURCES orchestrator_service.cc designation.cc audit_log.cc
-  PUBLIC_DEPS designate_chassis designate_proto designate_robot_model
-  DEPS designate_hardware SQLite::SQLite3)
+  SOURCES orchestrator_service.cc designation.cc grpc_ports.cc audit_log.cc
+  PUBLIC_DEPS designate_chassis designate_proto designate_orchestration designate_robot_model
+  DEPS designate_config designate_wire spdlog::spdlog SQLite::SQLite3)
 designate_executable(designate-orchestrator SOURCES main.cc DEPS designate_orchestrator_service)

@@ -12,12 +12,18 @@ class Statement {
   Statement(sqlite3* db, const char* sql) { sqlite3_prepare_v2(db, sql, -1, &statement_, nullptr); }
   ~Statement() { sqlite3_finalize(statement_); }
   sqlite3_stmt* get() const { return statement_; }
-  void Text(int i, const std::string& s) { sqlite3_bind_text(statement_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT); }
-  void Blob(int i, const std::string& s) { sqlite3_bind_blob(statement_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT); }
+  void Text(int i, const std::string& s) {
+    sqlite3_bind_text(statement_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+  }
+  void Blob(int i, const std::string& s) {
+    sqlite3_bind_blob(statement_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT);
+  }
   void Int(int i, int64_t v) { sqlite3_bind_int64(statement_, i, v); }
   std::string ColumnBytes(int i) const {
     const void* data = sqlite3_column_blob(statement_, i);
-    return data == nullptr ? "" : std::string(static_cast<const char*>(data), sqlite3_column_bytes(statement_, i));
+    return data == nullptr
+               ? ""
+               : std::string(static_cast<const char*>(data), sqlite3_column_bytes(statement_, i));
   }
 
  private:
@@ -35,10 +41,11 @@ absl::StatusOr<std::unique_ptr<AuditLog>> AuditLog::Open(const std::string& path
   }
   std::unique_ptr<AuditLog> log(new AuditLog(db));
   sqlite3_busy_timeout(db, 5000);
-  for (const char* sql : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL",
-                          "CREATE TABLE IF NOT EXISTS designations (id TEXT PRIMARY KEY, client_id TEXT, "
-                          "started_ns INTEGER, finished_ns INTEGER, request BLOB, outcome TEXT, message TEXT, "
-                          "result BLOB)"}) {
+  for (const char* sql :
+       {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL",
+        "CREATE TABLE IF NOT EXISTS designations (id TEXT PRIMARY KEY, client_id TEXT, "
+        "started_ns INTEGER, finished_ns INTEGER, request BLOB, outcome TEXT, message TEXT, "
+        "result BLOB)"}) {
     if (absl::Status s = log->Exec(sql); !s.ok()) {
       return absl::UnavailableError(absl::StrCat("audit log '", path, "': ", s.message()));
     }
@@ -69,27 +76,34 @@ absl::Status AuditLog::Start(const AuditRecord& r) {
   st.Text(6, r.outcome);
   st.Text(7, r.message);
   st.Blob(8, r.result);
-  if (sqlite3_step(st.get()) != SQLITE_DONE) return absl::InternalError(absl::StrCat("audit log: ", sqlite3_errmsg(db_)));
+  if (sqlite3_step(st.get()) != SQLITE_DONE)
+    return absl::InternalError(absl::StrCat("audit log: ", sqlite3_errmsg(db_)));
   return absl::OkStatus();
 }
 
 absl::Status AuditLog::Finish(const AuditRecord& r) {
   std::lock_guard lock(mutex_);
-  Statement st(db_, "UPDATE designations SET finished_ns = ?2, outcome = ?3, message = ?4, result = ?5 WHERE id = ?1");
+  Statement st(db_,
+               "UPDATE designations SET finished_ns = ?2, outcome = ?3, message = ?4, result = ?5 "
+               "WHERE id = ?1");
   st.Text(1, r.designation_id);
   st.Int(2, r.finished_ns);
   st.Text(3, r.outcome);
   st.Text(4, r.message);
   st.Blob(5, r.result);
-  if (sqlite3_step(st.get()) != SQLITE_DONE) return absl::InternalError(absl::StrCat("audit log: ", sqlite3_errmsg(db_)));
+  if (sqlite3_step(st.get()) != SQLITE_DONE)
+    return absl::InternalError(absl::StrCat("audit log: ", sqlite3_errmsg(db_)));
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::vector<AuditRecord>> AuditLog::List(int limit, const std::string& client_id) const {
+absl::StatusOr<std::vector<AuditRecord>> AuditLog::List(int limit,
+                                                        const std::string& client_id) const {
   std::lock_guard lock(mutex_);
-  Statement st(db_, client_id.empty()
-                        ? "SELECT * FROM designations ORDER BY started_ns DESC LIMIT ?1"
-                        : "SELECT * FROM designations WHERE client_id = ?2 ORDER BY started_ns DESC LIMIT ?1");
+  Statement st(
+      db_,
+      client_id.empty()
+          ? "SELECT * FROM designations ORDER BY started_ns DESC LIMIT ?1"
+          : "SELECT * FROM designations WHERE client_id = ?2 ORDER BY started_ns DESC LIMIT ?1");
   st.Int(1, limit);
   if (!client_id.empty()) st.Text(2, client_id);
   std::vector<AuditRecord> records;
@@ -106,7 +120,8 @@ absl::StatusOr<std::vector<AuditRecord>> AuditLog::List(int limit, const std::st
     r.result = st.ColumnBytes(7);
     records.push_back(std::move(r));
   }
-  if (rc != SQLITE_DONE) return absl::InternalError(absl::StrCat("audit log: ", sqlite3_errmsg(db_)));
+  if (rc != SQLITE_DONE)
+    return absl::InternalError(absl::StrCat("audit log: ", sqlite3_errmsg(db_)));
   return records;
 }
 

@@ -23,7 +23,7 @@ struct AuditRecord {
   std::string request;  // serialized DesignateRequest.
   std::string outcome;  // "RUNNING", "OK" or a status code name.
   std::string message;
-  std::string result;   // serialized DesignateResult (stage times and whatever was reached).
+  std::string result;  // serialized DesignateResult (stage times and whatever was reached).
 };
 
 class AuditLog {

@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          peers = std::make_unique<chassis::PeerChannels>(config.peers);
          const std::string base_dir =
-             config.source_path.empty() ? "" : std::filesystem::path(config.source_path).parent_path().string();
+             config.source_path.empty()
+                 ? ""
+                 : std::filesystem::path(config.source_path).parent_path().string();
          absl::StatusOr<chassis::NamedService> service =
              orchestrator_service::BuildOrchestratorService(config.document, base_dir, peers.get());
          if (!service.ok()) return service.status();

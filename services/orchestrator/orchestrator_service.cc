@@ -1,18 +1,22 @@
 #include "services/orchestrator/orchestrator_service.h"
 
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
-#include "libs/hardware_gateway/config_node.h"
+#include "libs/config/config_node.h"
 #include "libs/robot_model/urdf_parser.h"
-#include "services/chassis/status.h"
-#include "services/chassis/tls.h"
+#include "proto/wire/status.h"
+#include "proto/wire/tls.h"
 
 namespace designate::orchestrator_service {
 namespace {
 
 template <typename Service>
-absl::StatusOr<std::unique_ptr<typename Service::Stub>> StubFor(const chassis::PeerChannels* peers, chassis::Peer peer) {
+absl::StatusOr<std::unique_ptr<typename Service::Stub>> StubFor(const chassis::PeerChannels* peers,
+                                                                chassis::Peer peer) {
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = peers->Get(peer);
   if (!channel.ok()) return channel.status();
   return Service::NewStub(*channel);
@@ -20,7 +24,8 @@ absl::StatusOr<std::unique_ptr<typename Service::Stub>> StubFor(const chassis::P
 
 }  // namespace
 
-OrchestratorService::OrchestratorService(const chassis::PeerChannels* peers, OrchestratorSettings settings,
+OrchestratorService::OrchestratorService(const chassis::PeerChannels* peers,
+                                         OrchestratorSettings settings,
                                          std::unique_ptr<AuditLog> audit)
     : peers_(peers), settings_(std::move(settings)), audit_(std::move(audit)) {}
 
@@ -48,7 +53,8 @@ absl::StatusOr<std::unique_ptr<v1::Kinematics::Stub>> OrchestratorService::Kinem
 
 void OrchestratorService::WaitForPeers(std::chrono::milliseconds patience) const {
   const auto deadline = std::chrono::system_clock::now() + patience;
-  for (const chassis::Peer peer : {chassis::Peer::kGateway, chassis::Peer::kPerception, chassis::Peer::kKinematics}) {
+  for (const chassis::Peer peer :
+       {chassis::Peer::kGateway, chassis::Peer::kPerception, chassis::Peer::kKinematics}) {
     peers_->WaitForConnected(peer, deadline);
   }
 }
@@ -66,8 +72,9 @@ absl::Status OrchestratorService::StartSession(Session* session) {
   {
     grpc::ClientContext context;
     SetDeadline(&context, settings_.call_timeout_s);
-    if (grpc::Status s = (*gateway)->GetRobotDescription(&context, {}, &session->description); !s.ok()) {
-      return chassis::FromGrpcStatus(s, "gateway");
+    if (grpc::Status s = (*gateway)->GetRobotDescription(&context, {}, &session->description);
+        !s.ok()) {
+      return wire::FromGrpcStatus(s, "gateway");
     }
   }
   {
@@ -80,15 +87,19 @@ absl::Status OrchestratorService::StartSession(Session* session) {
     *load.mutable_end_effector() = session->description.end_effector();
     v1::LoadRobotResponse loaded;
     if (grpc::Status s = (*kinematics)->LoadRobot(&context, load, &loaded); !s.ok()) {
-      return chassis::FromGrpcStatus(s, "kinematics");
+      return wire::FromGrpcStatus(s, "kinematics");
     }
     *session->workspace.mutable_sphere() = loaded.workspace().sphere();
     session->workspace = loaded.workspace();
   }
-  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(session->description.urdf());
-  if (!model.ok()) return absl::Status(model.status().code(), absl::StrCat("the gateway's URDF: ", model.status().message()));
+  absl::StatusOr<robot_model::RobotModel> model =
+      robot_model::ParseUrdf(session->description.urdf());
+  if (!model.ok())
+    return absl::Status(model.status().code(),
+                        absl::StrCat("the gateway's URDF: ", model.status().message()));
   absl::StatusOr<std::unique_ptr<robot_model::TransformBuffer>> history =
-      robot_model::TransformBuffer::Create(*std::move(model), {.history_s = 120.0, .hold_latest_s = 0.5});
+      robot_model::TransformBuffer::Create(*std::move(model),
+                                           {.history_s = 120.0, .hold_latest_s = 0.5});
   if (!history.ok()) return history.status();
   session->history = *std::move(history);
   return absl::OkStatus();
@@ -146,8 +157,9 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
 absl::Status OrchestratorService::TakeArm(const std::string& client) {
   std::lock_guard lock(arm_mutex_);
   if (!arm_holder_.empty()) {
-    return absl::FailedPreconditionError(absl::StrCat("the arm is held by client '", arm_holder_,
-                                                      "' until its designation ends; plan-only requests still run"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("the arm is held by client '", arm_holder_,
+                     "' until its designation ends; plan-only requests still run"));
   }
   arm_holder_ = client;
   return absl::OkStatus();
@@ -158,29 +170,32 @@ void OrchestratorService::ReleaseArm(const std::string& client) {
   if (arm_holder_ == client) arm_holder_.clear();
 }
 
-grpc::Status OrchestratorService::ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest* request,
+grpc::Status OrchestratorService::ListCameras(grpc::ServerContext*,
+                                              const v1::ListCamerasRequest* request,
                                               v1::ListCamerasResponse* response) {
   auto gateway = Gateway();
-  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   grpc::Status s = (*gateway)->ListCameras(&context, *request, response);
-  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+  return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
 }
 
-grpc::Status OrchestratorService::GetFrame(grpc::ServerContext*, const v1::GetFrameRequest* request, v1::Frame* frame) {
+grpc::Status OrchestratorService::GetFrame(grpc::ServerContext*, const v1::GetFrameRequest* request,
+                                           v1::Frame* frame) {
   auto gateway = Gateway();
-  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   grpc::Status s = (*gateway)->GetFrame(&context, *request, frame);
-  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+  return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
 }
 
-grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_context, const v1::StreamFramesRequest* request,
+grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_context,
+                                               const v1::StreamFramesRequest* request,
                                                grpc::ServerWriter<v1::Frame>* writer) {
   auto gateway = Gateway();
-  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   auto reader = (*gateway)->StreamFrames(&context, *request);
   v1::Frame frame;
@@ -189,45 +204,48 @@ grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_conte
   }
   context.TryCancel();
   grpc::Status s = reader->Finish();
-  if (server_context->IsCancelled() || s.error_code() == grpc::StatusCode::CANCELLED) return grpc::Status::OK;
-  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+  if (server_context->IsCancelled() || s.error_code() == grpc::StatusCode::CANCELLED)
+    return grpc::Status::OK;
+  return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
 }
 
 std::string ClientOf(const grpc::ServerContext& context, const std::string& claimed) {
-  if (std::string subject = chassis::PeerCertificateSubject(context); !subject.empty()) return subject;
+  if (std::string subject = wire::PeerCertificateSubject(context); !subject.empty()) return subject;
   return claimed.empty() ? context.peer() : claimed;
 }
 
-grpc::Status OrchestratorService::Stop(grpc::ServerContext* server_context, const v1::StopRequest* request,
-                                       v1::StopResponse*) {
+grpc::Status OrchestratorService::Stop(grpc::ServerContext* server_context,
+                                       const v1::StopRequest* request, v1::StopResponse*) {
   auto gateway = Gateway();
-  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   v1::GatewayStopRequest stop;
-  stop.set_reason(absl::StrCat("Stop from client '", ClientOf(*server_context, request->client_id()), "'",
+  stop.set_reason(absl::StrCat("Stop from client '",
+                               ClientOf(*server_context, request->client_id()), "'",
                                request->reason().empty() ? "" : ": ", request->reason()));
   v1::GatewayStopResponse stopped;
   grpc::Status s = (*gateway)->Stop(&context, stop, &stopped);
-  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+  return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
 }
 
 grpc::Status OrchestratorService::Resume(grpc::ServerContext*, const v1::OrchestratorResumeRequest*,
                                          v1::OrchestratorResumeResponse*) {
   auto gateway = Gateway();
-  if (!gateway.ok()) return chassis::ToGrpcStatus(gateway.status());
+  if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   v1::ResumeResponse resumed;
   grpc::Status s = (*gateway)->Resume(&context, {}, &resumed);
-  return s.ok() ? s : chassis::ToGrpcStatus(chassis::FromGrpcStatus(s, "gateway"));
+  return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
 }
 
-grpc::Status OrchestratorService::ListDesignations(grpc::ServerContext*, const v1::ListDesignationsRequest* request,
+grpc::Status OrchestratorService::ListDesignations(grpc::ServerContext*,
+                                                   const v1::ListDesignationsRequest* request,
                                                    v1::ListDesignationsResponse* response) {
-  absl::StatusOr<std::vector<AuditRecord>> records =
-      audit_->List(request->limit() == 0 ? 50 : static_cast<int>(request->limit()), request->client_id());
-  if (!records.ok()) return chassis::ToGrpcStatus(records.status());
+  absl::StatusOr<std::vector<AuditRecord>> records = audit_->List(
+      request->limit() == 0 ? 50 : static_cast<int>(request->limit()), request->client_id());
+  if (!records.ok()) return wire::ToGrpcStatus(records.status());
   for (const AuditRecord& r : *records) {
     v1::DesignationRecord* out = response->add_designations();
     out->set_designation_id(r.designation_id);
@@ -242,45 +260,94 @@ grpc::Status OrchestratorService::ListDesignations(grpc::ServerContext*, const v
   return grpc::Status::OK;
 }
 
-absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node& document, const std::string& base_dir,
-                                                              const chassis::PeerChannels* peers) {
+std::string DefaultStateDir() {
+  const auto env = [](const char* name) -> std::string {
+    const char* value = std::getenv(name);
+    return value != nullptr ? value : "";
+  };
+  if (std::string dir = env("DESIGNATE_STATE_DIR"); !dir.empty()) return dir;
+  if (std::string xdg = env("XDG_STATE_HOME"); !xdg.empty()) return xdg + "/designate";
+  if (std::string home = env("HOME"); !home.empty()) return home + "/.local/state/designate";
+  return "/var/lib/designate";
+}
+
+namespace {
+
+absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* settings) {
+  orchestration::DesignationOptions& pipeline = settings->pipeline;
+  if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
+                                       "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
+                                       "max_solutions_tried"});
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<std::string> db = node.String("audit_db", settings->audit_db);
+  if (!db.ok()) return db.status();
+  settings->audit_db = *db;
+  struct Number {
+    const char* key;
+    double* value;
+    bool allow_zero;
+  };
+  for (const Number& n : {Number{"reuse_age_s", &pipeline.reuse_age_s, true},
+                          Number{"standoff_m", &pipeline.standoff_m, true},
+                          Number{"call_timeout_s", &settings->call_timeout_s, false},
+                          Number{"scan_timeout_s", &settings->scan_timeout_s, false},
+                          Number{"plan_time_s", &pipeline.plan_time_s, false},
+                          Number{"allowed_zone_extra_m", &pipeline.allowed_zone_extra_m, true}}) {
+    absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
+    if (!v.ok()) return v.status();
+    *n.value = *v;
+  }
+  absl::StatusOr<double> tries =
+      node.Positive("max_solutions_tried", pipeline.max_solutions_tried, false);
+  if (!tries.ok()) return tries.status();
+  pipeline.max_solutions_tried = static_cast<int>(*tries);
+  return pipeline.Validate();
+}
+
+// The audit database's path: the config's (relative to the config file), else the state
+// directory's.
+absl::StatusOr<std::string> AuditPath(const std::string& configured, const std::string& base_dir) {
+  if (configured == ":memory:") return configured;
+  if (configured.empty()) {
+    const std::filesystem::path dir = DefaultStateDir();
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) {
+      return absl::UnavailableError(
+          absl::StrCat("the state directory '", dir.string(), "' cannot be made: ", error.message(),
+                       " (set DESIGNATE_STATE_DIR or orchestrator.audit_db)"));
+    }
+    return (dir / "designations.db").string();
+  }
+  if (!base_dir.empty() && !std::filesystem::path(configured).is_absolute()) {
+    return (std::filesystem::path(base_dir) / configured).string();
+  }
+  return configured;
+}
+
+}  // namespace
+
+absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node& document,
+                                                               const std::string& base_dir,
+                                                               const chassis::PeerChannels* peers) {
   OrchestratorSettings settings;
   try {
-    const hardware::ConfigNode node(document.IsMap() && document["orchestrator"] ? document["orchestrator"] : YAML::Node(), "orchestrator");
+    const config::ConfigNode node(
+        document.IsMap() && document["orchestrator"] ? document["orchestrator"] : YAML::Node(),
+        "orchestrator");
     if (node.node() && !node.node().IsNull()) {
-      if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s", "scan_timeout_s",
-                                           "plan_time_s", "allowed_zone_extra_m"});
-          !s.ok()) {
-        return s;
-      }
-      absl::StatusOr<std::string> db = node.String("audit_db", settings.audit_db);
-      if (!db.ok()) return db.status();
-      settings.audit_db = *db;
-      struct Number {
-        const char* key;
-        double* value;
-        bool allow_zero;
-      };
-      for (const Number& n : {Number{"reuse_age_s", &settings.reuse_age_s, true},
-                              Number{"standoff_m", &settings.standoff_m, true},
-                              Number{"call_timeout_s", &settings.call_timeout_s, false},
-                              Number{"scan_timeout_s", &settings.scan_timeout_s, false},
-                              Number{"plan_time_s", &settings.plan_time_s, false},
-                              Number{"allowed_zone_extra_m", &settings.allowed_zone_extra_m, true}}) {
-        absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
-        if (!v.ok()) return v.status();
-        *n.value = *v;
-      }
+      if (absl::Status s = ReadSettings(node, &settings); !s.ok()) return s;
     }
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("section 'orchestrator': ", e.what()));
   }
-  std::string path = settings.audit_db;
-  if (path != ":memory:" && !base_dir.empty() && !std::filesystem::path(path).is_absolute()) {
-    path = (std::filesystem::path(base_dir) / path).string();
-  }
-  absl::StatusOr<std::unique_ptr<AuditLog>> audit = AuditLog::Open(path);
+  absl::StatusOr<std::string> path = AuditPath(settings.audit_db, base_dir);
+  if (!path.ok()) return path.status();
+  absl::StatusOr<std::unique_ptr<AuditLog>> audit = AuditLog::Open(*path);
   if (!audit.ok()) return audit.status();
+  spdlog::info("orchestrator: audit log at {}", *path);
   auto service = std::make_unique<OrchestratorService>(peers, settings, *std::move(audit));
   OrchestratorService* raw = service.get();
   return chassis::NamedService{v1::Orchestrator::service_full_name(), std::move(service),

@@ -19,6 +19,7 @@
 #include "designate/v1/kinematics.grpc.pb.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
+#include "libs/orchestration/designation.h"
 #include "libs/robot_model/transform_buffer.h"
 #include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
@@ -27,14 +28,17 @@
 namespace designate::orchestrator_service {
 
 struct OrchestratorSettings {
-  std::string audit_db = "designations.db";
-  double reuse_age_s = 30.0;       // a map fresher than this, with a hit along the ray, skips the scan.
-  double standoff_m = 0.0508;      // default standoff (SPEC: 2 in).
-  double call_timeout_s = 10.0;    // every internal unary call.
+  std::string audit_db;  // empty: designations.db in the state directory (DefaultStateDir()).
+  double call_timeout_s = 10.0;  // every internal unary call.
   double scan_timeout_s = 120.0;
-  double plan_time_s = 5.0;        // OMPL's budget.
-  double allowed_zone_extra_m = 0.12;  // the end effector may touch map voxels this far past the standoff.
+  orchestration::DesignationOptions pipeline;  // standoff, reuse, planning budget, IK retries.
 };
+
+/// Where the orchestrator keeps its state (the audit database) when the config names no path:
+/// $DESIGNATE_STATE_DIR, else $XDG_STATE_HOME/designate, else $HOME/.local/state/designate, else
+/// /var/lib/designate. Never the working directory, so running from a checkout writes nothing
+/// into the source tree.
+std::string DefaultStateDir();
 
 /// What the session knows about the robot.
 struct Session {
@@ -60,13 +64,16 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   /// stops (NamedService::before_shutdown), while the gateway channel still works.
   void StopBackgroundWork();
 
-  grpc::Status ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*, v1::ListCamerasResponse*) override;
+  grpc::Status ListCameras(grpc::ServerContext*, const v1::ListCamerasRequest*,
+                           v1::ListCamerasResponse*) override;
   grpc::Status GetFrame(grpc::ServerContext*, const v1::GetFrameRequest*, v1::Frame*) override;
-  grpc::Status StreamFrames(grpc::ServerContext*, const v1::StreamFramesRequest*, grpc::ServerWriter<v1::Frame>*) override;
+  grpc::Status StreamFrames(grpc::ServerContext*, const v1::StreamFramesRequest*,
+                            grpc::ServerWriter<v1::Frame>*) override;
   grpc::Status Designate(grpc::ServerContext*, const v1::DesignateRequest*,
                          grpc::ServerWriter<v1::DesignateEvent>*) override;
   grpc::Status Stop(grpc::ServerContext*, const v1::StopRequest*, v1::StopResponse*) override;
-  grpc::Status Resume(grpc::ServerContext*, const v1::OrchestratorResumeRequest*, v1::OrchestratorResumeResponse*) override;
+  grpc::Status Resume(grpc::ServerContext*, const v1::OrchestratorResumeRequest*,
+                      v1::OrchestratorResumeResponse*) override;
   grpc::Status ListDesignations(grpc::ServerContext*, const v1::ListDesignationsRequest*,
                                 v1::ListDesignationsResponse*) override;
 
@@ -81,23 +88,16 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   /// so a designation right after a peer comes back finds it; a peer still down fails fast after.
   void WaitForPeers(std::chrono::milliseconds patience) const;
 
-  /// Held while a designation aims and sweeps the sensor.
-  std::unique_lock<std::mutex> LockSensor() { return std::unique_lock(sensor_mutex_); }
-  /// The last sweep that went into the map (pan, tilt interval, robot-clock end stamp); read and
-  /// written only under LockSensor().
-  struct SweepRecord {
-    bool valid = false;
-    double pan = 0, tilt_min = 0, tilt_max = 0;  // radians.
-    int64_t stamp_ns = 0;
-  };
-  SweepRecord& last_sweep() { return last_sweep_; }
-
   /// The session, set up now if it is not (or was dropped after a peer failure).
   absl::StatusOr<std::shared_ptr<Session>> GetSession();
   void DropSession();
 
  private:
   absl::Status StartSession(Session* session);
+  /// One designation through the pipeline; fills `result` as far as it gets.
+  absl::Status RunPipeline(grpc::ServerContext* context, const v1::DesignateRequest& request,
+                           grpc::ServerWriter<v1::DesignateEvent>* writer,
+                           v1::DesignateResult* result);
   void FollowRobotState(std::shared_ptr<Session> session);
   /// Takes the arm for `client` (execute); FAILED_PRECONDITION naming the holder otherwise.
   absl::Status TakeArm(const std::string& client);
@@ -112,8 +112,7 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   std::thread state_thread_;
   std::mutex state_context_mutex_;
   grpc::ClientContext* state_context_ = nullptr;
-  std::mutex sensor_mutex_;
-  SweepRecord last_sweep_;
+  orchestration::SweepMemory sweeps_;  // the last sweep, shared by every designation.
   std::mutex arm_mutex_;
   std::string arm_holder_;
   std::atomic<uint64_t> counter_{0};
@@ -121,7 +120,8 @@ class OrchestratorService final : public v1::Orchestrator::Service {
 
 /// The service from the config's `orchestrator` section. UNAVAILABLE when the audit log cannot
 /// be opened.
-absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node& document, const std::string& base_dir,
-                                                              const chassis::PeerChannels* peers);
+absl::StatusOr<chassis::NamedService> BuildOrchestratorService(const YAML::Node& document,
+                                                               const std::string& base_dir,
+                                                               const chassis::PeerChannels* peers);
 
 }  // namespace designate::orchestrator_service

@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
-#include "libs/hardware_gateway/assets.h"
-#include "libs/hardware_gateway/config_node.h"
+#include "hardware_gateway/assets.h"
+#include "libs/config/config_node.h"
 #include "libs/robot_model/kinematic_chain.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "services/perception/perception_service.h"
@@ -13,9 +13,9 @@
 namespace designate::perception_service {
 namespace {
 
-using hardware::ConfigNode;
+using config::ConfigNode;
 
-absl::StatusOr<std::string> UrdfText(const ConfigNode& node, const std::string& base_dir) {
+absl::StatusOr<std::string> UrdfText(const config::ConfigNode& node, const std::string& base_dir) {
   absl::StatusOr<std::string> path = node.String("urdf_file", "");
   if (!path.ok()) return path.status();
   if (path->empty()) return std::string(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
@@ -24,18 +24,20 @@ absl::StatusOr<std::string> UrdfText(const ConfigNode& node, const std::string& 
     resolved = (std::filesystem::path(base_dir) / resolved).string();
   }
   std::ifstream file(resolved);
-  if (!file) return absl::NotFoundError(absl::StrCat("perception.urdf_file: file '", resolved, "' cannot be read"));
+  if (!file)
+    return absl::NotFoundError(
+        absl::StrCat("perception.urdf_file: file '", resolved, "' cannot be read"));
   std::ostringstream text;
   text << file.rdbuf();
   return text.str();
 }
 
-absl::Status ReadSettings(const ConfigNode& node, PerceptionSettings* s) {
+absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s) {
   if (!node.node() || node.node().IsNull()) return absl::OkStatus();
-  if (absl::Status st = node.CheckKeys({"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
-                                        "max_cloud_points", "max_scan_age_s", "self_filter", "self_filter_padding_m",
-                                        "mesh_capsule_radius_m", "pan_joint", "tilt_joint", "sensor_frame",
-                                        "scan_margin_m"});
+  if (absl::Status st = node.CheckKeys(
+          {"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
+           "max_cloud_points", "max_scan_age_s", "self_filter", "self_filter_padding_m",
+           "mesh_capsule_radius_m", "pan_joint", "tilt_joint", "sensor_frame", "scan_margin_m"});
       !st.ok()) {
     return st;
   }
@@ -44,14 +46,16 @@ absl::Status ReadSettings(const ConfigNode& node, PerceptionSettings* s) {
     double* value;
     bool allow_zero;
   };
-  double max_points = static_cast<double>(s->map.max_points), max_cloud = static_cast<double>(s->max_cloud_points);
-  for (const Number& n : {Number{"resolution_m", &s->map.resolution_m, false},
-                          Number{"half_extent_m", &s->map.half_extent_m, false},
-                          Number{"max_points", &max_points, false}, Number{"max_cloud_points", &max_cloud, false},
-                          Number{"max_scan_age_s", &s->map.max_scan_age_s, true},
-                          Number{"self_filter_padding_m", &s->filter.padding_m, true},
-                          Number{"mesh_capsule_radius_m", &s->filter.mesh_capsule_radius_m, false},
-                          Number{"scan_margin_m", &s->scan_margin_m, true}}) {
+  double max_points = static_cast<double>(s->map.max_points),
+         max_cloud = static_cast<double>(s->max_cloud_points);
+  for (const Number& n :
+       {Number{"resolution_m", &s->map.resolution_m, false},
+        Number{"half_extent_m", &s->map.half_extent_m, false},
+        Number{"max_points", &max_points, false}, Number{"max_cloud_points", &max_cloud, false},
+        Number{"max_scan_age_s", &s->map.max_scan_age_s, true},
+        Number{"self_filter_padding_m", &s->filter.padding_m, true},
+        Number{"mesh_capsule_radius_m", &s->filter.mesh_capsule_radius_m, false},
+        Number{"scan_margin_m", &s->scan_margin_m, true}}) {
     absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
     if (!v.ok()) return v.status();
     *n.value = *v;
@@ -59,8 +63,9 @@ absl::Status ReadSettings(const ConfigNode& node, PerceptionSettings* s) {
   s->map.max_points = static_cast<uint64_t>(max_points);
   s->max_cloud_points = static_cast<uint64_t>(max_cloud);
   if (node.Has("self_filter")) s->self_filter = node.node()["self_filter"].as<bool>();
-  for (const auto& [key, value] : {std::pair{"map_frame", &s->map_frame}, std::pair{"pan_joint", &s->pan_joint},
-                                   std::pair{"tilt_joint", &s->tilt_joint}, std::pair{"sensor_frame", &s->sensor_frame}}) {
+  for (const auto& [key, value] :
+       {std::pair{"map_frame", &s->map_frame}, std::pair{"pan_joint", &s->pan_joint},
+        std::pair{"tilt_joint", &s->tilt_joint}, std::pair{"sensor_frame", &s->sensor_frame}}) {
     absl::StatusOr<std::string> v = node.String(key, *value);
     if (!v.ok()) return v.status();
     *value = *v;
@@ -70,10 +75,13 @@ absl::Status ReadSettings(const ConfigNode& node, PerceptionSettings* s) {
 
 }  // namespace
 
-absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& document, const std::string& base_dir,
-                                                            const chassis::PeerChannels* peers) {
+absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& document,
+                                                             const std::string& base_dir,
+                                                             const chassis::PeerChannels* peers) {
   try {
-    const ConfigNode node(document.IsMap() && document["perception"] ? document["perception"] : YAML::Node(), "perception");
+    const config::ConfigNode node(
+        document.IsMap() && document["perception"] ? document["perception"] : YAML::Node(),
+        "perception");
     PerceptionSettings settings;
     settings.map_frame = "arm_base_link";
     if (absl::Status s = ReadSettings(node, &settings); !s.ok()) return s;
@@ -81,23 +89,26 @@ absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& d
     if (!urdf.ok()) return urdf.status();
     absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(*urdf);
     if (!model.ok()) {
-      return absl::Status(model.status().code(), absl::StrCat("perception.urdf_file: ", model.status().message()));
+      return absl::Status(model.status().code(),
+                          absl::StrCat("perception.urdf_file: ", model.status().message()));
     }
     if (!model->HasLink(settings.map_frame)) {
       return absl::InvalidArgumentError(absl::StrCat("perception.map_frame '", settings.map_frame,
                                                      "' is not a link of the URDF"));
     }
-    absl::StatusOr<std::unique_ptr<perception::VoxelMap>> map = perception::VoxelMap::Create(settings.map);
-    if (!map.ok()) return absl::InvalidArgumentError(absl::StrCat("perception: ", map.status().message()));
-    if (absl::StatusOr<perception::SelfFilter> filter =
-            perception::SelfFilter::Create(&*model, *model->FindLink(settings.map_frame), settings.filter);
+    absl::StatusOr<std::unique_ptr<perception::VoxelMap>> map =
+        perception::VoxelMap::Create(settings.map);
+    if (!map.ok())
+      return absl::InvalidArgumentError(absl::StrCat("perception: ", map.status().message()));
+    if (absl::StatusOr<perception::SelfFilter> filter = perception::SelfFilter::Create(
+            &*model, *model->FindLink(settings.map_frame), settings.filter);
         !filter.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("perception: ", filter.status().message()));
     }
-    return chassis::NamedService{
-        v1::Perception::service_full_name(),
-        std::make_unique<PerceptionService>(std::make_unique<robot_model::RobotModel>(*std::move(model)),
-                                            std::move(settings), *std::move(map), peers)};
+    return chassis::NamedService{v1::Perception::service_full_name(),
+                                 std::make_unique<PerceptionService>(
+                                     std::make_unique<robot_model::RobotModel>(*std::move(model)),
+                                     std::move(settings), *std::move(map), peers)};
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("section 'perception': ", e.what()));
   }

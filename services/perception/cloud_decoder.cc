@@ -11,14 +11,19 @@ namespace {
 uint32_t SizeOf(v1::PointField::DataType type) {
   switch (type) {
     case v1::PointField::INT8:
-    case v1::PointField::UINT8: return 1;
+    case v1::PointField::UINT8:
+      return 1;
     case v1::PointField::INT16:
-    case v1::PointField::UINT16: return 2;
+    case v1::PointField::UINT16:
+      return 2;
     case v1::PointField::INT32:
     case v1::PointField::UINT32:
-    case v1::PointField::FLOAT32: return 4;
-    case v1::PointField::FLOAT64: return 8;
-    default: return 0;
+    case v1::PointField::FLOAT32:
+      return 4;
+    case v1::PointField::FLOAT64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -40,38 +45,50 @@ absl::StatusOr<XyzDecoder> XyzDecoder::Create(const v1::PointCloud& layout) {
   decoder.big_endian_ = layout.is_bigendian();
   if (decoder.point_step_ == 0) return absl::InvalidArgumentError("cloud layout: point_step is 0");
   if (layout.width() > 0 && layout.row_step() > 0 &&
-      static_cast<uint64_t>(layout.row_step()) < static_cast<uint64_t>(layout.width()) * layout.point_step()) {
-    return absl::InvalidArgumentError(absl::StrCat("cloud layout: row_step ", layout.row_step(), " is less than width ",
-                                                   layout.width(), " x point_step ", layout.point_step()));
+      static_cast<uint64_t>(layout.row_step()) <
+          static_cast<uint64_t>(layout.width()) * layout.point_step()) {
+    return absl::InvalidArgumentError(absl::StrCat("cloud layout: row_step ", layout.row_step(),
+                                                   " is less than width ", layout.width(),
+                                                   " x point_step ", layout.point_step()));
   }
   bool found[3] = {false, false, false};
   for (const v1::PointField& field : layout.fields()) {
     const uint32_t size = SizeOf(field.datatype());
     if (size == 0) {
-      return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(), "' has unknown datatype ",
+      return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(),
+                                                     "' has unknown datatype ",
                                                      static_cast<int>(field.datatype())));
     }
-    const uint64_t end = static_cast<uint64_t>(field.offset()) + static_cast<uint64_t>(size) * std::max(1u, field.count());
+    const uint64_t end = static_cast<uint64_t>(field.offset()) +
+                         static_cast<uint64_t>(size) * std::max(1u, field.count());
     if (end > decoder.point_step_) {
-      return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(), "' at offset ",
-                                                     field.offset(), " runs past point_step ", decoder.point_step_));
+      return absl::InvalidArgumentError(
+          absl::StrCat("cloud layout: field '", field.name(), "' at offset ", field.offset(),
+                       " runs past point_step ", decoder.point_step_));
     }
-    const int axis = field.name() == "x" ? 0 : field.name() == "y" ? 1 : field.name() == "z" ? 2 : -1;
+    const int axis = field.name() == "x"   ? 0
+                     : field.name() == "y" ? 1
+                     : field.name() == "z" ? 2
+                                           : -1;
     if (axis < 0) continue;
-    if (field.datatype() != v1::PointField::FLOAT32 && field.datatype() != v1::PointField::FLOAT64) {
-      return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(), "' must be FLOAT32 or FLOAT64"));
+    if (field.datatype() != v1::PointField::FLOAT32 &&
+        field.datatype() != v1::PointField::FLOAT64) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("cloud layout: field '", field.name(), "' must be FLOAT32 or FLOAT64"));
     }
     decoder.xyz_[axis] = {field.offset(), field.datatype() == v1::PointField::FLOAT64};
     found[axis] = true;
   }
-  if (!found[0] || !found[1] || !found[2]) return absl::InvalidArgumentError("cloud layout: needs fields x, y and z");
+  if (!found[0] || !found[1] || !found[2])
+    return absl::InvalidArgumentError("cloud layout: needs fields x, y and z");
   return decoder;
 }
 
-absl::Status XyzDecoder::Append(const std::string& data, std::vector<Eigen::Vector3f>* out, uint64_t* invalid) const {
+absl::Status XyzDecoder::Append(const std::string& data, std::vector<Eigen::Vector3f>* out,
+                                uint64_t* invalid) const {
   if (data.size() % point_step_ != 0) {
-    return absl::InvalidArgumentError(absl::StrCat("cloud data of ", data.size(), " bytes is not whole points of ",
-                                                   point_step_, " bytes"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "cloud data of ", data.size(), " bytes is not whole points of ", point_step_, " bytes"));
   }
   const size_t n = data.size() / point_step_;
   out->reserve(out->size() + n);
@@ -79,8 +96,9 @@ absl::Status XyzDecoder::Append(const std::string& data, std::vector<Eigen::Vect
     const char* point = data.data() + i * point_step_;
     Eigen::Vector3f p;
     for (int a = 0; a < 3; ++a) {
-      p[a] = xyz_[a].is_double ? static_cast<float>(Read<double>(point + xyz_[a].offset, big_endian_))
-                               : Read<float>(point + xyz_[a].offset, big_endian_);
+      p[a] = xyz_[a].is_double
+                 ? static_cast<float>(Read<double>(point + xyz_[a].offset, big_endian_))
+                 : Read<float>(point + xyz_[a].offset, big_endian_);
     }
     if (p.allFinite()) {
       out->push_back(p);

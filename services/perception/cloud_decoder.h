@@ -4,10 +4,9 @@
 // first so a malformed cloud is an INVALID_ARGUMENT naming the problem, never a crash: x, y and
 // z must be FLOAT32 or FLOAT64 scalars inside point_step; data must hold whole points.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/statusor.h"
 #include "designate/v1/common.pb.h"
@@ -19,7 +18,8 @@ class XyzDecoder {
   static absl::StatusOr<XyzDecoder> Create(const v1::PointCloud& layout);
 
   /// Appends the finite points of `data` to `out`, counting the others in `invalid`.
-  absl::Status Append(const std::string& data, std::vector<Eigen::Vector3f>* out, uint64_t* invalid) const;
+  absl::Status Append(const std::string& data, std::vector<Eigen::Vector3f>* out,
+                      uint64_t* invalid) const;
 
   uint32_t point_step() const { return point_step_; }
 

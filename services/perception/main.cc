@@ -6,7 +6,8 @@
 
 int main(int argc, char** argv) {
   using namespace designate;
-  static std::unique_ptr<chassis::PeerChannels> peers;  // the gateway, for camera ids (peers.gateway).
+  static std::unique_ptr<chassis::PeerChannels>
+      peers;  // the gateway, for camera ids (peers.gateway).
   return chassis::RunServiceMain(
       argc, argv,
       {.program = "designate-perception",
@@ -16,7 +17,9 @@ int main(int argc, char** argv) {
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          peers = std::make_unique<chassis::PeerChannels>(config.peers);
          const std::string base_dir =
-             config.source_path.empty() ? "" : std::filesystem::path(config.source_path).parent_path().string();
+             config.source_path.empty()
+                 ? ""
+                 : std::filesystem::path(config.source_path).parent_path().string();
          absl::StatusOr<chassis::NamedService> service =
              perception_service::BuildPerceptionService(config.document, base_dir, peers.get());
          if (!service.ok()) return service.status();

@@ -1,14 +1,13 @@
 #include "services/perception/perception_service.h"
 
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "libs/perception/poi_estimate.h"
 #include "libs/perception/scan_window.h"
 #include "libs/robot_model/kinematic_chain.h"
-#include "services/chassis/camera_info.h"
-#include "services/chassis/convert.h"
-#include "services/chassis/status.h"
-
-#include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
+#include "proto/wire/camera_info.h"
+#include "proto/wire/convert.h"
+#include "proto/wire/status.h"
 
 namespace designate::perception_service {
 namespace {
@@ -20,11 +19,11 @@ absl::StatusOr<perception::PoiEstimateInput> ToInput(const v1::EstimatePoiReques
     Eigen::Vector3d* out;
   };
   Field fields[] = {
-      {chassis::FromProto(request.ray().origin(), "ray.origin"), &input.L0},
-      {chassis::FromProto(request.ray().direction(), "ray.direction"), &input.u},
-      {chassis::FromProto(request.workspace().center(), "workspace.center"), &input.sphere_center},
-      {chassis::FromProto(request.ground_point(), "ground_point"), &input.ground_point},
-      {chassis::FromProto(request.ground_normal(), "ground_normal"), &input.ground_normal},
+      {wire::FromProto(request.ray().origin(), "ray.origin"), &input.L0},
+      {wire::FromProto(request.ray().direction(), "ray.direction"), &input.u},
+      {wire::FromProto(request.workspace().center(), "workspace.center"), &input.sphere_center},
+      {wire::FromProto(request.ground_point(), "ground_point"), &input.ground_point},
+      {wire::FromProto(request.ground_normal(), "ground_normal"), &input.ground_normal},
   };
   for (Field& field : fields) {
     if (!field.value.ok()) return field.value.status();
@@ -36,35 +35,48 @@ absl::StatusOr<perception::PoiEstimateInput> ToInput(const v1::EstimatePoiReques
 
 v1::EstimatePoiResponse::Source ToProto(perception::PoiEstimate::Source source) {
   switch (source) {
-    case perception::PoiEstimate::Source::kSphere: return v1::EstimatePoiResponse::SPHERE;
-    case perception::PoiEstimate::Source::kGround: return v1::EstimatePoiResponse::GROUND;
-    case perception::PoiEstimate::Source::kReachFallback: return v1::EstimatePoiResponse::REACH_FALLBACK;
+    case perception::PoiEstimate::Source::kSphere:
+      return v1::EstimatePoiResponse::SPHERE;
+    case perception::PoiEstimate::Source::kGround:
+      return v1::EstimatePoiResponse::GROUND;
+    case perception::PoiEstimate::Source::kReachFallback:
+      return v1::EstimatePoiResponse::REACH_FALLBACK;
   }
   return v1::EstimatePoiResponse::SOURCE_UNSPECIFIED;
 }
 
 absl::Status CheckCameraInfo(const v1::CameraInfo& info) {
-  if (info.k_size() != 9) return absl::InvalidArgumentError(absl::StrCat("camera_info.k needs 9 values, got ", info.k_size()));
+  if (info.k_size() != 9)
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera_info.k needs 9 values, got ", info.k_size()));
   if (info.r_size() != 0 && info.r_size() != 9) {
-    return absl::InvalidArgumentError(absl::StrCat("camera_info.r needs 9 values or none, got ", info.r_size()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera_info.r needs 9 values or none, got ", info.r_size()));
   }
   if (info.p_size() != 0 && info.p_size() != 12) {
-    return absl::InvalidArgumentError(absl::StrCat("camera_info.p needs 12 values or none, got ", info.p_size()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera_info.p needs 12 values or none, got ", info.p_size()));
   }
   return absl::OkStatus();
 }
 
-void ToRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const std::string& frame, v1::Ray* ray) {
+void ToRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+           const std::string& frame, v1::Ray* ray) {
   ray->mutable_header()->set_frame_id(frame);
-  chassis::ToProto(origin, ray->mutable_origin());
-  chassis::ToProto(direction, ray->mutable_direction());
+  wire::ToProto(origin, ray->mutable_origin());
+  wire::ToProto(direction, ray->mutable_direction());
 }
 
 }  // namespace
 
-PerceptionService::PerceptionService(std::unique_ptr<robot_model::RobotModel> model, PerceptionSettings settings,
-                                     std::unique_ptr<perception::VoxelMap> map, const chassis::PeerChannels* gateway)
-    : model_(std::move(model)), settings_(std::move(settings)), gateway_(gateway), map_(std::move(map)) {
+PerceptionService::PerceptionService(std::unique_ptr<robot_model::RobotModel> model,
+                                     PerceptionSettings settings,
+                                     std::unique_ptr<perception::VoxelMap> map,
+                                     const chassis::PeerChannels* gateway)
+    : model_(std::move(model)),
+      settings_(std::move(settings)),
+      gateway_(gateway),
+      map_(std::move(map)) {
   map_link_ = *model_->FindLink(settings_.map_frame);
   if (settings_.self_filter) {
     self_filter_ = std::make_unique<perception::SelfFilter>(
@@ -74,15 +86,16 @@ PerceptionService::PerceptionService(std::unique_ptr<robot_model::RobotModel> mo
 
 PerceptionService::~PerceptionService() = default;
 
-absl::StatusOr<perception::CameraModel> PerceptionService::CameraFor(const v1::CameraInfo* info,
-                                                                     const std::string& camera_id) const {
+absl::StatusOr<camera::CameraModel> PerceptionService::CameraFor(
+    const v1::CameraInfo* info, const std::string& camera_id) const {
   v1::CameraInfo fetched;
   if (info == nullptr) {
     if (camera_id.empty()) return absl::InvalidArgumentError("give camera_info or camera_id");
     absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-        gateway_ == nullptr ? absl::FailedPreconditionError(absl::StrCat(
-                                  "camera_id '", camera_id,
-                                  "' needs the gateway, and this perception service has none configured; pass camera_info"))
+        gateway_ == nullptr ? absl::FailedPreconditionError(
+                                  absl::StrCat("camera_id '", camera_id,
+                                               "' needs the gateway, and this perception service "
+                                               "has none configured; pass camera_info"))
                             : gateway_->Get(chassis::Peer::kGateway);
     if (!channel.ok()) return channel.status();
     auto stub = v1::HardwareGateway::NewStub(*channel);
@@ -91,25 +104,28 @@ absl::StatusOr<perception::CameraModel> PerceptionService::CameraFor(const v1::C
     v1::GetCameraInfoRequest request;
     request.set_camera_id(camera_id);
     if (grpc::Status s = stub->GetCameraInfo(&context, request, &fetched); !s.ok()) {
-      return chassis::FromGrpcStatus(s, "gateway");
+      return wire::FromGrpcStatus(s, "gateway");
     }
     info = &fetched;
   }
   if (absl::Status s = CheckCameraInfo(*info); !s.ok()) return s;
-  return perception::CameraModel::Create(chassis::CalibrationFromProto(*info));
+  return camera::CameraModel::Create(wire::CalibrationFromProto(*info));
 }
 
-absl::StatusOr<Eigen::VectorXd> PerceptionService::PositionsFrom(const v1::JointState& state) const {
+absl::StatusOr<Eigen::VectorXd> PerceptionService::PositionsFrom(
+    const v1::JointState& state) const {
   Eigen::VectorXd q = model_->DefaultPositions();
   if (state.name_size() != state.position_size()) {
-    return absl::InvalidArgumentError(absl::StrCat("joint_state has ", state.name_size(), " names and ",
-                                                   state.position_size(), " positions"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "joint_state has ", state.name_size(), " names and ", state.position_size(), " positions"));
   }
   std::vector<std::string> names;
   std::vector<double> values;
   for (int i = 0; i < state.name_size(); ++i) {
     absl::StatusOr<int> joint = model_->FindJoint(state.name(i));
-    if (!joint.ok()) return absl::NotFoundError(absl::StrCat("joint_state names '", state.name(i), "', not a joint of the robot"));
+    if (!joint.ok())
+      return absl::NotFoundError(
+          absl::StrCat("joint_state names '", state.name(i), "', not a joint of the robot"));
     if (model_->joint(*joint).position_index < 0) continue;  // fixed or mimic: follows the others.
     names.push_back(state.name(i));
     values.push_back(state.position(i));
@@ -118,44 +134,52 @@ absl::StatusOr<Eigen::VectorXd> PerceptionService::PositionsFrom(const v1::Joint
   return q;
 }
 
-absl::StatusOr<Eigen::Isometry3d> PerceptionService::PoseInMap(const v1::TransformStamped& X, const Eigen::VectorXd& q,
+absl::StatusOr<Eigen::Isometry3d> PerceptionService::PoseInMap(const v1::TransformStamped& X,
+                                                               const Eigen::VectorXd& q,
                                                                const char* field) const {
-  absl::StatusOr<Eigen::Isometry3d> X_PC = chassis::FromProto(X.transform(), absl::StrCat(field, ".transform"));
+  absl::StatusOr<Eigen::Isometry3d> X_PC =
+      wire::FromProto(X.transform(), absl::StrCat(field, ".transform"));
   if (!X_PC.ok()) return X_PC.status();
-  const std::string& parent = X.header().frame_id().empty() ? settings_.map_frame : X.header().frame_id();
+  const std::string& parent =
+      X.header().frame_id().empty() ? settings_.map_frame : X.header().frame_id();
   absl::StatusOr<int> link = model_->FindLink(parent);
   if (!link.ok()) {
-    return absl::NotFoundError(absl::StrCat(field, ".header.frame_id '", parent, "' is not a link of the robot"));
+    return absl::NotFoundError(
+        absl::StrCat(field, ".header.frame_id '", parent, "' is not a link of the robot"));
   }
   return Eigen::Isometry3d(model_->CalcRelativePose(map_link_, *link, q) * *X_PC);
 }
 
-grpc::Status PerceptionService::PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest* request,
+grpc::Status PerceptionService::PixelToRay(grpc::ServerContext*,
+                                           const v1::PixelToRayRequest* request,
                                            v1::PixelToRayResponse* response) {
-  absl::StatusOr<perception::CameraModel> camera = CameraFor(
+  absl::StatusOr<camera::CameraModel> camera = CameraFor(
       request->has_camera_info() ? &request->camera_info() : nullptr, request->camera_id());
-  if (!camera.ok()) return chassis::ToGrpcStatus(camera.status());
+  if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
   absl::StatusOr<Eigen::Vector3d> ray_C =
       camera->PixelToRay(Eigen::Vector2d(request->pixel().u(), request->pixel().v()));
-  if (!ray_C.ok()) return chassis::ToGrpcStatus(ray_C.status());
-  const std::string optical = request->has_camera_info() ? request->camera_info().header().frame_id() : "";
+  if (!ray_C.ok()) return wire::ToGrpcStatus(ray_C.status());
+  const std::string optical =
+      request->has_camera_info() ? request->camera_info().header().frame_id() : "";
   ToRay(Eigen::Vector3d::Zero(), *ray_C, optical, response->mutable_ray_camera());
   if (request->has_x_target_camera()) {
-    absl::StatusOr<Eigen::Isometry3d> X_TC = chassis::FromProto(request->x_target_camera().transform(), "X_target_camera");
-    if (!X_TC.ok()) return chassis::ToGrpcStatus(X_TC.status());
-    ToRay(X_TC->translation(), X_TC->linear() * *ray_C, request->x_target_camera().header().frame_id(),
-          response->mutable_ray());
+    absl::StatusOr<Eigen::Isometry3d> X_TC =
+        wire::FromProto(request->x_target_camera().transform(), "X_target_camera");
+    if (!X_TC.ok()) return wire::ToGrpcStatus(X_TC.status());
+    ToRay(X_TC->translation(), X_TC->linear() * *ray_C,
+          request->x_target_camera().header().frame_id(), response->mutable_ray());
   }
   return grpc::Status::OK;
 }
 
-grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*, const v1::EstimatePoiRequest* request,
+grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*,
+                                            const v1::EstimatePoiRequest* request,
                                             v1::EstimatePoiResponse* response) {
   absl::StatusOr<perception::PoiEstimateInput> input = ToInput(*request);
-  if (!input.ok()) return chassis::ToGrpcStatus(input.status());
+  if (!input.ok()) return wire::ToGrpcStatus(input.status());
   absl::StatusOr<perception::PoiEstimate> estimate = perception::EstimatePoi(*input);
-  if (!estimate.ok()) return chassis::ToGrpcStatus(estimate.status());
-  chassis::ToProto(estimate->point, response->mutable_poi());
+  if (!estimate.ok()) return wire::ToGrpcStatus(estimate.status());
+  wire::ToProto(estimate->point, response->mutable_poi());
   response->set_distance_m(estimate->s);
   response->set_source(ToProto(estimate->source));
   response->set_segment_valid(estimate->segment_valid);
@@ -167,44 +191,54 @@ grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*, const v1::Esti
 grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanScanRequest* request,
                                          v1::PlanScanResponse* response) {
   absl::StatusOr<Eigen::VectorXd> q = PositionsFrom(request->joint_state());
-  if (!q.ok()) return chassis::ToGrpcStatus(q.status());
+  if (!q.ok()) return wire::ToGrpcStatus(q.status());
   const auto index_of = [&](const std::string& joint) -> absl::StatusOr<int> {
     absl::StatusOr<int> j = model_->FindJoint(joint);
     if (!j.ok() || model_->joint(*j).position_index < 0) {
-      return absl::FailedPreconditionError(absl::StrCat("the robot has no movable joint '", joint,
-                                                        "' to scan with (perception.pan_joint / tilt_joint)"));
+      return absl::FailedPreconditionError(
+          absl::StrCat("the robot has no movable joint '", joint,
+                       "' to scan with (perception.pan_joint / tilt_joint)"));
     }
     return model_->joint(*j).position_index;
   };
   absl::StatusOr<int> pan = index_of(settings_.pan_joint), tilt = index_of(settings_.tilt_joint);
-  if (!pan.ok()) return chassis::ToGrpcStatus(pan.status());
-  if (!tilt.ok()) return chassis::ToGrpcStatus(tilt.status());
+  if (!pan.ok()) return wire::ToGrpcStatus(pan.status());
+  if (!tilt.ok()) return wire::ToGrpcStatus(tilt.status());
   absl::StatusOr<int> sensor = model_->FindLink(settings_.sensor_frame);
-  if (!sensor.ok()) return chassis::ToGrpcStatus(sensor.status());
-  if (!request->ray().header().frame_id().empty() && request->ray().header().frame_id() != settings_.map_frame) {
-    return grpc::Status(grpc::StatusCode::NOT_FOUND, absl::StrCat("ray.header.frame_id '", request->ray().header().frame_id(),
-                                                                  "': PlanScan takes rays in the map frame '",
-                                                                  settings_.map_frame, "'"));
+  if (!sensor.ok()) return wire::ToGrpcStatus(sensor.status());
+  if (!request->ray().header().frame_id().empty() &&
+      request->ray().header().frame_id() != settings_.map_frame) {
+    return wire::ToGrpcStatus(absl::NotFoundError(
+        absl::StrCat("ray.header.frame_id '", request->ray().header().frame_id(),
+                     "': PlanScan takes rays in the map frame '", settings_.map_frame, "'")));
   }
-  absl::StatusOr<Eigen::Vector3d> origin = chassis::FromProto(request->ray().origin(), "ray.origin");
-  absl::StatusOr<Eigen::Vector3d> direction = chassis::FromProto(request->ray().direction(), "ray.direction");
-  absl::StatusOr<Eigen::Vector3d> poi = chassis::FromProto(request->estimate().poi(), "estimate.poi");
+  absl::StatusOr<Eigen::Vector3d> origin = wire::FromProto(request->ray().origin(), "ray.origin");
+  absl::StatusOr<Eigen::Vector3d> direction =
+      wire::FromProto(request->ray().direction(), "ray.direction");
+  absl::StatusOr<Eigen::Vector3d> poi = wire::FromProto(request->estimate().poi(), "estimate.poi");
   for (const auto* v : {&origin, &direction, &poi}) {
-    if (!v->ok()) return chassis::ToGrpcStatus(v->status());
+    if (!v->ok()) return wire::ToGrpcStatus(v->status());
   }
-  if (direction->norm() < 1e-12) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "ray.direction is zero");
+  if (direction->norm() < 1e-12)
+    return wire::ToGrpcStatus(absl::InvalidArgumentError("ray.direction is zero"));
   const double margin = request->margin_m() == 0 ? settings_.scan_margin_m : request->margin_m();
-  perception::ScanWindowRequest window_request{.q = *q, .pan_index = *pan, .tilt_index = *tilt,
-                                               .sensor_link = *sensor, .map_link = map_link_,
-                                               .p_MEstimate_M = *poi, .p_MNear_M = *poi, .p_MFar_M = *poi,
+  perception::ScanWindowRequest window_request{.q = *q,
+                                               .pan_index = *pan,
+                                               .tilt_index = *tilt,
+                                               .sensor_link = *sensor,
+                                               .map_link = map_link_,
+                                               .p_MEstimate_M = *poi,
+                                               .p_MNear_M = *poi,
+                                               .p_MFar_M = *poi,
                                                .margin_m = margin};
   if (request->estimate().segment_valid()) {
     const Eigen::Vector3d u = direction->normalized();
     window_request.p_MNear_M = *origin + request->estimate().segment_near_m() * u;
     window_request.p_MFar_M = *origin + request->estimate().segment_far_m() * u;
   }
-  absl::StatusOr<perception::ScanWindow> window = perception::PlanScanWindow(*model_, window_request);
-  if (!window.ok()) return chassis::ToGrpcStatus(window.status());
+  absl::StatusOr<perception::ScanWindow> window =
+      perception::PlanScanWindow(*model_, window_request);
+  if (!window.ok()) return wire::ToGrpcStatus(window.status());
   response->set_pan(window->pan);
   response->set_tilt_center((window->tilt_min + window->tilt_max) / 2);
   response->set_tilt_range(window->tilt_max - window->tilt_min);

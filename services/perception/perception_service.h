@@ -11,7 +11,7 @@
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
-#include "libs/perception/camera_model.h"
+#include "libs/camera/camera_model.h"
 #include "libs/perception/self_filter.h"
 #include "libs/perception/voxel_map.h"
 #include "libs/robot_model/robot_model.h"
@@ -21,7 +21,7 @@
 namespace designate::perception_service {
 
 struct PerceptionSettings {
-  std::string map_frame;          // a URDF link.
+  std::string map_frame;  // a URDF link.
   perception::VoxelMapOptions map;
   bool self_filter = true;
   perception::SelfFilterOptions filter;
@@ -35,27 +35,42 @@ class PerceptionService final : public v1::Perception::Service {
  public:
   /// `gateway` (may be null) answers camera ids; `model` is the robot's.
   PerceptionService(std::unique_ptr<robot_model::RobotModel> model, PerceptionSettings settings,
-                    std::unique_ptr<perception::VoxelMap> map, const chassis::PeerChannels* gateway);
+                    std::unique_ptr<perception::VoxelMap> map,
+                    const chassis::PeerChannels* gateway);
   ~PerceptionService() override;
 
-  grpc::Status PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest*, v1::PixelToRayResponse*) override;
-  grpc::Status EstimatePoi(grpc::ServerContext*, const v1::EstimatePoiRequest*, v1::EstimatePoiResponse*) override;
-  grpc::Status PlanScan(grpc::ServerContext*, const v1::PlanScanRequest*, v1::PlanScanResponse*) override;
+  grpc::Status PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest*,
+                          v1::PixelToRayResponse*) override;
+  grpc::Status EstimatePoi(grpc::ServerContext*, const v1::EstimatePoiRequest*,
+                           v1::EstimatePoiResponse*) override;
+  grpc::Status PlanScan(grpc::ServerContext*, const v1::PlanScanRequest*,
+                        v1::PlanScanResponse*) override;
   grpc::Status InsertCloud(grpc::ServerContext*, grpc::ServerReader<v1::PointCloudChunk>*,
                            v1::InsertCloudResponse*) override;
-  grpc::Status CastRay(grpc::ServerContext*, const v1::CastRayRequest*, v1::CastRayResponse*) override;
-  grpc::Status Refine(grpc::ServerContext*, const v1::RefineRequest*, v1::CastRayResponse*) override;
-  grpc::Status ClearMap(grpc::ServerContext*, const v1::ClearMapRequest*, v1::ClearMapResponse*) override;
-  grpc::Status GetMapInfo(grpc::ServerContext*, const v1::GetMapInfoRequest*, v1::MapInfo*) override;
-  grpc::Status GetOccupiedVoxels(grpc::ServerContext*, const v1::GetOccupiedVoxelsRequest*, v1::VoxelSet*) override;
+  grpc::Status CastRay(grpc::ServerContext*, const v1::CastRayRequest*,
+                       v1::CastRayResponse*) override;
+  grpc::Status Refine(grpc::ServerContext*, const v1::RefineRequest*,
+                      v1::CastRayResponse*) override;
+  grpc::Status ClearMap(grpc::ServerContext*, const v1::ClearMapRequest*,
+                        v1::ClearMapResponse*) override;
+  grpc::Status GetMapInfo(grpc::ServerContext*, const v1::GetMapInfoRequest*,
+                          v1::MapInfo*) override;
+  grpc::Status GetOccupiedVoxels(grpc::ServerContext*, const v1::GetOccupiedVoxelsRequest*,
+                                 v1::VoxelSet*) override;
 
  private:
-  absl::StatusOr<perception::CameraModel> CameraFor(const v1::CameraInfo* info, const std::string& camera_id) const;
+  absl::StatusOr<camera::CameraModel> CameraFor(const v1::CameraInfo* info,
+                                                const std::string& camera_id) const;
   absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const;
-  absl::StatusOr<Eigen::Isometry3d> PoseInMap(const v1::TransformStamped& X, const Eigen::VectorXd& q,
-                                              const char* field) const;
-  absl::StatusOr<perception::CastResult> Cast(const Eigen::Vector3d& o_M, const Eigen::Vector3d& d_M,
-                                              v1::CastRayRequest::Mode mode, uint32_t min_points, double resolution);
+  /// InsertCloud's work, as a status.
+  absl::Status InsertChunks(grpc::ServerReader<v1::PointCloudChunk>* reader,
+                            v1::InsertCloudResponse* response);
+  absl::StatusOr<Eigen::Isometry3d> PoseInMap(const v1::TransformStamped& X,
+                                              const Eigen::VectorXd& q, const char* field) const;
+  absl::StatusOr<perception::CastResult> Cast(const Eigen::Vector3d& o_M,
+                                              const Eigen::Vector3d& d_M,
+                                              v1::CastRayRequest::Mode mode, uint32_t min_points,
+                                              double resolution);
   void FillMapInfo(v1::MapInfo* info) const;
   void FillCast(const perception::CastResult& result, v1::CastRayResponse* response) const;
 
@@ -71,7 +86,7 @@ class PerceptionService final : public v1::Perception::Service {
 /// The service from the config's `perception` section (none: the built-in rig's URDF, the arm
 /// base as map frame, default map settings). `peers` (may be null) reach the gateway.
 absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& document,
-                                                            const std::string& base_dir,
-                                                            const chassis::PeerChannels* peers);
+                                                             const std::string& base_dir,
+                                                             const chassis::PeerChannels* peers);
 
 }  // namespace designate::perception_service

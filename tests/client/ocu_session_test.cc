@@ -1,9 +1,9 @@
 // designate-ocu's state machine and view, without a window or a server.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "client/ocu/session.h"
@@ -48,7 +48,8 @@ StageProgress::State StateOf(const OcuSession& s, v1::Stage stage) {
 }
 
 void RunToDone(OcuSession& s, bool executed) {
-  for (v1::Stage stage : {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK, v1::PLAN}) {
+  for (v1::Stage stage :
+       {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK, v1::PLAN}) {
     s.OnEvent(Event(stage));
   }
   if (executed) s.OnEvent(Event(v1::MOVE));
@@ -70,14 +71,16 @@ TEST(OcuSessionTest, ClickPlansOnTheClickedFrame) {
   EXPECT_EQ(s.request().client_id(), "op-1");
   EXPECT_EQ(StateOf(s, v1::RAY), StageProgress::State::kRunning);
   EXPECT_EQ(StateOf(s, v1::PLAN), StageProgress::State::kPending);
-  for (const StageProgress& p : s.stages()) EXPECT_NE(p.stage, v1::MOVE) << "a plan has no MOVE stage";
+  for (const StageProgress& p : s.stages())
+    EXPECT_NE(p.stage, v1::MOVE) << "a plan has no MOVE stage";
 }
 
 TEST(OcuSessionTest, ClicksOutsideTheFrameAreIgnored) {
   OcuSession s;
   const v1::Frame frame = FrameOf({0, 0, 255});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (auto [u, v] : {std::pair{-1.0, 10.0}, {10.0, -0.5}, {320.0, 10.0}, {10.0, 240.0}, {nan, 10.0}}) {
+  for (auto [u, v] :
+       {std::pair{-1.0, 10.0}, {10.0, -0.5}, {320.0, 10.0}, {10.0, 240.0}, {nan, 10.0}}) {
     EXPECT_EQ(s.OnClick(frame, u, v), Command::kNone) << u << ", " << v;
     EXPECT_EQ(s.mode(), Mode::kLive);
   }
@@ -122,7 +125,8 @@ TEST(OcuSessionTest, PlanThenExecuteTheSameClick) {
   ASSERT_EQ(s.OnKey('e'), Command::kDesignate);
   EXPECT_EQ(s.mode(), Mode::kExecuting);
   EXPECT_TRUE(s.request().execute());
-  EXPECT_EQ(s.request().frame_stamp_ns(), 77) << "the camera pose of the frame the operator clicked";
+  EXPECT_EQ(s.request().frame_stamp_ns(), 77)
+      << "the camera pose of the frame the operator clicked";
   EXPECT_DOUBLE_EQ(s.request().pixel().u(), 150);
   EXPECT_EQ(StateOf(s, v1::MOVE), StageProgress::State::kPending);
   RunToDone(s, true);
@@ -141,7 +145,8 @@ TEST(OcuSessionTest, FailureMarksTheRunningStage) {
   EXPECT_NE(s.log().back().find("UNAVAILABLE"), std::string::npos) << s.log().back();
   EXPECT_NE(s.log().back().find("perception"), std::string::npos) << s.log().back();
   EXPECT_EQ(s.OnKey('e'), Command::kNone);
-  EXPECT_EQ(s.OnClick(FrameOf({0, 0, 255}), 12, 12), Command::kDesignate) << "a new click after a failure";
+  EXPECT_EQ(s.OnClick(FrameOf({0, 0, 255}), 12, 12), Command::kDesignate)
+      << "a new click after a failure";
 }
 
 TEST(OcuSessionTest, DoneWithoutResultIsAFailure) {
@@ -197,7 +202,9 @@ TEST(OcuSessionTest, LogKeepsTheLatestLines) {
 }
 
 // The clicked frame, decoded, as the window keeps it.
-cv::Mat Clicked(const OcuSession& s) { return s.clicked() ? DecodeFrame(s.clicked()->frame.jpeg()) : cv::Mat(); }
+cv::Mat Clicked(const OcuSession& s) {
+  return s.clicked() ? DecodeFrame(s.clicked()->frame.jpeg()) : cv::Mat();
+}
 
 // The colour of the view at (x, y), as B, G, R.
 cv::Vec3b At(const cv::Mat& view, int x, int y) { return view.at<cv::Vec3b>(y, x); }
@@ -210,11 +217,13 @@ TEST(OcuViewTest, PlanIsShownOnTheClickedFrameWithLiveInset) {
   ASSERT_EQ(idle.cols, 320);
   EXPECT_GT(At(idle, 20, 200)[0], 200) << "live video while idle";
 
-  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 100, 100), Command::kDesignate);  // clicked a red frame.
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 100, 100),
+            Command::kDesignate);  // clicked a red frame.
   const cv::Mat planning = ComposeView(live, Clicked(s), "mast_camera", s);
   EXPECT_GT(At(planning, 20, 200)[2], 200) << "the clicked frame, frozen, while planning";
   EXPECT_LT(At(planning, 20, 200)[0], 60);
-  EXPECT_GT(At(planning, 320 - 10 - 40, 40 + 30)[0], 200) << "the live inset in the top right corner";
+  EXPECT_GT(At(planning, 320 - 10 - 40, 40 + 30)[0], 200)
+      << "the live inset in the top right corner";
   EXPECT_GT(At(planning, 100, 100)[1], 200) << "the click's white cross";
 
   RunToDone(s, false);

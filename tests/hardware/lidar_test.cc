@@ -1,11 +1,10 @@
-#include "libs/hardware_gateway/sim/lidar_model.h"
+#include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
-
+#include "hardware_gateway/sim/lidar_model.h"
 #include "tests/hardware/rig_fixture.h"
 
 namespace designate::hardware {
@@ -67,7 +66,8 @@ TEST(LidarTest, SphereRangesMatchTheAnalyticDistanceWithinTheNoise) {
   Ground none;
   none.present = false;
   const ShapeSet world(none, {ball});
-  const std::vector<Eigen::Vector3f> points = SimulateLine(world, Eigen::Isometry3d::Identity(), o, 2);
+  const std::vector<Eigen::Vector3f> points =
+      SimulateLine(world, Eigen::Isometry3d::Identity(), o, 2);
   const Stats s = RangeErrors(points, [](double a) {
     const double b = -3 * std::cos(a);  // ray/sphere with |o - c| = 3, r = 0.5.
     return -b - std::sqrt(b * b - (9 - 0.25));
@@ -101,7 +101,8 @@ TEST(LidarTest, SameSeedSameLineAndDropoutsOutliersAndMixedPixelsAppear) {
     for (const Eigen::Vector3f& p : SimulateLine(world, Eigen::Isometry3d::Identity(), o, seed)) {
       ++returns;
       const double r = p.cast<double>().norm();
-      between += r > 2.7 && r < 5.7 && std::abs(std::atan2(p.y(), p.x())) > 0.1;  // off both surfaces.
+      between +=
+          r > 2.7 && r < 5.7 && std::abs(std::atan2(p.y(), p.x())) > 0.1;  // off both surfaces.
     }
   }
   const double share = static_cast<double>(returns) / (200.0 * hits);
@@ -137,7 +138,8 @@ TEST(LidarTest, ATiltSweepOverTheFloorReconstructsThePlane) {
   // a lidar period apart (at time_scale 0 the stamps also carry the wall time spent computing),
   // except the last, taken when the tilt reaches the window's end.
   EXPECT_GT(stamps.size(), 40u);
-  for (size_t i = 1; i + 1 < stamps.size(); ++i) EXPECT_GE(stamps[i] - stamps[i - 1], 25'000'000 - 1000) << i;
+  for (size_t i = 1; i + 1 < stamps.size(); ++i)
+    EXPECT_GE(stamps[i] - stamps[i - 1], 25'000'000 - 1000) << i;
   EXPECT_GT(tilts.back() - tilts.front(), 0.35);
   ASSERT_GT(floor.size(), 10000u);
   // Least-squares plane through the points.

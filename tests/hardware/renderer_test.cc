@@ -1,12 +1,12 @@
-#include "libs/hardware_gateway/sim/renderer.h"
+#include "hardware_gateway/sim/renderer.h"
 
 #include <gtest/gtest.h>
 
 namespace designate::hardware {
 namespace {
 
-perception::CameraCalibration Camera(std::vector<double> D) {
-  perception::CameraCalibration c;
+camera::CameraCalibration Camera(std::vector<double> D) {
+  camera::CameraCalibration c;
   c.width = 640;
   c.height = 480;
   c.K = {600, 0, 318.5, 0, 610, 241.25, 0, 0, 1};
@@ -17,7 +17,8 @@ perception::CameraCalibration Camera(std::vector<double> D) {
 
 // Renders a small white ball at p_C (camera at the world origin) and returns the centroid of
 // how much each pixel differs from the sky.
-Eigen::Vector2d BlobCentroid(const SceneRenderer& renderer, const std::vector<uint8_t>& sky, const Eigen::Vector3d& p_C) {
+Eigen::Vector2d BlobCentroid(const SceneRenderer& renderer, const std::vector<uint8_t>& sky,
+                             const Eigen::Vector3d& p_C) {
   Shape ball;
   ball.kind = Shape::Kind::kSphere;
   ball.radius = 0.012;
@@ -25,8 +26,8 @@ Eigen::Vector2d BlobCentroid(const SceneRenderer& renderer, const std::vector<ui
   ball.X_WS.translation() = p_C;
   Ground none;
   none.present = false;
-  const std::vector<uint8_t> bgr =
-      renderer.Render(ShapeSet(none, {ball}), Eigen::Isometry3d::Identity(), Lighting{.ambient = 1.0});
+  const std::vector<uint8_t> bgr = renderer.Render(
+      ShapeSet(none, {ball}), Eigen::Isometry3d::Identity(), Lighting{.ambient = 1.0});
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double weight = 0;
   for (int y = 0; y < renderer.height(); ++y) {
@@ -44,22 +45,24 @@ class RendererProjectionTest : public ::testing::TestWithParam<std::vector<doubl
 
 // A scene point's rendered pixel is its projection through K and D, across the image.
 TEST_P(RendererProjectionTest, RenderedPointsSitWhereTheCameraModelProjectsThem) {
-  const perception::CameraCalibration calibration = Camera(GetParam());
+  const camera::CameraCalibration calibration = Camera(GetParam());
   absl::StatusOr<SceneRenderer> renderer = SceneRenderer::Create(calibration, 3);
   ASSERT_TRUE(renderer.ok()) << renderer.status();
-  absl::StatusOr<perception::CameraModel> model = perception::CameraModel::Create(calibration);
+  absl::StatusOr<camera::CameraModel> model = camera::CameraModel::Create(calibration);
   ASSERT_TRUE(model.ok());
   Ground none;
   none.present = false;
   const std::vector<uint8_t> sky =
       renderer->Render(ShapeSet(none, {}), Eigen::Isometry3d::Identity(), Lighting{.ambient = 1.0});
-  for (const Eigen::Vector2d& target : {Eigen::Vector2d(320, 240), Eigen::Vector2d(60, 50), Eigen::Vector2d(590, 430),
-                                        Eigen::Vector2d(100, 400), Eigen::Vector2d(500, 80)}) {
+  for (const Eigen::Vector2d& target :
+       {Eigen::Vector2d(320, 240), Eigen::Vector2d(60, 50), Eigen::Vector2d(590, 430),
+        Eigen::Vector2d(100, 400), Eigen::Vector2d(500, 80)}) {
     const Eigen::Vector3d p_C = 2.5 * *model->PixelToRay(target) / model->PixelToRay(target)->z();
     const Eigen::Vector2d expected = *model->Project(p_C);
     const Eigen::Vector2d rendered = BlobCentroid(*renderer, sky, p_C);
-    EXPECT_LT((rendered - expected).norm(), 0.1) << "target " << target.transpose() << " rendered at "
-                                                 << rendered.transpose() << ", projects to " << expected.transpose();
+    EXPECT_LT((rendered - expected).norm(), 0.1)
+        << "target " << target.transpose() << " rendered at " << rendered.transpose()
+        << ", projects to " << expected.transpose();
   }
 }
 
@@ -71,14 +74,16 @@ std::string DistortionName(const ::testing::TestParamInfo<std::vector<double>>& 
 INSTANTIATE_TEST_SUITE_P(Distortion, RendererProjectionTest,
                          ::testing::Values(std::vector<double>{0, 0, 0, 0, 0},
                                            std::vector<double>{-0.25, 0.08, 0.001, -0.0015, 0.0},
-                                           std::vector<double>{-0.1, 0.02, 0, 0, 0, 0.01, 0.0, 0.0}),
+                                           std::vector<double>{-0.1, 0.02, 0, 0, 0, 0.01, 0.0,
+                                                               0.0}),
                          DistortionName);
 
 TEST(RendererTest, RefusesModelsItCannotRenderAndBadSupersampling) {
-  perception::CameraCalibration fisheye = Camera({0.1, 0.01, 0, 0});
+  camera::CameraCalibration fisheye = Camera({0.1, 0.01, 0, 0});
   fisheye.distortion_model = "equidistant";
   EXPECT_EQ(SceneRenderer::Create(fisheye).status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(SceneRenderer::Create(Camera({0, 0, 0, 0, 0}), 9).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(SceneRenderer::Create(Camera({0, 0, 0, 0, 0}), 9).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(RendererTest, EncodesAJpegOfTheImageSize) {

@@ -1,12 +1,12 @@
-#include <cstring>
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "libs/hardware_gateway/camera_info_yaml.h"
-#include "libs/hardware_gateway/image_codec.h"
-#include "libs/hardware_gateway/sim/renderer.h"
+#include <cstring>
+#include <fstream>
+
+#include "hardware_gateway/sim/renderer.h"
+#include "libs/camera/camera_info_yaml.h"
+#include "libs/camera/image_codec.h"
 #include "tests/hardware/rig_fixture.h"
 #include "tests/support/shared_data.h"
 
@@ -34,6 +34,7 @@ std::string ReplaySensor(const std::string& pcd, const std::string& extra = "") 
 }
 
 TEST(ReplayTest, MilkPcdReturnsEveryPoint) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("clouds/milk.pcd");
   const std::string milk = designate::testing::SharedDir() + "/clouds/milk.pcd";
   std::unique_ptr<Rig> rig = testing::MakeRig(ReplaySensor(milk, ", points_per_line: 5000"));
   ASSERT_NE(rig, nullptr);
@@ -48,8 +49,9 @@ TEST(ReplayTest, MilkPcdReturnsEveryPoint) {
 
 TEST(ReplayTest, AsciiAndBinaryPcdOrganisedOrNot) {
   const std::string ascii = Temp("ascii.pcd");
-  std::ofstream(ascii) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
-                          "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n1 2 3\n4 5 6\nnan nan nan\n7 8 9\n";
+  std::ofstream(ascii)
+      << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n1 2 3\n4 5 6\nnan nan nan\n7 8 9\n";
   std::unique_ptr<Rig> rig = testing::MakeRig(ReplaySensor(ascii));
   ASSERT_NE(rig, nullptr);
   const std::vector<Eigen::Vector3f> points = SweepAll(*rig);
@@ -59,7 +61,8 @@ TEST(ReplayTest, AsciiAndBinaryPcdOrganisedOrNot) {
   const std::string binary = Temp("binary.pcd");
   {
     std::ofstream out(binary, std::ios::binary);
-    out << "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+    out << "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH "
+           "3\nHEIGHT 1\n"
            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary\n";
     for (float v = 0; v < 12; ++v) out.write(reinterpret_cast<const char*>(&v), 4);
   }
@@ -81,8 +84,8 @@ TEST(ReplayTest, MissingOrMalformedRecordingsAreNamed) {
   EXPECT_THAT(std::string(malformed.message()), HasSubstr(junk));
 }
 
-NamedCalibration SmallCamera() {
-  NamedCalibration camera;
+camera::NamedCalibration SmallCamera() {
+  camera::NamedCalibration camera;
   camera.camera_name = "front";
   camera.calibration.width = 320;
   camera.calibration.height = 240;
@@ -92,29 +95,34 @@ NamedCalibration SmallCamera() {
 }
 
 TEST(ReplayTest, CameraInfoYamlRoundTrips) {
-  const NamedCalibration camera = SmallCamera();
-  absl::StatusOr<NamedCalibration> parsed = ParseCameraInfoYaml(FormatCameraInfoYaml(camera), "round trip");
+  const camera::NamedCalibration camera = SmallCamera();
+  absl::StatusOr<camera::NamedCalibration> parsed =
+      camera::ParseCameraInfoYaml(camera::FormatCameraInfoYaml(camera), "round trip");
   ASSERT_TRUE(parsed.ok()) << parsed.status();
   EXPECT_EQ(parsed->camera_name, "front");
   EXPECT_EQ(parsed->calibration.K, camera.calibration.K);
   EXPECT_EQ(parsed->calibration.D, camera.calibration.D);
   EXPECT_EQ(parsed->calibration.P[0], 300.5);
-  const absl::Status bad = ParseCameraInfoYaml("image_width: 10\nimage_height: 10\ncamera_matrix: {rows: 3, cols: 3, data: [1, 2]}\n",
-                                               "bad.yaml").status();
+  const absl::Status bad =
+      camera::ParseCameraInfoYaml(
+          "image_width: 10\nimage_height: 10\ncamera_matrix: {rows: 3, cols: 3, data: [1, 2]}\n",
+          "bad.yaml")
+          .status();
   EXPECT_EQ(bad.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(bad.message()), HasSubstr("bad.yaml: 'camera_matrix' says 3x3 but holds 2 values"));
+  EXPECT_THAT(std::string(bad.message()),
+              HasSubstr("bad.yaml: 'camera_matrix' says 3x3 but holds 2 values"));
 }
 
 TEST(ReplayTest, ARecordedImageAndItsCameraInfoReplay) {
-  const NamedCalibration camera = SmallCamera();
+  const camera::NamedCalibration camera = SmallCamera();
   const std::string info = Temp("front.yaml");
-  std::ofstream(info) << FormatCameraInfoYaml(camera);
+  std::ofstream(info) << camera::FormatCameraInfoYaml(camera);
   absl::StatusOr<SceneRenderer> renderer = SceneRenderer::Create(camera.calibration);
   ASSERT_TRUE(renderer.ok());
   const std::string jpeg = renderer->EncodeJpeg(
       renderer->Render(ShapeSet(Ground{}, {}), Eigen::Isometry3d::Identity(), Lighting{}), 90);
   const std::string png = Temp("front.png");
-  std::ofstream(png, std::ios::binary) << *EncodeForFile(jpeg, png);
+  std::ofstream(png, std::ios::binary) << *camera::EncodeForFile(jpeg, png);
   // Relative paths resolve against the config file's directory.
   std::unique_ptr<Rig> rig = testing::MakeRig(
       "cameras: [{id: front, driver: replay, frame_id: chassis_camera_optical_frame,"
@@ -127,14 +135,15 @@ TEST(ReplayTest, ARecordedImageAndItsCameraInfoReplay) {
   EXPECT_EQ(static_cast<uint8_t>(frame->jpeg[0]), 0xFF);  // PNG re-encoded as JPEG.
   EXPECT_EQ((*rig->FindCamera("front"))->calibration().K, camera.calibration.K);
 
-  NamedCalibration wrong = camera;
+  camera::NamedCalibration wrong = camera;
   wrong.calibration.width = 640;
-  std::ofstream(Temp("wrong.yaml")) << FormatCameraInfoYaml(wrong);
+  std::ofstream(Temp("wrong.yaml")) << camera::FormatCameraInfoYaml(wrong);
   const absl::Status mismatch = testing::RigError(
       "cameras: [{id: front, driver: replay, frame_id: base_link, image_file: " + png +
       ", camera_info_file: " + Temp("wrong.yaml") + "}]");
   EXPECT_EQ(mismatch.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(mismatch.message()), HasSubstr("is 320x240 but its camera_info says 640x240"));
+  EXPECT_THAT(std::string(mismatch.message()),
+              HasSubstr("is 320x240 but its camera_info says 640x240"));
 }
 
 }  // namespace

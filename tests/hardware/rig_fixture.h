@@ -2,18 +2,19 @@
 
 // Builds rigs from YAML text for tests: the built-in sim rig with the given keys replaced.
 
-#include <memory>
-#include <string>
-
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include "libs/hardware_gateway/rig.h"
+#include <memory>
+#include <string>
+
+#include "hardware_gateway/rig.h"
 
 namespace designate::hardware::testing {
 
 /// The built-in rig, instant (time_scale 0), with `yaml` (a hardware_gateway section) laid over.
-inline std::unique_ptr<Rig> MakeRig(const std::string& yaml = "", const std::string& base_dir = "") {
+inline std::unique_ptr<Rig> MakeRig(const std::string& yaml = "",
+                                    const std::string& base_dir = "") {
   YAML::Node section = yaml.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(yaml);
   if (!section["time_scale"]) section["time_scale"] = 0.0;
   absl::StatusOr<std::unique_ptr<Rig>> rig = BuildRig(section, base_dir);

@@ -1,10 +1,10 @@
-#include <random>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "hardware_gateway/sim/motion_profile.h"
 #include "libs/robot_model/look_at.h"
-#include "libs/hardware_gateway/sim/motion_profile.h"
 #include "tests/hardware/rig_fixture.h"
 
 namespace designate::hardware {
@@ -25,7 +25,8 @@ TEST(RigTest, TheBuiltInRigHasItsDevicesAndChains) {
   EXPECT_EQ(rig->cameras().size(), 3u);
   EXPECT_EQ((*rig->FindCamera(""))->id(), "mast_camera");
   EXPECT_EQ(rig->FindCamera("nose_camera").status().code(), absl::StatusCode::kNotFound);
-  EXPECT_THAT(std::string(rig->FindCamera("nose_camera").status().message()), HasSubstr("mast_camera"));
+  EXPECT_THAT(std::string(rig->FindCamera("nose_camera").status().message()),
+              HasSubstr("mast_camera"));
   EXPECT_EQ(d.end_effector.pitch_method, 2);
   EXPECT_EQ(d.end_effector.tip_link, "arm_end_effector");
 }
@@ -39,22 +40,25 @@ TEST(RigTest, BadConfigurationsNameTheKeyOrFile) {
       {"time_scal: 0", absl::StatusCode::kInvalidArgument, "unknown key 'time_scal'"},
       {"time_scale: 2", absl::StatusCode::kInvalidArgument, "time_scale: must be in [0, 1]"},
       {"scene: /nonexistent/scene.yaml", absl::StatusCode::kNotFound, "/nonexistent/scene.yaml"},
-      {"arm: {driver: warp}", absl::StatusCode::kInvalidArgument, "unknown arm driver 'warp' (available: sim)"},
-      {"cameras: [{id: c, driver: sim, frame_id: no_such_link}]", absl::StatusCode::kInvalidArgument,
-       "cameras[0].frame_id: 'no_such_link' is not a link"},
-      {"cameras: [{id: c, driver: sim, frame_id: base_link, fx: -3}]", absl::StatusCode::kInvalidArgument,
-       "cameras[0].fx: must be > 0"},
-      {"cameras: [{id: c, driver: sim, frame_id: base_link}, {id: c, driver: sim, frame_id: base_link}]",
+      {"arm: {driver: warp}", absl::StatusCode::kInvalidArgument,
+       "unknown arm driver 'warp' (available: sim)"},
+      {"cameras: [{id: c, driver: sim, frame_id: no_such_link}]",
+       absl::StatusCode::kInvalidArgument, "cameras[0].frame_id: 'no_such_link' is not a link"},
+      {"cameras: [{id: c, driver: sim, frame_id: base_link, fx: -3}]",
+       absl::StatusCode::kInvalidArgument, "cameras[0].fx: must be > 0"},
+      {"cameras: [{id: c, driver: sim, frame_id: base_link}, {id: c, driver: sim, frame_id: "
+       "base_link}]",
        absl::StatusCode::kInvalidArgument, "device id 'c' repeats"},
       {"robot: {urdf_file: /nonexistent/robot.urdf, arm_tip_link: x}", absl::StatusCode::kNotFound,
        "/nonexistent/robot.urdf"},
       {"robot: {arm_tip_link: arm_end_effector, initial_joint_state: {arm_joint_2: 9}}",
        absl::StatusCode::kInvalidArgument, "joint 'arm_joint_2' at 9 is outside its limits"},
-      {"robot: {arm_tip_link: arm_end_effector, initial_joint_state: {elbow: 1}}", absl::StatusCode::kInvalidArgument,
-       "elbow"},
-      {"pan_tilt: {driver: sim, pan_joint: arm_joint_1, tilt_joint: nope}", absl::StatusCode::kInvalidArgument,
-       "tilt_joint"},
-      {"end_effector: {pitch_method: 3}", absl::StatusCode::kInvalidArgument, "pitch_method: must be 1 or 2"},
+      {"robot: {arm_tip_link: arm_end_effector, initial_joint_state: {elbow: 1}}",
+       absl::StatusCode::kInvalidArgument, "elbow"},
+      {"pan_tilt: {driver: sim, pan_joint: arm_joint_1, tilt_joint: nope}",
+       absl::StatusCode::kInvalidArgument, "tilt_joint"},
+      {"end_effector: {pitch_method: 3}", absl::StatusCode::kInvalidArgument,
+       "pitch_method: must be 1 or 2"},
   };
   for (const Case& c : cases) {
     const absl::Status status = RigError(c.yaml);
@@ -73,7 +77,9 @@ ArmTrajectory MoveJoint(const std::string& joint, double from, double to, double
   return t;
 }
 
-double Position(Rig& rig, const std::string& joint) { return rig.joints().Get().positions[*rig.joints().Index(joint)]; }
+double Position(Rig& rig, const std::string& joint) {
+  return rig.joints().Get().positions[*rig.joints().Index(joint)];
+}
 
 TEST(RigTest, ATrajectoryReachesItsGoal) {
   std::unique_ptr<Rig> rig = MakeRig();
@@ -104,14 +110,18 @@ TEST(RigTest, TrajectoriesOutsideLimitsOrTooFastAreRefusedAndNothingMoves) {
       {MoveJoint("arm_joint_2", j2, 3.0, 10.0), "is outside its limits [-2.35, 2.35]"},
       {MoveJoint("arm_joint_2", j2, j2 - 1.0, 0.5), "joint 'arm_joint_2' moves at 2"},
       {MoveJoint("ptu_pan", 0, 0.1, 1.0), "'ptu_pan' is not a joint of arm"},
-      {ArmTrajectory{{"arm_joint_3"}, {0.0}, {Eigen::VectorXd::Constant(1, 0.0)}}, "away from where the arm is"},
-      {ArmTrajectory{{"arm_joint_3"}, {1.0, 0.5}, {Eigen::VectorXd::Constant(1, 2.6), Eigen::VectorXd::Constant(1, 2.6)}},
+      {ArmTrajectory{{"arm_joint_3"}, {0.0}, {Eigen::VectorXd::Constant(1, 0.0)}},
+       "away from where the arm is"},
+      {ArmTrajectory{{"arm_joint_3"},
+                     {1.0, 0.5},
+                     {Eigen::VectorXd::Constant(1, 2.6), Eigen::VectorXd::Constant(1, 2.6)}},
        "must be >= 0 and after the previous point's"},
       {ArmTrajectory{{"arm_joint_3"}, {}, {}}, "no points"},
   };
   const JointSnapshot before = rig->joints().Get();
   for (const Case& c : cases) {
-    const absl::Status status = rig->arm()->Execute(c.trajectory, [](const ArmProgress&) { return true; });
+    const absl::Status status =
+        rig->arm()->Execute(c.trajectory, [](const ArmProgress&) { return true; });
     EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << c.message << ": " << status;
     EXPECT_THAT(std::string(status.message()), HasSubstr(c.message));
   }
@@ -140,7 +150,8 @@ TEST(RigTest, StopHaltsTheArmWithinOneControlPeriodAndMotionWaitsForResume) {
   const ArmTrajectory again = MoveJoint("arm_joint_2", stopped_at, stopped_at + 0.1, 1.0);
   EXPECT_EQ(rig->arm()->Execute(again, [](const ArmProgress&) { return true; }).code(),
             absl::StatusCode::kFailedPrecondition);
-  EXPECT_EQ(rig->pan_tilt()->MoveTo(0.1, 0.1).status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(rig->pan_tilt()->MoveTo(0.1, 0.1).status().code(),
+            absl::StatusCode::kFailedPrecondition);
   rig->gate().Resume();
   EXPECT_TRUE(rig->arm()->Execute(again, [](const ArmProgress&) { return true; }).ok());
 }
@@ -167,7 +178,8 @@ TEST(RigTest, ThePanTiltUnitMovesWithinItsLimitsInTrapezoidTime) {
   const double expected = std::max(TrapezoidProfile(start.pan, 1.0, 2.0, 4.0).duration(),
                                    TrapezoidProfile(start.tilt, 0.6, 2.0, 4.0).duration());
   EXPECT_NEAR(*seconds, expected, 1e-9);
-  EXPECT_GE((rig->clock().NowNs() - t0) * 1e-9, expected - 1e-6);  // device time passed on the clock.
+  EXPECT_GE((rig->clock().NowNs() - t0) * 1e-9,
+            expected - 1e-6);  // device time passed on the clock.
   EXPECT_NEAR(ptu.State().pan, 1.0, 1e-12);
   EXPECT_NEAR(ptu.State().tilt, 0.6, 1e-12);
   const absl::Status too_far = ptu.MoveTo(0.0, 1.2).status();
@@ -185,7 +197,8 @@ TEST(RigTest, LookAtPutsTheBoresightThroughThePoint) {
   std::uniform_real_distribution<double> x(0.8, 4.0), y(-2.0, 2.0), z(-0.2, 1.2);
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::Vector3d p_W(x(rng), y(rng), z(rng));
-    absl::StatusOr<robot_model::LookAtAngles> angles = robot_model::SolveLookAt(model, rig->joints().Get().positions, pan, tilt, lidar, p_W);
+    absl::StatusOr<robot_model::LookAtAngles> angles =
+        robot_model::SolveLookAt(model, rig->joints().Get().positions, pan, tilt, lidar, p_W);
     ASSERT_TRUE(angles.ok()) << angles.status() << " for " << p_W.transpose();
     Eigen::VectorXd q = rig->joints().Get().positions;
     q[pan] = angles->pan;

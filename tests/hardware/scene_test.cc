@@ -1,4 +1,4 @@
-#include "libs/hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/scene.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -25,13 +25,15 @@ ground: {height: 0.1, checker_m: 0}
 objects:
   - {name: b, shape: box, size: [1, 2, 3], position: [1, 2, 3], rpy: [0, 0, 1.5707963267948966], color: [1, 2, 3]}
   - {name: c, shape: capsule, radius: 0.1, length: 0.5}
-)", "test");
+)",
+                                           "test");
   ASSERT_TRUE(scene.ok()) << scene.status();
   EXPECT_DOUBLE_EQ(scene->ground.height, 0.1);
   const Shape& b = scene->objects[0];
   EXPECT_EQ(b.kind, Shape::Kind::kBox);
   EXPECT_TRUE(b.X_WS.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
-  EXPECT_TRUE((b.X_WS.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(
+      (b.X_WS.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
   EXPECT_EQ(b.color.g, 2);
   EXPECT_EQ(scene->objects[1].kind, Shape::Kind::kCapsule);
 }
@@ -49,7 +51,8 @@ TEST(SceneTest, BadScenesAreRefusedNamingTheProblem) {
       {"objects: [{name: a, shape: box, size: [1, 2]}]", "size: must be a list of 3 numbers"},
       {"objects: [{name: a, shape: sphere, radius: 1, colour: [1, 2, 3]}]", "unknown key 'colour'"},
       {"objects: [{name: a, shape: sphere, radius: 1, color: [1, 2, 300]}]", "0..255"},
-      {"objects: [{name: a, shape: sphere, radius: 1}, {name: a, shape: sphere, radius: 1}]", "'a' repeats"},
+      {"objects: [{name: a, shape: sphere, radius: 1}, {name: a, shape: sphere, radius: 1}]",
+       "'a' repeats"},
       {"objects: [{name: a, shape: sphere, radius: .nan}]", "not finite"},
       {"lights: {}", "unknown key 'lights'"},
       {"objects: [{name: a", "file.yaml"},

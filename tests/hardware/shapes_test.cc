@@ -1,8 +1,8 @@
-#include "libs/hardware_gateway/sim/shapes.h"
-
-#include <random>
+#include "hardware_gateway/sim/shapes.h"
 
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace designate::hardware {
 namespace {
@@ -24,22 +24,29 @@ TEST(ShapesTest, AxisRaysEnterAtTheAnalyticDistances) {
   EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kCylinder), o, x, 0, 10)->distance, 1.9, 1e-12);
   // Along the axis: the cylinder's cap at z = 0.15, the capsule's at 0.25.
   const Eigen::Vector3d above(2, 0, 1);
-  EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kCylinder), above, down, 0, 10)->distance, 0.85, 1e-12);
-  EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kCapsule), above, down, 0, 10)->distance, 0.75, 1e-12);
-  EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kBox), above, down, 0, 10)->distance, 0.95, 1e-12);
+  EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kCylinder), above, down, 0, 10)->distance, 0.85,
+              1e-12);
+  EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kCapsule), above, down, 0, 10)->distance, 0.75,
+              1e-12);
+  EXPECT_NEAR(IntersectShape(MakeShape(Shape::Kind::kBox), above, down, 0, 10)->distance, 0.95,
+              1e-12);
 }
 
 TEST(ShapesTest, NormalsPointBackAtTheRay) {
-  for (Shape::Kind kind : {Shape::Kind::kBox, Shape::Kind::kSphere, Shape::Kind::kCylinder, Shape::Kind::kCapsule}) {
-    const auto hit = IntersectShape(MakeShape(kind), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 0, 10);
+  for (Shape::Kind kind :
+       {Shape::Kind::kBox, Shape::Kind::kSphere, Shape::Kind::kCylinder, Shape::Kind::kCapsule}) {
+    const auto hit =
+        IntersectShape(MakeShape(kind), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 0, 10);
     ASSERT_TRUE(hit);
     EXPECT_NEAR(hit->normal_W.x(), -1.0, 1e-12);
   }
 }
 
 TEST(ShapesTest, RaysFromInsideAShapeDoNotSeeIt) {
-  for (Shape::Kind kind : {Shape::Kind::kBox, Shape::Kind::kSphere, Shape::Kind::kCylinder, Shape::Kind::kCapsule}) {
-    EXPECT_FALSE(IntersectShape(MakeShape(kind), Eigen::Vector3d(2, 0, 0), Eigen::Vector3d::UnitX(), 0, 10));
+  for (Shape::Kind kind :
+       {Shape::Kind::kBox, Shape::Kind::kSphere, Shape::Kind::kCylinder, Shape::Kind::kCapsule}) {
+    EXPECT_FALSE(
+        IntersectShape(MakeShape(kind), Eigen::Vector3d(2, 0, 0), Eigen::Vector3d::UnitX(), 0, 10));
   }
 }
 
@@ -66,10 +73,15 @@ TEST(ShapesTest, RandomRaysTowardsTheCentreHitTheSurface) {
     const Eigen::Vector3d p_S = s.X_WS.inverse() * (origin + hit->distance * dir);
     double inside = 0;  // signed distance to the surface, negative inside.
     switch (s.kind) {
-      case Shape::Kind::kSphere: inside = p_S.norm() - s.radius; break;
-      case Shape::Kind::kBox: inside = (p_S.cwiseAbs() - s.size / 2).maxCoeff(); break;
+      case Shape::Kind::kSphere:
+        inside = p_S.norm() - s.radius;
+        break;
+      case Shape::Kind::kBox:
+        inside = (p_S.cwiseAbs() - s.size / 2).maxCoeff();
+        break;
       case Shape::Kind::kCylinder:
-        inside = std::max(std::hypot(p_S.x(), p_S.y()) - s.radius, std::abs(p_S.z()) - s.length / 2);
+        inside =
+            std::max(std::hypot(p_S.x(), p_S.y()) - s.radius, std::abs(p_S.z()) - s.length / 2);
         break;
       default: {
         const double z = std::clamp(p_S.z(), -s.length / 2, s.length / 2);

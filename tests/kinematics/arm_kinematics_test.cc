@@ -1,9 +1,9 @@
 #include "libs/kinematics/arm_kinematics.h"
 
+#include <gtest/gtest.h>
+
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "libs/robot_model/urdf_parser.h"
 #include "tests/kinematics/robots.h"
@@ -14,6 +14,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 TEST(ArmKinematicsTest, ToolPoseMatchesTheRobotModelAndJacobianMatchesFiniteDifferences) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   for (const testing::ArmCase& arm_case : testing::SharedArms()) {
     const testing::LoadedArm loaded = testing::LoadArm(arm_case);
     const ArmKinematics& arm = loaded.arm;
@@ -25,7 +26,11 @@ TEST(ArmKinematicsTest, ToolPoseMatchesTheRobotModelAndJacobianMatchesFiniteDiff
       arm.CalcToolPoseAndJacobian(q, &X, &J);
       // The model's FK of the tip link agrees (the tool offset is identity here).
       Eigen::VectorXd q_model = loaded.model.DefaultPositions();
-      ASSERT_TRUE(loaded.model.SetNamedPositions(arm.joint_names(), std::vector<double>(q.data(), q.data() + q.size()), &q_model).ok());
+      ASSERT_TRUE(loaded.model
+                      .SetNamedPositions(arm.joint_names(),
+                                         std::vector<double>(q.data(), q.data() + q.size()),
+                                         &q_model)
+                      .ok());
       const Eigen::Isometry3d X_model =
           loaded.model.CalcRelativePose(loaded.chain.base_link, loaded.chain.tip_link, q_model);
       ASSERT_TRUE(X.isApprox(X_model, 1e-12)) << arm_case.urdf;
@@ -45,6 +50,7 @@ TEST(ArmKinematicsTest, ToolPoseMatchesTheRobotModelAndJacobianMatchesFiniteDiff
 }
 
 TEST(ArmKinematicsTest, DistanceWrapsContinuousJointsOnly) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
   const ArmKinematics& arm = jaco.arm;
   ASSERT_TRUE(arm.is_continuous(0));   // joint 1 is continuous,
@@ -60,6 +66,7 @@ TEST(ArmKinematicsTest, DistanceWrapsContinuousJointsOnly) {
 }
 
 TEST(ArmKinematicsTest, NearestEquivalentPicksTheTurnNearestTheCurrentJoints) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm ur5 = testing::LoadArm(testing::SharedArms()[0]);  // +-2 pi limits.
   const ArmKinematics& arm = ur5.arm;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6), current = Eigen::VectorXd::Zero(6);
@@ -94,8 +101,8 @@ constexpr char kSliderArm[] = R"(<robot name="slider">
 
 TEST(ArmKinematicsTest, PrismaticAndMimicJointsInTheChain) {
   const robot_model::RobotModel model = *robot_model::ParseUrdf(kSliderArm);
-  const ArmKinematics arm =
-      *ArmKinematics::Create(model, *robot_model::GetChain(model, "base", "tip"), Eigen::Isometry3d::Identity());
+  const ArmKinematics arm = *ArmKinematics::Create(
+      model, *robot_model::GetChain(model, "base", "tip"), Eigen::Isometry3d::Identity());
   ASSERT_EQ(arm.num_joints(), 2);  // j1 and slide; the mimic follows j1.
   EXPECT_TRUE(arm.is_prismatic(1));
   std::mt19937 rng(11);
@@ -113,7 +120,8 @@ TEST(ArmKinematicsTest, PrismaticAndMimicJointsInTheChain) {
       q_plus[i] += 1e-7;
       const Eigen::Isometry3d X_plus = arm.CalcToolPose(q_plus);
       const Eigen::AngleAxisd dR(X_plus.linear() * X.linear().transpose());
-      EXPECT_LT(((X_plus.translation() - X.translation()) / 1e-7 - J.col(i).head<3>()).norm(), 1e-5);
+      EXPECT_LT(((X_plus.translation() - X.translation()) / 1e-7 - J.col(i).head<3>()).norm(),
+                1e-5);
       EXPECT_LT((dR.angle() * dR.axis() / 1e-7 - J.col(i).tail<3>()).norm(), 1e-5);
     }
   }
@@ -122,8 +130,8 @@ TEST(ArmKinematicsTest, PrismaticAndMimicJointsInTheChain) {
 TEST(ArmKinematicsTest, MimicOfAJointOutsideTheChainIsRefused) {
   const robot_model::RobotModel model = *robot_model::ParseUrdf(kSliderArm);
   // From b down, the mimic's source j1 is above the chain.
-  absl::StatusOr<ArmKinematics> arm =
-      ArmKinematics::Create(model, *robot_model::GetChain(model, "b", "tip"), Eigen::Isometry3d::Identity());
+  absl::StatusOr<ArmKinematics> arm = ArmKinematics::Create(
+      model, *robot_model::GetChain(model, "b", "tip"), Eigen::Isometry3d::Identity());
   EXPECT_EQ(arm.status().code(), absl::StatusCode::kInvalidArgument);
 }
 

@@ -1,11 +1,11 @@
 // Hand-worked goal poses for both pitch methods (SPEC "Goal pose").
 #include "libs/kinematics/goal_pose.h"
 
-#include <cmath>
-#include <numbers>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
 
 namespace designate::kinematics {
 namespace {
@@ -51,7 +51,8 @@ TEST(GoalPoseTest, FixedPitchZeroIsHorizontalTowardsThePoi) {
   GoalPoseOptions options;
   options.standoff_m = 0.1;
   options.vertical_offset_m = 0.05;
-  GoalPose goal = *CalcGoalPose({0, 2, 0.5}, Method(EndEffectorSpec::PitchMethod::kFixedPitch, 0), options);
+  GoalPose goal =
+      *CalcGoalPose({0, 2, 0.5}, Method(EndEffectorSpec::PitchMethod::kFixedPitch, 0), options);
   ExpectFrame(goal.X_BTool, {-1, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 2 - 0.1, 0.5 + 0.05});
   EXPECT_NEAR(goal.pitch_rad, 0, 1e-12);
 }

@@ -1,10 +1,10 @@
 #include "libs/kinematics/ik_solver.h"
 
-#include <numbers>
-#include <random>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
 
 #include "libs/geometry/angles.h"
 #include "libs/geometry/rigid_transform.h"
@@ -20,8 +20,8 @@ constexpr int kTargetsPerRobot = 200;
 
 /// Checks every solution the way the issue states it: FK(q) equals the target to 1e-5 m and
 /// 1e-4 rad (6D), or position and X axis plus the pitch bound (5D); within limits; ordered.
-void ExpectValidSolutions(const ArmKinematics& arm, const IkRequest& request, const IkResult& result,
-                          const IkOptions& options) {
+void ExpectValidSolutions(const ArmKinematics& arm, const IkRequest& request,
+                          const IkResult& result, const IkOptions& options) {
   ASSERT_FALSE(result.solutions.empty());
   double previous = 0;
   for (const IkSolution& solution : result.solutions) {
@@ -45,6 +45,7 @@ void ExpectValidSolutions(const ArmKinematics& arm, const IkRequest& request, co
 class IkReachableTest : public ::testing::TestWithParam<testing::ArmCase> {};
 
 TEST_P(IkReachableTest, SolvesRandomReachablePosesAndEverySolutionIsExact) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm loaded = testing::LoadArm(GetParam());
   const IkSolver solver(loaded.arm);
   std::mt19937 rng(2026);
@@ -67,12 +68,14 @@ TEST_P(IkReachableTest, SolvesRandomReachablePosesAndEverySolutionIsExact) {
 
 INSTANTIATE_TEST_SUITE_P(SharedRobots, IkReachableTest, ::testing::ValuesIn(testing::SharedArms()),
                          [](const auto& param_info) {
-                           std::string name = param_info.param.urdf.substr(0, param_info.param.urdf.find('.'));
+                           std::string name =
+                               param_info.param.urdf.substr(0, param_info.param.urdf.find('.'));
                            for (char& c : name) c = std::isalnum(c) ? c : '_';
                            return name;
                          });
 
 TEST(IkSolverTest, Ur5GenericTargetsYieldItsEightAnalyticalSolutions) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   // Generic targets: the elbow neither stretched nor folded and the wrist away from its
   // singularity. Even so, some such poses have only 4 or 6 real solutions (one wrist branch
   // leaves the shoulder-elbow triangle out of reach), so each target's solution count is taken
@@ -113,6 +116,7 @@ TEST(IkSolverTest, Ur5GenericTargetsYieldItsEightAnalyticalSolutions) {
 }
 
 TEST(IkSolverTest, NearestSolutionWrapsTheContinuousJoint) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
   const IkSolver solver(jaco.arm);
   Eigen::VectorXd q_goal(6);
@@ -131,6 +135,7 @@ TEST(IkSolverTest, NearestSolutionWrapsTheContinuousJoint) {
 }
 
 TEST(IkSolverTest, NearestSolutionDoesNotWrapALimitedJoint) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm ur5 = testing::LoadArm(testing::SharedArms()[0]);
   const IkSolver solver(ur5.arm);
   Eigen::VectorXd q_goal(6);
@@ -141,7 +146,8 @@ TEST(IkSolverTest, NearestSolutionDoesNotWrapALimitedJoint) {
   request.q_current[2] = -2.9;  // 0.48 rad the short way round, but the elbow cannot take it.
   absl::StatusOr<IkResult> result = solver.Solve(request);
   ASSERT_TRUE(result.ok()) << result.status();
-  for (const IkSolution& solution : result->solutions) EXPECT_LE(std::abs(solution.q[2]), kPi + 1e-9);
+  for (const IkSolution& solution : result->solutions)
+    EXPECT_LE(std::abs(solution.q[2]), kPi + 1e-9);
   const IkSolution& nearest = result->solutions.front();
   if (ur5.arm.SameConfiguration(nearest.q, q_goal, 1e-4)) {
     EXPECT_NEAR(nearest.q[2], 2.9, 1e-4);
@@ -164,18 +170,21 @@ std::string FiveDofUr5() {
 }
 
 TEST(IkSolverTest, AutoFallsBackTo5DWithinThePitchTolerance) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   robot_model::RobotModel model = *robot_model::ParseUrdf(FiveDofUr5());
-  const IkSolver solver(*ArmKinematics::Create(model, *robot_model::GetChain(model, "base_link", "tool0"),
-                                               Eigen::Isometry3d::Identity()));
+  const IkSolver solver(*ArmKinematics::Create(
+      model, *robot_model::GetChain(model, "base_link", "tool0"), Eigen::Isometry3d::Identity()));
   ASSERT_EQ(solver.arm().num_joints(), 5);
   std::mt19937 rng(55);
   int fell_back = 0;
   for (int target = 0; target < 20; ++target) {
-    const Eigen::Isometry3d X_reached = solver.arm().CalcToolPose(testing::RandomArmPositions(solver.arm(), rng));
+    const Eigen::Isometry3d X_reached =
+        solver.arm().CalcToolPose(testing::RandomArmPositions(solver.arm(), rng));
     // Ask for the reached position and X axis, but pitched 5 deg further: 6D is out of reach.
     IkRequest request;
     request.X_BTool = X_reached;
-    request.X_BTool.linear() = X_reached.linear() * Eigen::AngleAxisd(0.0873, Eigen::Vector3d::UnitX());
+    request.X_BTool.linear() =
+        X_reached.linear() * Eigen::AngleAxisd(0.0873, Eigen::Vector3d::UnitX());
     request.desired_pitch_rad = PitchOf(request.X_BTool.linear());
     request.q_current = Eigen::VectorXd::Zero(5);
     IkOptions options;
@@ -190,9 +199,10 @@ TEST(IkSolverTest, AutoFallsBackTo5DWithinThePitchTolerance) {
 }
 
 TEST(IkSolverTest, FiveDModeCullsByPitch) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   robot_model::RobotModel model = *robot_model::ParseUrdf(FiveDofUr5());
-  const IkSolver solver(*ArmKinematics::Create(model, *robot_model::GetChain(model, "base_link", "tool0"),
-                                               Eigen::Isometry3d::Identity()));
+  const IkSolver solver(*ArmKinematics::Create(
+      model, *robot_model::GetChain(model, "base_link", "tool0"), Eigen::Isometry3d::Identity()));
   Eigen::VectorXd q(5);
   q << 0.3, -1.0, 1.4, -0.8, 1.1;
   IkRequest request;
@@ -212,6 +222,7 @@ TEST(IkSolverTest, FiveDModeCullsByPitch) {
 }
 
 TEST(IkSolverTest, RedundantArmsGiveASpreadSample) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm iiwa = testing::LoadArm(testing::SharedArms()[3]);
   const IkSolver solver(iiwa.arm);
   Eigen::VectorXd q(7);
@@ -233,6 +244,7 @@ TEST(IkSolverTest, RedundantArmsGiveASpreadSample) {
 }
 
 TEST(IkSolverTest, UnreachableIsOutOfRangeWithTheClosestAttempt) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
   const IkSolver solver(jaco.arm);
   IkRequest request;
@@ -246,6 +258,7 @@ TEST(IkSolverTest, UnreachableIsOutOfRangeWithTheClosestAttempt) {
 }
 
 TEST(IkSolverTest, DeadlineAndBadInput) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
   const IkSolver solver(jaco.arm);
   IkRequest request;
@@ -261,7 +274,8 @@ TEST(IkSolverTest, DeadlineAndBadInput) {
   IkOptions bad;
   bad.pitch_tolerance_rad = 0;
   request.q_current = Eigen::VectorXd::Zero(6);
-  EXPECT_THAT(std::string(solver.Solve(request, bad).status().message()), HasSubstr("pitch_tolerance"));
+  EXPECT_THAT(std::string(solver.Solve(request, bad).status().message()),
+              HasSubstr("pitch_tolerance"));
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ TEST(CollisionCheckerTest, SkipsAdjacentLinksAndFindsContacts) {
     EXPECT_FALSE((a == "l1" && b == "l2") || (a == "l2" && b == "l3") || (a == "base" && b == "l1"))
         << a << "-" << b;
   }
-  EXPECT_TRUE(checker->IsValid(Q(1.2, 0, 0)));  // pointing away from the wall.
+  EXPECT_TRUE(checker->IsValid(Q(1.2, 0, 0)));                     // pointing away from the wall.
   std::optional<Contact> wall = checker->FindContact(Q(0, 0, 0));  // straight through it.
   ASSERT_TRUE(wall.has_value());
   EXPECT_EQ(wall->link_b, "environment");
@@ -77,7 +77,8 @@ TEST(CollisionCheckerTest, MotionBoundCoversEveryLinkPoint) {
   const auto checker = planar.Checker(Environment{});
   // Turning j1 by 0.1 rad moves the tool tip (1.1 m out) by about 0.11 m: the bound must cover it.
   const Eigen::VectorXd a = Q(0, 0, 0), b = Q(0.1, 0, 0);
-  const double moved = (planar.arm.CalcToolPose(b).translation() - planar.arm.CalcToolPose(a).translation()).norm();
+  const double moved =
+      (planar.arm.CalcToolPose(b).translation() - planar.arm.CalcToolPose(a).translation()).norm();
   EXPECT_GE(checker->MotionBound(b - a), moved);
   EXPECT_LE(checker->MotionBound(b - a), 0.2);  // and is not absurdly loose.
 }
@@ -99,7 +100,8 @@ TEST(PathPlannerTest, FindsAPathAroundAWallAndEveryStateOnItIsValid) {
   const auto unpadded = planar.Checker(testing::Wall(), 0.0);
   for (size_t i = 1; i < path.waypoints.size(); ++i) {
     for (int k = 0; k <= 500; ++k) {
-      const Eigen::VectorXd q = path.waypoints[i - 1] + (k / 500.0) * (path.waypoints[i] - path.waypoints[i - 1]);
+      const Eigen::VectorXd q =
+          path.waypoints[i - 1] + (k / 500.0) * (path.waypoints[i] - path.waypoints[i - 1]);
       ASSERT_TRUE(unpadded->IsValid(q)) << "segment " << i << " step " << k;
     }
     // Rest to rest within the velocity limits: the mean speed is below the cruise speed.
@@ -135,8 +137,8 @@ TEST(PathPlannerTest, GoalInsideAnObstacleIsRefusedUnlessInTheAllowedZone) {
 
 TEST(PathPlannerTest, StartInCollisionNamesTheLinks) {
   const Planar planar;
-  absl::StatusOr<PlanResult> result =
-      PlanPath(planar.arm, *planar.Checker(testing::Wall()), Q(1.2, 2.9, 2.9), Q(1.2, 0, 0), PlannerOptions{});
+  absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *planar.Checker(testing::Wall()),
+                                               Q(1.2, 2.9, 2.9), Q(1.2, 0, 0), PlannerOptions{});
   ASSERT_TRUE(result.ok()) << result.status();
   EXPECT_EQ(result->outcome, PlanOutcome::kInvalidStart);
   EXPECT_THAT(result->message, HasSubstr("l1"));
@@ -147,12 +149,16 @@ TEST(PathPlannerTest, BadOptionsAndAPastDeadline) {
   const auto checker = planar.Checker(testing::Wall());
   PlannerOptions unknown;
   unknown.planner = "Dijkstra";
-  EXPECT_THAT(std::string(PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), unknown).status().message()),
-              HasSubstr("unknown planner 'Dijkstra'"));
+  EXPECT_THAT(
+      std::string(
+          PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), unknown).status().message()),
+      HasSubstr("unknown planner 'Dijkstra'"));
   PlannerOptions coarse;
   coarse.max_step_m = 0.05;  // more than twice the 1 cm padding.
-  EXPECT_THAT(std::string(PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), coarse).status().message()),
-              HasSubstr("twice the collision padding"));
+  EXPECT_THAT(
+      std::string(
+          PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), coarse).status().message()),
+      HasSubstr("twice the collision padding"));
   absl::StatusOr<PlanResult> late = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), {},
                                              std::chrono::steady_clock::now());
   ASSERT_TRUE(late.ok());
@@ -163,34 +169,40 @@ TEST(PathPlannerTest, StartAtTheGoalGivesOneWaypointAndIncreasingTimes) {
   const Planar planar;
   const auto checker = planar.Checker(testing::Wall());
   for (const Eigen::VectorXd& goal : {Q(1.2, 0, 0), Q(1.2, 1e-12, 0)}) {
-    absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, Q(1.2, 0, 0), goal, PlannerOptions{});
+    absl::StatusOr<PlanResult> result =
+        PlanPath(planar.arm, *checker, Q(1.2, 0, 0), goal, PlannerOptions{});
     ASSERT_TRUE(result.ok()) << result.status();
     ASSERT_EQ(result->outcome, PlanOutcome::kExact) << result->message;
     ASSERT_EQ(result->path.waypoints.size(), 1u) << "a repeated waypoint would take no time";
     EXPECT_EQ(result->path.times_s, std::vector<double>{0.0});
   }
-  absl::StatusOr<PlanResult> moved = PlanPath(planar.arm, *checker, Q(1.2, 0, 0), Q(1.0, 0.3, 0), PlannerOptions{});
+  absl::StatusOr<PlanResult> moved =
+      PlanPath(planar.arm, *checker, Q(1.2, 0, 0), Q(1.0, 0.3, 0), PlannerOptions{});
   ASSERT_TRUE(moved.ok()) << moved.status();
-  for (size_t i = 1; i < moved->path.times_s.size(); ++i) EXPECT_GT(moved->path.times_s[i], moved->path.times_s[i - 1]);
+  for (size_t i = 1; i < moved->path.times_s.size(); ++i)
+    EXPECT_GT(moved->path.times_s[i], moved->path.times_s[i - 1]);
 }
 
 TEST(PathPlannerTest, EveryPlannerFindsTheWayAroundTheWall) {
   const Planar planar;
   const auto checker = planar.Checker(testing::Wall());
-  for (const char* name : {"RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "EST", "SBL", "PRM", "RRTstar"}) {
+  for (const char* name :
+       {"RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "EST", "SBL", "PRM", "RRTstar"}) {
     PlannerOptions options;
     options.planner = name;
     // RRTstar and PRM refine until their time runs out; the others stop at the first path, and
     // get time to spare for slow (sanitizer) builds.
     const bool anytime = std::string(name) == "RRTstar" || std::string(name) == "PRM";
     options.max_planning_time_s = anytime ? 2 : 30;
-    absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), options);
+    absl::StatusOr<PlanResult> result =
+        PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), options);
     ASSERT_TRUE(result.ok()) << name << ": " << result.status();
     EXPECT_EQ(result->outcome, PlanOutcome::kExact) << name << ": " << result->message;
   }
 }
 
 TEST(CollisionCheckerTest, JacoIsFreeOfSelfCollisionAtAComfortablePose) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
   absl::StatusOr<std::unique_ptr<CollisionChecker>> checker = CollisionChecker::Create(
       jaco.model, jaco.chain, jaco.arm, jaco.model.DefaultPositions(), Environment{});

@@ -1,10 +1,10 @@
 // The SPEC's POI estimate against a table of hand-worked cases, one per branch.
 #include "libs/perception/poi_estimate.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace designate::perception {
 namespace {
@@ -30,27 +30,104 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 const Case kCases[] = {
     // Camera 1 m up inside a 2 m sphere, looking 45 deg down: the floor (1.414 m) comes before
     // the sphere's far side (2.322 m).
-    {"InsideTowardGround", {0, 0, 1}, {1, 0, -1}, {0, 0, 0.5}, 2.0, {0, 0, 0}, Source::kGround,
-     1.414214, {1, 0, 0}, true, 0.0, 2.322060, false},
+    {"InsideTowardGround",
+     {0, 0, 1},
+     {1, 0, -1},
+     {0, 0, 0.5},
+     2.0,
+     {0, 0, 0},
+     Source::kGround,
+     1.414214,
+     {1, 0, 0},
+     true,
+     0.0,
+     2.322060,
+     false},
     // Inside, looking straight up: no ground ahead; the sphere's top at 0.5 m.
-    {"InsideAwayFromGround", {0, 0, 1}, {0, 0, 1}, {0, 0, 0.5}, 1.0, {0, 0, 0}, Source::kSphere,
-     0.5, {0, 0, 1.5}, true, 0.0, 0.5, false},
+    {"InsideAwayFromGround",
+     {0, 0, 1},
+     {0, 0, 1},
+     {0, 0, 0.5},
+     1.0,
+     {0, 0, 0},
+     Source::kSphere,
+     0.5,
+     {0, 0, 1.5},
+     true,
+     0.0,
+     0.5,
+     false},
     // Outside, level, through the sphere's middle: the ground is parallel; the far (+) root.
-    {"OutsideThroughSphereParallelToGround", {-3, 0, 1}, {1, 0, 0}, {0, 0, 1}, 1.0, {0, 0, 0},
-     Source::kSphere, 4.0, {1, 0, 1}, true, 2.0, 4.0, false},
+    {"OutsideThroughSphereParallelToGround",
+     {-3, 0, 1},
+     {1, 0, 0},
+     {0, 0, 1},
+     1.0,
+     {0, 0, 0},
+     Source::kSphere,
+     4.0,
+     {1, 0, 1},
+     true,
+     2.0,
+     4.0,
+     false},
     // Outside, level, beside the sphere: neither hits, so L(r).
-    {"NoHitAtAll", {-3, 0, 1}, {0, 1, 0}, {0, 0, 1}, 1.0, {0, 0, 0}, Source::kReachFallback, 1.0,
-     {-3, 1, 1}, false, 0, 0, false},
+    {"NoHitAtAll",
+     {-3, 0, 1},
+     {0, 1, 0},
+     {0, 0, 1},
+     1.0,
+     {0, 0, 0},
+     Source::kReachFallback,
+     1.0,
+     {-3, 1, 1},
+     false,
+     0,
+     0,
+     false},
     // Outside, grazing the ground 20 m away (beyond ||L0 - c|| + r = 4 m): L(r).
-    {"DistantGroundHit", {-3, 0, 1}, {0, 1, -0.05}, {0, 0, 1}, 1.0, {0, 0, 0},
-     Source::kReachFallback, 1.0, {-3, 0.998752, 0.950062}, false, 0, 0, false},
+    {"DistantGroundHit",
+     {-3, 0, 1},
+     {0, 1, -0.05},
+     {0, 0, 1},
+     1.0,
+     {0, 0, 0},
+     Source::kReachFallback,
+     1.0,
+     {-3, 0.998752, 0.950062},
+     false,
+     0,
+     0,
+     false},
     // Outside, missing the sphere, the ground 1.414 m ahead (within 4 m): L(s_p).
-    {"NearGroundHitOnly", {-3, 0, 1}, {0, 1, -1}, {0, 0, 1}, 1.0, {0, 0, 0}, Source::kGround,
-     1.414214, {-3, 1, 0}, false, 0, 0, false},
+    {"NearGroundHitOnly",
+     {-3, 0, 1},
+     {0, 1, -1},
+     {0, 0, 1},
+     1.0,
+     {0, 0, 0},
+     Source::kGround,
+     1.414214,
+     {-3, 1, 0},
+     false,
+     0,
+     0,
+     false},
     // Outside, looking down into the sphere, a raised ground (1.2 m) hit at 1.789 m, before the
     // ray enters the sphere at 2.683 m: clamped onto the in-sphere segment.
-    {"GroundBeforeSphereIsClamped", {-3, 0, 2}, {3, 0, -1.5}, {0, 0, 0}, 1.0, {0, 0, 1.2},
-     Source::kGround, 2.683282, {-0.6, 0, 0.8}, true, 2.683282, 4.472136, true},
+    {"GroundBeforeSphereIsClamped",
+     {-3, 0, 2},
+     {3, 0, -1.5},
+     {0, 0, 0},
+     1.0,
+     {0, 0, 1.2},
+     Source::kGround,
+     2.683282,
+     {-0.6, 0, 0.8},
+     true,
+     2.683282,
+     4.472136,
+     true},
 };
 
 class PoiEstimateTest : public ::testing::TestWithParam<Case> {};
@@ -82,10 +159,12 @@ INSTANTIATE_TEST_SUITE_P(Branches, PoiEstimateTest, ::testing::ValuesIn(kCases),
 TEST(PoiEstimateTest, BadInputIsInvalidArgumentNamingTheValue) {
   PoiEstimateInput input;
   input.u = Eigen::Vector3d::Zero();
-  EXPECT_THAT(std::string(EstimatePoi(input).status().message()), ::testing::HasSubstr("direction"));
+  EXPECT_THAT(std::string(EstimatePoi(input).status().message()),
+              ::testing::HasSubstr("direction"));
   input = {};
   input.L0.x() = NAN;
-  EXPECT_THAT(std::string(EstimatePoi(input).status().message()), ::testing::HasSubstr("ray origin"));
+  EXPECT_THAT(std::string(EstimatePoi(input).status().message()),
+              ::testing::HasSubstr("ray origin"));
   input = {};
   input.sphere_radius = 0;
   EXPECT_EQ(EstimatePoi(input).status().code(), absl::StatusCode::kInvalidArgument);

@@ -1,11 +1,11 @@
 #include "libs/perception/voxel_map.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <map>
 #include <random>
 #include <tuple>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "libs/perception/ray_cast.h"
 
@@ -29,18 +29,21 @@ struct BruteForce {
   int point = -1;
 };
 
-BruteForce BruteForceCast(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& grid_origin,
-                          double res, const Eigen::Vector3d& o, const Eigen::Vector3d& d, int min_points) {
+BruteForce BruteForceCast(const std::vector<Eigen::Vector3f>& points,
+                          const Eigen::Vector3d& grid_origin, double res, const Eigen::Vector3d& o,
+                          const Eigen::Vector3d& d, int min_points) {
   std::map<std::tuple<long, long, long>, std::vector<int>> voxels;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     const Eigen::Vector3d k = ((points[i].cast<double>() - grid_origin) / res).array().floor();
-    voxels[{static_cast<long>(k.x()), static_cast<long>(k.y()), static_cast<long>(k.z())}].push_back(i);
+    voxels[{static_cast<long>(k.x()), static_cast<long>(k.y()), static_cast<long>(k.z())}]
+        .push_back(i);
   }
   double best_t = std::numeric_limits<double>::infinity();
   BruteForce result;
   for (const auto& [key, indices] : voxels) {
     if (static_cast<int>(indices.size()) < min_points) continue;
-    const Eigen::Vector3d lo = grid_origin + res * Eigen::Vector3d(std::get<0>(key), std::get<1>(key), std::get<2>(key));
+    const Eigen::Vector3d lo =
+        grid_origin + res * Eigen::Vector3d(std::get<0>(key), std::get<1>(key), std::get<2>(key));
     const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(res);
     double t0 = 0, t1 = std::numeric_limits<double>::infinity();
     bool hit = true;
@@ -102,7 +105,8 @@ TEST(VoxelMapTest, CastAgreesWithBruteForceOnRandomRaysAndClouds) {
       const Eigen::Vector3d d = (Eigen::Vector3d(u(rng), u(rng), u(rng)) - o).normalized();
       const int min_points = 1 + r % 6;
       const BruteForce expected = BruteForceCast(points, map->grid_origin(), res, o, d, min_points);
-      absl::StatusOr<CastResult> cast = CastRay(*map, o, d, {.mode = CastMode::kPaper, .min_points = min_points});
+      absl::StatusOr<CastResult> cast =
+          CastRay(*map, o, d, {.mode = CastMode::kPaper, .min_points = min_points});
       ASSERT_EQ(cast.ok(), expected.found) << "ray " << rays << ": " << cast.status();
       if (!expected.found) {
         EXPECT_EQ(cast.status().code(), absl::StatusCode::kNotFound);
@@ -120,7 +124,8 @@ TEST(VoxelMapTest, CastAgreesWithBruteForceOnRandomRaysAndClouds) {
 TEST(VoxelMapTest, TheGridIsAnchoredAtMultiplesOfTheResolution) {
   std::unique_ptr<VoxelMap> map = MakeMap(0.1, 2.0);
   ASSERT_TRUE(map->Insert({Eigen::Vector3f(0.05f, 0.05f, 0.05f)}, 1).ok());
-  ASSERT_TRUE(map->Insert({Eigen::Vector3f(1.93f, -1.47f, 0.62f)}, 2).ok());  // does not shift the grid.
+  ASSERT_TRUE(
+      map->Insert({Eigen::Vector3f(1.93f, -1.47f, 0.62f)}, 2).ok());  // does not shift the grid.
   const auto voxels = map->CrossedVoxels(Eigen::Vector3d(-1, 0.05, 0.05), Eigen::Vector3d::UnitX());
   ASSERT_EQ(voxels.size(), 1u);
   EXPECT_TRUE(voxels[0].center_M.isApprox(Eigen::Vector3d(0.05, 0.05, 0.05), 1e-6));
@@ -142,46 +147,55 @@ TEST(VoxelMapTest, IsolatedOutliersInFrontAreSkippedAndTheSurfaceIsFound) {
   for (float x : {0.5f, 1.0f, 1.5f}) points.emplace_back(x, 0.02f, 0.02f);  // dust on the ray.
   ASSERT_TRUE(map->Insert(points, 1).ok());
   for (const CastMode mode : {CastMode::kPaper, CastMode::kRefined}) {
-    absl::StatusOr<CastResult> cast = CastRay(*map, Eigen::Vector3d(0, 0.02, 0.02), Eigen::Vector3d::UnitX(), {.mode = mode});
+    absl::StatusOr<CastResult> cast =
+        CastRay(*map, Eigen::Vector3d(0, 0.02, 0.02), Eigen::Vector3d::UnitX(), {.mode = mode});
     ASSERT_TRUE(cast.ok()) << cast.status();
     EXPECT_GE(cast->voxels_rejected, 3);  // the dust, and maybe a sparse voxel of the wall's noise.
     EXPECT_NEAR(cast->p_MPoi_M.x(), 2.0, mode == CastMode::kRefined ? 0.005 : 0.04);
     if (mode == CastMode::kRefined) {
       EXPECT_TRUE(cast->refined);
-      EXPECT_LT((cast->p_MPoi_M.tail<2>() - Eigen::Vector2d(0.02, 0.02)).norm(), 1e-9);  // on the ray.
+      EXPECT_LT((cast->p_MPoi_M.tail<2>() - Eigen::Vector2d(0.02, 0.02)).norm(),
+                1e-9);  // on the ray.
       EXPECT_GT(cast->confidence, 0.5);
     }
   }
   // With min_points 1 the first dust grain wins.
   absl::StatusOr<CastResult> noisy =
-      CastRay(*map, Eigen::Vector3d(0, 0.02, 0.02), Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper, .min_points = 1});
+      CastRay(*map, Eigen::Vector3d(0, 0.02, 0.02), Eigen::Vector3d::UnitX(),
+              {.mode = CastMode::kPaper, .min_points = 1});
   ASSERT_TRUE(noisy.ok());
   EXPECT_NEAR(noisy->p_MPoi_M.x(), 0.5, 1e-6);
 }
 
 TEST(VoxelMapTest, ErrorsNameTheProblemAndRejectedInsertionsChangeNothing) {
   std::unique_ptr<VoxelMap> map = MakeMap();
-  absl::StatusOr<CastResult> empty = CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), {});
+  absl::StatusOr<CastResult> empty =
+      CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), {});
   EXPECT_EQ(empty.status().code(), absl::StatusCode::kFailedPrecondition);
   ASSERT_TRUE(map->Insert({Eigen::Vector3f(1.05f, 0.05f, 0.05f)}, 1).ok());
   EXPECT_EQ(CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {}).status().code(),
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(CastRay(*map, Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d::UnitX(), {}).status().code(),
             absl::StatusCode::kInvalidArgument);
-  const absl::Status miss = CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), {}).status();
+  const absl::Status miss =
+      CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), {}).status();
   EXPECT_EQ(miss.code(), absl::StatusCode::kNotFound);
-  const absl::Status sparse = CastRay(*map, Eigen::Vector3d(0, 0.05, 0.05), Eigen::Vector3d::UnitX(), {}).status();
+  const absl::Status sparse =
+      CastRay(*map, Eigen::Vector3d(0, 0.05, 0.05), Eigen::Vector3d::UnitX(), {}).status();
   EXPECT_EQ(sparse.code(), absl::StatusCode::kNotFound);
-  EXPECT_THAT(std::string(sparse.message()), HasSubstr("crossed 1 occupied voxels, 1 of them under min_points 5"));
+  EXPECT_THAT(std::string(sparse.message()),
+              HasSubstr("crossed 1 occupied voxels, 1 of them under min_points 5"));
 
   const MapStats before = map->Stats();
   EXPECT_EQ(map->Insert({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(NAN, 0, 0)}, 2).status().code(),
             absl::StatusCode::kInvalidArgument);
-  absl::StatusOr<std::unique_ptr<VoxelMap>> small = VoxelMap::Create({.resolution_m = 0.1, .max_points = 3});
+  absl::StatusOr<std::unique_ptr<VoxelMap>> small =
+      VoxelMap::Create({.resolution_m = 0.1, .max_points = 3});
   ASSERT_TRUE(small.ok());
   ASSERT_TRUE((*small)->Insert({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.5f, 0, 0)}, 1).ok());
-  EXPECT_EQ((*small)->Insert({Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(2, 0, 0)}, 2).status().code(),
-            absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(
+      (*small)->Insert({Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(2, 0, 0)}, 2).status().code(),
+      absl::StatusCode::kResourceExhausted);
   EXPECT_EQ((*small)->Stats().points, 2u);
   EXPECT_EQ(map->Stats().points, before.points);
   EXPECT_EQ(map->Stats().scans, before.scans);
@@ -192,10 +206,12 @@ TEST(VoxelMapTest, ErrorsNameTheProblemAndRejectedInsertionsChangeNothing) {
 }
 
 TEST(VoxelMapTest, OldScansAgeOutAndClearEmpties) {
-  absl::StatusOr<std::unique_ptr<VoxelMap>> map = VoxelMap::Create({.resolution_m = 0.1, .max_scan_age_s = 1.0});
+  absl::StatusOr<std::unique_ptr<VoxelMap>> map =
+      VoxelMap::Create({.resolution_m = 0.1, .max_scan_age_s = 1.0});
   ASSERT_TRUE(map.ok());
   ASSERT_TRUE((*map)->Insert({Eigen::Vector3f(1, 0, 0)}, 0).ok());
-  ASSERT_TRUE((*map)->Insert({Eigen::Vector3f(2, 0, 0), Eigen::Vector3f(2, 0.5f, 0)}, 500'000'000).ok());
+  ASSERT_TRUE(
+      (*map)->Insert({Eigen::Vector3f(2, 0, 0), Eigen::Vector3f(2, 0.5f, 0)}, 500'000'000).ok());
   EXPECT_EQ((*map)->Stats().points, 3u);
   ASSERT_TRUE((*map)->Insert({Eigen::Vector3f(3, 0, 0)}, 2'000'000'000).ok());
   const MapStats stats = (*map)->Stats();
@@ -212,10 +228,12 @@ TEST(VoxelMapTest, AResolutionOverrideReindexesThePoints) {
   ASSERT_TRUE(map->Insert(NoisyWall(2.0, 5000, 0.005, rng), 1).ok());
   // The ray runs off the voxel boundaries (the grids of both resolutions have one at y = 0).
   const Eigen::Vector3d o(0, 0.004, 0.004);
-  absl::StatusOr<CastResult> fine = CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper, .resolution_m = 0.03});
+  absl::StatusOr<CastResult> fine =
+      CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper, .resolution_m = 0.03});
   ASSERT_TRUE(fine.ok()) << fine.status();
   EXPECT_NEAR(fine->voxel_center_M.y(), 0.015, 1e-6);
-  absl::StatusOr<CastResult> coarse = CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper});
+  absl::StatusOr<CastResult> coarse =
+      CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper});
   ASSERT_TRUE(coarse.ok());
   EXPECT_NEAR(coarse->voxel_center_M.y(), 0.0381, 1e-6);
 }

@@ -1,9 +1,9 @@
 // Property tests of forward kinematics over many random joint states of every shared robot.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "libs/robot_model/kinematic_chain.h"
 #include "libs/robot_model/urdf_parser.h"
@@ -28,7 +28,8 @@ Eigen::VectorXd RandomPositions(const RobotModel& model, std::mt19937& rng) {
 
 // Written independently of RobotModel::CalcJointTransform: Rodrigues' formula for revolute
 // joints, a plain offset for prismatic ones, the mimic rule applied by hand.
-Eigen::Isometry3d ReferenceJointTransform(const RobotModel& model, int j, const Eigen::VectorXd& q) {
+Eigen::Isometry3d ReferenceJointTransform(const RobotModel& model, int j,
+                                          const Eigen::VectorXd& q) {
   const Joint& joint = model.joint(j);
   double value = 0.0;
   if (joint.mimic) {
@@ -52,6 +53,9 @@ Eigen::Isometry3d ReferenceJointTransform(const RobotModel& model, int j, const 
 
 class FkPropertyTest : public ::testing::TestWithParam<std::string> {
  protected:
+  void SetUp() override {
+    if (GetParam() != "planar_arm") DESIGNATE_SKIP_WITHOUT_SHARED("robots/" + GetParam());
+  }
   RobotModel Load() const {
     if (GetParam() == "planar_arm") return *ParseUrdf(testing::kPlanarArmUrdf);
     absl::StatusOr<RobotModel> model = LoadUrdfFile(testing::SharedRobot(GetParam()));
@@ -67,7 +71,8 @@ TEST_P(FkPropertyTest, EveryLinkPoseIsRigidAndInvertible) {
     const Eigen::VectorXd q = RandomPositions(model, rng);
     for (const Eigen::Isometry3d& X : model.CalcLinkPoses(q)) {
       EXPECT_TRUE((X * X.inverse()).matrix().isApprox(Eigen::Matrix4d::Identity(), 1e-12));
-      EXPECT_TRUE((X.linear().transpose() * X.linear()).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+      EXPECT_TRUE(
+          (X.linear().transpose() * X.linear()).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
       EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-12);
     }
   }
@@ -102,7 +107,8 @@ TEST_P(FkPropertyTest, RelativePosesCancel) {
   for (int sample = 0; sample < kSamples; ++sample) {
     const Eigen::VectorXd q = RandomPositions(model, rng);
     const int a = pick(rng), b = pick(rng), c = pick(rng);
-    const Eigen::Isometry3d X_AC = model.CalcRelativePose(a, b, q) * model.CalcRelativePose(b, c, q);
+    const Eigen::Isometry3d X_AC =
+        model.CalcRelativePose(a, b, q) * model.CalcRelativePose(b, c, q);
     ASSERT_TRUE(X_AC.isApprox(model.CalcRelativePose(a, c, q), 1e-10));
   }
 }
@@ -112,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(Robots, FkPropertyTest,
                                            "franka_panda_franka_description.urdf",
                                            "kuka_iiwa14_drake_primitive_collision.urdf"),
                          [](const auto& param_info) {
-                           std::string name = param_info.param.substr(0, param_info.param.find('.'));
+                           std::string name =
+                               param_info.param.substr(0, param_info.param.find('.'));
                            for (char& c : name) c = std::isalnum(c) ? c : '_';
                            return name;
                          });

@@ -24,7 +24,8 @@ TEST(KinematicChainTest, ChainRunsBaseToTipWithFixedJoints) {
   ASSERT_TRUE(chain.ok()) << chain.status();
   EXPECT_THAT(JointNames(model, chain->joints),
               ::testing::ElementsAre("j1", "j2", "slide", "tool_mount"));
-  EXPECT_THAT(JointNames(model, chain->movable_joints), ::testing::ElementsAre("j1", "j2", "slide"));
+  EXPECT_THAT(JointNames(model, chain->movable_joints),
+              ::testing::ElementsAre("j1", "j2", "slide"));
 }
 
 TEST(KinematicChainTest, TipNotBelowBaseAndUnknownLinksAreInvalidArguments) {
@@ -56,6 +57,7 @@ TEST(WorkspaceSphereTest, PlanarArmReachIncludesThePrismaticStroke) {
 }
 
 TEST(WorkspaceSphereTest, JacoRadiusMatchesAHandSumOfItsJointOrigins) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   RobotModel model = *LoadUrdfFile(testing::SharedRobot("kinova_jaco_j2n6s300.urdf"));
   WorkspaceSphere sphere =
       *CalcWorkspaceSphere(model, *GetChain(model, "j2n6s300_link_base", "j2n6s300_end_effector"));

@@ -1,10 +1,10 @@
 #include "libs/robot_model/robot_model.h"
 
-#include <cmath>
-#include <numbers>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
 
 #include "libs/robot_model/urdf_parser.h"
 #include "tests/robot_model/test_chains.h"
@@ -26,7 +26,8 @@ class PlanarArmTest : public ::testing::Test {
 
   Eigen::VectorXd Positions(double j1, double j2, double slide, double spin) const {
     Eigen::VectorXd q = model_->DefaultPositions();
-    EXPECT_TRUE(model_->SetNamedPositions({"j1", "j2", "slide", "spin"}, {j1, j2, slide, spin}, &q).ok());
+    EXPECT_TRUE(
+        model_->SetNamedPositions({"j1", "j2", "slide", "spin"}, {j1, j2, slide, spin}, &q).ok());
     return q;
   }
 
@@ -102,7 +103,8 @@ TEST_F(PlanarArmTest, BadPositionsAreRejectedAndLeaveTheVectorUnchanged) {
   absl::Status unknown = model_->SetNamedPositions({"j1", "elbow"}, {1.0, 2.0}, &q);
   EXPECT_EQ(unknown.code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(unknown.message(), HasSubstr("elbow"));
-  EXPECT_EQ(model_->SetNamedPositions({"j1"}, {NAN}, &q).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(model_->SetNamedPositions({"j1"}, {NAN}, &q).code(),
+            absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(model_->SetNamedPositions({"follower"}, {1.0}, &q).code(),
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(model_->SetNamedPositions({"tool_mount"}, {1.0}, &q).code(),
@@ -126,7 +128,11 @@ TEST_F(PlanarArmTest, RelativePoseComposes) {
 }
 
 TEST(RobotModelCreateTest, RejectsStructuralErrorsByName) {
-  auto link = [](const char* name) { Link l; l.name = name; return l; };
+  auto link = [](const char* name) {
+    Link l;
+    l.name = name;
+    return l;
+  };
   auto joint = [](const char* name, int parent, int child) {
     Joint j;
     j.name = name;
@@ -146,7 +152,8 @@ TEST(RobotModelCreateTest, RejectsStructuralErrorsByName) {
                                   {joint("ab", 0, 1), joint("bc", 1, 2), joint("cb", 2, 1)});
   EXPECT_THAT(cycle.status().message(), HasSubstr("link 'b' is the child of two joints"));
 
-  auto loop = RobotModel::Create("r", {link("a"), link("b")}, {joint("ab", 0, 1), joint("ba", 1, 0)});
+  auto loop =
+      RobotModel::Create("r", {link("a"), link("b")}, {joint("ab", 0, 1), joint("ba", 1, 0)});
   EXPECT_THAT(loop.status().message(), HasSubstr("no root link"));
 
   auto island = RobotModel::Create("r", {link("root"), link("b"), link("c")},
@@ -170,8 +177,8 @@ TEST(RobotModelCreateTest, RejectsStructuralErrorsByName) {
   Joint mimic_fixed = joint("m", 0, 2);
   mimic_fixed.type = JointType::kRevolute;
   mimic_fixed.mimic = Mimic{0, 1, 0};
-  auto mimic = RobotModel::Create("r", {link("a"), link("b"), link("c")},
-                                  {joint("f", 0, 1), mimic_fixed});
+  auto mimic =
+      RobotModel::Create("r", {link("a"), link("b"), link("c")}, {joint("f", 0, 1), mimic_fixed});
   EXPECT_THAT(mimic.status().message(), HasSubstr("mimics fixed joint 'f'"));
 }
 

@@ -5,7 +5,8 @@
 namespace designate::testing {
 
 // base --(j1: revolute about z, at z=0.5)--> upper --(j2: revolute about y, at x=1)--> fore
-//   --(slide: prismatic along x, at x=0.5)--> hand --(tool_mount: fixed, at x=0.1, yaw 90 deg)--> tool
+//   --(slide: prismatic along x, at x=0.5)--> hand --(tool_mount: fixed, at x=0.1, yaw 90 deg)-->
+//   tool
 // plus spin: a continuous joint on hand about x, and follower: mimics j1 with factor 2, offset 0.1.
 inline constexpr char kPlanarArmUrdf[] = R"(<?xml version="1.0"?>
 <robot name="test_arm">

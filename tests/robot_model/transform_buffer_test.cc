@@ -1,9 +1,9 @@
 #include "libs/robot_model/transform_buffer.h"
 
-#include <numbers>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <numbers>
 
 #include "libs/geometry/rigid_transform.h"
 #include "libs/robot_model/urdf_parser.h"
@@ -19,9 +19,7 @@ constexpr int64_t kT0 = 1'700'000'000 * kSecond;
 
 class TransformBufferTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    buffer_ = *TransformBuffer::Create(*ParseUrdf(testing::kPlanarArmUrdf));
-  }
+  void SetUp() override { buffer_ = *TransformBuffer::Create(*ParseUrdf(testing::kPlanarArmUrdf)); }
   Eigen::Vector3d ToolPosition(int64_t t) {
     absl::StatusOr<Eigen::Isometry3d> X = buffer_->LookupTransform("base", "tool", t);
     EXPECT_TRUE(X.ok()) << X.status();
@@ -38,7 +36,8 @@ TEST_F(TransformBufferTest, InterpolatesJointsBetweenStates) {
   ASSERT_TRUE(buffer_->AddJointState(kT0 + kSecond, {"j1"}, {kPi / 2}).ok());
   // Halfway, j1 = 45 deg: the tool (1.6 m out at slide 0) sits at 45 deg in the base's xy plane.
   const Eigen::Vector3d p = ToolPosition(kT0 + kSecond / 2);
-  EXPECT_TRUE(p.isApprox(Eigen::Vector3d(1.6 * std::cos(kPi / 4), 1.6 * std::sin(kPi / 4), 0.5), 1e-9))
+  EXPECT_TRUE(
+      p.isApprox(Eigen::Vector3d(1.6 * std::cos(kPi / 4), 1.6 * std::sin(kPi / 4), 0.5), 1e-9))
       << p.transpose();
   EXPECT_TRUE(ToolPosition(kT0).isApprox(Eigen::Vector3d(1.6, 0, 0.5), 1e-12));
   EXPECT_TRUE(ToolPosition(0).isApprox(Eigen::Vector3d(0, 1.6, 0.5), 1e-12));  // 0 = newest.
@@ -104,7 +103,8 @@ TEST_F(TransformBufferTest, StaticFramesNeedNoJointState) {
       X_WorldBase * *buffer_->LookupTransform("base", "hand", kT0) * X_HandCam;
   EXPECT_TRUE(X_WorldCam.isApprox(X_expected, 1e-12));
   // And the inverse lookup is the inverse.
-  EXPECT_TRUE(buffer_->LookupTransform("camera_optical", "world", kT0)->isApprox(X_WorldCam.inverse(), 1e-12));
+  EXPECT_TRUE(buffer_->LookupTransform("camera_optical", "world", kT0)
+                  ->isApprox(X_WorldCam.inverse(), 1e-12));
 }
 
 TEST_F(TransformBufferTest, BadFramesAndTransformsAreRejected) {
@@ -123,7 +123,8 @@ TEST_F(TransformBufferTest, BadFramesAndTransformsAreRejected) {
             absl::StatusCode::kInvalidArgument);  // marker already has parent map.
   Eigen::Isometry3d nan = Eigen::Isometry3d::Identity();
   nan.translation().x() = NAN;
-  EXPECT_EQ(buffer_->AddStaticTransform("base", "bad", nan).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(buffer_->AddStaticTransform("base", "bad", nan).code(),
+            absl::StatusCode::kInvalidArgument);
   EXPECT_FALSE(buffer_->HasFrame("bad"));
 
   EXPECT_EQ(buffer_->AddJointState(0, {"j1"}, {0.0}).code(), absl::StatusCode::kInvalidArgument);

@@ -23,6 +23,7 @@ void PrintTo(const SharedRobot& robot, std::ostream* os) { *os << robot.file; }
 class SharedRobotsTest : public ::testing::TestWithParam<SharedRobot> {};
 
 TEST_P(SharedRobotsTest, LoadsWithTheFilesLinkAndJointCounts) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const SharedRobot& robot = GetParam();
   absl::StatusOr<RobotModel> model = LoadUrdfFile(testing::SharedRobot(robot.file));
   ASSERT_TRUE(model.ok()) << model.status();
@@ -38,10 +39,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(SharedRobot{"ur5.urdf", "ur5_robot", 11, 10, 6},
                       SharedRobot{"kinova_jaco_j2n6s300.urdf", "j2n6s300", 16, 15, 12},
                       SharedRobot{"franka_panda_franka_description.urdf", "panda", 17, 16, 7},
-                      SharedRobot{"kuka_iiwa14_drake_primitive_collision.urdf", "iiwa14", 11, 10, 7}),
+                      SharedRobot{"kuka_iiwa14_drake_primitive_collision.urdf", "iiwa14", 11, 10,
+                                  7}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(UrdfParserTest, MissingMeshesAreKeptAsFileNamesNotErrors) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   absl::StatusOr<RobotModel> model = LoadUrdfFile(testing::SharedRobot("ur5.urdf"));
   ASSERT_TRUE(model.ok()) << model.status();
   const Link& shoulder = model->link(*model->FindLink("shoulder_link"));
@@ -51,6 +54,7 @@ TEST(UrdfParserTest, MissingMeshesAreKeptAsFileNamesNotErrors) {
 }
 
 TEST(UrdfParserTest, ReadsPrimitiveCollisionShapes) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   absl::StatusOr<RobotModel> model =
       LoadUrdfFile(testing::SharedRobot("kuka_iiwa14_drake_primitive_collision.urdf"));
   ASSERT_TRUE(model.ok()) << model.status();
@@ -94,50 +98,50 @@ constexpr char kTwoLinks[] = R"(<robot name="r"><link name="a"/><link name="b"/>
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadUrdfTest,
-    ::testing::Values(
-        BadUrdf{"NotXml", "<robot name=\"r\"><link name=\"a\"></robot>", "not well-formed XML"},
-        BadUrdf{"NotXmlAtAll", "this is not xml <", "not well-formed XML"},
-        BadUrdf{"NoRobotElement", "<?xml version=\"1.0\"?><model/>", "robot"},
-        BadUrdf{"NoLinks", "<robot name=\"r\"></robot>", "link"},
-        BadUrdf{"NoRootLink",
-                R"(<robot name="r"><link name="a"/><link name="b"/>
+    ::testing::Values(BadUrdf{"NotXml", "<robot name=\"r\"><link name=\"a\"></robot>",
+                              "not well-formed XML"},
+                      BadUrdf{"NotXmlAtAll", "this is not xml <", "not well-formed XML"},
+                      BadUrdf{"NoRobotElement", "<?xml version=\"1.0\"?><model/>", "robot"},
+                      BadUrdf{"NoLinks", "<robot name=\"r\"></robot>", "link"},
+                      BadUrdf{"NoRootLink",
+                              R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
                    <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
-                "no root link"},
-        BadUrdf{"DetachedCycle",
-                R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+                              "no root link"},
+                      BadUrdf{"DetachedCycle",
+                              R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
                    <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
                    <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
-                "cycle"},
-        BadUrdf{"Cycle",
-                R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+                              "cycle"},
+                      BadUrdf{"Cycle",
+                              R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
                    <joint name="ja" type="fixed"><parent link="base"/><child link="a"/></joint>
                    <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
                    <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)",
-                "link 'a' is the child of two joints"},
-        BadUrdf{"RevoluteWithoutLimits",
-                R"(<robot name="r"><link name="a"/><link name="b"/>
+                              "link 'a' is the child of two joints"},
+                      BadUrdf{"RevoluteWithoutLimits",
+                              R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="elbow" type="revolute"><parent link="a"/><child link="b"/>
                    <axis xyz="0 0 1"/></joint></robot>)",
-                "elbow"},
-        BadUrdf{"UnknownParentLink",
-                R"(<robot name="r"><link name="a"/><link name="b"/>
+                              "elbow"},
+                      BadUrdf{"UnknownParentLink",
+                              R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="j" type="fixed"><parent link="ghost"/><child link="b"/></joint></robot>)",
-                "ghost"},
-        BadUrdf{"NanInOrigin",
-                R"(<robot name="r"><link name="a"/><link name="b"/>
+                              "ghost"},
+                      BadUrdf{"NanInOrigin",
+                              R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="j" type="fixed"><parent link="a"/><child link="b"/>
                    <origin xyz="0 nan 0"/></joint></robot>)",
-                "nan"},
-        BadUrdf{"FloatingJoint",
-                R"(<robot name="r"><link name="a"/><link name="b"/>
+                              "nan"},
+                      BadUrdf{"FloatingJoint",
+                              R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint></robot>)",
-                "'free'"},
-        BadUrdf{"MimicOfUnknownJoint",
-                R"(<robot name="r"><link name="a"/><link name="b"/>
+                              "'free'"},
+                      BadUrdf{"MimicOfUnknownJoint",
+                              R"(<robot name="r"><link name="a"/><link name="b"/>
                    <joint name="m" type="continuous"><parent link="a"/><child link="b"/>
                    <mimic joint="nobody"/></joint></robot>)",
-                "nobody"}),
+                              "nobody"}),
     [](const auto& param_info) { return std::string(param_info.param.case_name); });
 
 }  // namespace

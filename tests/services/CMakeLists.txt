@@ -2,11 +2,11 @@ designate_test(services_test
   SOURCES server_test.cc kinematics_service_test.cc perception_service_test.cc chassis_test.cc
           gateway_service_test.cc perception_map_test.cc designate_test.cc sim_truth.cc
   DEPS designate_gateway_service designate_perception_service designate_kinematics_service
-       designate_orchestrator_service designate_client_probe designate_hardware_drivers designate_camera_info)
+       designate_orchestrator_service designate_client designate_hardware_drivers designate_wire)
 
 # The system test's ground-truth checks: run by executables_test.sh against separate processes.
 add_executable(system_test system_test.cc sim_truth.cc)
-target_link_libraries(system_test PRIVATE designate_camera_info designate_hardware designate_robot_model
+target_link_libraries(system_test PRIVATE designate_wire designate_hardware designate_robot_model
   designate_proto gRPC::grpc++ designate_test_support GTest::gtest_main GTest::gmock)
 designate_warnings(system_test)
 

@@ -1,14 +1,13 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
-#include <unistd.h>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
+#include "proto/wire/status.h"
 #include "services/chassis/config.h"
 #include "services/chassis/peer_channels.h"
-#include "services/chassis/status.h"
 
 namespace designate::chassis {
 namespace {
@@ -18,14 +17,26 @@ using ::testing::HasSubstr;
 TEST(StatusMappingTest, EveryCanonicalCodeAndMessageSurvivesTheRoundTrip) {
   for (int code = 0; code <= 16; ++code) {
     const absl::Status status(static_cast<absl::StatusCode>(code), code == 0 ? "" : "why");
-    const grpc::Status grpc_status = ToGrpcStatus(status);
+    const grpc::Status grpc_status = wire::ToGrpcStatus(status);
     EXPECT_EQ(static_cast<int>(grpc_status.error_code()), code);
-    const absl::Status back = FromGrpcStatus(grpc_status, "perception");
+    const absl::Status back = wire::FromGrpcStatus(grpc_status, "perception");
     EXPECT_EQ(back.code(), status.code());
     if (code != 0) {
       EXPECT_EQ(grpc_status.error_message(), "why");
       EXPECT_EQ(back.message(), "perception: why");
     }
+  }
+}
+
+TEST(StatusMappingTest, NoPeerKeepsTheMessageAndUnknownCodesAreUnknown) {
+  EXPECT_EQ(wire::FromGrpcStatus(grpc::Status(grpc::StatusCode::NOT_FOUND, "no such camera")),
+            absl::NotFoundError("no such camera"));
+  EXPECT_TRUE(wire::StatusFromCode(0, "ignored").ok());
+  EXPECT_EQ(wire::StatusFromCode(5, "gone"), absl::NotFoundError("gone"));
+  for (int code : {-1, 17, 1000}) {
+    const absl::Status status = wire::StatusFromCode(code, "odd");
+    EXPECT_EQ(status.code(), absl::StatusCode::kUnknown);
+    EXPECT_THAT(std::string(status.message()), HasSubstr(std::to_string(code)));
   }
 }
 
@@ -45,7 +56,8 @@ TEST_F(ConfigFileTest, ReadsServerAndPeerSections) {
   ChassisConfig config;
   ASSERT_TRUE(LoadConfigFile(Write("server:\n  listen: 0.0.0.0:6000\n  max_message_mb: 8\n"
                                    "  log_level: debug\npeers:\n  perception: 10.0.0.2:50052\n"),
-                             {"peers"}, &config).ok());
+                             {"peers"}, &config)
+                  .ok());
   EXPECT_EQ(config.server.listen_address, "0.0.0.0:6000");
   EXPECT_EQ(config.server.max_message_mb, 8);
   EXPECT_EQ(config.log_level, "debug");

@@ -1,17 +1,17 @@
 // The Designate pipeline end to end over the four services in one in-process server, on the
 // built-in simulated rig at time_scale 0.
-#include <cmath>
-#include <atomic>
-#include <thread>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cmath>
+#include <thread>
+
 #include "absl/strings/match.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
-#include "libs/hardware_gateway/assets.h"
+#include "hardware_gateway/assets.h"
 #include "libs/robot_model/urdf_parser.h"
-#include "services/chassis/convert.h"
+#include "proto/wire/convert.h"
 #include "services/chassis/server.h"
 #include "services/hardware_gateway/gateway_service.h"
 #include "services/kinematics/build.h"
@@ -35,19 +35,25 @@ class DesignateTest : public ::testing::Test {
     services.push_back(*gateway_service::BuildHardwareGatewayService(config));
     services.push_back(*perception_service::BuildPerceptionService(config.document, "", &peers_));
     services.push_back(*kinematics_service::BuildKinematicsService(YAML::Node()));
-    services.push_back(*orchestrator_service::BuildOrchestratorService(config.document, "", &peers_));
-    server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    services.push_back(
+        *orchestrator_service::BuildOrchestratorService(config.document, "", &peers_));
+    server_ =
+        *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
     peers_.SetAll(server_->InProcessChannel());
     stub_ = v1::Orchestrator::NewStub(server_->InProcessChannel());
     gateway_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
-    model_ = std::make_unique<robot_model::RobotModel>(*robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf")));
+    model_ = std::make_unique<robot_model::RobotModel>(
+        *robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf")));
   }
 
   v1::RobotState State() { return testing::StateOf(*gateway_); }
   Eigen::VectorXd Q(const v1::RobotState& state) { return testing::JointsOf(*model_, state); }
-  testing::Click ClickOn(const Eigen::Vector3d& p_W) { return testing::ClickOn(*gateway_, *model_, p_W); }
+  testing::Click ClickOn(const Eigen::Vector3d& p_W) {
+    return testing::ClickOn(*gateway_, *model_, p_W);
+  }
 
-  grpc::Status Designate(const v1::DesignateRequest& request, std::vector<v1::DesignateEvent>* events) {
+  grpc::Status Designate(const v1::DesignateRequest& request,
+                         std::vector<v1::DesignateEvent>* events) {
     grpc::ClientContext context;
     auto reader = stub_->Designate(&context, request);
     v1::DesignateEvent event;
@@ -63,7 +69,8 @@ class DesignateTest : public ::testing::Test {
 };
 
 TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
-  const testing::Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top face.
+  const testing::Click click =
+      ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top face.
   v1::DesignateRequest request;
   request.set_camera_id("mast_camera");
   *request.mutable_pixel() = click.pixel;
@@ -76,19 +83,20 @@ TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
   for (const auto& e : events) {
     if (stages.empty() || stages.back() != e.stage()) stages.push_back(e.stage());
   }
-  EXPECT_THAT(stages, ::testing::ElementsAre(v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK,
-                                             v1::PLAN, v1::DONE));
+  EXPECT_THAT(stages, ::testing::ElementsAre(v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE,
+                                             v1::GOAL, v1::IK, v1::PLAN, v1::DONE));
   const v1::DesignateResult& result = events.back().result();
   Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
                           result.refined_poi().point().z());
-  EXPECT_LT((refined - click.truth_B).norm(), 0.02) << "refined " << refined.transpose() << " truth "
-                                                    << click.truth_B.transpose();
+  EXPECT_LT((refined - click.truth_B).norm(), 0.02)
+      << "refined " << refined.transpose() << " truth " << click.truth_B.transpose();
   EXPECT_FALSE(result.executed());
   EXPECT_GT(result.path().points_size(), 1);
   const v1::RobotState after_plan = State();
   for (int i = 0; i < before.joints().name_size(); ++i) {
     if (before.joints().name(i).starts_with("arm_")) {
-      EXPECT_EQ(after_plan.joints().position(i), before.joints().position(i)) << before.joints().name(i);
+      EXPECT_EQ(after_plan.joints().position(i), before.joints().position(i))
+          << before.joints().name(i);
     }
   }
 
@@ -99,7 +107,8 @@ TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
   const v1::DesignateResult& executed = events.back().result();
   EXPECT_TRUE(executed.executed());
   // FK of the arm's final joints puts the tool point within 1 cm of the goal.
-  const Eigen::Vector3d goal(executed.goal_pose().position().x(), executed.goal_pose().position().y(),
+  const Eigen::Vector3d goal(executed.goal_pose().position().x(),
+                             executed.goal_pose().position().y(),
                              executed.goal_pose().position().z());
   EXPECT_LT((testing::ToolPosition(*gateway_, *model_) - goal).norm(), 0.01);
 
@@ -151,15 +160,18 @@ TEST_F(DesignateTest, ReusesTheMapOnlyForARayTheLastSweepCovered) {
     std::vector<v1::DesignateEvent> events;
     const grpc::Status status = Designate(request, &events);
     // The pipe lies at the edge of the arm's reach: IK may say OUT_OF_RANGE after the refine.
-    EXPECT_TRUE(status.ok() || absl::StartsWith(status.error_message(), "IK:")) << status.error_message();
+    EXPECT_TRUE(status.ok() || absl::StartsWith(status.error_message(), "IK:"))
+        << status.error_message();
     std::vector<v1::Stage> stages;
     *reused = false;
     for (const auto& e : events) {
       stages.push_back(e.stage());
       *reused = *reused || absl::StrContains(e.message(), "skipped the sweep");
       if (e.stage() == v1::REFINE) {
-        const Eigen::Vector3d p(e.point().point().x(), e.point().point().y(), e.point().point().z());
-        EXPECT_LT((p - click.truth_B).norm(), 0.02) << "refined " << p.transpose() << " truth " << click.truth_B.transpose();
+        const Eigen::Vector3d p(e.point().point().x(), e.point().point().y(),
+                                e.point().point().z());
+        EXPECT_LT((p - click.truth_B).norm(), 0.02)
+            << "refined " << p.transpose() << " truth " << click.truth_B.transpose();
       }
     }
     return stages;
@@ -194,7 +206,8 @@ TEST_F(DesignateSlowTest, TwoClientsExecutingAtOnceOnlyOneMovesAndPlansStillRun)
   grpc::Status first, second;
   std::vector<v1::DesignateEvent> first_events, second_events;
   std::thread a([&] { first = Designate(request_for("ocu-a"), &first_events); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // ocu-a holds the arm from its start.
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(200));  // ocu-a holds the arm from its start.
   second = Designate(request_for("ocu-b"), &second_events);
   // Plan-only requests still run while ocu-a holds the arm.
   v1::DesignateRequest plan = request_for("ocu-c");
@@ -208,7 +221,6 @@ TEST_F(DesignateSlowTest, TwoClientsExecutingAtOnceOnlyOneMovesAndPlansStillRun)
   EXPECT_THAT(second.error_message(), HasSubstr("held by client 'ocu-a'"));
   ASSERT_FALSE(first_events.empty());
   EXPECT_TRUE(first_events.back().result().executed());
-
 }
 
 // Stop from a client that holds nothing halts a running execution; Resume lets motion go on.
@@ -229,7 +241,8 @@ TEST_F(DesignateSlowTest, StopFromAnyClientHaltsARunningExecution) {
     }
     status = reader->Finish();
   });
-  for (int i = 0; i < 6000 && !moving; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 6000 && !moving; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(moving) << "the execution never started moving";
   grpc::ClientContext stop_context;
   v1::StopRequest stop;

@@ -5,7 +5,11 @@
 # Usage: executables_test.sh BIN_DIR SHARED_DIR
 set -u
 bin=$1
-shared=$2
+shared=${DESIGNATE_SHARED_DIR:-$2}
+# The checks that read ../shared (a real URDF and a recorded cloud) are skipped, saying so, when
+# it is absent: a user who clones the project alone has none.
+have_shared() { [[ -f $shared/robots/kinova_jaco_j2n6s300.urdf && -f $shared/clouds/milk.pcd ]]; }
+have_shared || echo "skipped: the preloaded-arm and replay checks (need $shared/robots and $shared/clouds, absent)"
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
 failures=0
@@ -69,6 +73,7 @@ expect_one_line_error "not HOST:PORT" "$bin/designate-allinone" --listen 50050
 expect_one_line_error "log level 'loud'" "$bin/designate-perception" --log-level loud
 expect_one_line_error "gateway" "$bin/designate-perception" --gateway 127.0.0.1:1  # not a peer taker.
 
+if have_shared; then
 # Flags override the config file; the kinematics section preloads an arm.
 cat > "$work/kinematics.yaml" <<YAML
 server:
@@ -91,6 +96,7 @@ if start designate-kinematics --config "$work/kinematics.yaml"; then
   expect_clean_exit designate-kinematics TERM
   echo "ok: config file with flag override and preloaded arm"
 fi
+fi
 
 # The gateway: the default sim rig with no config file serves frames; a replay config serves a
 # recorded cloud; a missing or malformed scene or replay file is one line naming it.
@@ -104,6 +110,7 @@ if start designate-hardware-gateway; then
   expect_clean_exit designate-hardware-gateway TERM
   echo "ok: gateway on the built-in sim rig, snapshot"
 fi
+if have_shared; then
 cat > "$work/replay.yaml" <<YAML
 hardware_gateway:
   robot: {urdf_file: $shared/robots/kinova_jaco_j2n6s300.urdf, arm_base_link: j2n6s300_link_base,
@@ -118,14 +125,17 @@ if start designate-hardware-gateway --config "$work/replay.yaml"; then
   expect_clean_exit designate-hardware-gateway TERM
   echo "ok: gateway on a replay config"
 fi
+fi
 printf 'hardware_gateway:\n  scene: %s/no_scene.yaml\n' "$work" > "$work/noscene.yaml"
 expect_one_line_error "no_scene.yaml" "$bin/designate-hardware-gateway" --config "$work/noscene.yaml"
 printf 'objects: [{name: a, shape: cone, radius: 1}]\n' > "$work/cone.yaml"
 printf 'hardware_gateway:\n  scene: cone.yaml\n' > "$work/badscene.yaml"
 expect_one_line_error "cone.yaml: objects\[0\] 'a': unknown shape 'cone'" "$bin/designate-hardware-gateway" --config "$work/badscene.yaml"
+if have_shared; then
 printf 'not a cloud\n' > "$work/junk.pcd"
 sed "s|$shared/clouds/milk.pcd|junk.pcd|" "$work/replay.yaml" > "$work/junkreplay.yaml"
 expect_one_line_error "junk.pcd' is not a valid PCD file" "$bin/designate-hardware-gateway" --config "$work/junkreplay.yaml"
+fi
 
 # The orchestrator takes its peers' addresses as flags.
 if start designate-orchestrator --gateway 127.0.0.1:1 --perception 127.0.0.1:2 --kinematics 127.0.0.1:3; then

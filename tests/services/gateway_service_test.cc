@@ -1,13 +1,14 @@
 // The hardware gateway's RPCs over a real in-process server on the built-in simulated rig.
-#include <cmath>
-#include <thread>
+#include "services/hardware_gateway/gateway_service.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <thread>
+
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "services/chassis/server.h"
-#include "services/hardware_gateway/gateway_service.h"
 
 namespace designate {
 namespace {
@@ -18,12 +19,15 @@ class GatewayServiceTest : public ::testing::Test {
  protected:
   void StartServer(double time_scale) {
     chassis::ChassisConfig config;
-    config.document = YAML::Load("hardware_gateway: {time_scale: " + std::to_string(time_scale) + "}");
+    config.document =
+        YAML::Load("hardware_gateway: {time_scale: " + std::to_string(time_scale) + "}");
     std::vector<chassis::NamedService> services;
-    absl::StatusOr<chassis::NamedService> gateway = gateway_service::BuildHardwareGatewayService(config);
+    absl::StatusOr<chassis::NamedService> gateway =
+        gateway_service::BuildHardwareGatewayService(config);
     ASSERT_TRUE(gateway.ok()) << gateway.status();
     services.push_back(*std::move(gateway));
-    server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    server_ =
+        *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
     stub_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
   }
   void SetUp() override { StartServer(0.0); }
@@ -55,7 +59,8 @@ class GatewayServiceTest : public ::testing::Test {
     }
     return request;
   }
-  grpc::Status Execute(const v1::ExecuteTrajectoryRequest& request, std::vector<v1::TrajectoryProgress>* out = nullptr) {
+  grpc::Status Execute(const v1::ExecuteTrajectoryRequest& request,
+                       std::vector<v1::TrajectoryProgress>* out = nullptr) {
     grpc::ClientContext context;
     auto reader = stub_->ExecuteTrajectory(&context, request);
     v1::TrajectoryProgress progress;
@@ -179,7 +184,8 @@ TEST_F(GatewayServiceTest, StreamsFramesAndStatesUntilCancelled) {
   grpc::ClientContext bad_context;
   v1::StreamRobotStateRequest bad;
   bad.set_rate_hz(5000);
-  EXPECT_EQ(stub_->StreamRobotState(&bad_context, bad)->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(stub_->StreamRobotState(&bad_context, bad)->Finish().error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
   grpc::ClientContext bad_frames_context;
   v1::StreamFramesRequest bad_frames;
   bad_frames.set_max_rate_hz(-1);

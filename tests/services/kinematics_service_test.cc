@@ -1,9 +1,9 @@
 // The kinematics service's implemented RPCs over a real in-process server.
-#include <cmath>
-#include <numbers>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
 
 #include "designate/v1/kinematics.grpc.pb.h"
 #include "services/chassis/server.h"
@@ -22,7 +22,8 @@ class KinematicsServiceTest : public ::testing::Test {
   void SetUp() override {
     std::vector<chassis::NamedService> services;
     services.push_back(*kinematics_service::BuildKinematicsService(YAML::Node()));
-    server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    server_ =
+        *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
     stub_ = v1::Kinematics::NewStub(server_->InProcessChannel());
   }
 
@@ -41,7 +42,9 @@ class KinematicsServiceTest : public ::testing::Test {
     return stub_->GetWorkspace(&context, v1::GetWorkspaceRequest(), response);
   }
 
-  std::string Jaco() const { return testing::ReadFile(testing::SharedRobot("kinova_jaco_j2n6s300.urdf")); }
+  std::string Jaco() const {
+    return testing::ReadFile(testing::SharedRobot("kinova_jaco_j2n6s300.urdf"));
+  }
 
   std::unique_ptr<chassis::RunningServer> server_;
   std::unique_ptr<v1::Kinematics::Stub> stub_;
@@ -55,6 +58,7 @@ TEST_F(KinematicsServiceTest, WorkspaceBeforeAnyRobotIsFailedPrecondition) {
 }
 
 TEST_F(KinematicsServiceTest, LoadsTheJacoAndReportsItsWorkspace) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   v1::LoadRobotResponse response;
   grpc::Status status = Load(Jaco(), "j2n6s300_link_base", "j2n6s300_end_effector", &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
@@ -72,6 +76,7 @@ TEST_F(KinematicsServiceTest, LoadsTheJacoAndReportsItsWorkspace) {
 }
 
 TEST_F(KinematicsServiceTest, BadRequestsAreInvalidArgumentsAndKeepTheLoadedRobot) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   v1::LoadRobotResponse response;
   ASSERT_TRUE(Load(Jaco(), "j2n6s300_link_base", "j2n6s300_end_effector", &response).ok());
   struct Case {
@@ -96,6 +101,7 @@ TEST_F(KinematicsServiceTest, BadRequestsAreInvalidArgumentsAndKeepTheLoadedRobo
 }
 
 TEST_F(KinematicsServiceTest, GoalPoseFollowsTheEndEffectorsPitchMethod) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   v1::LoadRobotRequest load;
   load.set_urdf(Jaco());
   load.set_base_link("j2n6s300_link_base");
@@ -118,6 +124,7 @@ TEST_F(KinematicsServiceTest, GoalPoseFollowsTheEndEffectorsPitchMethod) {
 }
 
 TEST_F(KinematicsServiceTest, GoalPoseErrors) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   v1::ComputeGoalPoseRequest request;
   request.mutable_poi()->set_x(1.0);
   v1::ComputeGoalPoseResponse response;
@@ -145,6 +152,7 @@ class SolveIkServiceTest : public KinematicsServiceTest {
  protected:
   void SetUp() override {
     KinematicsServiceTest::SetUp();
+    DESIGNATE_SKIP_WITHOUT_SHARED("robots");
     v1::LoadRobotRequest load;
     load.set_urdf(Jaco());
     load.set_base_link("j2n6s300_link_base");
@@ -282,7 +290,8 @@ TEST_F(PathServiceTest, PlansAroundTheWallAndThePathChecksValid) {
   EXPECT_NEAR(trajectory.points(0).positions(0), -1.2, 1e-12);
   EXPECT_NEAR(trajectory.points(trajectory.points_size() - 1).positions(0), 1.2, 1e-12);
   for (int i = 1; i < trajectory.points_size(); ++i) {
-    EXPECT_GT(trajectory.points(i).time_from_start_ns(), trajectory.points(i - 1).time_from_start_ns());
+    EXPECT_GT(trajectory.points(i).time_from_start_ns(),
+              trajectory.points(i - 1).time_from_start_ns());
   }
   v1::CheckPathResponse check;
   ASSERT_TRUE(Check(trajectory, &check).ok());
@@ -304,15 +313,19 @@ TEST_F(PathServiceTest, CheckPathFindsTheStraightLineThroughTheWall) {
   EXPECT_THAT(check.colliding_links(), ::testing::Contains("environment"));
 }
 
-TEST_F(PathServiceTest, StartOrGoalInCollisionIsFailedPreconditionNamingTheLinks) {
+TEST_F(PathServiceTest, StartOrGoalInCollisionIsAnOutcomeNamingTheLinks) {
+  // Outcomes the caller branches on travel in the response, with no trajectory.
   v1::PlanPathResponse response;
-  grpc::Status start = Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response);
-  EXPECT_EQ(start.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_THAT(start.error_message(), HasSubstr("start is not valid"));
-  EXPECT_THAT(start.error_message(), HasSubstr("l1"));
-  grpc::Status goal = Plan(Request(Joints(1.5, 0, 0), Joints(0, 0, 0)), &response);
-  EXPECT_EQ(goal.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_THAT(goal.error_message(), HasSubstr("environment"));
+  ASSERT_TRUE(Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response).ok());
+  EXPECT_EQ(response.outcome(), v1::PlanPathResponse::INVALID_START);
+  EXPECT_THAT(response.message(), HasSubstr("start is not valid"));
+  EXPECT_THAT(response.message(), HasSubstr("l1"));
+  EXPECT_EQ(response.trajectory().points_size(), 0);
+  response.Clear();
+  ASSERT_TRUE(Plan(Request(Joints(1.5, 0, 0), Joints(0, 0, 0)), &response).ok());
+  EXPECT_EQ(response.outcome(), v1::PlanPathResponse::INVALID_GOAL);
+  EXPECT_THAT(response.message(), HasSubstr("environment"));
+  EXPECT_EQ(response.trajectory().points_size(), 0);
   // The same goal inside an allowed zone around the target is accepted.
   v1::PlanPathRequest approach = Request(Joints(1.5, 0, 0), Joints(0, 0, 0));
   approach.mutable_allowed_zone_center()->set_x(0.7);
@@ -320,13 +333,14 @@ TEST_F(PathServiceTest, StartOrGoalInCollisionIsFailedPreconditionNamingTheLinks
   approach.set_allowed_zone_radius_m(0.25);
   grpc::Status allowed = Plan(approach, &response);
   EXPECT_TRUE(allowed.ok()) << allowed.error_message();
+  EXPECT_EQ(response.outcome(), v1::PlanPathResponse::EXACT) << response.message();
 }
 
 TEST_F(PathServiceTest, ListedPairsAreNotChecked) {
   // Folding l3 back onto l1 is a self-collision, until the pair is listed as ignored.
   v1::PlanPathResponse response;
-  EXPECT_EQ(Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response).error_code(),
-            grpc::StatusCode::FAILED_PRECONDITION);
+  ASSERT_TRUE(Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response).ok());
+  EXPECT_EQ(response.outcome(), v1::PlanPathResponse::INVALID_START);
   v1::LoadRobotRequest load;
   load.set_urdf(testing::kPlanarArm);
   load.set_tip_link("tool");
@@ -338,9 +352,11 @@ TEST_F(PathServiceTest, ListedPairsAreNotChecked) {
   ASSERT_TRUE(stub_->LoadRobot(&context, load, &loaded).ok());
   grpc::Status status = Plan(Request(Joints(1.2, 2.9, 2.9), Joints(1.2, 0, 0)), &response);
   EXPECT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.outcome(), v1::PlanPathResponse::EXACT) << response.message();
   pair->set_link_b("ghost");
   grpc::ClientContext bad_context;
-  EXPECT_EQ(stub_->LoadRobot(&bad_context, load, &loaded).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(stub_->LoadRobot(&bad_context, load, &loaded).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 TEST_F(PathServiceTest, BadRequests) {
@@ -365,12 +381,14 @@ TEST_F(PathServiceTest, BadRequests) {
   grpc::Status missing_status = Plan(missing, &response);
   EXPECT_EQ(missing_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(missing_status.error_message(), HasSubstr("j3"));
-  EXPECT_EQ(Plan(Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0)), &response, std::chrono::milliseconds(1))
-                .error_code(),
-            grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_EQ(
+      Plan(Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0)), &response, std::chrono::milliseconds(1))
+          .error_code(),
+      grpc::StatusCode::DEADLINE_EXCEEDED);
 }
 
 TEST(KinematicsConfigTest, PreloadsAnArmFromTheConfigSection) {
+  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   YAML::Node document;
   document["kinematics"]["urdf_file"] = testing::SharedRobot("ur5.urdf");
   document["kinematics"]["tip_link"] = "tool0";

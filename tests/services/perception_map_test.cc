@@ -1,18 +1,18 @@
 // The perception service's camera, scan-window and map RPCs over a real in-process server, with
 // a simulated gateway beside it for camera ids and scans.
-#include <cmath>
-#include <cstring>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
-#include "libs/hardware_gateway/assets.h"
-#include "libs/hardware_gateway/sim/scene.h"
+#include "hardware_gateway/assets.h"
+#include "hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/shapes.h"
 #include "libs/robot_model/urdf_parser.h"
-#include "libs/hardware_gateway/sim/shapes.h"
-#include "services/chassis/convert.h"
+#include "proto/wire/convert.h"
 #include "services/chassis/server.h"
 #include "services/hardware_gateway/gateway_service.h"
 #include "services/hardware_gateway/proto_convert.h"
@@ -47,14 +47,16 @@ void Append(const std::vector<Eigen::Vector3f>& points, v1::PointCloudChunk* chu
   std::string* data = chunk->mutable_data();
   const size_t start = data->size();
   data->resize(start + 12 * points.size());
-  for (size_t i = 0; i < points.size(); ++i) std::memcpy(&(*data)[start + 12 * i], points[i].data(), 12);
+  for (size_t i = 0; i < points.size(); ++i)
+    std::memcpy(&(*data)[start + 12 * i], points[i].data(), 12);
 }
 
 // A 1 m square wall of points at x = 1.5 m in front of the arm base, 1 cm apart.
 std::vector<Eigen::Vector3f> Wall() {
   std::vector<Eigen::Vector3f> points;
   for (int i = 0; i < 100; ++i) {
-    for (int j = 0; j < 100; ++j) points.emplace_back(1.5f, -0.5f + 0.01f * i + 0.005f, -0.5f + 0.01f * j + 0.005f);
+    for (int j = 0; j < 100; ++j)
+      points.emplace_back(1.5f, -0.5f + 0.01f * i + 0.005f, -0.5f + 0.01f * j + 0.005f);
   }
   return points;
 }
@@ -67,19 +69,22 @@ class PerceptionMapTest : public ::testing::Test {
     gateway_config.document = YAML::Load("hardware_gateway: {time_scale: 0}");
     std::vector<chassis::NamedService> gateway_services;
     gateway_services.push_back(*gateway_service::BuildHardwareGatewayService(gateway_config));
-    gateway_server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(gateway_services));
+    gateway_server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"},
+                                                     std::move(gateway_services));
     peers_.SetAll(gateway_server_->InProcessChannel());
     std::vector<chassis::NamedService> services;
     absl::StatusOr<chassis::NamedService> perception =
         perception_service::BuildPerceptionService(YAML::Load(yaml), "", &peers_);
     ASSERT_TRUE(perception.ok()) << perception.status();
     services.push_back(*std::move(perception));
-    server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    server_ =
+        *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
     stub_ = v1::Perception::NewStub(server_->InProcessChannel());
     gateway_ = v1::HardwareGateway::NewStub(gateway_server_->InProcessChannel());
   }
 
-  grpc::Status Insert(const std::vector<v1::PointCloudChunk>& chunks, v1::InsertCloudResponse* response) {
+  grpc::Status Insert(const std::vector<v1::PointCloudChunk>& chunks,
+                      v1::InsertCloudResponse* response) {
     grpc::ClientContext context;
     auto writer = stub_->InsertCloud(&context, response);
     for (const auto& chunk : chunks) writer->Write(chunk);
@@ -92,12 +97,13 @@ class PerceptionMapTest : public ::testing::Test {
     EXPECT_TRUE(stub_->GetMapInfo(&context, {}, &info).ok());
     return info.points();
   }
-  grpc::Status Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, v1::CastRayResponse* response,
+  grpc::Status Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                    v1::CastRayResponse* response,
                     v1::CastRayRequest::Mode mode = v1::CastRayRequest::REFINED) {
     grpc::ClientContext context;
     v1::CastRayRequest request;
-    chassis::ToProto(o, request.mutable_ray()->mutable_origin());
-    chassis::ToProto(d, request.mutable_ray()->mutable_direction());
+    wire::ToProto(o, request.mutable_ray()->mutable_origin());
+    wire::ToProto(d, request.mutable_ray()->mutable_direction());
     request.set_mode(mode);
     return stub_->CastRay(&context, request, response);
   }
@@ -134,7 +140,8 @@ TEST_F(PerceptionMapTest, PixelToRayFromACalibrationOrACameraTheGatewayKnows) {
   by_id.mutable_pixel()->set_u(640);
   by_id.mutable_pixel()->set_v(360);
   ASSERT_TRUE(stub_->PixelToRay(&by_id_context, by_id, &response).ok());
-  EXPECT_NEAR(response.ray_camera().direction().z(), 1.0, 1e-9);  // the mast camera's principal point.
+  EXPECT_NEAR(response.ray_camera().direction().z(), 1.0,
+              1e-9);  // the mast camera's principal point.
   grpc::ClientContext unknown_context;
   by_id.set_camera_id("nose");
   const grpc::Status unknown = stub_->PixelToRay(&unknown_context, by_id, &response);
@@ -161,7 +168,9 @@ TEST_F(PerceptionMapTest, InsertCastClearAndInfo) {
   EXPECT_NEAR(hit.poi().y(), 0.013, 1e-6);
   EXPECT_EQ(hit.frame_id(), "arm_base_link");
   EXPECT_GT(hit.confidence(), 0.5);
-  ASSERT_TRUE(Cast(Eigen::Vector3d(0, 0.013, 0.021), Eigen::Vector3d::UnitX(), &hit, v1::CastRayRequest::PAPER).ok());
+  ASSERT_TRUE(Cast(Eigen::Vector3d(0, 0.013, 0.021), Eigen::Vector3d::UnitX(), &hit,
+                   v1::CastRayRequest::PAPER)
+                  .ok());
   EXPECT_NEAR(hit.poi().x(), 1.5, 1e-6);
   const grpc::Status miss = Cast(Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitX(), &hit);
   EXPECT_EQ(miss.error_code(), grpc::StatusCode::NOT_FOUND);
@@ -182,7 +191,8 @@ TEST_F(PerceptionMapTest, InsertCastClearAndInfo) {
   refine.mutable_pixel()->set_v(240);
   // The optical frame looks along the base's +x: z_C = x_B, x_C = -y_B, y_C = -z_B.
   v1::Transform* X = refine.mutable_x_map_camera()->mutable_transform();
-  const Eigen::Quaterniond q(Eigen::Matrix3d((Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished()));
+  const Eigen::Quaterniond q(
+      Eigen::Matrix3d((Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished()));
   X->mutable_rotation()->set_w(q.w());
   X->mutable_rotation()->set_x(q.x());
   X->mutable_rotation()->set_y(q.y());
@@ -209,12 +219,16 @@ TEST_F(PerceptionMapTest, MalformedCloudsAreRefusedAndTheMapIsUnchanged) {
     grpc::StatusCode code;
     const char* message;
   } cases[] = {
-      {"offset past point_step", [](auto* c) { (*c)[0].mutable_layout()->mutable_fields(2)->set_offset(10); },
+      {"offset past point_step",
+       [](auto* c) { (*c)[0].mutable_layout()->mutable_fields(2)->set_offset(10); },
        grpc::StatusCode::INVALID_ARGUMENT, "runs past point_step"},
-      {"partial point", [](auto* c) { (*c)[0].mutable_data()->push_back('x'); }, grpc::StatusCode::INVALID_ARGUMENT,
-       "not whole points"},
+      {"partial point", [](auto* c) { (*c)[0].mutable_data()->push_back('x'); },
+       grpc::StatusCode::INVALID_ARGUMENT, "not whole points"},
       {"unknown datatype",
-       [](auto* c) { (*c)[0].mutable_layout()->mutable_fields(0)->set_datatype(static_cast<v1::PointField::DataType>(42)); },
+       [](auto* c) {
+         (*c)[0].mutable_layout()->mutable_fields(0)->set_datatype(
+             static_cast<v1::PointField::DataType>(42));
+       },
        grpc::StatusCode::INVALID_ARGUMENT, "unknown datatype 42"},
       {"no z", [](auto* c) { (*c)[0].mutable_layout()->mutable_fields(2)->set_name("intensity"); },
        grpc::StatusCode::INVALID_ARGUMENT, "needs fields x, y and z"},
@@ -224,15 +238,25 @@ TEST_F(PerceptionMapTest, MalformedCloudsAreRefusedAndTheMapIsUnchanged) {
          (*c)[0].mutable_layout()->set_height(100);
        },
        grpc::StatusCode::INVALID_ARGUMENT, "width 200 x height 100"},
-      {"no layout", [](auto* c) { (*c)[0].clear_layout(); }, grpc::StatusCode::INVALID_ARGUMENT, "layout"},
-      {"unknown frame", [](auto* c) { (*c)[0].mutable_layout()->mutable_header()->set_frame_id("moon"); },
+      {"no layout", [](auto* c) { (*c)[0].clear_layout(); }, grpc::StatusCode::INVALID_ARGUMENT,
+       "layout"},
+      {"unknown frame",
+       [](auto* c) { (*c)[0].mutable_layout()->mutable_header()->set_frame_id("moon"); },
        grpc::StatusCode::NOT_FOUND, "'moon'"},
-      {"too many points", [](auto* c) { c->push_back((*c)[0]); c->push_back((*c)[0]); c->push_back((*c)[0]);
-                                        c->push_back((*c)[0]); c->push_back((*c)[0]); },
+      {"too many points",
+       [](auto* c) {
+         c->push_back((*c)[0]);
+         c->push_back((*c)[0]);
+         c->push_back((*c)[0]);
+         c->push_back((*c)[0]);
+         c->push_back((*c)[0]);
+       },
        grpc::StatusCode::RESOURCE_EXHAUSTED, "max_cloud_points"},
-      {"NaN pose", [](auto* c) {
+      {"NaN pose",
+       [](auto* c) {
          (*c)[0].mutable_sensor_pose()->mutable_transform()->mutable_translation()->set_x(NAN);
-       }, grpc::StatusCode::INVALID_ARGUMENT, "sensor_pose"},
+       },
+       grpc::StatusCode::INVALID_ARGUMENT, "sensor_pose"},
   };
   for (const Case& c : cases) {
     std::vector<v1::PointCloudChunk> chunks = {good};
@@ -247,7 +271,8 @@ TEST_F(PerceptionMapTest, MalformedCloudsAreRefusedAndTheMapIsUnchanged) {
 TEST_F(PerceptionMapTest, TheRobotsOwnPointsAreFilteredAtTheChunksJointState) {
   v1::PointCloudChunk chunk = Layout("arm_base_link");
   std::vector<Eigen::Vector3f> points = Wall();
-  for (int i = 0; i < 50; ++i) points.emplace_back(0.0f, 0.0f, 0.01f + 0.002f * i);  // inside the arm's base.
+  for (int i = 0; i < 50; ++i)
+    points.emplace_back(0.0f, 0.0f, 0.01f + 0.002f * i);  // inside the arm's base.
   Append(points, &chunk);
   v1::InsertCloudResponse response;
   ASSERT_TRUE(Insert({chunk}, &response).ok());
@@ -265,7 +290,7 @@ TEST_F(PerceptionMapTest, AGatewaySweepIntoTheMapThenARayHitsTheClickedObject) {
   v1::ScanRequest scan_request;
   scan_request.set_use_look_at(true);
   const Eigen::Vector3d p_WBox(1.05, 0.35, 0.06), p_WB(0.3, 0, 0.35);  // box centre, arm base.
-  chassis::ToProto(Eigen::Vector3d(p_WBox - p_WB), scan_request.mutable_look_at()->mutable_point());
+  wire::ToProto(Eigen::Vector3d(p_WBox - p_WB), scan_request.mutable_look_at()->mutable_point());
   scan_request.set_extent_m(0.8);
   auto scan = gateway_->Scan(&scan_context, scan_request);
   grpc::ClientContext insert_context;
@@ -292,9 +317,10 @@ TEST_F(PerceptionMapTest, PlanScanCoversTheRaysSegmentInsideTheSphere) {
   v1::PlanScanRequest request;
   // From the mast camera (B frame) towards a point on the ground 1.4 m ahead of the rig.
   const Eigen::Vector3d o(-0.54, 0, 0.70), target(1.1, 0.0, -0.35);
-  chassis::ToProto(o, request.mutable_ray()->mutable_origin());
-  chassis::ToProto(Eigen::Vector3d((target - o).normalized()), request.mutable_ray()->mutable_direction());
-  chassis::ToProto(target, request.mutable_estimate()->mutable_poi());
+  wire::ToProto(o, request.mutable_ray()->mutable_origin());
+  wire::ToProto(Eigen::Vector3d((target - o).normalized()),
+                request.mutable_ray()->mutable_direction());
+  wire::ToProto(target, request.mutable_estimate()->mutable_poi());
   request.mutable_estimate()->set_segment_valid(true);
   request.mutable_estimate()->set_segment_near_m(1.3);
   request.mutable_estimate()->set_segment_far_m((target - o).norm());
@@ -305,7 +331,8 @@ TEST_F(PerceptionMapTest, PlanScanCoversTheRaysSegmentInsideTheSphere) {
   EXPECT_FALSE(window.clamped());
   // At each end of the sweep the lidar's scan plane passes through one end of the segment,
   // pushed out by the default 0.15 m margin.
-  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
+  absl::StatusOr<robot_model::RobotModel> model =
+      robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
   ASSERT_TRUE(model.ok());
   Eigen::VectorXd q = model->DefaultPositions();
   const int pan = model->joint(*model->FindJoint("ptu_pan")).position_index;
@@ -313,15 +340,19 @@ TEST_F(PerceptionMapTest, PlanScanCoversTheRaysSegmentInsideTheSphere) {
   const Eigen::Vector3d u = (target - o).normalized();
   const Eigen::Vector3d ends_B[] = {o + (1.3 - 0.15) * u, o + ((target - o).norm() + 0.15) * u};
   q[pan] = window.pan();
-  for (const double t : {window.tilt_center() - window.tilt_range() / 2, window.tilt_center() + window.tilt_range() / 2}) {
+  for (const double t : {window.tilt_center() - window.tilt_range() / 2,
+                         window.tilt_center() + window.tilt_range() / 2}) {
     q[tilt] = t;
-    const Eigen::Isometry3d X_SB = model->CalcRelativePose(*model->FindLink("lidar_link"), *model->FindLink("arm_base_link"), q);
-    const double offset = std::min(std::abs((X_SB * ends_B[0]).z()), std::abs((X_SB * ends_B[1]).z()));
+    const Eigen::Isometry3d X_SB = model->CalcRelativePose(*model->FindLink("lidar_link"),
+                                                           *model->FindLink("arm_base_link"), q);
+    const double offset =
+        std::min(std::abs((X_SB * ends_B[0]).z()), std::abs((X_SB * ends_B[1]).z()));
     EXPECT_LT(offset, 1e-5) << "tilt " << t;
   }
   grpc::ClientContext bad_context;
   request.mutable_ray()->mutable_header()->set_frame_id("moon");
-  EXPECT_EQ(stub_->PlanScan(&bad_context, request, &window).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(stub_->PlanScan(&bad_context, request, &window).error_code(),
+            grpc::StatusCode::NOT_FOUND);
 }
 
 }  // namespace

@@ -1,12 +1,13 @@
 // The perception service's implemented RPCs over a real in-process server.
-#include <cmath>
+#include "services/perception/perception_service.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "designate/v1/perception.grpc.pb.h"
 #include "services/chassis/server.h"
-#include "services/perception/perception_service.h"
 
 namespace designate {
 namespace {
@@ -16,7 +17,8 @@ class PerceptionServiceTest : public ::testing::Test {
   void SetUp() override {
     std::vector<chassis::NamedService> services;
     services.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
-    server_ = *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    server_ =
+        *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
     stub_ = v1::Perception::NewStub(server_->InProcessChannel());
   }
   grpc::Status Estimate(const v1::EstimatePoiRequest& request, v1::EstimatePoiResponse* response) {

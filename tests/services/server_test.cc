@@ -1,14 +1,14 @@
 // Every server starts in-process with health SERVING and reflection describing its service.
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include "services/chassis/server.h"
 
+#include <gmock/gmock.h>
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
+#include <gtest/gtest.h>
 
 #include "client/probe.h"
 #include "designate/v1/kinematics.grpc.pb.h"
 #include "services/chassis/peer_channels.h"
-#include "services/chassis/server.h"
 #include "services/hardware_gateway/gateway_service.h"
 #include "services/kinematics/build.h"
 #include "services/orchestrator/orchestrator_service.h"
@@ -37,35 +37,47 @@ void PrintTo(const ServerCase& server_case, std::ostream* os) { *os << server_ca
 std::vector<ServerCase> Cases() {
   auto kinematics = [] { return *kinematics_service::BuildKinematicsService(YAML::Node()); };
   return {
-      {"HardwareGateway", [] {
+      {"HardwareGateway",
+       [] {
          std::vector<chassis::NamedService> s;
          s.push_back(*gateway_service::BuildHardwareGatewayService(chassis::ChassisConfig{}));
          return s;
-       }, {"designate.v1.HardwareGateway"}},
-      {"Perception", [] {
+       },
+       {"designate.v1.HardwareGateway"}},
+      {"Perception",
+       [] {
          std::vector<chassis::NamedService> s;
          s.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
          return s;
-       }, {"designate.v1.Perception"}},
-      {"Kinematics", [kinematics] {
+       },
+       {"designate.v1.Perception"}},
+      {"Kinematics",
+       [kinematics] {
          std::vector<chassis::NamedService> s;
          s.push_back(kinematics());
          return s;
-       }, {"designate.v1.Kinematics"}},
-      {"Orchestrator", [] {
+       },
+       {"designate.v1.Kinematics"}},
+      {"Orchestrator",
+       [] {
          std::vector<chassis::NamedService> s;
-         s.push_back(*orchestrator_service::BuildOrchestratorService(YAML::Load("orchestrator: {audit_db: \":memory:\"}"), "", TestPeers()));
+         s.push_back(*orchestrator_service::BuildOrchestratorService(
+             YAML::Load("orchestrator: {audit_db: \":memory:\"}"), "", TestPeers()));
          return s;
-       }, {"designate.v1.Orchestrator"}},
-      {"AllInOne", [kinematics] {
+       },
+       {"designate.v1.Orchestrator"}},
+      {"AllInOne",
+       [kinematics] {
          std::vector<chassis::NamedService> s;
          s.push_back(*gateway_service::BuildHardwareGatewayService(chassis::ChassisConfig{}));
          s.push_back(*perception_service::BuildPerceptionService(YAML::Node(), "", nullptr));
          s.push_back(kinematics());
-         s.push_back(*orchestrator_service::BuildOrchestratorService(YAML::Load("orchestrator: {audit_db: \":memory:\"}"), "", TestPeers()));
+         s.push_back(*orchestrator_service::BuildOrchestratorService(
+             YAML::Load("orchestrator: {audit_db: \":memory:\"}"), "", TestPeers()));
          return s;
-       }, {"designate.v1.HardwareGateway", "designate.v1.Perception", "designate.v1.Kinematics",
-           "designate.v1.Orchestrator"}},
+       },
+       {"designate.v1.HardwareGateway", "designate.v1.Perception", "designate.v1.Kinematics",
+        "designate.v1.Orchestrator"}},
   };
 }
 
@@ -94,7 +106,8 @@ TEST_P(ServerTest, HealthIsServingForTheServerAndEachService) {
 }
 
 TEST_P(ServerTest, ReflectionListsAndDescribesItsServicesAndHealth) {
-  absl::StatusOr<std::vector<std::string>> names = client::ListServicesByReflection(channel_, kTimeout);
+  absl::StatusOr<std::vector<std::string>> names =
+      client::ListServicesByReflection(channel_, kTimeout);
   ASSERT_TRUE(names.ok()) << names.status();
   EXPECT_THAT(*names, IsSupersetOf(GetParam().services));
   EXPECT_THAT(*names, Contains("grpc.health.v1.Health"));
@@ -107,7 +120,8 @@ TEST_P(ServerTest, ReflectionListsAndDescribesItsServicesAndHealth) {
     EXPECT_FALSE(files->empty()) << symbol;
   }
   EXPECT_EQ(client::DescribeSymbolByReflection(channel_, "designate.v1.Nothing", kTimeout)
-                .status().code(),
+                .status()
+                .code(),
             absl::StatusCode::kNotFound);
 }
 
@@ -132,9 +146,11 @@ TEST(RunningServerTest, PortInUseIsUnavailable) {
 TEST(RunningServerTest, BadOptionsAreInvalidArguments) {
   EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "localhost"}, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "127.0.0.1:0", .max_message_mb = 0}, {})
-                .status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      chassis::RunningServer::Start({.listen_address = "127.0.0.1:0", .max_message_mb = 0}, {})
+          .status()
+          .code(),
+      absl::StatusCode::kInvalidArgument);
 }
 
 TEST(RunningServerTest, CarriesMessagesLargerThanGrpcsDefaultLimit) {
@@ -143,15 +159,18 @@ TEST(RunningServerTest, CarriesMessagesLargerThanGrpcsDefaultLimit) {
   ASSERT_TRUE(kinematics.ok());
   std::vector<chassis::NamedService> services;
   services.push_back(*std::move(kinematics));
-  auto server = chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+  auto server =
+      chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
   ASSERT_TRUE(server.ok()) << server.status();
   grpc::ChannelArguments args;
   args.SetMaxSendMessageSize(64 << 20);
-  auto channel = grpc::CreateCustomChannel((*server)->address(), grpc::InsecureChannelCredentials(), args);
+  auto channel =
+      grpc::CreateCustomChannel((*server)->address(), grpc::InsecureChannelCredentials(), args);
   v1::LoadRobotRequest request;
-  request.set_urdf("<robot name=\"big\"><!--" + std::string(6 << 20, 'x') +
-                   "--><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\">"
-                   "<parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0 0 1\"/></joint></robot>");
+  request.set_urdf(
+      "<robot name=\"big\"><!--" + std::string(6 << 20, 'x') +
+      "--><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\">"
+      "<parent link=\"a\"/><child link=\"b\"/><origin xyz=\"0 0 1\"/></joint></robot>");
   request.set_tip_link("b");
   v1::LoadRobotResponse response;
   grpc::ClientContext context;

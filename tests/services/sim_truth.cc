@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "libs/hardware_gateway/sim/scene.h"
-#include "libs/hardware_gateway/sim/shapes.h"
-#include "libs/perception/camera_model.h"
-#include "services/chassis/camera_info.h"
+#include "hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/shapes.h"
+#include "libs/camera/camera_model.h"
+#include "proto/wire/camera_info.h"
 
 namespace designate::testing {
 
@@ -20,25 +20,29 @@ v1::RobotState StateOf(v1::HardwareGateway::Stub& gateway) {
 Eigen::VectorXd JointsOf(const robot_model::RobotModel& model, const v1::RobotState& state) {
   Eigen::VectorXd q = model.DefaultPositions();
   EXPECT_TRUE(model
-                  .SetNamedPositions({state.joints().name().begin(), state.joints().name().end()},
-                                     {state.joints().position().begin(), state.joints().position().end()}, &q)
+                  .SetNamedPositions(
+                      {state.joints().name().begin(), state.joints().name().end()},
+                      {state.joints().position().begin(), state.joints().position().end()}, &q)
                   .ok());
   return q;
 }
 
-Click ClickOn(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel& model, const Eigen::Vector3d& p_W) {
+Click ClickOn(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel& model,
+              const Eigen::Vector3d& p_W) {
   grpc::ClientContext context;
   v1::GetCameraInfoRequest request;
   request.set_camera_id("mast_camera");
   v1::CameraInfo info;
   EXPECT_TRUE(gateway.GetCameraInfo(&context, request, &info).ok());
-  const perception::CameraModel camera = *chassis::CameraModelFromProto(info);
+  const camera::CameraModel camera = *wire::CameraModelFromProto(info);
   const Eigen::VectorXd q = JointsOf(model, StateOf(gateway));
-  const Eigen::Isometry3d X_WC = model.CalcLinkPose(*model.FindLink("mast_camera_optical_frame"), q);
+  const Eigen::Isometry3d X_WC =
+      model.CalcLinkPose(*model.FindLink("mast_camera_optical_frame"), q);
   const Eigen::Vector2d px = *camera.Project(X_WC.inverse() * p_W);
   const Eigen::Vector3d d_W = X_WC.linear() * *camera.PixelToRay(px);
   const hardware::Scene scene = *hardware::LoadScene("objects_on_ground");
-  const auto hit = hardware::ShapeSet(scene.ground, scene.objects).Cast(X_WC.translation(), d_W, 1e-4, 50);
+  const auto hit =
+      hardware::ShapeSet(scene.ground, scene.objects).Cast(X_WC.translation(), d_W, 1e-4, 50);
   EXPECT_TRUE(hit.has_value());
   const Eigen::Isometry3d X_BW = model.CalcLinkPose(*model.FindLink("arm_base_link"), q).inverse();
   Click click;
@@ -48,9 +52,11 @@ Click ClickOn(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel&
   return click;
 }
 
-Eigen::Vector3d ToolPosition(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel& model) {
+Eigen::Vector3d ToolPosition(v1::HardwareGateway::Stub& gateway,
+                             const robot_model::RobotModel& model) {
   const Eigen::VectorXd q = JointsOf(model, StateOf(gateway));
-  return model.CalcRelativePose(*model.FindLink("arm_base_link"), *model.FindLink("arm_end_effector"), q)
+  return model
+      .CalcRelativePose(*model.FindLink("arm_base_link"), *model.FindLink("arm_end_effector"), q)
       .translation();
 }
 

@@ -21,9 +21,11 @@ struct Click {
   v1::Pixel pixel;
   Eigen::Vector3d truth_B;
 };
-Click ClickOn(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel& model, const Eigen::Vector3d& p_W);
+Click ClickOn(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel& model,
+              const Eigen::Vector3d& p_W);
 
 /// The tool point (arm_end_effector) in the arm base frame at the gateway's current joints.
-Eigen::Vector3d ToolPosition(v1::HardwareGateway::Stub& gateway, const robot_model::RobotModel& model);
+Eigen::Vector3d ToolPosition(v1::HardwareGateway::Stub& gateway,
+                             const robot_model::RobotModel& model);
 
 }  // namespace designate::testing

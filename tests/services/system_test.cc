@@ -2,11 +2,11 @@
 // executables as separate processes (DESIGNATE_ORCHESTRATOR and DESIGNATE_GATEWAY hold their
 // loopback addresses; the gateway runs the default sim scene at time_scale 0). Not registered
 // with ctest on its own: without a running stack it has nothing to test.
-#include <cstdlib>
-
 #include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <grpcpp/create_channel.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "libs/robot_model/urdf_parser.h"
@@ -23,11 +23,15 @@ std::string Address(const char* variable) {
 class SystemTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string orchestrator = Address("DESIGNATE_ORCHESTRATOR"), gateway = Address("DESIGNATE_GATEWAY");
+    const std::string orchestrator = Address("DESIGNATE_ORCHESTRATOR"),
+                      gateway = Address("DESIGNATE_GATEWAY");
     ASSERT_FALSE(orchestrator.empty() || gateway.empty())
-        << "set DESIGNATE_ORCHESTRATOR and DESIGNATE_GATEWAY to a running stack (executables_test.sh does)";
-    stub_ = v1::Orchestrator::NewStub(grpc::CreateChannel(orchestrator, grpc::InsecureChannelCredentials()));
-    gateway_ = v1::HardwareGateway::NewStub(grpc::CreateChannel(gateway, grpc::InsecureChannelCredentials()));
+        << "set DESIGNATE_ORCHESTRATOR and DESIGNATE_GATEWAY to a running stack "
+           "(executables_test.sh does)";
+    stub_ = v1::Orchestrator::NewStub(
+        grpc::CreateChannel(orchestrator, grpc::InsecureChannelCredentials()));
+    gateway_ = v1::HardwareGateway::NewStub(
+        grpc::CreateChannel(gateway, grpc::InsecureChannelCredentials()));
     grpc::ClientContext context;
     v1::RobotDescription description;
     ASSERT_TRUE(gateway_->GetRobotDescription(&context, {}, &description).ok());
@@ -36,7 +40,8 @@ class SystemTest : public ::testing::Test {
     model_ = std::make_unique<robot_model::RobotModel>(*std::move(model));
   }
 
-  grpc::Status Designate(const v1::DesignateRequest& request, std::vector<v1::DesignateEvent>* events) {
+  grpc::Status Designate(const v1::DesignateRequest& request,
+                         std::vector<v1::DesignateEvent>* events) {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
     auto reader = stub_->Designate(&context, request);
@@ -69,9 +74,9 @@ TEST_F(SystemTest, RefinedPoiOnKnownObjectsAndPlansLeaveTheArm) {
     Eigen::Vector3d p_W;  // a point on its top, rig root frame.
     bool in_reach;        // within the workspace sphere (centre 0.3, 0, 0.50 m; radius 1.06 m).
   };
-  for (const Object& object : {Object{"red_box", {1.05, 0.35, 0.12}, true}, Object{"pipe", {1.1, -0.3, 0.08}, true},
-                               Object{"ball", {1.45, 0.0, 0.18}, false},
-                               Object{"canister", {1.6, 0.55, 0.12}, false}}) {
+  for (const Object& object :
+       {Object{"red_box", {1.05, 0.35, 0.12}, true}, Object{"pipe", {1.1, -0.3, 0.08}, true},
+        Object{"ball", {1.45, 0.0, 0.18}, false}, Object{"canister", {1.6, 0.55, 0.12}, false}}) {
     SCOPED_TRACE(object.name);
     const testing::Click click = testing::ClickOn(*gateway_, *model_, object.p_W);
     const v1::RobotState before = testing::StateOf(*gateway_);
@@ -92,7 +97,8 @@ TEST_F(SystemTest, RefinedPoiOnKnownObjectsAndPlansLeaveTheArm) {
       EXPECT_LT((refined - click.truth_B).norm(), 0.02)
           << "refined " << refined.transpose() << " truth " << click.truth_B.transpose();
     } else {
-      EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message() << trace;
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE)
+          << status.error_message() << trace;
       EXPECT_THAT(status.error_message(), ::testing::AnyOf(::testing::HasSubstr("out of reach"),
                                                            ::testing::StartsWith("IK:")));
     }
@@ -101,7 +107,8 @@ TEST_F(SystemTest, RefinedPoiOnKnownObjectsAndPlansLeaveTheArm) {
     for (int i = 0; i < before.joints().name_size(); ++i) {
       const std::string& joint = before.joints().name(i);
       if (joint.starts_with("arm_")) {
-        EXPECT_EQ(after.joints().position(i), before.joints().position(i)) << joint << " moved in a plan-only designation";
+        EXPECT_EQ(after.joints().position(i), before.joints().position(i))
+            << joint << " moved in a plan-only designation";
       }
     }
   }

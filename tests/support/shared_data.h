@@ -4,6 +4,7 @@
 // the path CMake saw at configure time.
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,6 +14,12 @@ namespace designate::testing {
 inline std::string SharedDir() {
   const char* env = std::getenv("DESIGNATE_SHARED_DIR");
   return env != nullptr && *env != '\0' ? std::string(env) : std::string(DESIGNATE_SHARED_DIR);
+}
+
+/// True when `relative` (say "robots/ur5.urdf") exists under SharedDir().
+inline bool HaveShared(const std::string& relative) {
+  std::error_code error;
+  return std::filesystem::exists(SharedDir() + "/" + relative, error);
 }
 
 inline std::string SharedRobot(const std::string& file) { return SharedDir() + "/robots/" + file; }
@@ -25,3 +32,13 @@ inline std::string ReadFile(const std::string& path) {
 }
 
 }  // namespace designate::testing
+
+/// Skips the current test (ctest lists it as skipped) when ../shared lacks `relative`: a user
+/// who clones the project alone has no ../shared, and every other test still runs.
+#define DESIGNATE_SKIP_WITHOUT_SHARED(relative)                                             \
+  do {                                                                                      \
+    if (!::designate::testing::HaveShared(relative)) {                                      \
+      GTEST_SKIP() << "needs " << ::designate::testing::SharedDir() << "/" << (relative)    \
+                   << " (the project's shared/ data beside the checkout), which is absent"; \
+    }                                                                                       \
+  } while (false)

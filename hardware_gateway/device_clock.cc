@@ -1,0 +1,25 @@
+#include "hardware_gateway/device_clock.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+namespace designate::hardware {
+
+DeviceClock::DeviceClock(double time_scale) : time_scale_(std::clamp(time_scale, 0.0, 1.0)) {}
+
+int64_t DeviceClock::NowNs() const {
+  const int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+  return wall + skipped_ns_.load();
+}
+
+void DeviceClock::Advance(double device_seconds) {
+  if (!(device_seconds > 0)) return;
+  const double wall_seconds = device_seconds * time_scale_;
+  if (wall_seconds > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wall_seconds));
+  skipped_ns_ += static_cast<int64_t>((device_seconds - wall_seconds) * 1e9);
+}
+
+}  // namespace designate::hardware

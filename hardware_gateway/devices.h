@@ -1,0 +1,128 @@
+#pragma once
+
+// The device interfaces of the hardware gateway. Everything above the gateway sees devices only
+// through these, so a simulated, replayed or real device behaves the same to it. Drivers
+// implement them and register a factory by name (driver_registry.h).
+//
+// Frames: W is the URDF's root link frame. Units: SI (m, rad, s); stamps are ns of the rig clock.
+// Motion calls block until the motion ends; every one checks the rig's MotionGate each control
+// period, halts when it is stopped, and returns ABORTED then.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "hardware_gateway/joint_state_store.h"
+#include "libs/camera/camera_model.h"
+#include "libs/robot_model/robot_model.h"
+
+namespace designate::hardware {
+
+struct CameraImage {
+  std::string jpeg;      // JPEG bytes.
+  int width = 0;         // pixels.
+  int height = 0;        // pixels.
+  int64_t stamp_ns = 0;  // capture time.
+};
+
+class Camera {
+ public:
+  virtual ~Camera() = default;
+  virtual const std::string& id() const = 0;
+  /// The optical frame (a URDF link): +z forward, +x right, +y down.
+  virtual const std::string& frame_id() const = 0;
+  virtual const camera::CameraCalibration& calibration() const = 0;
+  virtual double rate_hz() const = 0;
+  /// The frame captured now.
+  virtual absl::StatusOr<CameraImage> Capture() = 0;
+};
+
+/// The part of a pan-tilt range a sweep covers.
+struct ScanWindow {
+  double pan = 0.0;       // rad.
+  double tilt_min = 0.0;  // rad.
+  double tilt_max = 0.0;  // rad.
+};
+
+/// One line of a 3D sensor: points in the sensor frame S and the pose of S in W when it was
+/// taken, with every joint at that time.
+struct ScanLine {
+  int64_t stamp_ns = 0;
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3f> p_SP_S;  // m.
+  JointSnapshot joints;
+};
+
+class RangeSensor {
+ public:
+  virtual ~RangeSensor() = default;
+  virtual const std::string& id() const = 0;
+  virtual const std::string& frame_id() const = 0;  // sensor frame S (a URDF link).
+  virtual ScanWindow DefaultWindow() const = 0;
+  /// Takes a sweep over `window`, handing each line to `on_line` as it is taken; a false return
+  /// ends the sweep early (CANCELLED). Returns the device time the sweep took, in seconds.
+  virtual absl::StatusOr<double> Sweep(const ScanWindow& window,
+                                       const std::function<bool(ScanLine)>& on_line) = 0;
+};
+
+struct PanTiltState {
+  double pan = 0.0, tilt = 0.0;  // rad.
+  bool moving = false;
+};
+
+/// Called every control period of a pan-tilt motion with the state then; false stops the motion
+/// (the call returns CANCELLED).
+using PanTiltTick = std::function<bool(const PanTiltState&, int64_t stamp_ns)>;
+
+class PanTilt {
+ public:
+  virtual ~PanTilt() = default;
+  virtual const std::string& id() const = 0;
+  virtual const std::string& pan_joint() const = 0;
+  virtual const std::string& tilt_joint() const = 0;
+  virtual robot_model::JointLimits pan_limits() const = 0;
+  virtual robot_model::JointLimits tilt_limits() const = 0;
+  virtual PanTiltState State() const = 0;
+  /// Moves both axes to the target within their velocity and acceleration limits (the tilt speed
+  /// additionally capped by `max_tilt_velocity` when > 0), calling `tick` every `tick_period_s`
+  /// of device time when given. Targets outside the limits: INVALID_ARGUMENT naming the axis.
+  /// Returns the device time taken, in seconds.
+  virtual absl::StatusOr<double> MoveTo(double pan, double tilt, double max_tilt_velocity = 0.0,
+                                        double tick_period_s = 0.0,
+                                        const PanTiltTick& tick = {}) = 0;
+};
+
+/// A time-parameterised path for some of the arm's joints.
+struct ArmTrajectory {
+  std::vector<std::string> joint_names;
+  std::vector<double> times_s;             // from the start, strictly increasing, >= 0.
+  std::vector<Eigen::VectorXd> positions;  // one per time, one entry per joint name.
+};
+
+struct ArmProgress {
+  double fraction = 0.0;  // of the trajectory's duration.
+  JointSnapshot joints;
+};
+
+class Manipulator {
+ public:
+  virtual ~Manipulator() = default;
+  virtual const std::string& id() const = 0;
+  virtual const std::vector<std::string>& joint_names() const = 0;  // base to tip.
+  virtual double control_period_s() const = 0;
+  /// OK when `trajectory` can run from the arm's current state: known joints, positions within
+  /// limits, speeds within the velocity limits. INVALID_ARGUMENT names the joint and the value.
+  virtual absl::Status Validate(const ArmTrajectory& trajectory) const = 0;
+  /// Validates, then follows the trajectory, reporting progress every control period; a false
+  /// return from `on_progress` (the client went away) stops the arm at once (CANCELLED).
+  /// Another trajectory running: ABORTED.
+  virtual absl::Status Execute(const ArmTrajectory& trajectory,
+                               const std::function<bool(const ArmProgress&)>& on_progress) = 0;
+  virtual bool moving() const = 0;
+};
+
+}  // namespace designate::hardware

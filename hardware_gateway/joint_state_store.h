@@ -1,0 +1,66 @@
+#pragma once
+
+// The latest position of every actuated joint of the robot (arm, PTU, anything the URDF has), in
+// the robot model's q order, stamped with the rig clock. Devices write their joints; everyone
+// reads consistent snapshots. Thread safe.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "hardware_gateway/device_clock.h"
+
+namespace designate::hardware {
+
+struct JointSnapshot {
+  std::vector<std::string> names;
+  Eigen::VectorXd positions;   // rad or m.
+  Eigen::VectorXd velocities;  // rad/s or m/s.
+  int64_t stamp_ns = 0;
+};
+
+class JointStateStore {
+ public:
+  JointStateStore(std::vector<std::string> names, Eigen::VectorXd initial,
+                  const DeviceClock* clock);
+
+  JointSnapshot Get() const;
+  const std::vector<std::string>& names() const { return names_; }
+
+  /// Index of a joint in the snapshot's order; NOT_FOUND naming it.
+  absl::StatusOr<int> Index(absl::string_view name) const;
+
+  /// Writes the joints at `indices` (positions and velocities) and stamps the state now.
+  void Set(const std::vector<int>& indices, const Eigen::VectorXd& positions,
+           const Eigen::VectorXd& velocities);
+
+ private:
+  const std::vector<std::string> names_;
+  const DeviceClock* clock_;
+  mutable std::mutex mutex_;
+  Eigen::VectorXd positions_;
+  Eigen::VectorXd velocities_;
+  int64_t stamp_ns_;
+};
+
+/// The rig-wide emergency stop: once stopped, every motion halts at its next control period and
+/// new motion is refused until Resume. Thread safe.
+class MotionGate {
+ public:
+  void Stop(const std::string& reason);
+  void Resume();
+  bool stopped() const;
+  /// OK, or FAILED_PRECONDITION saying motion is stopped (and why) until Resume.
+  absl::Status CheckMotionAllowed() const;
+
+ private:
+  mutable std::mutex mutex_;
+  bool stopped_ = false;
+  std::string reason_;
+};
+
+}  // namespace designate::hardware

@@ -1,0 +1,310 @@
+#include "hardware_gateway/rig.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "hardware_gateway/assets.h"
+#include "hardware_gateway/driver_registry.h"
+#include "hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/sim_world.h"
+#include "libs/config/config_node.h"
+#include "libs/robot_model/kinematic_chain.h"
+#include "libs/robot_model/urdf_parser.h"
+
+namespace designate::hardware {
+namespace {
+
+using robot_model::RobotModel;
+
+const std::vector<std::string> kDeviceKeys = {"pan_tilt", "range_sensor", "arm", "cameras"};
+const std::vector<std::string> kTopKeys = {"time_scale",   "seed",         "scene",
+                                           "robot",        "end_effector", "pan_tilt",
+                                           "range_sensor", "arm",          "cameras"};
+
+/// The built-in rig with the user's keys laid over it (see BuildRig).
+absl::StatusOr<YAML::Node> MergedSection(const YAML::Node& section) {
+  YAML::Node merged = YAML::Load(std::string(EmbeddedAsset("rigs/eod_rig.yaml")));
+  if (!section || section.IsNull()) return merged;
+  const config::ConfigNode user(section, "hardware_gateway");
+  if (absl::Status s = user.CheckKeys(kTopKeys); !s.ok()) return s;
+  if (user.Has("robot") && user.Child("robot").Has("urdf_file") &&
+      !section["robot"]["urdf_file"].as<std::string>().empty()) {
+    for (const std::string& key : kDeviceKeys) merged.remove(key);
+  }
+  for (const auto& entry : section) merged[entry.first.as<std::string>()] = entry.second;
+  return merged;
+}
+
+absl::StatusOr<std::string> ReadText(const std::string& path, const std::string& key) {
+  std::ifstream file(path);
+  if (!file) return absl::NotFoundError(absl::StrCat(key, ": file '", path, "' cannot be read"));
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescription* description) {
+  if (!robot.Has("static_transforms")) return absl::OkStatus();
+  const YAML::Node list = robot.node()["static_transforms"];
+  if (!list.IsSequence()) return robot.Error("static_transforms", "must be a list");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const config::ConfigNode entry(list[i],
+                                   absl::StrCat(robot.path(), ".static_transforms[", i, "]"));
+    if (absl::Status s = entry.CheckKeys({"parent", "child", "xyz", "rpy"}); !s.ok()) return s;
+    StaticTransform transform;
+    absl::StatusOr<std::string> parent = entry.String("parent", "");
+    absl::StatusOr<std::string> child = entry.String("child", "");
+    if (!parent.ok()) return parent.status();
+    if (!child.ok()) return child.status();
+    if (parent->empty() || child->empty()) return entry.Error("", "needs 'parent' and 'child'");
+    absl::StatusOr<Eigen::Isometry3d> X = entry.Pose("xyz", "rpy");
+    if (!X.ok()) return X.status();
+    description->static_transforms.push_back({*parent, *child, *X});
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Eigen::VectorXd> ReadInitialState(const config::ConfigNode& robot,
+                                                 const RobotModel& model) {
+  Eigen::VectorXd q = model.DefaultPositions();
+  if (!robot.Has("initial_joint_state")) return q;
+  const YAML::Node map = robot.node()["initial_joint_state"];
+  if (!map.IsMap()) return robot.Error("initial_joint_state", "must map joint names to positions");
+  std::vector<std::string> names;
+  std::vector<double> values;
+  const config::ConfigNode state(map, robot.path() + ".initial_joint_state");
+  for (const auto& entry : map) {
+    const std::string name = entry.first.as<std::string>();
+    absl::StatusOr<double> value = state.Double(name, 0.0);
+    if (!value.ok()) return value.status();
+    names.push_back(name);
+    values.push_back(*value);
+  }
+  if (absl::Status s = model.SetNamedPositions(names, values, &q); !s.ok()) {
+    return robot.Error("initial_joint_state", std::string(s.message()));
+  }
+  for (int i = 0; i < model.num_positions(); ++i) {
+    const auto& limits = model.joint(model.position_joint_indices()[i]).limits;
+    if (q[i] < limits.lower - 1e-9 || q[i] > limits.upper + 1e-9) {
+      return robot.Error(
+          "initial_joint_state",
+          absl::StrCat("joint '", model.joint(model.position_joint_indices()[i]).name, "' at ",
+                       q[i], " is outside its limits [", limits.lower, ", ", limits.upper, "]"));
+    }
+  }
+  return q;
+}
+
+absl::Status ReadEndEffector(const config::ConfigNode& node, RigDescription* description) {
+  EndEffector& ee = description->end_effector;
+  ee.tip_link = description->arm_tip_link;
+  if (!node.node() || node.node().IsNull()) return absl::OkStatus();
+  if (absl::Status s =
+          node.CheckKeys({"pitch_method", "pitch_value", "tip_link", "tool_xyz", "tool_rpy"});
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<int> method = node.Int("pitch_method", 2);
+  if (!method.ok()) return method.status();
+  if (*method != 1 && *method != 2)
+    return node.Error("pitch_method", absl::StrCat("must be 1 or 2, got ", *method));
+  ee.pitch_method = *method;
+  absl::StatusOr<double> value = node.Double("pitch_value", 0.0);
+  if (!value.ok()) return value.status();
+  ee.pitch_value = *value;
+  absl::StatusOr<std::string> tip = node.String("tip_link", description->arm_tip_link);
+  if (!tip.ok()) return tip.status();
+  ee.tip_link = *tip;
+  absl::StatusOr<Eigen::Isometry3d> X_TE = node.Pose("tool_xyz", "tool_rpy");
+  if (!X_TE.ok()) return X_TE.status();
+  ee.X_TE = *X_TE;
+  return absl::OkStatus();
+}
+
+absl::Status ReadRobot(const config::ConfigNode& robot, RigContext* context,
+                       RigDescription* description, std::unique_ptr<RobotModel>* model) {
+  if (absl::Status s = robot.CheckKeys({"urdf_file", "arm_base_link", "arm_tip_link", "ground",
+                                        "initial_joint_state", "static_transforms"});
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<std::string> urdf_file = robot.String("urdf_file", "");
+  if (!urdf_file.ok()) return urdf_file.status();
+  if (urdf_file->empty()) {
+    description->urdf = std::string(EmbeddedAsset("rigs/eod_rig.urdf"));
+  } else {
+    absl::StatusOr<std::string> text =
+        ReadText(context->Resolve(*urdf_file), robot.path() + ".urdf_file");
+    if (!text.ok()) return text.status();
+    description->urdf = *std::move(text);
+  }
+  absl::StatusOr<RobotModel> parsed = robot_model::ParseUrdf(description->urdf);
+  if (!parsed.ok()) {
+    return absl::Status(
+        parsed.status().code(),
+        absl::StrCat(robot.path(), ".urdf_file '", urdf_file->empty() ? "(built-in)" : *urdf_file,
+                     "': ", parsed.status().message()));
+  }
+  *model = std::make_unique<RobotModel>(*std::move(parsed));
+  absl::StatusOr<std::string> base = robot.String("arm_base_link", "");
+  absl::StatusOr<std::string> tip = robot.String("arm_tip_link", "");
+  if (!base.ok()) return base.status();
+  if (!tip.ok()) return tip.status();
+  if (tip->empty()) return robot.Error("arm_tip_link", "must name the arm's last link");
+  description->arm_base_link = base->empty() ? (*model)->link((*model)->root_link()).name : *base;
+  description->arm_tip_link = *tip;
+  absl::StatusOr<robot_model::KinematicChain> chain =
+      robot_model::GetChain(**model, description->arm_base_link, description->arm_tip_link);
+  if (!chain.ok()) return robot.Error("arm_tip_link", std::string(chain.status().message()));
+  for (int joint : chain->movable_joints)
+    description->arm_joint_names.push_back((*model)->joint(joint).name);
+  const config::ConfigNode ground = robot.Child("ground");
+  if (robot.Has("ground")) {
+    if (absl::Status s = ground.CheckKeys({"point", "normal"}); !s.ok()) return s;
+    absl::StatusOr<Eigen::Vector3d> point = ground.Vector3("point", Eigen::Vector3d::Zero());
+    absl::StatusOr<Eigen::Vector3d> normal = ground.Vector3("normal", Eigen::Vector3d::UnitZ());
+    if (!point.ok()) return point.status();
+    if (!normal.ok()) return normal.status();
+    if (normal->norm() < 1e-9) return ground.Error("normal", "must not be zero");
+    description->p_WGround_W = *point;
+    description->n_Ground_W = normal->normalized();
+  }
+  return ReadStaticTransforms(robot, description);
+}
+
+absl::StatusOr<std::string> DriverOf(const config::ConfigNode& node) {
+  absl::StatusOr<std::string> driver = node.String("driver", "sim");
+  if (!driver.ok()) return driver.status();
+  if (driver->empty()) return node.Error("driver", "must not be empty");
+  return driver;
+}
+
+template <typename Device>
+absl::StatusOr<std::unique_ptr<Device>> MakeDevice(const std::string& kind,
+                                                   const config::ConfigNode& node,
+                                                   RigContext& context,
+                                                   std::vector<DeviceEntry>* devices,
+                                                   std::string frame_id = "") {
+  absl::StatusOr<std::string> driver = DriverOf(node);
+  if (!driver.ok()) return driver.status();
+  absl::StatusOr<std::unique_ptr<Device>> device =
+      DriverRegistry<Device>::Get().Create(kind, *driver, node, context);
+  if (!device.ok()) return device.status();
+  for (const DeviceEntry& entry : *devices) {
+    if (entry.id == (*device)->id())
+      return node.Error("id", absl::StrCat("device id '", entry.id, "' repeats"));
+  }
+  devices->push_back({(*device)->id(), kind, *driver, frame_id});
+  return device;
+}
+
+}  // namespace
+
+absl::StatusOr<SimWorld*> RigContext::World() {
+  if (!world) {
+    absl::StatusOr<Scene> loaded =
+        LoadScene(scene.empty() ? BuiltInSceneNames().front() : Resolve(scene));
+    if (!loaded.ok()) return loaded.status();
+    world = std::make_shared<SimWorld>(*std::move(loaded), model, joints);
+  }
+  return world.get();
+}
+
+std::string RigContext::Resolve(const std::string& path) const {
+  if (path.empty() || std::filesystem::path(path).is_absolute() || base_dir.empty()) return path;
+  for (const std::string& name : BuiltInSceneNames()) {
+    if (path == name) return path;
+  }
+  return (std::filesystem::path(base_dir) / path).string();
+}
+
+Rig::~Rig() = default;
+
+absl::StatusOr<Camera*> Rig::FindCamera(const std::string& id) const {
+  if (cameras_.empty()) return absl::NotFoundError("this rig has no camera");
+  if (id.empty()) return cameras_.front().get();
+  std::vector<std::string> ids;
+  for (const auto& camera : cameras_) {
+    if (camera->id() == id) return camera.get();
+    ids.push_back(camera->id());
+  }
+  return absl::NotFoundError(
+      absl::StrCat("unknown camera '", id, "' (cameras: ", absl::StrJoin(ids, ", "), ")"));
+}
+
+absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section,
+                                              const std::string& base_dir) {
+  try {
+    absl::StatusOr<YAML::Node> merged = MergedSection(section);
+    if (!merged.ok()) return merged.status();
+    const config::ConfigNode top(*merged, "hardware_gateway");
+    std::unique_ptr<Rig> rig(new Rig());
+    RigContext& context = rig->context_;
+    context.base_dir = base_dir;
+    absl::StatusOr<double> time_scale = top.InRange("time_scale", 1.0, 0.0, 1.0);
+    absl::StatusOr<int> seed = top.Int("seed", 1);
+    absl::StatusOr<std::string> scene = top.String("scene", "");
+    if (!time_scale.ok()) return time_scale.status();
+    if (!seed.ok()) return seed.status();
+    if (!scene.ok()) return scene.status();
+    rig->clock_ = std::make_unique<DeviceClock>(*time_scale);
+    context.seed = static_cast<uint64_t>(*seed);
+    context.scene = *scene;
+    context.clock = rig->clock_.get();
+    context.gate = &rig->gate_;
+    context.description = &rig->description_;
+    if (absl::Status s = ReadRobot(top.Child("robot"), &context, &rig->description_, &rig->model_);
+        !s.ok()) {
+      return s;
+    }
+    context.model = rig->model_.get();
+    if (absl::Status s = ReadEndEffector(top.Child("end_effector"), &rig->description_); !s.ok())
+      return s;
+    absl::StatusOr<Eigen::VectorXd> q0 = ReadInitialState(top.Child("robot"), *rig->model_);
+    if (!q0.ok()) return q0.status();
+    rig->joints_ =
+        std::make_unique<JointStateStore>(rig->model_->PositionNames(), *q0, rig->clock_.get());
+    context.joints = rig->joints_.get();
+
+    if (top.Has("pan_tilt")) {
+      auto ptu = MakeDevice<PanTilt>("pan_tilt", top.Child("pan_tilt"), context, &rig->devices_);
+      if (!ptu.ok()) return ptu.status();
+      rig->pan_tilt_ = *std::move(ptu);
+      context.pan_tilt = rig->pan_tilt_.get();
+      rig->description_.ptu_joint_names = {rig->pan_tilt_->pan_joint(),
+                                           rig->pan_tilt_->tilt_joint()};
+    }
+    if (top.Has("arm")) {
+      auto arm = MakeDevice<Manipulator>("arm", top.Child("arm"), context, &rig->devices_,
+                                         rig->description_.arm_base_link);
+      if (!arm.ok()) return arm.status();
+      rig->arm_ = *std::move(arm);
+    }
+    if (top.Has("range_sensor")) {
+      auto sensor = MakeDevice<RangeSensor>("range_sensor", top.Child("range_sensor"), context,
+                                            &rig->devices_);
+      if (!sensor.ok()) return sensor.status();
+      rig->devices_.back().frame_id = (*sensor)->frame_id();
+      rig->range_sensor_ = *std::move(sensor);
+    }
+    if (top.Has("cameras")) {
+      const YAML::Node list = (*merged)["cameras"];
+      if (!list.IsSequence()) return top.Error("cameras", "must be a list");
+      for (size_t i = 0; i < list.size(); ++i) {
+        const config::ConfigNode node(list[i], absl::StrCat("hardware_gateway.cameras[", i, "]"));
+        auto camera = MakeDevice<Camera>("camera", node, context, &rig->devices_);
+        if (!camera.ok()) return camera.status();
+        rig->devices_.back().frame_id = (*camera)->frame_id();
+        rig->cameras_.push_back(*std::move(camera));
+      }
+    }
+    return rig;
+  } catch (const YAML::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat("hardware_gateway: ", e.what()));
+  }
+}
+
+}  // namespace designate::hardware

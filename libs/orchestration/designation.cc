@@ -1,0 +1,465 @@
+#include "libs/orchestration/designation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "libs/orchestration/stage_timer.h"
+
+namespace designate::orchestration {
+namespace {
+
+absl::Status AtStage(Stage stage, const absl::Status& status) {
+  if (status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat(StageName(stage), ": ", status.message()));
+}
+
+/// The arm's joints out of every joint, in the arm's order.
+JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_joint_names) {
+  JointState arm{.stamp_ns = all.stamp_ns};
+  for (const std::string& name : arm_joint_names) {
+    const auto it = std::find(all.names.begin(), all.names.end(), name);
+    if (it == all.names.end()) continue;
+    arm.names.push_back(name);
+    arm.positions.push_back(all.positions[it - all.names.begin()]);
+  }
+  return arm;
+}
+
+class Run {
+ public:
+  Run(const DesignationRequest& request, const RobotContext& robot,
+      const DesignationOptions& options, const DesignationPorts& ports, SweepMemory* sweeps,
+      const std::function<void(const Event&)>& emit, const CancelFn& cancelled,
+      DesignationResult* result)
+      : request_(request),
+        robot_(robot),
+        options_(options),
+        ports_(ports),
+        sweeps_(sweeps),
+        emit_(emit),
+        cancelled_(cancelled),
+        result_(result) {}
+
+  absl::Status Go(double standoff_m) {
+    for (absl::Status (Run::*stage)() : {&Run::Ray, &Run::Estimate, &Run::Acquire, &Run::Refine}) {
+      if (absl::Status s = (this->*stage)(); !s.ok()) return s;
+    }
+    if (absl::Status s = Goal(standoff_m); !s.ok()) return s;
+    if (absl::Status s = Ik(); !s.ok()) return s;
+    if (absl::Status s = Plan(standoff_m); !s.ok()) return s;
+    if (request_.execute) {
+      if (absl::Status s = Move(); !s.ok()) return s;
+    }
+    Event done{.stage = Stage::kDone,
+               .message = request_.execute ? "done: the arm is at the goal"
+                                           : "done: planned, nothing moved",
+               .result = result_};
+    emit_(done);
+    return absl::OkStatus();
+  }
+
+ private:
+  void Emit(Stage stage, std::string message) {
+    emit_(Event{.stage = stage, .message = std::move(message)});
+  }
+  absl::Status Cancelled(Stage stage) const {
+    if (!cancelled_()) return absl::OkStatus();
+    return AtStage(stage, absl::CancelledError("the designation was cancelled"));
+  }
+
+  // The joints now, into the history too (the camera pose at a stamp is looked up there).
+  absl::StatusOr<JointState> JointsNow(Stage stage) {
+    absl::StatusOr<JointState> now = ports_.devices->GetJointState();
+    if (!now.ok()) return AtStage(stage, now.status());
+    (void)robot_.history->AddJointState(now->stamp_ns, now->names, now->positions);
+    return now;
+  }
+
+  absl::Status Ray();
+  absl::Status Estimate();
+  absl::Status Acquire();
+  absl::Status PlanWindow(ScanWindow* window);
+  absl::StatusOr<bool> CanReuse(const ScanWindow& window);
+  absl::Status Aim(const ScanWindow& window, StageTimer* timer);
+  absl::Status Scan(const ScanWindow& window);
+  absl::Status Refine();
+  absl::Status Goal(double standoff_m);
+  absl::Status Ik();
+  absl::Status Plan(double standoff_m);
+  absl::StatusOr<bool> PlanTo(size_t k, double standoff_m, const VoxelSet& voxels,
+                              std::string* failures);
+  absl::Status Move();
+
+  const DesignationRequest& request_;
+  const RobotContext& robot_;
+  const DesignationOptions& options_;
+  const DesignationPorts& ports_;
+  SweepMemory* sweeps_;
+  const std::function<void(const Event&)>& emit_;
+  const CancelFn& cancelled_;
+  DesignationResult* result_;
+  JointState now_;  // every joint, at RAY.
+  orchestration::Ray ray_;
+  PoiEstimate estimate_;
+  JointState current_;  // the arm's joints, at IK.
+  std::vector<JointState> solutions_;
+};
+
+absl::Status Run::Ray() {
+  StageTimer timer(Stage::kRay, result_);
+  absl::StatusOr<CameraView> camera = ports_.devices->GetCamera(request_.camera_id);
+  if (!camera.ok()) return AtStage(Stage::kRay, camera.status());
+  absl::StatusOr<JointState> now = JointsNow(Stage::kRay);
+  if (!now.ok()) return now.status();
+  now_ = *std::move(now);
+  const int64_t stamp = request_.frame_stamp_ns == 0 ? now_.stamp_ns : request_.frame_stamp_ns;
+  absl::StatusOr<Eigen::Isometry3d> X_BC =
+      robot_.history->LookupTransform(robot_.base_frame, camera->frame_id, stamp);
+  if (!X_BC.ok()) {
+    return AtStage(
+        Stage::kRay,
+        absl::Status(X_BC.status().code(), absl::StrCat("camera pose at the frame's capture time ",
+                                                        stamp, ": ", X_BC.status().message())));
+  }
+  absl::StatusOr<orchestration::Ray> ray =
+      ports_.perception->PixelToRay(*camera, request_.pixel, *X_BC, robot_.base_frame);
+  if (!ray.ok()) return AtStage(Stage::kRay, ray.status());
+  ray_ = *std::move(ray);
+  result_->camera = *camera;
+  result_->X_BC = *X_BC;
+  result_->camera_stamp_ns = stamp;
+  emit_(Event{.stage = Stage::kRay,
+              .message = absl::StrCat(
+                  "ray from camera ", request_.camera_id.empty() ? "(first)" : request_.camera_id,
+                  " at pixel (", request_.pixel.x(), ", ", request_.pixel.y(), ")"),
+              .ray = ray_});
+  return Cancelled(Stage::kRay);
+}
+
+absl::Status Run::Estimate() {
+  StageTimer timer(Stage::kEstimate, result_);
+  absl::StatusOr<PoiEstimate> estimate = ports_.perception->EstimatePoi(ray_, robot_.bounds);
+  if (!estimate.ok()) return AtStage(Stage::kEstimate, estimate.status());
+  estimate_ = *estimate;
+  result_->p_BoEstimate_B = estimate_.p_BoPoi_B;
+  emit_(Event{.stage = Stage::kEstimate,
+              .message = absl::StrCat("estimate ", estimate_.distance_m, " m along the ray (",
+                                      EstimateSourceName(estimate_.source), ")"),
+              .point = estimate_.p_BoPoi_B});
+  return Cancelled(Stage::kEstimate);
+}
+
+// AIM and SCAN, one sweep at a time: a designation waits for another's sweep, then may reuse it.
+absl::Status Run::Acquire() {
+  std::lock_guard sensor(sweeps_->mutex);
+  ScanWindow window;
+  bool reuse = false;
+  {
+    StageTimer timer(Stage::kAim, result_);
+    if (absl::Status s = PlanWindow(&window); !s.ok()) return s;
+    absl::StatusOr<bool> can_reuse = CanReuse(window);
+    if (!can_reuse.ok()) return can_reuse.status();
+    reuse = *can_reuse;
+    if (!reuse) {
+      if (absl::Status s = Aim(window, &timer); !s.ok()) return s;
+    }
+  }
+  result_->swept = !reuse;
+  return reuse ? absl::OkStatus() : Scan(window);
+}
+
+absl::Status Run::PlanWindow(ScanWindow* window) {
+  absl::StatusOr<ScanWindow> planned = ports_.perception->PlanScan(ray_, estimate_, now_);
+  if (!planned.ok()) return AtStage(Stage::kAim, planned.status());
+  *window = *planned;
+  return absl::OkStatus();
+}
+
+// The sweep is unnecessary when the last one covered this ray's window, is fresh, and the map
+// (which a restart or ClearMap may have emptied since) has a hit along the ray. A hit from a sweep
+// aimed elsewhere is not enough: it may be a grazed edge in front of the object.
+absl::StatusOr<bool> Run::CanReuse(const ScanWindow& window) {
+  if (options_.reuse_age_s <= 0 || !sweeps_->valid) return false;
+  const double age_s = (now_.stamp_ns - sweeps_->stamp_ns) * 1e-9;
+  constexpr double kAngleTolerance = 1e-3;  // radians.
+  const double half = window.tilt_range / 2;
+  const bool covered = std::abs(window.pan - sweeps_->pan) <= kAngleTolerance &&
+                       window.tilt_center - half >= sweeps_->tilt_min - kAngleTolerance &&
+                       window.tilt_center + half <= sweeps_->tilt_max + kAngleTolerance;
+  if (age_s > options_.reuse_age_s || !covered) return false;
+  absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(ray_, CastMode::kPaper);
+  if (!cast.ok()) return AtStage(Stage::kScan, cast.status());
+  if (!cast->hit) return false;  // nothing along the ray, or an empty map: sweep.
+  Emit(Stage::kScan, absl::StrCat("skipped the sweep: the last one, ", age_s,
+                                  " s ago, covered this ray's window"));
+  return true;
+}
+
+absl::Status Run::Aim(const ScanWindow& window, StageTimer* timer) {
+  const auto t0 = StageTimer::Clock::now();
+  absl::StatusOr<int64_t> device_ns = ports_.devices->Aim(window.pan, window.tilt_center);
+  if (!device_ns.ok()) return AtStage(Stage::kAim, device_ns.status());
+  timer->AddDevice(*device_ns, StageTimer::Since(t0));
+  Emit(Stage::kAim, absl::StrCat("aimed the sensor: pan ", window.pan, " rad, tilt ",
+                                 window.tilt_center, " rad; sweeping ", window.tilt_range, " rad"));
+  return Cancelled(Stage::kAim);
+}
+
+absl::Status Run::Scan(const ScanWindow& window) {
+  StageTimer timer(Stage::kScan, result_);
+  ScanWindow swept = window;
+  swept.tilt_range = std::max(window.tilt_range, options_.min_sweep_range_rad);
+  absl::StatusOr<std::unique_ptr<MapWriter>> map = ports_.perception->BeginInsert();
+  if (!map.ok()) return AtStage(Stage::kScan, map.status());
+  const auto t0 = StageTimer::Clock::now();
+  absl::StatusOr<int64_t> device_ns = ports_.devices->Scan(swept, **map, cancelled_);
+  absl::StatusOr<InsertSummary> inserted = (*map)->Finish();
+  timer.AddDevice(device_ns.ok() ? *device_ns : 0, StageTimer::Since(t0));
+  if (absl::Status s = Cancelled(Stage::kScan); !s.ok()) return s;
+  if (!device_ns.ok()) return AtStage(Stage::kScan, device_ns.status());
+  if (!inserted.ok()) return AtStage(Stage::kScan, inserted.status());
+  sweeps_->valid = true;
+  sweeps_->pan = swept.pan;
+  sweeps_->tilt_min = swept.tilt_center - swept.tilt_range / 2;
+  sweeps_->tilt_max = swept.tilt_center + swept.tilt_range / 2;
+  sweeps_->stamp_ns = now_.stamp_ns;
+  Emit(Stage::kScan,
+       absl::StrCat("swept ", inserted->points_received, " points: ", inserted->points_inserted,
+                    " into the map, ", inserted->points_self_filtered, " on the robot itself"));
+  return Cancelled(Stage::kScan);
+}
+
+absl::Status Run::Refine() {
+  StageTimer timer(Stage::kRefine, result_);
+  absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(ray_, CastMode::kRefined);
+  if (!cast.ok()) return AtStage(Stage::kRefine, cast.status());
+  if (!cast->hit) {
+    // The sweep covered the ray inside the arm's reach only; when the ray leaves that reach
+    // before it meets the ground, finding nothing means the object is beyond reach.
+    if (estimate_.source == EstimateSource::kSphere) {
+      return AtStage(Stage::kRefine,
+                     absl::OutOfRangeError(absl::StrCat(
+                         "nothing along the ray within the arm's reach (it leaves the workspace "
+                         "sphere of radius ",
+                         robot_.bounds.workspace_radius_m, " m at ", estimate_.segment_far_m,
+                         " m): the object is out of reach (perception: ", cast->miss_reason, ")")));
+    }
+    return AtStage(Stage::kRefine,
+                   absl::NotFoundError(absl::StrCat("perception: ", cast->miss_reason)));
+  }
+  result_->refined = *cast->hit;
+  emit_(Event{.stage = Stage::kRefine,
+              .message = absl::StrCat("refined POI ", cast->hit->distance_m,
+                                      " m along the ray, confidence ", cast->hit->confidence),
+              .point = cast->hit->p_BoPoi_B});
+  return Cancelled(Stage::kRefine);
+}
+
+absl::Status Run::Goal(double standoff_m) {
+  StageTimer timer(Stage::kGoal, result_);
+  absl::StatusOr<Eigen::Isometry3d> X_BG =
+      ports_.kinematics->ComputeGoalPose(result_->refined->p_BoPoi_B, standoff_m);
+  if (!X_BG.ok()) return AtStage(Stage::kGoal, X_BG.status());
+  result_->X_BG = *X_BG;
+  emit_(Event{.stage = Stage::kGoal,
+              .message = absl::StrCat("goal pose ", standoff_m, " m off the POI"),
+              .pose = *X_BG});
+  return Cancelled(Stage::kGoal);
+}
+
+absl::Status Run::Ik() {
+  StageTimer timer(Stage::kIk, result_);
+  absl::StatusOr<JointState> now = JointsNow(Stage::kIk);
+  if (!now.ok()) return now.status();
+  current_ = ArmJoints(*now, robot_.arm_joint_names);
+  absl::StatusOr<IkSolutions> solved = ports_.kinematics->SolveIk(*result_->X_BG, current_);
+  if (!solved.ok()) return AtStage(Stage::kIk, solved.status());
+  if (solved->solutions.empty())
+    return AtStage(Stage::kIk, absl::OutOfRangeError("kinematics: no solution"));
+  solutions_ = solved->solutions;
+  result_->joint_solution = solutions_[0];
+  result_->ik_mode = solved->mode;
+  const double nearest = solved->distances.empty() ? 0.0 : solved->distances[0];
+  Emit(Stage::kIk, absl::StrCat(solutions_.size(), " solutions (", solved->mode, "), the nearest ",
+                                nearest, " from the current joints"));
+  return Cancelled(Stage::kIk);
+}
+
+// The nearest solution first; when its goal is in collision, or no path to it is found in time,
+// the next ones (a different elbow or wrist may be free), up to max_solutions_tried.
+absl::Status Run::Plan(double standoff_m) {
+  StageTimer timer(Stage::kPlan, result_);
+  absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels();
+  if (!voxels.ok()) return AtStage(Stage::kPlan, voxels.status());
+  std::string failures;
+  const size_t tries =
+      std::min(solutions_.size(), static_cast<size_t>(options_.max_solutions_tried));
+  for (size_t k = 0; k < tries; ++k) {
+    absl::StatusOr<bool> planned = PlanTo(k, standoff_m, *voxels, &failures);
+    if (!planned.ok()) return planned.status();
+    if (*planned) return Cancelled(Stage::kPlan);
+    if (absl::Status s = Cancelled(Stage::kPlan); !s.ok()) return s;
+  }
+  return AtStage(Stage::kPlan, absl::AbortedError(absl::StrCat(
+                                   "kinematics: no collision-free path (", failures, ")")));
+}
+
+// True when solution k has a path (now the result's); false to try the next one.
+absl::StatusOr<bool> Run::PlanTo(size_t k, double standoff_m, const VoxelSet& voxels,
+                                 std::string* failures) {
+  const PathRequest path_request{
+      .start = current_,
+      .goal = solutions_[k],
+      .voxels = &voxels,
+      .allowed_zone_center_B = result_->refined->p_BoPoi_B,
+      .allowed_zone_radius_m = standoff_m + options_.allowed_zone_extra_m,
+      .max_planning_time_s = options_.plan_time_s};
+  absl::StatusOr<PathPlan> plan = ports_.kinematics->PlanPath(path_request);
+  if (!plan.ok()) return AtStage(Stage::kPlan, plan.status());
+  if (plan->outcome == PlanOutcome::kExact) {
+    result_->joint_solution = solutions_[k];
+    result_->path = std::move(plan->trajectory);
+    Emit(Stage::kPlan, absl::StrCat("collision-checked path of ", result_->path.points.size(),
+                                    " points to IK solution ", k + 1, " of ", solutions_.size(),
+                                    ", against ", voxels.centers.size(), " map voxels"));
+    return true;
+  }
+  absl::StrAppend(failures, failures->empty() ? "" : "; ", "solution ", k + 1, ": ",
+                  PlanOutcomeName(plan->outcome), " ", plan->message);
+  if (plan->outcome == PlanOutcome::kInvalidStart) {  // no other goal helps then.
+    return AtStage(Stage::kPlan, absl::FailedPreconditionError(absl::StrCat(
+                                     "kinematics: the arm's start is invalid (", *failures, ")")));
+  }
+  Emit(Stage::kPlan,
+       absl::StrCat("no path to IK solution ", k + 1, " (", PlanOutcomeName(plan->outcome), ")"));
+  return false;
+}
+
+absl::Status Run::Move() {
+  StageTimer timer(Stage::kMove, result_);
+  if (result_->path.points.size() <= 1) {  // the planner found the arm at the goal already.
+    Emit(Stage::kMove, "the arm is already at the goal: nothing to move");
+    result_->executed = true;
+    return absl::OkStatus();
+  }
+  int reported = -1;
+  const auto progress = [&](double fraction) {
+    const int tenth = static_cast<int>(10 * fraction);
+    if (tenth <= reported) return;
+    reported = tenth;
+    Emit(Stage::kMove, absl::StrCat("moving: ", 10 * tenth, "%"));
+  };
+  const auto t0 = StageTimer::Clock::now();
+  absl::StatusOr<bool> done = ports_.devices->Execute(result_->path, progress, cancelled_);
+  timer.AddDevice(static_cast<int64_t>(result_->path.duration_s() * 1e9), StageTimer::Since(t0));
+  if (cancelled_())
+    return AtStage(Stage::kMove,
+                   absl::CancelledError("the designation was cancelled; the arm stopped"));
+  if (!done.ok()) return AtStage(Stage::kMove, done.status());
+  result_->executed = *done;
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+const char* StageName(Stage stage) {
+  switch (stage) {
+    case Stage::kRay:
+      return "RAY";
+    case Stage::kEstimate:
+      return "ESTIMATE";
+    case Stage::kAim:
+      return "AIM";
+    case Stage::kScan:
+      return "SCAN";
+    case Stage::kRefine:
+      return "REFINE";
+    case Stage::kGoal:
+      return "GOAL";
+    case Stage::kIk:
+      return "IK";
+    case Stage::kPlan:
+      return "PLAN";
+    case Stage::kMove:
+      return "MOVE";
+    case Stage::kDone:
+      return "DONE";
+  }
+  return "STAGE_UNSPECIFIED";
+}
+
+const char* EstimateSourceName(EstimateSource source) {
+  switch (source) {
+    case EstimateSource::kSphere:
+      return "SPHERE";
+    case EstimateSource::kGround:
+      return "GROUND";
+    case EstimateSource::kReachFallback:
+      return "REACH_FALLBACK";
+  }
+  return "SOURCE_UNSPECIFIED";
+}
+
+const char* PlanOutcomeName(PlanOutcome outcome) {
+  switch (outcome) {
+    case PlanOutcome::kExact:
+      return "EXACT";
+    case PlanOutcome::kApproximate:
+      return "APPROXIMATE";
+    case PlanOutcome::kTimeout:
+      return "TIMEOUT";
+    case PlanOutcome::kInvalidStart:
+      return "INVALID_START";
+    case PlanOutcome::kInvalidGoal:
+      return "INVALID_GOAL";
+  }
+  return "OUTCOME_UNSPECIFIED";
+}
+
+absl::Status DesignationOptions::Validate() const {
+  struct Check {
+    const char* name;
+    double value;
+    bool ok;
+  };
+  for (const Check& c :
+       {Check{"standoff_m", standoff_m, standoff_m >= 0},
+        Check{"reuse_age_s", reuse_age_s, reuse_age_s >= 0},
+        Check{"plan_time_s", plan_time_s, plan_time_s > 0},
+        Check{"allowed_zone_extra_m", allowed_zone_extra_m, allowed_zone_extra_m >= 0},
+        Check{"max_solutions_tried", static_cast<double>(max_solutions_tried),
+              max_solutions_tried >= 1},
+        Check{"min_sweep_range_rad", min_sweep_range_rad, min_sweep_range_rad >= 0}}) {
+    if (!std::isfinite(c.value) || !c.ok) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("designation option ", c.name, " is out of range: ", c.value));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status RunDesignation(const DesignationRequest& request, const RobotContext& robot,
+                            const DesignationOptions& options, const DesignationPorts& ports,
+                            SweepMemory* sweeps, const std::function<void(const Event&)>& emit,
+                            const CancelFn& cancelled, DesignationResult* result) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  const double standoff_m = request.standoff_m == 0 ? options.standoff_m : request.standoff_m;
+  if (!std::isfinite(standoff_m) || standoff_m < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("standoff_m must be >= 0, got ", request.standoff_m));
+  }
+  if (!request.pixel.allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat("pixel must be finite, got (", request.pixel.x(),
+                                                   ", ", request.pixel.y(), ")"));
+  }
+  if (ports.devices == nullptr || ports.perception == nullptr || ports.kinematics == nullptr ||
+      robot.history == nullptr || sweeps == nullptr) {
+    return absl::InternalError(
+        "RunDesignation: a port, the joint history or the sweep memory is missing");
+  }
+  return Run(request, robot, options, ports, sweeps, emit, cancelled, result).Go(standoff_m);
+}
+
+}  // namespace designate::orchestration

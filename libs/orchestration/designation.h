@@ -1,0 +1,124 @@
+#pragma once
+
+// The Designate pipeline, SPEC steps 3-10, over the three ports of ports.h:
+//   RAY      camera pose at the clicked frame's stamp, pixel -> ray in B
+//   ESTIMATE the POI estimate from the workspace sphere and the ground
+//   AIM      plan the sensor window; reuse the last sweep when it covers the window, is fresh, and
+//            the map has a hit along the ray; otherwise point the sensor
+//   SCAN     sweep the window into the map (skipped on reuse)
+//   REFINE   refined ray cast; nothing found past the sphere is OUT_OF_RANGE (out of reach)
+//   GOAL     goal pose at the standoff
+//   IK       every solution, nearest first
+//   PLAN     a collision-checked path to the nearest solution; when its goal is in collision or
+//            no path is found in time, the next solutions, up to max_solutions_tried; an invalid
+//            start ends the search (no goal helps then)
+//   MOVE     only with execute: the checked path, stopping when cancelled
+// Every stage's failure is returned with its code and a message that starts with the stage
+// ("PLAN: kinematics: ..."); cancellation is checked after each stage and during SCAN and MOVE.
+// Each stage's wall time is split into device time (reported by the devices) and compute time.
+
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "libs/orchestration/ports.h"
+#include "libs/robot_model/transform_buffer.h"
+
+namespace designate::orchestration {
+
+/// SPEC's default standoff: 2 in.
+inline constexpr double kDefaultStandoffM = 0.0508;
+
+enum class Stage { kRay, kEstimate, kAim, kScan, kRefine, kGoal, kIk, kPlan, kMove, kDone };
+/// "RAY", "ESTIMATE", ... as the API names them.
+const char* StageName(Stage stage);
+
+struct DesignationOptions {
+  double standoff_m = kDefaultStandoffM;  // when the request gives none.
+  double reuse_age_s = 30.0;              // a sweep this fresh may be reused; 0: always sweep.
+  double plan_time_s = 5.0;               // the planner's budget per solution tried.
+  double allowed_zone_extra_m = 0.12;  // the hand may touch map voxels this far past the standoff.
+  int max_solutions_tried = 3;         // IK solutions PLAN tries, nearest first.
+  double min_sweep_range_rad = 0.02;   // a window of nearly one line still sweeps several.
+  /// INVALID_ARGUMENT naming the first option out of range.
+  absl::Status Validate() const;
+};
+
+struct DesignationRequest {
+  std::string camera_id;  // empty: the first camera.
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  int64_t frame_stamp_ns = 0;  // the clicked frame's; 0: now.
+  double standoff_m = 0;       // 0: the options' default.
+  bool execute = false;
+};
+
+/// What the pipeline knows of the robot; the history is fed by the caller (and by the pipeline
+/// with every joint state it reads) and must outlive the designation.
+struct RobotContext {
+  std::string base_frame;  // B.
+  std::vector<std::string> arm_joint_names;
+  RobotBounds bounds;
+  robot_model::TransformBuffer* history = nullptr;  // not owned.
+};
+
+/// The last sweep that went into the map, shared by the designations of one robot: one sweep at a
+/// time, and a designation may reuse another's. Thread-safe through `mutex`.
+struct SweepMemory {
+  std::mutex mutex;  // held while a designation aims and sweeps.
+  bool valid = false;
+  double pan = 0, tilt_min = 0, tilt_max = 0;  // radians.
+  int64_t stamp_ns = 0;                        // robot clock.
+};
+
+struct StageTime {
+  Stage stage = Stage::kRay;
+  int64_t device_ns = 0, compute_ns = 0;
+};
+
+/// What a designation found, as far as it got.
+struct DesignationResult {
+  std::optional<CameraView> camera;
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();  // at camera_stamp_ns.
+  int64_t camera_stamp_ns = 0;
+  std::optional<Eigen::Vector3d> p_BoEstimate_B;
+  std::optional<Hit> refined;
+  std::optional<Eigen::Isometry3d> X_BG;  // the goal pose.
+  std::optional<JointState> joint_solution;
+  std::string ik_mode;
+  Trajectory path;
+  bool executed = false;
+  bool swept = false;  // false when the last sweep was reused.
+  std::vector<StageTime> stage_times;
+};
+
+/// A stage's progress. `ray` (RAY), `point` (ESTIMATE, REFINE, in B), `pose` (GOAL) and
+/// `result` (DONE; valid during the call) are set when the stage has one.
+struct Event {
+  Stage stage = Stage::kRay;
+  std::string message;
+  std::optional<Ray> ray;
+  std::optional<Eigen::Vector3d> point;
+  std::optional<Eigen::Isometry3d> pose;
+  const DesignationResult* result = nullptr;
+};
+
+/// Everything one designation works with; ports and memory are borrowed for the call.
+struct DesignationPorts {
+  Devices* devices = nullptr;
+  Perception* perception = nullptr;
+  Kinematics* kinematics = nullptr;
+};
+
+/// Runs one designation and fills `result` as far as it gets. `emit` receives every event, in
+/// order, from the calling thread; `cancelled` is polled. INVALID_ARGUMENT for a bad request
+/// (standoff) or options; otherwise the failing stage's status.
+absl::Status RunDesignation(const DesignationRequest& request, const RobotContext& robot,
+                            const DesignationOptions& options, const DesignationPorts& ports,
+                            SweepMemory* sweeps, const std::function<void(const Event&)>& emit,
+                            const CancelFn& cancelled, DesignationResult* result);
+
+}  // namespace designate::orchestration

@@ -1,0 +1,210 @@
+#pragma once
+
+// The three services the Designate pipeline drives, as the pipeline sees them: the devices (the
+// hardware gateway), perception and kinematics. Each is a small interface over plain C++ types;
+// services/orchestrator implements them over gRPC, and tests/orchestration over fakes, so every
+// decision of the pipeline (designation.h) is tested without a server.
+//
+// Frames and units: B is the arm's base frame (the SPEC's base frame); points and poses are in B
+// unless a frame_id says otherwise; SI units; stamps are integer nanoseconds on the robot's clock.
+//
+// Errors: every call returns the canonical code the service answered, with a message that names
+// the service ("gateway: ...", "perception: ...", "kinematics: ..."). Outcomes the pipeline must
+// branch on (a ray that hits nothing, a planner that found no path) are values, not errors.
+//
+// Thread safety: one designation uses its ports from one thread; implementations need not be
+// thread-safe. Lifetimes: the pipeline borrows ports for one designation and keeps no pointer.
+
+#include <Eigen/Geometry>
+#include <any>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "libs/camera/camera_model.h"
+
+namespace designate::orchestration {
+
+/// True once the designation should stop (the client went away or cancelled).
+using CancelFn = std::function<bool()>;
+
+struct JointState {
+  int64_t stamp_ns = 0;  // when the positions held.
+  std::vector<std::string> names;
+  std::vector<double> positions;  // radians or metres, one per name.
+};
+
+struct TrajectoryPoint {
+  std::vector<double> positions;   // one per joint name.
+  std::vector<double> velocities;  // empty, or one per joint name.
+  int64_t time_from_start_ns = 0;
+};
+
+/// A timed joint path (trajectory_msgs/JointTrajectory's content).
+struct Trajectory {
+  std::vector<std::string> joint_names;
+  std::vector<TrajectoryPoint> points;
+  double duration_s() const {
+    return points.empty() ? 0.0 : points.back().time_from_start_ns * 1e-9;
+  }
+};
+
+/// A camera as the devices describe it: its optical frame and calibration.
+struct CameraView {
+  std::string camera_id;
+  std::string frame_id;  // the optical frame (+z forward, +x right, +y down).
+  camera::CameraCalibration calibration;
+};
+
+/// A ray in frame_id: origin p_BoO_B and unit direction.
+struct Ray {
+  std::string frame_id;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
+};
+
+/// The workspace sphere and ground plane of SPEC step 4, in B.
+struct RobotBounds {
+  Eigen::Vector3d workspace_center_B = Eigen::Vector3d::Zero();
+  double workspace_radius_m = 0;
+  Eigen::Vector3d ground_point_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ground_normal_B = Eigen::Vector3d::UnitZ();
+};
+
+enum class EstimateSource { kSphere, kGround, kReachFallback };
+const char* EstimateSourceName(EstimateSource source);
+
+/// SPEC step 4: the POI estimate along the ray, and the ray's segment inside the sphere.
+struct PoiEstimate {
+  Eigen::Vector3d p_BoPoi_B = Eigen::Vector3d::Zero();
+  double distance_m = 0;  // along the ray.
+  EstimateSource source = EstimateSource::kSphere;
+  bool segment_valid = false;
+  double segment_near_m = 0, segment_far_m = 0;  // along the ray.
+};
+
+/// Where to point and sweep the sensor (radians).
+struct ScanWindow {
+  double pan = 0, tilt_center = 0, tilt_range = 0;
+  bool clamped = false;  // the window was cut at a tilt limit.
+};
+
+/// The point a ray cast found.
+struct Hit {
+  std::string frame_id;
+  Eigen::Vector3d p_BoPoi_B = Eigen::Vector3d::Zero();
+  double distance_m = 0;  // along the ray.
+  double confidence = 0;  // 0..1 (refined mode).
+};
+
+/// A ray cast's outcome: a hit, or why there is none (nothing along the ray, an empty map).
+struct CastOutcome {
+  std::optional<Hit> hit;
+  std::string miss_reason;
+};
+enum class CastMode { kPaper, kRefined };
+
+/// A piece of a scan in the devices' own encoding (over gRPC a designate.v1.PointCloud). The
+/// pipeline forwards chunks from Devices::Scan to a MapWriter without looking inside.
+using ScanChunk = std::any;
+
+struct InsertSummary {
+  uint64_t points_received = 0, points_inserted = 0, points_self_filtered = 0;
+};
+
+/// An insertion into perception's map, open until Finish.
+class MapWriter {
+ public:
+  virtual ~MapWriter() = default;
+  /// False when the insertion broke; Finish then says why.
+  virtual bool Write(ScanChunk chunk) = 0;
+  virtual absl::StatusOr<InsertSummary> Finish() = 0;
+};
+
+/// Occupied voxel centres of the map (the planner's environment).
+struct VoxelSet {
+  std::string frame_id;
+  double resolution_m = 0;
+  std::vector<Eigen::Vector3d> centers;
+};
+
+struct IkSolutions {
+  std::vector<JointState> solutions;  // nearest to the current joints first.
+  std::vector<double> distances;      // SPEC s(q) of each.
+  std::string mode;                   // "6D" or "5D".
+};
+
+enum class PlanOutcome { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal };
+const char* PlanOutcomeName(PlanOutcome outcome);
+
+struct PathRequest {
+  JointState start, goal;
+  const VoxelSet* voxels = nullptr;  // not owned.
+  Eigen::Vector3d allowed_zone_center_B = Eigen::Vector3d::Zero();
+  double allowed_zone_radius_m = 0;
+  double max_planning_time_s = 0;
+};
+
+/// A planner's answer: the trajectory only when the outcome is kExact.
+struct PathPlan {
+  PlanOutcome outcome = PlanOutcome::kTimeout;
+  std::string message;
+  Trajectory trajectory;
+};
+
+/// The hardware gateway.
+class Devices {
+ public:
+  virtual ~Devices() = default;
+  /// The camera `camera_id` (empty: the first). NOT_FOUND for an unknown camera.
+  virtual absl::StatusOr<CameraView> GetCamera(const std::string& camera_id) = 0;
+  /// Every joint now, PTU included.
+  virtual absl::StatusOr<JointState> GetJointState() = 0;
+  /// Points the 3D sensor; the device time it took (ns).
+  virtual absl::StatusOr<int64_t> Aim(double pan, double tilt) = 0;
+  /// Sweeps `window` into `map`, chunk by chunk; the device time it took (ns). Stops early once
+  /// `cancelled` is true.
+  virtual absl::StatusOr<int64_t> Scan(const ScanWindow& window, MapWriter& map,
+                                       const CancelFn& cancelled) = 0;
+  /// Moves the arm along `trajectory`, calling `progress` with the fraction done; true when the
+  /// end was reached. Stops the arm once `cancelled` is true.
+  virtual absl::StatusOr<bool> Execute(const Trajectory& trajectory,
+                                       const std::function<void(double)>& progress,
+                                       const CancelFn& cancelled) = 0;
+};
+
+/// The perception service: rays, estimates, the map.
+class Perception {
+ public:
+  virtual ~Perception() = default;
+  /// The ray through `pixel` of `camera` posed at X_BC, in frame `base_frame`.
+  virtual absl::StatusOr<Ray> PixelToRay(const CameraView& camera, const Eigen::Vector2d& pixel,
+                                         const Eigen::Isometry3d& X_BC,
+                                         const std::string& base_frame) = 0;
+  virtual absl::StatusOr<PoiEstimate> EstimatePoi(const Ray& ray, const RobotBounds& bounds) = 0;
+  /// The sensor window that covers the ray's reachable segment, from the joints `now`.
+  virtual absl::StatusOr<ScanWindow> PlanScan(const Ray& ray, const PoiEstimate& estimate,
+                                              const JointState& now) = 0;
+  virtual absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) = 0;
+  virtual absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() = 0;
+  virtual absl::StatusOr<VoxelSet> GetOccupiedVoxels() = 0;
+};
+
+/// The kinematics service, with the arm already loaded.
+class Kinematics {
+ public:
+  virtual ~Kinematics() = default;
+  /// X_BG: the end effector's goal pose `standoff_m` off the POI (SPEC step 9).
+  virtual absl::StatusOr<Eigen::Isometry3d> ComputeGoalPose(const Eigen::Vector3d& p_BoPoi_B,
+                                                            double standoff_m) = 0;
+  /// Every IK solution of X_BG, nearest to `current` first; OUT_OF_RANGE when there is none.
+  virtual absl::StatusOr<IkSolutions> SolveIk(const Eigen::Isometry3d& X_BG,
+                                              const JointState& current) = 0;
+  virtual absl::StatusOr<PathPlan> PlanPath(const PathRequest& request) = 0;
+};
+
+}  // namespace designate::orchestration

@@ -1,0 +1,90 @@
+#include "proto/wire/convert.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "libs/geometry/rigid_transform.h"
+
+namespace designate::wire {
+namespace {
+
+absl::StatusOr<Eigen::Vector3d> Checked(const Eigen::Vector3d& v, absl::string_view field) {
+  if (absl::Status s = geometry::CheckFinite(v, field); !s.ok()) return s;
+  return v;
+}
+
+}  // namespace
+
+absl::StatusOr<Eigen::Vector3d> FromProto(const v1::Point& point, absl::string_view field) {
+  return Checked(Eigen::Vector3d(point.x(), point.y(), point.z()), field);
+}
+
+absl::StatusOr<Eigen::Vector3d> FromProto(const v1::Vector3& vector, absl::string_view field) {
+  return Checked(Eigen::Vector3d(vector.x(), vector.y(), vector.z()), field);
+}
+
+absl::StatusOr<Eigen::Quaterniond> FromProto(const v1::Quaternion& q, absl::string_view field) {
+  const Eigen::Quaterniond quaternion(q.w(), q.x(), q.y(), q.z());
+  if (!quaternion.coeffs().allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " is not finite"));
+  }
+  const double norm = quaternion.norm();
+  if (norm == 0.0) return Eigen::Quaterniond::Identity();
+  if (std::abs(norm - 1.0) > 1e-3) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " is not a unit quaternion (norm ", norm, ")"));
+  }
+  return quaternion.normalized();
+}
+
+absl::StatusOr<Eigen::Isometry3d> FromProto(const v1::Pose& pose, absl::string_view field) {
+  absl::StatusOr<Eigen::Vector3d> p = FromProto(pose.position(), absl::StrCat(field, ".position"));
+  if (!p.ok()) return p.status();
+  absl::StatusOr<Eigen::Quaterniond> q =
+      FromProto(pose.orientation(), absl::StrCat(field, ".orientation"));
+  if (!q.ok()) return q.status();
+  return geometry::MakeTransform(*p, *q);
+}
+
+absl::StatusOr<Eigen::Isometry3d> FromProto(const v1::Transform& transform,
+                                            absl::string_view field) {
+  absl::StatusOr<Eigen::Vector3d> p =
+      FromProto(transform.translation(), absl::StrCat(field, ".translation"));
+  if (!p.ok()) return p.status();
+  absl::StatusOr<Eigen::Quaterniond> q =
+      FromProto(transform.rotation(), absl::StrCat(field, ".rotation"));
+  if (!q.ok()) return q.status();
+  return geometry::MakeTransform(*p, *q);
+}
+
+void ToProto(const Eigen::Vector3d& p, v1::Point* out) {
+  out->set_x(p.x());
+  out->set_y(p.y());
+  out->set_z(p.z());
+}
+
+void ToProto(const Eigen::Isometry3d& X, v1::Pose* out) {
+  ToProto(Eigen::Vector3d(X.translation()), out->mutable_position());
+  const Eigen::Quaterniond q(X.linear());
+  out->mutable_orientation()->set_x(q.x());
+  out->mutable_orientation()->set_y(q.y());
+  out->mutable_orientation()->set_z(q.z());
+  out->mutable_orientation()->set_w(q.w());
+}
+
+void ToProto(const Eigen::Vector3d& v, v1::Vector3* out) {
+  out->set_x(v.x());
+  out->set_y(v.y());
+  out->set_z(v.z());
+}
+
+void ToProto(const Eigen::Isometry3d& X, v1::Transform* out) {
+  ToProto(Eigen::Vector3d(X.translation()), out->mutable_translation());
+  const Eigen::Quaterniond q(X.linear());
+  out->mutable_rotation()->set_x(q.x());
+  out->mutable_rotation()->set_y(q.y());
+  out->mutable_rotation()->set_z(q.z());
+  out->mutable_rotation()->set_w(q.w());
+}
+
+}  // namespace designate::wire

@@ -1,0 +1,30 @@
+#pragma once
+
+// designate.v1 geometry messages to and from Eigen, with the checks every service applies to what a
+// client sends: NaN or infinite values, and quaternions far from unit length, are INVALID_ARGUMENT
+// naming the field.
+
+#include <Eigen/Geometry>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "designate/v1/common.pb.h"
+
+namespace designate::wire {
+
+absl::StatusOr<Eigen::Vector3d> FromProto(const v1::Point& point, absl::string_view field);
+absl::StatusOr<Eigen::Vector3d> FromProto(const v1::Vector3& vector, absl::string_view field);
+/// An all-zero quaternion (an unset field) is the identity; otherwise its norm must be within
+/// 1e-3 of 1, and it is normalised.
+absl::StatusOr<Eigen::Quaterniond> FromProto(const v1::Quaternion& quaternion,
+                                             absl::string_view field);
+absl::StatusOr<Eigen::Isometry3d> FromProto(const v1::Pose& pose, absl::string_view field);
+absl::StatusOr<Eigen::Isometry3d> FromProto(const v1::Transform& transform,
+                                            absl::string_view field);
+
+void ToProto(const Eigen::Vector3d& p, v1::Point* out);
+void ToProto(const Eigen::Isometry3d& X, v1::Pose* out);
+void ToProto(const Eigen::Vector3d& v, v1::Vector3* out);
+void ToProto(const Eigen::Isometry3d& X, v1::Transform* out);
+
+}  // namespace designate::wire

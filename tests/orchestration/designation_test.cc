@@ -1,0 +1,317 @@
+// The Designate pipeline's decisions, over fakes of its three ports: the stages in order, each
+// stage's failure with its code and message, cancellation at each stage, reusing a sweep against
+// sweeping again, and the IK retry that finds the one solution with a collision-free path.
+
+#include "libs/orchestration/designation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "libs/robot_model/urdf_parser.h"
+#include "tests/orchestration/fake_ports.h"
+
+namespace designate::orchestration {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+// A two-joint arm with a camera above its shoulder axis (so its pose depends on the joint history).
+constexpr char kUrdf[] = R"(<robot name="two_link">
+  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
+    <origin xyz="0 0 0.5"/></joint>
+</robot>)";
+
+class DesignationTest : public ::testing::Test {
+ protected:
+  DesignationTest()
+      : history_(*robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kUrdf),
+                                                       {.history_s = 60})),
+        devices_(&log_, &failures_),
+        perception_(&log_, &failures_),
+        kinematics_(&log_, &failures_) {
+    robot_ = {.base_frame = "base",
+              .arm_joint_names = {"shoulder", "elbow"},
+              .bounds = {.workspace_radius_m = 1.0},
+              .history = history_.get()};
+    request_ = {.camera_id = "mast", .pixel = {320, 240}};
+  }
+
+  absl::Status Run() {
+    events_.clear();
+    result_ = DesignationResult();
+    return RunDesignation(
+        request_, robot_, options_,
+        {.devices = &devices_, .perception = &perception_, .kinematics = &kinematics_}, &sweeps_,
+        [this](const Event& e) {
+          events_.push_back(e);
+          if (cancel_at_ && e.stage == *cancel_at_) cancelled_ = true;
+        },
+        [this] { return cancelled_; }, &result_);
+  }
+
+  std::vector<Stage> EventStages() const {
+    std::vector<Stage> stages;
+    for (const Event& e : events_) {
+      if (stages.empty() || stages.back() != e.stage) stages.push_back(e.stage);
+    }
+    return stages;
+  }
+
+  std::unique_ptr<robot_model::TransformBuffer> history_;
+  testing::CallLog log_;
+  testing::Failures failures_;
+  testing::FakeDevices devices_;
+  testing::FakePerception perception_;
+  testing::FakeKinematics kinematics_;
+  RobotContext robot_;
+  DesignationOptions options_;
+  DesignationRequest request_;
+  SweepMemory sweeps_;
+  std::vector<Event> events_;
+  DesignationResult result_;
+  std::optional<Stage> cancel_at_;
+  bool cancelled_ = false;
+};
+
+TEST_F(DesignationTest, PlanOnlyRunsEveryStageInOrderAndMovesNothing) {
+  ASSERT_TRUE(Run().ok());
+  EXPECT_THAT(EventStages(),
+              ElementsAre(Stage::kRay, Stage::kEstimate, Stage::kAim, Stage::kScan, Stage::kRefine,
+                          Stage::kGoal, Stage::kIk, Stage::kPlan, Stage::kDone));
+  EXPECT_EQ(log_.Count("Execute"), 0);
+  EXPECT_FALSE(result_.executed);
+  EXPECT_TRUE(result_.swept);
+  ASSERT_NE(events_.back().result, nullptr);
+  // The camera pose is the one at the frame's stamp: the mount's 0.5 m up the base.
+  EXPECT_TRUE(result_.X_BC.translation().isApprox(Eigen::Vector3d(0, 0, 0.5)));
+  ASSERT_TRUE(result_.refined.has_value());
+  EXPECT_TRUE(result_.refined->p_BoPoi_B.isApprox(Eigen::Vector3d(0.75, 0, 0.5)));
+  EXPECT_DOUBLE_EQ(kinematics_.goal_standoff_m, kDefaultStandoffM);
+  // IK starts from the arm's joints only, and the zone the hand may touch is around the POI.
+  EXPECT_THAT(kinematics_.ik_current.names, ElementsAre("shoulder", "elbow"));
+  EXPECT_TRUE(kinematics_.last_request.allowed_zone_center_B.isApprox(result_.refined->p_BoPoi_B));
+  EXPECT_DOUBLE_EQ(kinematics_.last_request.allowed_zone_radius_m,
+                   kDefaultStandoffM + options_.allowed_zone_extra_m);
+  EXPECT_EQ(result_.path.points.size(), 2u);
+  EXPECT_EQ(result_.stage_times.size(), 8u);  // RAY .. PLAN, each once.
+}
+
+TEST_F(DesignationTest, ExecuteMovesAlongThePlannedPathAndReportsProgress) {
+  request_.execute = true;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(devices_.executed_points, 2);
+  EXPECT_TRUE(result_.executed);
+  std::vector<std::string> moves;
+  for (const Event& e : events_) {
+    if (e.stage == Stage::kMove) moves.push_back(e.message);
+  }
+  EXPECT_THAT(moves, ElementsAre("moving: 20%", "moving: 50%", "moving: 70%", "moving: 100%"));
+  EXPECT_EQ(events_.back().message, "done: the arm is at the goal");
+}
+
+TEST_F(DesignationTest, TheSweepCoversAtLeastTheMinimumRangeAndAimsAtTheWindow) {
+  perception_.window.tilt_range = 0.001;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_DOUBLE_EQ(devices_.aimed_pan, 0.3);
+  EXPECT_DOUBLE_EQ(devices_.aimed_tilt, 0.5);
+  EXPECT_DOUBLE_EQ(devices_.scanned_range, options_.min_sweep_range_rad);
+  // AIM's device time is the PTU's, as the device reported it.
+  for (const StageTime& t : result_.stage_times) {
+    if (t.stage == Stage::kAim) {
+      EXPECT_EQ(t.device_ns, devices_.aim_device_ns);
+    }
+    if (t.stage == Stage::kScan) {
+      EXPECT_EQ(t.device_ns, 2'000'000'000);
+    }
+  }
+}
+
+struct FailureCase {
+  std::string call;
+  absl::Status status;
+  std::string prefix;  // the message starts with the stage.
+};
+void PrintTo(const FailureCase& c, std::ostream* os) { *os << c.call; }
+
+class StageFailureTest : public DesignationTest,
+                         public ::testing::WithParamInterface<FailureCase> {};
+
+TEST_P(StageFailureTest, FailsWithTheCallsCodeAtItsStageAndGoesNoFurther) {
+  const FailureCase& c = GetParam();
+  failures_.Set(c.call, c.status);
+  request_.execute = true;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), c.status.code()) << status;
+  EXPECT_THAT(std::string(status.message()), StartsWith(c.prefix + ": "));
+  EXPECT_THAT(std::string(status.message()), HasSubstr(std::string(c.status.message())));
+  // Nothing after the failing call, but closing the insertion a failed sweep had opened.
+  EXPECT_EQ(log_.calls.back(), c.call == "Scan" ? "InsertFinish" : c.call);
+  EXPECT_EQ(log_.Count("Execute"), c.call == "Execute" ? 1 : 0);
+  EXPECT_FALSE(result_.executed);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryCall, StageFailureTest,
+    ::testing::Values(
+        FailureCase{"GetCamera", absl::NotFoundError("gateway: unknown camera 'mast'"), "RAY"},
+        FailureCase{"GetJointState", absl::UnavailableError("gateway: down"), "RAY"},
+        FailureCase{"PixelToRay", absl::InvalidArgumentError("perception: pixel outside"), "RAY"},
+        FailureCase{"EstimatePoi", absl::UnavailableError("perception: down"), "ESTIMATE"},
+        FailureCase{"PlanScan", absl::InvalidArgumentError("perception: no pan joint"), "AIM"},
+        FailureCase{"Aim", absl::FailedPreconditionError("gateway: stopped"), "AIM"},
+        FailureCase{"BeginInsert", absl::UnavailableError("perception: down"), "SCAN"},
+        FailureCase{"Scan", absl::UnavailableError("gateway: lidar lost"), "SCAN"},
+        FailureCase{"InsertFinish", absl::InvalidArgumentError("perception: bad layout"), "SCAN"},
+        FailureCase{"CastRefined", absl::UnavailableError("perception: down"), "REFINE"},
+        FailureCase{"ComputeGoalPose", absl::InvalidArgumentError("kinematics: bad POI"), "GOAL"},
+        FailureCase{"SolveIk", absl::OutOfRangeError("kinematics: unreachable"), "IK"},
+        FailureCase{"GetOccupiedVoxels", absl::UnavailableError("perception: down"), "PLAN"},
+        FailureCase{"PlanPath", absl::UnavailableError("kinematics: down"), "PLAN"},
+        FailureCase{"Execute", absl::FailedPreconditionError("gateway: stopped"), "MOVE"}),
+    [](const auto& param_info) { return param_info.param.call; });
+
+TEST_F(DesignationTest, NothingAlongTheRayInsideTheSphereIsOutOfReach) {
+  perception_.refined_hits = false;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("REFINE: nothing along the ray within the arm's reach"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("radius 1 m at 1.1 m"));
+  EXPECT_EQ(log_.Count("ComputeGoalPose"), 0);
+}
+
+TEST_F(DesignationTest, NothingAlongTheRayToTheGroundIsNotFound) {
+  perception_.refined_hits = false;
+  perception_.estimate_source = EstimateSource::kGround;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(status.message()),
+              HasSubstr("REFINE: perception: nothing along the ray"));
+}
+
+TEST_F(DesignationTest, NoIkSolutionIsOutOfRange) {
+  kinematics_.solution_count = 0;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_EQ(status.message(), "IK: kinematics: no solution");
+}
+
+class CancelTest : public DesignationTest, public ::testing::WithParamInterface<Stage> {};
+
+TEST_P(CancelTest, CancellingDuringAStageEndsTheDesignationThere) {
+  cancel_at_ = GetParam();
+  request_.execute = true;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kCancelled) << status;
+  EXPECT_THAT(std::string(status.message()), StartsWith(std::string(StageName(GetParam())) + ": "));
+  EXPECT_NE(EventStages().back(), Stage::kDone);
+  EXPECT_EQ(EventStages().back(), GetParam());
+  if (GetParam() != Stage::kMove) {
+    EXPECT_EQ(log_.Count("Execute"), 0);
+  }
+  EXPECT_FALSE(result_.executed);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryStage, CancelTest,
+                         ::testing::Values(Stage::kRay, Stage::kEstimate, Stage::kAim, Stage::kScan,
+                                           Stage::kRefine, Stage::kGoal, Stage::kIk, Stage::kPlan,
+                                           Stage::kMove),
+                         [](const auto& param_info) {
+                           return std::string(StageName(param_info.param));
+                         });
+
+TEST_F(DesignationTest, AFreshCoveringSweepWithAHitIsReused) {
+  ASSERT_TRUE(Run().ok());
+  ASSERT_EQ(log_.Count("Scan"), 1);
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 1);  // the second designation swept nothing.
+  EXPECT_EQ(log_.Count("Aim"), 1);
+  EXPECT_FALSE(result_.swept);
+  bool said = false;
+  for (const Event& e : events_) said |= e.message.find("skipped the sweep") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST_F(DesignationTest, ASweepIsNotReusedWhenStaleElsewhereEmptyOrDisabled) {
+  ASSERT_TRUE(Run().ok());
+  perception_.window.pan = 0.5;  // aimed elsewhere.
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 2);
+  perception_.paper_hits = false;  // the map lost the hit (a perception restart, a ClearMap).
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 3);
+  perception_.paper_hits = true;
+  devices_.stamp_ns += static_cast<int64_t>((options_.reuse_age_s + 1) * 1e9);  // too old.
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 4);
+  options_.reuse_age_s = 0;  // reuse off.
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 5);
+  EXPECT_TRUE(result_.swept);
+}
+
+TEST_F(DesignationTest, OnlyTheThirdIkSolutionHasAPathAndTheRetryFindsIt) {
+  kinematics_.outcomes = {{0, PlanOutcome::kInvalidGoal}, {1, PlanOutcome::kTimeout}};
+  request_.execute = true;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_THAT(kinematics_.planned_goals, ElementsAre(0, 1, 2));
+  ASSERT_TRUE(result_.joint_solution.has_value());
+  EXPECT_DOUBLE_EQ(result_.joint_solution->positions[0], 2.0);  // the third, not the nearest.
+  EXPECT_DOUBLE_EQ(result_.path.points.back().positions[0], 2.0);
+  EXPECT_TRUE(result_.executed);
+}
+
+TEST_F(DesignationTest, NoPathToAnyTriedSolutionIsAbortedNamingEach) {
+  kinematics_.solution_count = 5;
+  kinematics_.outcomes = {
+      {0, PlanOutcome::kInvalidGoal}, {1, PlanOutcome::kTimeout}, {2, PlanOutcome::kApproximate}};
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kAborted);
+  EXPECT_THAT(kinematics_.planned_goals, ElementsAre(0, 1, 2));  // max_solutions_tried.
+  EXPECT_THAT(std::string(status.message()), HasSubstr("solution 1: INVALID_GOAL"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("solution 3: APPROXIMATE"));
+}
+
+TEST_F(DesignationTest, AnInvalidStartEndsTheSearch) {
+  kinematics_.outcomes = {{0, PlanOutcome::kInvalidStart}};
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("PLAN: kinematics: the arm's start is invalid"));
+  EXPECT_THAT(kinematics_.planned_goals, ElementsAre(0));
+}
+
+TEST_F(DesignationTest, BadRequestsAndOptionsChangeNothing) {
+  request_.standoff_m = -0.1;
+  EXPECT_EQ(Run().code(), absl::StatusCode::kInvalidArgument);
+  request_.standoff_m = 0;
+  request_.pixel = {std::nan(""), 3};
+  EXPECT_EQ(Run().code(), absl::StatusCode::kInvalidArgument);
+  request_.pixel = {1, 2};
+  options_.max_solutions_tried = 0;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("max_solutions_tried"));
+  EXPECT_TRUE(log_.calls.empty());
+  EXPECT_TRUE(events_.empty());
+}
+
+TEST_F(DesignationTest, AStaleFrameStampIsOutOfRangeAtRay) {
+  request_.frame_stamp_ns = 1;  // long before any joint state the history holds.
+  ASSERT_TRUE(
+      history_->AddJointState(devices_.stamp_ns + 120'000'000'000, {"shoulder"}, {0.0}).ok());
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("RAY: camera pose at the frame's capture time 1"));
+}
+
+}  // namespace
+}  // namespace designate::orchestration

@@ -1,0 +1,228 @@
+#pragma once
+
+// Fakes of the orchestration library's three ports: each answers what the test sets, records the
+// calls it receives, and can fail any call with a given status.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "libs/orchestration/ports.h"
+
+namespace designate::orchestration::testing {
+
+/// A per-call failure: set a call's name ("GetCamera", "Scan", ...) to the status it returns.
+class Failures {
+ public:
+  void Set(const std::string& call, absl::Status status) { failures_[call] = std::move(status); }
+  absl::Status Of(const std::string& call) const {
+    const auto it = failures_.find(call);
+    return it == failures_.end() ? absl::OkStatus() : it->second;
+  }
+
+ private:
+  std::map<std::string, absl::Status> failures_;
+};
+
+/// Every call any fake received, in order.
+struct CallLog {
+  std::vector<std::string> calls;
+  int Count(const std::string& call) const {
+    int n = 0;
+    for (const std::string& c : calls) n += c == call;
+    return n;
+  }
+};
+
+class FakeMapWriter final : public MapWriter {
+ public:
+  FakeMapWriter(CallLog* log, absl::Status finish) : log_(log), finish_(std::move(finish)) {}
+  bool Write(ScanChunk chunk) override {
+    points_ += std::any_cast<int>(chunk);
+    return true;
+  }
+  absl::StatusOr<InsertSummary> Finish() override {
+    log_->calls.push_back("InsertFinish");
+    if (!finish_.ok()) return finish_;
+    return InsertSummary{
+        .points_received = points_, .points_inserted = points_, .points_self_filtered = 0};
+  }
+
+ private:
+  CallLog* log_;
+  absl::Status finish_;
+  uint64_t points_ = 0;
+};
+
+class FakeDevices final : public Devices {
+ public:
+  FakeDevices(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+
+  absl::StatusOr<CameraView> GetCamera(const std::string& camera_id) override {
+    if (absl::Status s = Called("GetCamera"); !s.ok()) return s;
+    camera::CameraCalibration calibration{
+        .width = 640, .height = 480, .K = {500, 0, 320, 0, 500, 240, 0, 0, 1}};
+    return CameraView{.camera_id = camera_id, .frame_id = "camera", .calibration = calibration};
+  }
+  absl::StatusOr<JointState> GetJointState() override {
+    if (absl::Status s = Called("GetJointState"); !s.ok()) return s;
+    stamp_ns += 1'000'000;  // 1 ms between readings.
+    return JointState{
+        .stamp_ns = stamp_ns, .names = {"shoulder", "elbow"}, .positions = {0.1, 0.2}};
+  }
+  absl::StatusOr<int64_t> Aim(double pan, double tilt) override {
+    if (absl::Status s = Called("Aim"); !s.ok()) return s;
+    aimed_pan = pan;
+    aimed_tilt = tilt;
+    return aim_device_ns;
+  }
+  absl::StatusOr<int64_t> Scan(const ScanWindow& window, MapWriter& map,
+                               const CancelFn& cancelled) override {
+    if (absl::Status s = Called("Scan"); !s.ok()) return s;
+    scanned_range = window.tilt_range;
+    for (int line = 0; line < 4 && !cancelled(); ++line) map.Write(ScanChunk(250));
+    return int64_t{2'000'000'000};
+  }
+  absl::StatusOr<bool> Execute(const Trajectory& trajectory,
+                               const std::function<void(double)>& progress,
+                               const CancelFn& cancelled) override {
+    if (absl::Status s = Called("Execute"); !s.ok()) return s;
+    executed_points = static_cast<int>(trajectory.points.size());
+    for (double f : {0.25, 0.5, 0.75, 1.0}) {
+      if (cancelled()) return false;
+      progress(f);
+      if (on_progress) on_progress(f);
+    }
+    return true;
+  }
+
+  int64_t stamp_ns = 1'000'000'000;
+  int64_t aim_device_ns = 500'000'000;
+  double aimed_pan = 0, aimed_tilt = 0, scanned_range = 0;
+  int executed_points = 0;
+  std::function<void(double)> on_progress;
+
+ private:
+  absl::Status Called(const std::string& call) {
+    log_->calls.push_back(call);
+    return failures_->Of(call);
+  }
+  CallLog* log_;
+  Failures* failures_;
+};
+
+class FakePerception final : public Perception {
+ public:
+  FakePerception(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+
+  absl::StatusOr<Ray> PixelToRay(const CameraView&, const Eigen::Vector2d&,
+                                 const Eigen::Isometry3d& X_BC,
+                                 const std::string& base_frame) override {
+    if (absl::Status s = Called("PixelToRay"); !s.ok()) return s;
+    return Ray{.frame_id = base_frame,
+               .origin = X_BC.translation(),
+               .direction = Eigen::Vector3d::UnitX()};
+  }
+  absl::StatusOr<PoiEstimate> EstimatePoi(const Ray& ray, const RobotBounds&) override {
+    if (absl::Status s = Called("EstimatePoi"); !s.ok()) return s;
+    return PoiEstimate{.p_BoPoi_B = ray.origin + 0.8 * ray.direction,
+                       .distance_m = 0.8,
+                       .source = estimate_source,
+                       .segment_valid = true,
+                       .segment_near_m = 0.2,
+                       .segment_far_m = 1.1};
+  }
+  absl::StatusOr<ScanWindow> PlanScan(const Ray&, const PoiEstimate&, const JointState&) override {
+    if (absl::Status s = Called("PlanScan"); !s.ok()) return s;
+    return window;
+  }
+  absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) override {
+    if (absl::Status s = Called(mode == CastMode::kPaper ? "CastPaper" : "CastRefined"); !s.ok())
+      return s;
+    const bool hit = mode == CastMode::kPaper ? paper_hits : refined_hits;
+    if (!hit) return CastOutcome{.miss_reason = "nothing along the ray holds 5 points"};
+    return CastOutcome{.hit = Hit{.frame_id = ray.frame_id,
+                                  .p_BoPoi_B = ray.origin + 0.75 * ray.direction,
+                                  .distance_m = 0.75,
+                                  .confidence = 0.9}};
+  }
+  absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() override {
+    if (absl::Status s = Called("BeginInsert"); !s.ok()) return s;
+    return std::make_unique<FakeMapWriter>(log_, failures_->Of("InsertFinish"));
+  }
+  absl::StatusOr<VoxelSet> GetOccupiedVoxels() override {
+    if (absl::Status s = Called("GetOccupiedVoxels"); !s.ok()) return s;
+    return VoxelSet{.frame_id = "base", .resolution_m = 0.0762, .centers = {{0.75, 0, 0}}};
+  }
+
+  EstimateSource estimate_source = EstimateSource::kSphere;
+  ScanWindow window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};
+  bool paper_hits = true, refined_hits = true;
+
+ private:
+  absl::Status Called(const std::string& call) {
+    log_->calls.push_back(call);
+    return failures_->Of(call);
+  }
+  CallLog* log_;
+  Failures* failures_;
+};
+
+class FakeKinematics final : public Kinematics {
+ public:
+  FakeKinematics(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+
+  absl::StatusOr<Eigen::Isometry3d> ComputeGoalPose(const Eigen::Vector3d& p_BoPoi_B,
+                                                    double standoff_m) override {
+    if (absl::Status s = Called("ComputeGoalPose"); !s.ok()) return s;
+    goal_standoff_m = standoff_m;
+    Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();
+    X_BG.translation() = p_BoPoi_B - standoff_m * Eigen::Vector3d::UnitX();
+    return X_BG;
+  }
+  absl::StatusOr<IkSolutions> SolveIk(const Eigen::Isometry3d&,
+                                      const JointState& current) override {
+    if (absl::Status s = Called("SolveIk"); !s.ok()) return s;
+    ik_current = current;
+    IkSolutions out{.mode = "6D"};
+    for (int k = 0; k < solution_count; ++k) {  // solution k has shoulder = k.
+      out.solutions.push_back(
+          {.names = {"shoulder", "elbow"}, .positions = {static_cast<double>(k), 0.0}});
+      out.distances.push_back(1.0 + k);
+    }
+    return out;
+  }
+  absl::StatusOr<PathPlan> PlanPath(const PathRequest& request) override {
+    if (absl::Status s = Called("PlanPath"); !s.ok()) return s;
+    planned_goals.push_back(static_cast<int>(request.goal.positions[0]));
+    last_request = request;
+    const auto it = outcomes.find(planned_goals.back());
+    const PlanOutcome outcome = it == outcomes.end() ? PlanOutcome::kExact : it->second;
+    PathPlan plan{.outcome = outcome, .message = PlanOutcomeName(outcome)};
+    if (outcome == PlanOutcome::kExact) {
+      plan.trajectory = {
+          .joint_names = {"shoulder", "elbow"},
+          .points = {{.positions = {0.1, 0.2}, .time_from_start_ns = 0},
+                     {.positions = request.goal.positions, .time_from_start_ns = 1'500'000'000}}};
+    }
+    return plan;
+  }
+
+  int solution_count = 3;
+  std::map<int, PlanOutcome> outcomes;  // by solution index; EXACT when absent.
+  std::vector<int> planned_goals;
+  PathRequest last_request;
+  JointState ik_current;
+  double goal_standoff_m = 0;
+
+ private:
+  absl::Status Called(const std::string& call) {
+    log_->calls.push_back(call);
+    return failures_->Of(call);
+  }
+  CallLog* log_;
+  Failures* failures_;
+};
+
+}  // namespace designate::orchestration::testing
