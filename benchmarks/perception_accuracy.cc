@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
       }
       auto map = *perception::VoxelMap::Create({.resolution_m = resolutions[0]});
       (void)map->Insert(points, 1);
+      (void)map->IndexAt(resolutions[1]);  // the second resolution's index, built once.
       for (int r = 0; r < 2; ++r) {
         for (int m = 0; m < 2; ++m) {
           Row& row = rows[{n, r, m}];

@@ -4,9 +4,11 @@
 #include <fstream>
 
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "client/annotate.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
+#include "libs/geometry/spec_defaults.h"
 
 namespace designate::cli {
 namespace {
@@ -166,7 +168,8 @@ void AddOrchestratorCommands(CLI::App& app, const Common& common, int* result) {
   d->add_flag("--execute", designate.execute,
               "move the arm along the planned path (default: plan only)");
   d->add_option("--standoff", designate.standoff_m,
-                "metres between the end effector and the object (default 0.0508)");
+                absl::StrCat("metres between the end effector and the object (default ",
+                             kDefaultStandoffM, ")"));
   d->add_option("--client", designate.client, "who is asking (default designate-cli)");
   d->add_option("-o,--output", designate.output,
                 "annotated frame to write, .png or .jpg (default designation.png; empty: none)");

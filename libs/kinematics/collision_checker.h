@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "libs/geometry/spec_defaults.h"
 #include "libs/kinematics/arm_kinematics.h"
 #include "libs/robot_model/kinematic_chain.h"
 #include "libs/robot_model/robot_model.h"
@@ -50,7 +51,7 @@ struct CollisionOptions {
 /// must be allowed to approach).
 struct Environment {
   std::vector<Eigen::Vector3d> voxel_centers_B;
-  double resolution_m = 0.0762;
+  double resolution_m = kDefaultVoxelResolutionM;
   Eigen::Vector3d allowed_center_B = Eigen::Vector3d::Zero();
   double allowed_radius_m = 0.0;
 

@@ -17,6 +17,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "libs/geometry/spec_defaults.h"
 
 namespace designate::kinematics {
 
@@ -32,8 +33,8 @@ struct EndEffectorSpec {
 };
 
 struct GoalPoseOptions {
-  double standoff_m = 0.0508;      // 2 in, along -Z_E from the POI.
-  double vertical_offset_m = 0.0;  // along +z_B.
+  double standoff_m = kDefaultStandoffM;  // 2 in, along -Z_E from the POI.
+  double vertical_offset_m = 0.0;         // along +z_B.
 
   absl::Status Validate() const;
 };

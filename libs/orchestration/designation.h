@@ -25,13 +25,11 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "libs/geometry/spec_defaults.h"
 #include "libs/orchestration/ports.h"
 #include "libs/robot_model/transform_buffer.h"
 
 namespace designate::orchestration {
-
-/// SPEC's default standoff: 2 in.
-inline constexpr double kDefaultStandoffM = 0.0508;
 
 enum class Stage { kRay, kEstimate, kAim, kScan, kRefine, kGoal, kIk, kPlan, kMove, kDone };
 /// "RAY", "ESTIMATE", ... as the API names them.

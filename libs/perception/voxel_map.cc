@@ -47,7 +47,8 @@ bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::
 struct VoxelMap::Impl {
   Cloud::Ptr cloud = std::make_shared<Cloud>();
   std::unique_ptr<Octree> octree;
-  mutable std::map<double, std::unique_ptr<Octree>> other_resolutions;
+  double other_resolution = 0;    // of `other`, when it is set.
+  std::unique_ptr<Octree> other;  // IndexAt's second index.
   std::vector<Scan> scans;
   Eigen::Vector3d lo, hi;  // the box.
   Eigen::Vector3f min_point, max_point;
@@ -55,6 +56,12 @@ struct VoxelMap::Impl {
   std::unique_ptr<Octree> MakeOctree(double resolution) const {
     auto tree = std::make_unique<Octree>(resolution);
     tree->defineBoundingBox(lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+    return tree;
+  }
+  std::unique_ptr<Octree> IndexedAt(double resolution) const {
+    std::unique_ptr<Octree> tree = MakeOctree(resolution);
+    tree->setInputCloud(cloud);
+    tree->addPointsFromInputCloud();
     return tree;
   }
   void ResetBounds() {
@@ -93,7 +100,7 @@ void VoxelMap::Clear() {
   impl_->cloud = std::make_shared<Cloud>();
   impl_->octree = impl_->MakeOctree(options_.resolution_m);
   impl_->octree->setInputCloud(impl_->cloud);
-  impl_->other_resolutions.clear();
+  impl_->other.reset();
   impl_->scans.clear();
   impl_->ResetBounds();
 }
@@ -130,7 +137,7 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
   if (!added.ok()) return added;
   scan.end = impl_->cloud->size();
   impl_->scans.push_back(scan);
-  impl_->other_resolutions.clear();
+  impl_->other.reset();
   if (options_.max_scan_age_s > 0) {
     int64_t newest = 0;
     for (const Scan& s : impl_->scans) newest = std::max(newest, s.stamp_ns);
@@ -174,21 +181,39 @@ MapStats VoxelMap::Stats() const {
   return stats;
 }
 
+absl::Status VoxelMap::IndexAt(double resolution_m) {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("resolution_m must be > 0, got ", resolution_m));
+  }
+  if (impl_->hi.x() / resolution_m > (1 << 19)) {
+    return absl::InvalidArgumentError(absl::StrCat("resolution_m ", resolution_m,
+                                                   " makes the map's ", 2 * impl_->hi.x(),
+                                                   " m box more than 2^20 voxels a side"));
+  }
+  if (resolution_m == options_.resolution_m) return absl::OkStatus();
+  if (impl_->other && impl_->other_resolution == resolution_m) return absl::OkStatus();
+  return geometry::Guarded("PCL", [&] {
+    impl_->other = impl_->IndexedAt(resolution_m);
+    impl_->other_resolution = resolution_m;
+    return absl::OkStatus();
+  });
+}
+
 std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3d& origin_M,
                                                             const Eigen::Vector3d& direction_M,
                                                             double resolution_m) const {
   std::vector<CrossedVoxel> crossed;
   const Octree* tree = impl_->octree.get();
+  std::unique_ptr<Octree> temporary;
   double resolution = options_.resolution_m;
   if (resolution_m > 0 && resolution_m != options_.resolution_m) {
-    auto& cached = impl_->other_resolutions[resolution_m];
-    if (!cached) {
-      cached = impl_->MakeOctree(resolution_m);
-      cached->setInputCloud(impl_->cloud);
-      cached->addPointsFromInputCloud();
-    }
-    tree = cached.get();
     resolution = resolution_m;
+    if (impl_->other && impl_->other_resolution == resolution_m) {
+      tree = impl_->other.get();
+    } else {
+      temporary = impl_->IndexedAt(resolution_m);
+      tree = temporary.get();
+    }
   }
   if (impl_->cloud->empty()) return crossed;
   const Eigen::Vector3d d = direction_M.normalized();

@@ -8,7 +8,10 @@
 //
 // Ray casting (SPEC step 8, ray_cast.h) reads the map through Cast(). PCL stays inside the .cc.
 //
-// Thread safety: none; the service serialises access.
+// Thread safety: const methods only read, so several threads may cast rays at once; a non-const
+// method (Insert, Clear, IndexAt) needs exclusive access. The service serialises access.
+// Lifetimes: the map owns its points and indexes; CrossedVoxel indices are valid until the next
+// non-const call.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -18,11 +21,12 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "libs/geometry/spec_defaults.h"
 
 namespace designate::perception {
 
 struct VoxelMapOptions {
-  double resolution_m = 0.0762;      // 3 in, the paper's.
+  double resolution_m = kDefaultVoxelResolutionM;  // 3 in, the paper's.
   double half_extent_m = 50.0;       // the box is [-h, h]^3 about M's origin (grid-aligned).
   uint64_t max_points = 20'000'000;  // inserting beyond this: RESOURCE_EXHAUSTED.
   double max_scan_age_s = 0.0;       // 0: keep every scan.
@@ -42,7 +46,7 @@ enum class CastMode { kPaper, kRefined };
 
 struct CastOptions {
   CastMode mode = CastMode::kRefined;
-  int min_points = 5;         // voxels with fewer are noise.
+  int min_points = kDefaultMinPointsPerVoxel;  // voxels with fewer are noise.
   double resolution_m = 0.0;  // 0: the map's; otherwise the points are re-indexed at this one.
 };
 
@@ -82,9 +86,16 @@ class VoxelMap {
     Eigen::Vector3d center_M = Eigen::Vector3d::Zero();
     std::vector<int> indices;
   };
+  /// At another resolution than the map's, the points are indexed at that one: by the index
+  /// IndexAt built when it matches, else by a temporary one built for this call (O(points)).
   std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M,
                                           const Eigen::Vector3d& direction_M,
                                           double resolution_m = 0.0) const;
+
+  /// Keeps a second index of the points at `resolution_m`, for casts at that resolution (one at a
+  /// time: it replaces the previous; Insert and Clear drop it). INVALID_ARGUMENT for a resolution
+  /// that is not positive and finite, or so fine that the box is more than 2^20 voxels a side.
+  absl::Status IndexAt(double resolution_m);
 
   /// Centres of the occupied voxels (map resolution) holding at least min_points points.
   std::vector<Eigen::Vector3d> OccupiedVoxels(int min_points) const;

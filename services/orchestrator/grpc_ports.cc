@@ -239,14 +239,13 @@ class GrpcPerception final : public orchestration::Perception {
                                                              : v1::CastRayRequest::REFINED);
     v1::CastRayResponse hit;
     if (grpc::Status s = perception_->CastRay(&c, request, &hit); !s.ok()) {
-      // Perception answers NOT_FOUND when nothing along the ray holds enough points and
-      // FAILED_PRECONDITION when the map is empty: both are a miss, which the pipeline decides on.
-      if (s.error_code() == grpc::StatusCode::NOT_FOUND ||
-          s.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
+      // An empty map (a perception restart, a ClearMap) holds nothing along any ray: a miss too.
+      if (s.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
         return orchestration::CastOutcome{.miss_reason = s.error_message()};
       }
       return Answer(s, "perception");
     }
+    if (!hit.found()) return orchestration::CastOutcome{.miss_reason = hit.message()};
     return orchestration::CastOutcome{.hit = orchestration::Hit{.frame_id = hit.frame_id(),
                                                                 .p_BoPoi_B = Vec(hit.poi()),
                                                                 .distance_m = hit.distance_m(),

@@ -95,10 +95,31 @@ absl::StatusOr<perception::CastResult> PerceptionService::Cast(const Eigen::Vect
                                                                uint32_t min_points,
                                                                double resolution) {
   std::lock_guard lock(map_mutex_);
-  return perception::CastRay(*map_, o_M, d_M,
-                             {.mode = ModeOf(mode),
-                              .min_points = min_points == 0 ? 5 : static_cast<int>(min_points),
-                              .resolution_m = resolution});
+  if (resolution != 0) {  // index once at that resolution, not once per cast.
+    if (absl::Status s = map_->IndexAt(resolution); !s.ok()) return s;
+  }
+  return perception::CastRay(
+      *map_, o_M, d_M,
+      {.mode = ModeOf(mode),
+       .min_points = min_points == 0 ? kDefaultMinPointsPerVoxel : static_cast<int>(min_points),
+       .resolution_m = resolution});
+}
+
+// A miss (the library's NOT_FOUND: nothing along the ray holds enough points) is an answer the
+// caller branches on; every other failure stays an error.
+grpc::Status PerceptionService::AnswerCast(const absl::StatusOr<perception::CastResult>& result,
+                                           v1::CastRayResponse* response) const {
+  if (result.ok()) {
+    FillCast(*result, response);
+    response->set_found(true);
+    return grpc::Status::OK;
+  }
+  if (result.status().code() == absl::StatusCode::kNotFound) {
+    response->set_found(false);
+    response->set_message(std::string(result.status().message()));
+    return grpc::Status::OK;
+  }
+  return wire::ToGrpcStatus(result.status());
 }
 
 void PerceptionService::FillCast(const perception::CastResult& result,
@@ -125,9 +146,7 @@ grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayR
   if (!d.ok()) return wire::ToGrpcStatus(d.status());
   absl::StatusOr<perception::CastResult> result =
       Cast(*o, *d, request->mode(), request->min_points(), request->resolution_m());
-  if (!result.ok()) return wire::ToGrpcStatus(result.status());
-  FillCast(*result, response);
-  return grpc::Status::OK;
+  return AnswerCast(result, response);
 }
 
 grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineRequest* request,
@@ -152,9 +171,7 @@ grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineReq
   if (!X_MC.ok()) return wire::ToGrpcStatus(X_MC.status());
   absl::StatusOr<perception::CastResult> result = Cast(X_MC->translation(), X_MC->linear() * *ray_C,
                                                        request->mode(), request->min_points(), 0.0);
-  if (!result.ok()) return wire::ToGrpcStatus(result.status());
-  FillCast(*result, response);
-  return grpc::Status::OK;
+  return AnswerCast(result, response);
 }
 
 grpc::Status PerceptionService::ClearMap(grpc::ServerContext*, const v1::ClearMapRequest*,
@@ -178,7 +195,8 @@ grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
   voxels->set_frame_id(settings_.map_frame);
   voxels->set_resolution_m(map_->options().resolution_m);
   for (const Eigen::Vector3d& c :
-       map_->OccupiedVoxels(request->min_points() == 0 ? 5 : request->min_points())) {
+       map_->OccupiedVoxels(request->min_points() == 0 ? kDefaultMinPointsPerVoxel
+                                                       : static_cast<int>(request->min_points()))) {
     wire::ToProto(c, voxels->add_centers());
   }
   return grpc::Status::OK;

@@ -73,6 +73,8 @@ class PerceptionService final : public v1::Perception::Service {
                                               double resolution);
   void FillMapInfo(v1::MapInfo* info) const;
   void FillCast(const perception::CastResult& result, v1::CastRayResponse* response) const;
+  grpc::Status AnswerCast(const absl::StatusOr<perception::CastResult>& result,
+                          v1::CastRayResponse* response) const;
 
   std::unique_ptr<robot_model::RobotModel> model_;
   PerceptionSettings settings_;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <random>
 #include <tuple>
@@ -236,6 +237,32 @@ TEST(VoxelMapTest, AResolutionOverrideReindexesThePoints) {
       CastRay(*map, o, Eigen::Vector3d::UnitX(), {.mode = CastMode::kPaper});
   ASSERT_TRUE(coarse.ok());
   EXPECT_NEAR(coarse->voxel_center_M.y(), 0.0381, 1e-6);
+}
+
+TEST(VoxelMapTest, IndexAtKeepsOneSecondIndexThatCastsMatch) {
+  std::mt19937 rng(2);  // the wall of AResolutionOverrideReindexesThePoints.
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 5.0);
+  ASSERT_TRUE(map->Insert(NoisyWall(2.0, 5000, 0.005, rng), 1).ok());
+  const Eigen::Vector3d o(0, 0.004, 0.004);
+  const CastOptions fine{.mode = CastMode::kPaper, .resolution_m = 0.03};
+  absl::StatusOr<CastResult> temporary = CastRay(*map, o, Eigen::Vector3d::UnitX(), fine);
+  ASSERT_TRUE(temporary.ok()) << temporary.status();
+  ASSERT_TRUE(map->IndexAt(0.03).ok());
+  ASSERT_TRUE(map->IndexAt(0.03).ok());  // again: kept, not rebuilt.
+  absl::StatusOr<CastResult> indexed = CastRay(*map, o, Eigen::Vector3d::UnitX(), fine);
+  ASSERT_TRUE(indexed.ok());
+  EXPECT_TRUE(indexed->voxel_center_M.isApprox(temporary->voxel_center_M));
+  EXPECT_TRUE(indexed->p_MPoi_M.isApprox(temporary->p_MPoi_M));
+  EXPECT_TRUE(map->IndexAt(0.0762).ok());  // the map's own: nothing to build.
+}
+
+TEST(VoxelMapTest, IndexAtRefusesResolutionsThatAreNotPositiveOrTooFine) {
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 5.0);
+  for (double bad : {0.0, -0.1, std::nan(""), 1e-8, 1e-300}) {
+    const absl::Status status = map->IndexAt(bad);
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_THAT(std::string(status.message()), HasSubstr("resolution_m")) << bad;
+  }
 }
 
 }  // namespace

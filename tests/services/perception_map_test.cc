@@ -172,8 +172,12 @@ TEST_F(PerceptionMapTest, InsertCastClearAndInfo) {
                    v1::CastRayRequest::PAPER)
                   .ok());
   EXPECT_NEAR(hit.poi().x(), 1.5, 1e-6);
-  const grpc::Status miss = Cast(Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitX(), &hit);
-  EXPECT_EQ(miss.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(hit.found());
+  // Nothing behind the ray's origin: an answer, found = false, saying what was crossed.
+  hit.Clear();
+  ASSERT_TRUE(Cast(Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitX(), &hit).ok());
+  EXPECT_FALSE(hit.found());
+  EXPECT_THAT(hit.message(), HasSubstr("hit nothing"));
   EXPECT_EQ(Cast(Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d::UnitX(), &hit).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(Cast(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), &hit).error_code(),
