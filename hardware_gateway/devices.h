@@ -7,6 +7,17 @@
 // Frames: W is the URDF's root link frame. Units: SI (m, rad, s); stamps are ns of the rig clock.
 // Motion calls block until the motion ends; every one checks the rig's MotionGate each control
 // period, halts when it is stopped, and returns ABORTED then.
+//
+// The contract every driver keeps (the gateway service relies on it):
+// - Thread safety: the gateway serves RPCs on several threads, so every method may be called from
+//   several threads at once. Getters, State() and Capture() never wait for a motion to end. One
+//   motion per device at a time: a MoveTo, Sweep or Execute while another runs on the same device
+//   answers ABORTED at once and changes nothing.
+// - Lifetimes: the Rig owns its devices and destroys them before the clock, joint store and motion
+//   gate of its RigContext, which devices borrow. Callbacks (on_line, tick, on_progress) run on
+//   the calling thread during the call and are not kept after it returns.
+// - Errors: absl::Status with the canonical code; an exception from a driver's library (OpenCV,
+//   PCL) is caught inside the driver.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -29,6 +40,7 @@ struct CameraImage {
   int64_t stamp_ns = 0;  // capture time.
 };
 
+/// A calibrated camera. Capture() returns the newest frame; it may be called from several threads.
 class Camera {
  public:
   virtual ~Camera() = default;
@@ -57,6 +69,7 @@ struct ScanLine {
   JointSnapshot joints;
 };
 
+/// A 3D sensor that delivers scan lines (a swept 2D lidar, a replayed cloud). One Sweep at a time.
 class RangeSensor {
  public:
   virtual ~RangeSensor() = default;
@@ -78,6 +91,7 @@ struct PanTiltState {
 /// (the call returns CANCELLED).
 using PanTiltTick = std::function<bool(const PanTiltState&, int64_t stamp_ns)>;
 
+/// A pan-tilt unit (two joints of the URDF). One MoveTo at a time; State() any time.
 class PanTilt {
  public:
   virtual ~PanTilt() = default;
@@ -108,6 +122,7 @@ struct ArmProgress {
   JointSnapshot joints;
 };
 
+/// The arm. One Execute at a time; Validate() and moving() any time.
 class Manipulator {
  public:
   virtual ~Manipulator() = default;

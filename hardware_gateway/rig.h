@@ -73,6 +73,10 @@ struct RigContext {
   std::shared_ptr<SimWorld> world;
 };
 
+/// The built rig. Thread safety: nothing is added or replaced after BuildRig, so every accessor
+/// may be called from any thread; the devices keep the contract of devices.h. Lifetimes: the rig
+/// owns the model, clock, joint store, gate and devices, and destroys the devices first (members
+/// are declared in that order); pointers it hands out are valid while it lives.
 class Rig {
  public:
   ~Rig();

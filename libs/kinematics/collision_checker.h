@@ -20,6 +20,8 @@
 // pan-tilt unit) stay at the positions given to Create().
 //
 // Thread safety: immutable after Create(); const methods may run concurrently.
+// Lifetimes: the checker copies the model, the arm and the environment it is given; nothing it was
+// created from needs to outlive it. OMPL and FCL exceptions inside Create become INTERNAL.
 
 #include <Eigen/Geometry>
 #include <memory>

@@ -14,6 +14,11 @@
 // Outcomes follow OMPL's PlannerStatus: exact, approximate (never returned as a path: the arm does
 // not follow an approximate path), timeout, invalid start, invalid goal.
 //
+// Thread safety: PlanPath keeps no state between calls (each call builds its own OMPL setup), so
+// calls may run concurrently, sharing one checker (whose const methods are thread-safe).
+// Lifetimes: `arm` and `checker` are borrowed for the call only. An exception inside OMPL becomes
+// INTERNAL naming its cause.
+//
 // Timing: each segment is a rest-to-rest trapezoid (a quarter of its time accelerating, a quarter
 // braking), long enough that every joint stays within its velocity limit and the acceleration
 // limit (URDFs carry none: `acceleration_limit` applies to every joint).
