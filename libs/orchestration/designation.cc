@@ -402,22 +402,6 @@ const char* EstimateSourceName(EstimateSource source) {
   return "SOURCE_UNSPECIFIED";
 }
 
-const char* PlanOutcomeName(PlanOutcome outcome) {
-  switch (outcome) {
-    case PlanOutcome::kExact:
-      return "EXACT";
-    case PlanOutcome::kApproximate:
-      return "APPROXIMATE";
-    case PlanOutcome::kTimeout:
-      return "TIMEOUT";
-    case PlanOutcome::kInvalidStart:
-      return "INVALID_START";
-    case PlanOutcome::kInvalidGoal:
-      return "INVALID_GOAL";
-  }
-  return "OUTCOME_UNSPECIFIED";
-}
-
 absl::Status DesignationOptions::Validate() const {
   struct Check {
     const char* name;

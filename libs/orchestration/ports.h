@@ -26,6 +26,7 @@
 
 #include "absl/status/statusor.h"
 #include "libs/camera/camera_model.h"
+#include "libs/kinematics/path_planner.h"
 
 namespace designate::orchestration {
 
@@ -138,8 +139,9 @@ struct IkSolutions {
   std::string mode;                   // "6D" or "5D".
 };
 
-enum class PlanOutcome { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal };
-const char* PlanOutcomeName(PlanOutcome outcome);
+/// The planner's outcomes are the kinematics library's (OMPL's PlannerStatus).
+using kinematics::PlanOutcome;
+using kinematics::PlanOutcomeName;
 
 struct PathRequest {
   JointState start, goal;

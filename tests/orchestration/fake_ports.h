@@ -35,6 +35,20 @@ struct CallLog {
   }
 };
 
+/// What every fake does first: logs the call and answers the failure set for it.
+class FakeCalls {
+ public:
+  FakeCalls(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+
+ protected:
+  absl::Status Called(const std::string& call) {
+    log_->calls.push_back(call);
+    return failures_->Of(call);
+  }
+  CallLog* log_;
+  Failures* failures_;
+};
+
 class FakeMapWriter final : public MapWriter {
  public:
   FakeMapWriter(CallLog* log, absl::Status finish) : log_(log), finish_(std::move(finish)) {}
@@ -55,9 +69,9 @@ class FakeMapWriter final : public MapWriter {
   uint64_t points_ = 0;
 };
 
-class FakeDevices final : public Devices {
+class FakeDevices final : public Devices, FakeCalls {
  public:
-  FakeDevices(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+  FakeDevices(CallLog* log, Failures* failures) : FakeCalls(log, failures) {}
 
   absl::StatusOr<CameraView> GetCamera(const std::string& camera_id) override {
     if (absl::Status s = Called("GetCamera"); !s.ok()) return s;
@@ -102,19 +116,11 @@ class FakeDevices final : public Devices {
   double aimed_pan = 0, aimed_tilt = 0, scanned_range = 0;
   int executed_points = 0;
   std::function<void(double)> on_progress;
-
- private:
-  absl::Status Called(const std::string& call) {
-    log_->calls.push_back(call);
-    return failures_->Of(call);
-  }
-  CallLog* log_;
-  Failures* failures_;
 };
 
-class FakePerception final : public Perception {
+class FakePerception final : public Perception, FakeCalls {
  public:
-  FakePerception(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+  FakePerception(CallLog* log, Failures* failures) : FakeCalls(log, failures) {}
 
   absl::StatusOr<Ray> PixelToRay(const CameraView&, const Eigen::Vector2d&,
                                  const Eigen::Isometry3d& X_BC,
@@ -159,19 +165,11 @@ class FakePerception final : public Perception {
   EstimateSource estimate_source = EstimateSource::kSphere;
   ScanWindow window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};
   bool paper_hits = true, refined_hits = true;
-
- private:
-  absl::Status Called(const std::string& call) {
-    log_->calls.push_back(call);
-    return failures_->Of(call);
-  }
-  CallLog* log_;
-  Failures* failures_;
 };
 
-class FakeKinematics final : public Kinematics {
+class FakeKinematics final : public Kinematics, FakeCalls {
  public:
-  FakeKinematics(CallLog* log, Failures* failures) : log_(log), failures_(failures) {}
+  FakeKinematics(CallLog* log, Failures* failures) : FakeCalls(log, failures) {}
 
   absl::StatusOr<Eigen::Isometry3d> ComputeGoalPose(const Eigen::Vector3d& p_BoPoi_B,
                                                     double standoff_m) override {
@@ -215,14 +213,6 @@ class FakeKinematics final : public Kinematics {
   PathRequest last_request;
   JointState ik_current;
   double goal_standoff_m = 0;
-
- private:
-  absl::Status Called(const std::string& call) {
-    log_->calls.push_back(call);
-    return failures_->Of(call);
-  }
-  CallLog* log_;
-  Failures* failures_;
 };
 
 }  // namespace designate::orchestration::testing
