@@ -34,6 +34,10 @@ void ToProto(const Eigen::Vector3d& p_BoP_B, const std::string& frame, v1::Point
 
 void ToProto(const orchestration::DesignationResult& r, const std::string& base_frame,
              v1::DesignateResult* out) {
+  // Filled afresh each time (at DONE and at the end): repeated fields must not accumulate.
+  const std::string designation_id = out->designation_id();
+  out->Clear();
+  out->set_designation_id(designation_id);
   if (r.camera) {
     wire::ToProto(r.camera->calibration, out->mutable_camera_info());
     out->mutable_camera_info()->mutable_header()->set_frame_id(r.camera->frame_id);
@@ -50,7 +54,6 @@ void ToProto(const orchestration::DesignationResult& r, const std::string& base_
   out->set_ik_mode(r.ik_mode);
   if (!r.path.points.empty()) ToProto(r.path, out->mutable_path());
   out->set_executed(r.executed);
-  out->clear_stage_times();
   for (const orchestration::StageTime& t : r.stage_times) {
     v1::StageTime* time = out->add_stage_times();
     time->set_stage(ToProto(t.stage));

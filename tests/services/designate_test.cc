@@ -1,6 +1,7 @@
 // The Designate pipeline end to end over the four services in one in-process server, on the
 // built-in simulated rig at time_scale 0.
 #include <gmock/gmock.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -120,6 +121,13 @@ TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
   EXPECT_EQ(listed.designations(0).outcome(), "OK");
   EXPECT_TRUE(listed.designations(0).result().executed());
   EXPECT_EQ(listed.designations(1).client_id(), "ocu-1");
+  // The audit log keeps the result the DONE event streamed, field for field (no path or joint
+  // repeated by filling the result twice).
+  EXPECT_TRUE(
+      google::protobuf::util::MessageDifferencer::Equals(listed.designations(0).result(), executed))
+      << listed.designations(0).result().DebugString() << "\nvs\n"
+      << executed.DebugString();
+  EXPECT_EQ(listed.designations(0).result().path().points_size(), executed.path().points_size());
 }
 
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
