@@ -142,22 +142,6 @@ void QuietOmpl() {
 
 }  // namespace
 
-const char* PlanOutcomeName(PlanOutcome outcome) {
-  switch (outcome) {
-    case PlanOutcome::kExact:
-      return "EXACT";
-    case PlanOutcome::kApproximate:
-      return "APPROXIMATE";
-    case PlanOutcome::kTimeout:
-      return "TIMEOUT";
-    case PlanOutcome::kInvalidStart:
-      return "INVALID_START";
-    case PlanOutcome::kInvalidGoal:
-      return "INVALID_GOAL";
-  }
-  return "?";
-}
-
 absl::Status PlannerOptions::Validate() const {
   if (!Planners().contains(planner)) {
     return absl::InvalidArgumentError(

@@ -32,6 +32,7 @@
 #include "absl/status/statusor.h"
 #include "libs/kinematics/arm_kinematics.h"
 #include "libs/kinematics/collision_checker.h"
+#include "libs/kinematics/plan_outcome.h"
 
 namespace designate::kinematics {
 
@@ -45,9 +46,6 @@ struct PlannerOptions {
 
   absl::Status Validate() const;
 };
-
-enum class PlanOutcome { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal };
-const char* PlanOutcomeName(PlanOutcome outcome);
 
 struct TimedPath {
   std::vector<Eigen::VectorXd> waypoints;  // arm joints, start first, goal last.

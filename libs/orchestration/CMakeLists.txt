@@ -2,6 +2,5 @@
 # services/orchestrator implements the ports over gRPC.
 designate_library(designate_orchestration
   SOURCES designation.cc
-  PUBLIC_DEPS designate_camera designate_kinematics designate_robot_model Eigen3::Eigen absl::status
-              absl::statusor
+  PUBLIC_DEPS designate_camera designate_robot_model Eigen3::Eigen absl::status absl::statusor
   DEPS absl::strings)

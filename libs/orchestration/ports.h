@@ -26,7 +26,7 @@
 
 #include "absl/status/statusor.h"
 #include "libs/camera/camera_model.h"
-#include "libs/kinematics/path_planner.h"
+#include "libs/kinematics/plan_outcome.h"
 
 namespace designate::orchestration {
 

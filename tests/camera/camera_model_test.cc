@@ -4,7 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-namespace designate::perception {
+namespace designate::camera {
 namespace {
 
 struct ModelCase {
@@ -16,8 +16,8 @@ struct ModelCase {
 
 void PrintTo(const ModelCase& c, std::ostream* os) { *os << c.name; }
 
-camera::CameraCalibration Calibration(const ModelCase& c) {
-  camera::CameraCalibration calibration;
+CameraCalibration Calibration(const ModelCase& c) {
+  CameraCalibration calibration;
   calibration.width = 1280;
   calibration.height = 720;
   calibration.distortion_model = c.model;
@@ -40,7 +40,7 @@ const ModelCase kModels[] = {
 class CameraModelTest : public ::testing::TestWithParam<ModelCase> {};
 
 TEST_P(CameraModelTest, ProjectOfPixelToRayIsThePixelOverTheWholeImage) {
-  absl::StatusOr<camera::CameraModel> camera = camera::CameraModel::Create(Calibration(GetParam()));
+  absl::StatusOr<CameraModel> camera = CameraModel::Create(Calibration(GetParam()));
   ASSERT_TRUE(camera.ok()) << camera.status();
   double worst = 0;
   for (double v = -0.5; v < 720 - 0.5; v += 23.9) {
@@ -61,9 +61,9 @@ INSTANTIATE_TEST_SUITE_P(Models, CameraModelTest, ::testing::ValuesIn(kModels),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(CameraModelTest, CentreRayOfAnUndistortedCameraIsTheOpticalAxis) {
-  camera::CameraCalibration calibration = Calibration(kModels[0]);
+  CameraCalibration calibration = Calibration(kModels[0]);
   calibration.K = {900, 0, 640, 0, 900, 360, 0, 0, 1};
-  const camera::CameraModel camera = *camera::CameraModel::Create(calibration);
+  const CameraModel camera = *CameraModel::Create(calibration);
   EXPECT_TRUE(camera.PixelToRay({640, 360})->isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
   // 900 px right of centre at f = 900 px: 45 degrees to the right (+x).
   const Eigen::Vector3d right = *camera.PixelToRay({1279, 360});
@@ -71,40 +71,38 @@ TEST(CameraModelTest, CentreRayOfAnUndistortedCameraIsTheOpticalAxis) {
 }
 
 TEST(CameraModelTest, RectifiedImagesUsePAndR) {
-  camera::CameraCalibration calibration = Calibration(kModels[2]);
+  CameraCalibration calibration = Calibration(kModels[2]);
   const double c = std::cos(0.05), s = std::sin(0.05);
   calibration.R = {c, 0, s, 0, 1, 0, -s, 0, c};
   calibration.P = {850, 0, 630, 0, 0, 850, 350, 0, 0, 0, 1, 0};
-  const camera::CameraModel camera = *camera::CameraModel::Create(calibration);
+  const CameraModel camera = *CameraModel::Create(calibration);
   for (const Eigen::Vector2d& px :
        {Eigen::Vector2d(10, 20), Eigen::Vector2d(640, 360), Eigen::Vector2d(1200, 700)}) {
-    const Eigen::Vector3d ray = *camera.PixelToRay(px, camera::ImageKind::kRectified);
-    EXPECT_LT((*camera.Project(ray, camera::ImageKind::kRectified) - px).norm(), 1e-9);
+    const Eigen::Vector3d ray = *camera.PixelToRay(px, ImageKind::kRectified);
+    EXPECT_LT((*camera.Project(ray, ImageKind::kRectified) - px).norm(), 1e-9);
   }
 }
 
 TEST(CameraModelTest, BadCalibrationsAndPixelsAreInvalidArguments) {
-  camera::CameraCalibration calibration = Calibration(kModels[1]);
+  CameraCalibration calibration = Calibration(kModels[1]);
   calibration.distortion_model = "kannala";
-  EXPECT_THAT(std::string(camera::CameraModel::Create(calibration).status().message()),
+  EXPECT_THAT(std::string(CameraModel::Create(calibration).status().message()),
               ::testing::HasSubstr("kannala"));
   calibration = Calibration(kModels[1]);
   calibration.D = {0.1, 0.2};
-  EXPECT_THAT(std::string(camera::CameraModel::Create(calibration).status().message()),
+  EXPECT_THAT(std::string(CameraModel::Create(calibration).status().message()),
               ::testing::HasSubstr("needs 5"));
   calibration = Calibration(kModels[1]);
   calibration.K[0] = 0;
-  EXPECT_EQ(camera::CameraModel::Create(calibration).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(CameraModel::Create(calibration).status().code(), absl::StatusCode::kInvalidArgument);
   calibration = Calibration(kModels[1]);
   calibration.K[2] = NAN;
-  EXPECT_EQ(camera::CameraModel::Create(calibration).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(CameraModel::Create(calibration).status().code(), absl::StatusCode::kInvalidArgument);
   calibration = Calibration(kModels[1]);
   calibration.R = {1, 0, 0, 0, 1, 0, 0, 0, 2};
-  EXPECT_THAT(std::string(camera::CameraModel::Create(calibration).status().message()),
+  EXPECT_THAT(std::string(CameraModel::Create(calibration).status().message()),
               ::testing::HasSubstr("rotation"));
-  const camera::CameraModel camera = *camera::CameraModel::Create(Calibration(kModels[1]));
+  const CameraModel camera = *CameraModel::Create(Calibration(kModels[1]));
   EXPECT_THAT(std::string(camera.PixelToRay({1280, 10}).status().message()),
               ::testing::HasSubstr("outside"));
   EXPECT_EQ(camera.PixelToRay({NAN, 10}).status().code(), absl::StatusCode::kInvalidArgument);
@@ -112,4 +110,4 @@ TEST(CameraModelTest, BadCalibrationsAndPixelsAreInvalidArguments) {
 }
 
 }  // namespace
-}  // namespace designate::perception
+}  // namespace designate::camera
