@@ -228,6 +228,7 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
   const double budget_s = std::min(options.max_planning_time_s,
                                    std::chrono::duration<double>(deadline - Clock::now()).count());
   const Clock::time_point started = Clock::now();
+  result.deadline_bound = budget_s < options.max_planning_time_s;
   if (budget_s <= 0) {
     result.outcome = PlanOutcome::kTimeout;
     return result;

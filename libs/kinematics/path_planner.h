@@ -57,6 +57,9 @@ struct PlanResult {
   TimedPath path;       // set only for kExact.
   std::string message;  // what collided, for invalid start or goal.
   double planning_time_s = 0;
+  /// The caller's deadline, not max_planning_time_s, bounded the search (so a timeout or an
+  /// approximate outcome says the deadline passed, not that the budget was too short).
+  bool deadline_bound = false;
 };
 
 /// INVALID_ARGUMENT for bad options, an unknown planner name, joint vectors of the wrong size, or

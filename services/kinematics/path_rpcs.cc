@@ -125,10 +125,15 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
       arm.solver.arm(), **checker, *start, *goal, options, SteadyDeadline(*context));
   if (!result.ok()) return ToGrpcStatus(result.status());
   response->set_planning_time_s(result->planning_time_s);
+  // The RPC's own deadline cut the planning short: the caller asked for no later answer.
+  if (result->deadline_bound && result->outcome != kinematics::PlanOutcome::kExact) {
+    return ToGrpcStatus(absl::DeadlineExceededError(
+        absl::StrCat("the call's deadline passed before a path was found: ", result->message)));
+  }
   response->set_message(result->message);
-  // Every planner outcome is an answer the caller branches on (the orchestrator tries the next IK
-  // solution on INVALID_GOAL or TIMEOUT): a trajectory comes only with EXACT, and an approximate
-  // path is never returned.
+  // Every other planner outcome is an answer the caller branches on (the orchestrator tries the
+  // next IK solution on INVALID_GOAL or TIMEOUT): a trajectory comes only with EXACT, and an
+  // approximate path is never returned.
   response->set_outcome(OutcomeToProto(result->outcome));
   if (result->outcome == kinematics::PlanOutcome::kExact) {
     FillTrajectory(arm, result->path, response->mutable_trajectory());
