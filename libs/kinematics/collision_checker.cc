@@ -324,8 +324,10 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::WithScene(
                                           impl_->lever,
                                           {},
                                           {}});
-  impl->AddEnvironment(environment);
-  return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
+  return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
+    impl->AddEnvironment(environment);
+    return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
+  });
 }
 
 CollisionChecker::CollisionChecker(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
