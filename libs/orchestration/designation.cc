@@ -20,9 +20,10 @@ JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_
   JointState arm{.stamp_ns = all.stamp_ns};
   for (const std::string& name : arm_joint_names) {
     const auto it = std::find(all.names.begin(), all.names.end(), name);
-    if (it == all.names.end()) continue;
+    const size_t index = it - all.names.begin();
+    if (it == all.names.end() || index >= all.positions.size()) continue;  // kinematics names it.
     arm.names.push_back(name);
-    arm.positions.push_back(all.positions[it - all.names.begin()]);
+    arm.positions.push_back(all.positions[index]);
   }
   return arm;
 }
