@@ -425,13 +425,9 @@ absl::Status DesignationOptions::Validate() const {
   return absl::OkStatus();
 }
 
-absl::Status RunDesignation(const DesignationRequest& request, const RobotContext& robot,
-                            const DesignationOptions& options, const DesignationPorts& ports,
-                            SweepMemory* sweeps, const std::function<void(const Event&)>& emit,
-                            const CancelFn& cancelled, DesignationResult* result) {
+absl::Status ValidateRequest(const DesignationRequest& request, const DesignationOptions& options) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
-  const double standoff_m = request.standoff_m == 0 ? options.standoff_m : request.standoff_m;
-  if (!std::isfinite(standoff_m) || standoff_m < 0) {
+  if (!std::isfinite(request.standoff_m) || request.standoff_m < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("standoff_m must be >= 0, got ", request.standoff_m));
   }
@@ -439,11 +435,20 @@ absl::Status RunDesignation(const DesignationRequest& request, const RobotContex
     return absl::InvalidArgumentError(absl::StrCat("pixel must be finite, got (", request.pixel.x(),
                                                    ", ", request.pixel.y(), ")"));
   }
+  return absl::OkStatus();
+}
+
+absl::Status RunDesignation(const DesignationRequest& request, const RobotContext& robot,
+                            const DesignationOptions& options, const DesignationPorts& ports,
+                            SweepMemory* sweeps, const std::function<void(const Event&)>& emit,
+                            const CancelFn& cancelled, DesignationResult* result) {
+  if (absl::Status s = ValidateRequest(request, options); !s.ok()) return s;
   if (ports.devices == nullptr || ports.perception == nullptr || ports.kinematics == nullptr ||
       robot.history == nullptr || sweeps == nullptr) {
     return absl::InternalError(
         "RunDesignation: a port, the joint history or the sweep memory is missing");
   }
+  const double standoff_m = request.standoff_m == 0 ? options.standoff_m : request.standoff_m;
   return Run(request, robot, options, ports, sweeps, emit, cancelled, result).Go(standoff_m);
 }
 

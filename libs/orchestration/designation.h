@@ -111,6 +111,10 @@ struct DesignationPorts {
   Kinematics* kinematics = nullptr;
 };
 
+/// INVALID_ARGUMENT naming the value for a request (standoff, pixel) or options that cannot run;
+/// RunDesignation checks it first, and a caller may check it before it sets anything up.
+absl::Status ValidateRequest(const DesignationRequest& request, const DesignationOptions& options);
+
 /// Runs one designation and fills `result` as far as it gets. `emit` receives every event, in
 /// order, from the calling thread; `cancelled` is polled. INVALID_ARGUMENT for a bad request
 /// (standoff) or options; otherwise the failing stage's status.

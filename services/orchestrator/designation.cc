@@ -107,10 +107,10 @@ absl::Status OrchestratorService::RunPipeline(grpc::ServerContext* context,
                                               grpc::ServerWriter<v1::DesignateEvent>* writer,
                                               v1::DesignateResult* result) {
   const orchestration::DesignationRequest pipeline_request = RequestOf(request);
-  if (request.standoff_m() < 0 ||
-      !std::isfinite(request.standoff_m())) {  // before waiting on peers.
-    return absl::InvalidArgumentError(
-        absl::StrCat("standoff_m must be >= 0, got ", request.standoff_m()));
+  // Bad input fails at once, before waiting on peers or setting up a session.
+  if (absl::Status s = orchestration::ValidateRequest(pipeline_request, settings_.pipeline);
+      !s.ok()) {
+    return s;
   }
   WaitForPeers(std::chrono::milliseconds(2000));
   absl::StatusOr<std::shared_ptr<Session>> session = GetSession();
