@@ -12,11 +12,6 @@ namespace {
 
 using orchestration::CancelFn;
 
-void SetDeadline(grpc::ClientContext* context, double seconds) {
-  context->set_deadline(std::chrono::system_clock::now() +
-                        std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds)));
-}
-
 Eigen::Vector3d Vec(const v1::Point& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d Vec(const v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -358,6 +353,11 @@ class GrpcKinematics final : public orchestration::Kinematics {
 };
 
 }  // namespace
+
+void SetDeadline(grpc::ClientContext* context, double seconds) {
+  context->set_deadline(std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds)));
+}
 
 std::unique_ptr<orchestration::Devices> MakeGrpcDevices(v1::HardwareGateway::Stub* gateway,
                                                         CallTimeouts timeouts) {

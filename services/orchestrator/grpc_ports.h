@@ -22,6 +22,9 @@ struct CallTimeouts {
 };
 
 /// Each port borrows its stub, which must outlive it.
+/// Sets `context`'s deadline `seconds` from now: every call the orchestrator makes to a peer.
+void SetDeadline(grpc::ClientContext* context, double seconds);
+
 std::unique_ptr<orchestration::Devices> MakeGrpcDevices(v1::HardwareGateway::Stub* gateway,
                                                         CallTimeouts timeouts);
 std::unique_ptr<orchestration::Perception> MakeGrpcPerception(v1::Perception::Stub* perception,

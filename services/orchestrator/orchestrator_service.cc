@@ -10,6 +10,7 @@
 #include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/status.h"
 #include "proto/wire/tls.h"
+#include "services/orchestrator/grpc_ports.h"
 
 namespace designate::orchestrator_service {
 namespace {
@@ -57,11 +58,6 @@ void OrchestratorService::WaitForPeers(std::chrono::milliseconds patience) const
        {chassis::Peer::kGateway, chassis::Peer::kPerception, chassis::Peer::kKinematics}) {
     peers_->WaitForConnected(peer, deadline);
   }
-}
-
-void OrchestratorService::SetDeadline(grpc::ClientContext* context, double seconds) const {
-  context->set_deadline(std::chrono::system_clock::now() +
-                        std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds)));
 }
 
 absl::Status OrchestratorService::StartSession(Session* session) {

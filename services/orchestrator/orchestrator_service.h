@@ -82,7 +82,6 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   absl::StatusOr<std::unique_ptr<v1::Perception::Stub>> Perception() const;
   absl::StatusOr<std::unique_ptr<v1::Kinematics::Stub>> Kinematics() const;
   const OrchestratorSettings& settings() const { return settings_; }
-  void SetDeadline(grpc::ClientContext* context, double seconds) const;
 
   /// Gives peers that are not connected (one just restarted, say) up to `patience` to connect,
   /// so a designation right after a peer comes back finds it; a peer still down fails fast after.

@@ -151,11 +151,9 @@ grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayR
 
 grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineRequest* request,
                                        v1::CastRayResponse* response) {
-  absl::StatusOr<camera::CameraModel> camera = CameraFor(
-      request->has_camera_info() ? &request->camera_info() : nullptr, request->camera_id());
-  if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
   absl::StatusOr<Eigen::Vector3d> ray_C =
-      camera->PixelToRay(Eigen::Vector2d(request->pixel().u(), request->pixel().v()));
+      RayThroughPixel(request->has_camera_info() ? &request->camera_info() : nullptr,
+                      request->camera_id(), request->pixel());
   if (!ray_C.ok()) return wire::ToGrpcStatus(ray_C.status());
   if (!request->has_x_map_camera()) {
     return wire::ToGrpcStatus(

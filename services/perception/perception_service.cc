@@ -150,14 +150,20 @@ absl::StatusOr<Eigen::Isometry3d> PerceptionService::PoseInMap(const v1::Transfo
   return Eigen::Isometry3d(model_->CalcRelativePose(map_link_, *link, q) * *X_PC);
 }
 
+absl::StatusOr<Eigen::Vector3d> PerceptionService::RayThroughPixel(const v1::CameraInfo* info,
+                                                                   const std::string& camera_id,
+                                                                   const v1::Pixel& pixel) const {
+  absl::StatusOr<camera::CameraModel> camera = CameraFor(info, camera_id);
+  if (!camera.ok()) return camera.status();
+  return camera->PixelToRay(Eigen::Vector2d(pixel.u(), pixel.v()));
+}
+
 grpc::Status PerceptionService::PixelToRay(grpc::ServerContext*,
                                            const v1::PixelToRayRequest* request,
                                            v1::PixelToRayResponse* response) {
-  absl::StatusOr<camera::CameraModel> camera = CameraFor(
-      request->has_camera_info() ? &request->camera_info() : nullptr, request->camera_id());
-  if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
   absl::StatusOr<Eigen::Vector3d> ray_C =
-      camera->PixelToRay(Eigen::Vector2d(request->pixel().u(), request->pixel().v()));
+      RayThroughPixel(request->has_camera_info() ? &request->camera_info() : nullptr,
+                      request->camera_id(), request->pixel());
   if (!ray_C.ok()) return wire::ToGrpcStatus(ray_C.status());
   const std::string optical =
       request->has_camera_info() ? request->camera_info().header().frame_id() : "";

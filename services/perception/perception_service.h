@@ -61,6 +61,10 @@ class PerceptionService final : public v1::Perception::Service {
  private:
   absl::StatusOr<camera::CameraModel> CameraFor(const v1::CameraInfo* info,
                                                 const std::string& camera_id) const;
+  /// The unit ray in the optical frame through `pixel` of the camera CameraFor finds.
+  absl::StatusOr<Eigen::Vector3d> RayThroughPixel(const v1::CameraInfo* info,
+                                                  const std::string& camera_id,
+                                                  const v1::Pixel& pixel) const;
   absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const;
   /// InsertCloud's work, as a status.
   absl::Status InsertChunks(grpc::ServerReader<v1::PointCloudChunk>* reader,
