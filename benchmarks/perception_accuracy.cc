@@ -51,8 +51,12 @@ bool NearShape(const Shape& s, const Eigen::Vector3d& p_W, double pad) {
 
 struct Row {
   std::vector<double> errors_mm;
-  int on_object = 0, found = 0, total = 0;
+  int on_object = 0, found = 0, refused = 0, total = 0;
 };
+
+// The designation's own rule (DesignationOptions::min_confidence): a refined POI without a fitted
+// surface, or less sure than this, is refused rather than answered.
+constexpr double kMinConfidence = 0.2;
 
 }  // namespace
 
@@ -130,6 +134,10 @@ int main(int argc, char** argv) {
                 {.mode = modes[m], .resolution_m = r == 0 ? 0.0 : resolutions[r]});
             if (!cast.ok()) continue;
             ++row.found;
+            if (m == 1 && (!cast->refined || cast->confidence < kMinConfidence)) {
+              ++row.refused;
+              continue;
+            }
             row.errors_mm.push_back(1e3 * (cast->p_MPoi_M - click.truth_M).norm());
             const Eigen::Vector3d p_W = X_MW.inverse() * cast->p_MPoi_M;
             row.on_object += NearShape(world.scene().objects[click.object], p_W, 0.02);
@@ -145,23 +153,27 @@ int main(int argc, char** argv) {
       "self-filtered,\n"
       "min_points 5. Error: 3D distance to the true surface point along the click's ray. On "
       "object:\n"
-      "the POI within 2 cm of the clicked object's surface.\n\n",
+      "the POI within 2 cm of the clicked object's surface. Refined mode answers only when sure\n"
+      "(a fitted surface, confidence >= 0.2, as REFINE decides); its error columns are over the\n"
+      "answered clicks, and refused counts the rest of those found.\n\n",
       clicks_per_scene);
   std::printf(
       "| noise sigma | outliers | resolution | mode    | median mm | p95 mm | max mm | on object | "
-      "found |\n");
+      "found | refused |\n");
   std::printf(
       "|-------------|----------|------------|---------|-----------|--------|--------|-----------|-"
-      "------|\n");
+      "------|---------|\n");
   for (const auto& [key, row] : rows) {
     const auto [n, r, m] = key;
     std::printf(
-        "| %8.0f mm | %7.0f%% | %8.4f m | %-7s | %9.1f | %6.1f | %6.1f | %8.1f%% | %4.1f%% |\n",
+        "| %8.0f mm | %7.0f%% | %8.4f m | %-7s | %9.1f | %6.1f | %6.1f | %8.1f%% | %4.1f%% | "
+        "%6.1f%% |\n",
         1e3 * noise_cases[n].sigma, 100 * noise_cases[n].outliers, resolutions[r],
         m == 0 ? "paper" : "refined", bench::Quantile(row.errors_mm, 0.5),
         bench::Quantile(row.errors_mm, 0.95),
         row.errors_mm.empty() ? NAN : *std::max_element(row.errors_mm.begin(), row.errors_mm.end()),
-        100.0 * row.on_object / row.total, 100.0 * row.found / row.total);
+        100.0 * row.on_object / row.total, 100.0 * row.found / row.total,
+        100.0 * row.refused / row.total);
   }
   return 0;
 }

@@ -6,7 +6,8 @@ include(EmbedAssets)
 
 # The built-in rig description and scenes, compiled in: a library of its own, so that a service
 # that only needs the default URDF (perception's self-filter) does not link the device layer.
-set(assets rigs/eod_rig.urdf rigs/eod_rig.yaml scenes/objects_on_ground.yaml scenes/bag_on_table.yaml
+set(assets rigs/eod_rig.urdf rigs/eod_rig.yaml rigs/variants/rgbd_mast.yaml rigs/variants/rgbd_ptu.yaml
+    rigs/variants/lidar3d_mast.yaml scenes/objects_on_ground.yaml scenes/bag_on_table.yaml
     scenes/calibration_board.yaml)
 designate_embed_assets(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/assets_data.cc"
                        ROOT "${CMAKE_CURRENT_SOURCE_DIR}/assets" FILES ${assets})
@@ -16,15 +17,16 @@ designate_library(designate_assets
 
 # The device interfaces, rig building and the pure simulation models.
 designate_library(designate_hardware
-  SOURCES device_clock.cc joint_state_store.cc rig.cc
-          sim/shapes.cc sim/scene.cc sim/sim_world.cc sim/lidar_model.cc sim/renderer.cc replay/pcd_header.cc
+  SOURCES device_clock.cc joint_state_store.cc rig.cc sensor_config.cc
+          sim/shapes.cc sim/scene.cc sim/sim_world.cc sim/lidar_model.cc sim/depth_models.cc
+          sim/renderer.cc replay/pcd_header.cc
   PUBLIC_DEPS designate_robot_model designate_camera designate_config designate_assets Eigen3::Eigen
               yaml-cpp absl::status absl::statusor absl::strings
   DEPS absl::str_format opencv_core opencv_imgproc opencv_imgcodecs)
 
 # Drivers register themselves by name; an object library keeps every registration linked.
 add_library(designate_hardware_drivers OBJECT
-  sim/sim_pan_tilt.cc sim/sim_arm.cc sim/sim_camera.cc sim/sim_tilting_lidar.cc
+  sim/sim_pan_tilt.cc sim/sim_arm.cc sim/sim_camera.cc sim/sim_tilting_lidar.cc sim/sim_frame_sensor.cc
   replay/replay_camera.cc replay/replay_range_sensor.cc)
 target_link_libraries(designate_hardware_drivers PUBLIC designate_hardware opencv_core opencv_imgcodecs
                       ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})

@@ -29,6 +29,7 @@
 #include "absl/status/statusor.h"
 #include "hardware_gateway/joint_state_store.h"
 #include "libs/camera/camera_model.h"
+#include "libs/geometry/sensor_view.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::hardware {
@@ -69,15 +70,25 @@ struct ScanLine {
   JointSnapshot joints;
 };
 
-/// A 3D sensor that delivers scan lines (a swept 2D lidar, a replayed cloud). One Sweep at a time.
+/// A 3D sensor that delivers scan lines: a 2D lidar swept by the pan-tilt unit (kSwept2d), a depth
+/// camera or 3D lidar fixed to a link (kFixed3d) or carried by the pan-tilt unit (kPointed3d), a
+/// replayed recording. One Sweep at a time.
 class RangeSensor {
  public:
   virtual ~RangeSensor() = default;
   virtual const std::string& id() const = 0;
   virtual const std::string& frame_id() const = 0;  // sensor frame S (a URDF link).
+  virtual geometry::SensorKind kind() const = 0;
+  /// The URDF link S is fixed to, and S's pose in it (a simulated sensor: S's own link).
+  virtual std::string mount_link() const { return frame_id(); }
+  virtual Eigen::Isometry3d X_LS() const { return Eigen::Isometry3d::Identity(); }
+  /// What one frame sees from S (a swept 2D scanner: one line's fan).
+  virtual const geometry::FieldOfView& view() const = 0;
   virtual ScanWindow DefaultWindow() const = 0;
-  /// Takes a sweep over `window`, handing each line to `on_line` as it is taken; a false return
-  /// ends the sweep early (CANCELLED). Returns the device time the sweep took, in seconds.
+  /// kSwept2d: sweeps the PTU over `window`; kPointed3d: points the PTU at the window's centre,
+  /// then takes one frame; kFixed3d: takes one frame that starts now, whatever the window.
+  /// Hands each line (a frame comes in several) to `on_line` as it is taken; a false return ends
+  /// the sweep early (CANCELLED). Returns the device time the sweep took, in seconds.
   virtual absl::StatusOr<double> Sweep(const ScanWindow& window,
                                        const std::function<bool(ScanLine)>& on_line) = 0;
 };

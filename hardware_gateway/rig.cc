@@ -1,5 +1,6 @@
 #include "hardware_gateway/rig.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,21 +21,36 @@ namespace {
 using robot_model::RobotModel;
 
 const std::vector<std::string> kDeviceKeys = {"pan_tilt", "range_sensor", "arm", "cameras"};
-const std::vector<std::string> kTopKeys = {"time_scale",   "seed",         "scene",
-                                           "robot",        "end_effector", "pan_tilt",
-                                           "range_sensor", "arm",          "cameras"};
+const std::vector<std::string> kTopKeys = {"time_scale", "seed",         "scene",    "variant",
+                                           "robot",      "end_effector", "pan_tilt", "range_sensor",
+                                           "arm",        "cameras"};
+const std::vector<std::string> kVariants = {"lidar_ptu", "rgbd_mast", "rgbd_ptu", "lidar3d_mast"};
 
-/// The built-in rig with the user's keys laid over it (see BuildRig).
+/// The built-in rig, then the chosen variant's keys, then the user's laid over it (see BuildRig).
 absl::StatusOr<YAML::Node> MergedSection(const YAML::Node& section) {
   YAML::Node merged = YAML::Load(std::string(EmbeddedAsset("rigs/eod_rig.yaml")));
   if (!section || section.IsNull()) return merged;
   const config::ConfigNode user(section, "hardware_gateway");
   if (absl::Status s = user.CheckKeys(kTopKeys); !s.ok()) return s;
+  absl::StatusOr<std::string> variant = user.String("variant", "lidar_ptu");
+  if (!variant.ok()) return variant.status();
+  if (std::find(kVariants.begin(), kVariants.end(), *variant) == kVariants.end()) {
+    return user.Error("variant", absl::StrCat("unknown built-in rig variant '", *variant,
+                                              "' (known: ", absl::StrJoin(kVariants, ", "), ")"));
+  }
+  if (*variant != "lidar_ptu") {
+    const YAML::Node overlay =
+        YAML::Load(std::string(EmbeddedAsset(absl::StrCat("rigs/variants/", *variant, ".yaml"))));
+    for (const auto& entry : overlay) merged[entry.first.as<std::string>()] = entry.second;
+  }
   if (user.Has("robot") && user.Child("robot").Has("urdf_file") &&
       !section["robot"]["urdf_file"].as<std::string>().empty()) {
     for (const std::string& key : kDeviceKeys) merged.remove(key);
   }
-  for (const auto& entry : section) merged[entry.first.as<std::string>()] = entry.second;
+  for (const auto& entry : section) {
+    if (entry.first.as<std::string>() != "variant")
+      merged[entry.first.as<std::string>()] = entry.second;
+  }
   return merged;
 }
 

@@ -1,7 +1,9 @@
-// The replay 3D sensor (driver "replay"): a recorded cloud from a PCD file (ascii, binary or
-// binary_compressed; organised or not) with the sensor's pose in a named URDF frame. A sweep
-// returns the whole recording, whatever the window, in lines of at most `points_per_line`
-// points, each with the sensor pose at the sweep's time. Invalid (NaN) points are dropped.
+// The replay 3D sensor (driver "replay", kind fixed_3d): a recorded cloud from a PCD file (ascii,
+// binary or binary_compressed; organised or not) with the sensor's pose in a named URDF frame. A
+// sweep returns the whole recording, whatever the window, in lines of at most `points_per_line`
+// points, each with the sensor pose at the sweep's time. Invalid (NaN) points are dropped. Its
+// view is the smallest that holds the recording (geometry::EnclosingView), so a click outside
+// what was recorded is refused before anything moves.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
@@ -14,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "hardware_gateway/driver_registry.h"
 #include "hardware_gateway/replay/pcd_header.h"
+#include "hardware_gateway/sensor_config.h"
 #include "libs/config/config_node.h"
 
 namespace designate::hardware {
@@ -23,7 +26,8 @@ class ReplayRangeSensor final : public RangeSensor {
  public:
   ReplayRangeSensor(std::string id, std::string frame_id, int pose_link, Eigen::Isometry3d X_FS,
                     std::vector<Eigen::Vector3f> points, int points_per_line, RigContext& context)
-      : id_(std::move(id)),
+      : view_(geometry::EnclosingView(points)),
+        id_(std::move(id)),
         frame_id_(std::move(frame_id)),
         pose_link_(pose_link),
         X_FS_(X_FS),
@@ -35,6 +39,10 @@ class ReplayRangeSensor final : public RangeSensor {
 
   const std::string& id() const override { return id_; }
   const std::string& frame_id() const override { return frame_id_; }
+  geometry::SensorKind kind() const override { return geometry::SensorKind::kFixed3d; }
+  std::string mount_link() const override { return model_->link(pose_link_).name; }
+  Eigen::Isometry3d X_LS() const override { return X_FS_; }
+  const geometry::FieldOfView& view() const override { return view_; }
   ScanWindow DefaultWindow() const override { return {}; }
 
   absl::StatusOr<double> Sweep(const ScanWindow&,
@@ -58,6 +66,7 @@ class ReplayRangeSensor final : public RangeSensor {
   }
 
  private:
+  geometry::FieldOfView view_;
   std::string id_, frame_id_;
   int pose_link_;
   Eigen::Isometry3d X_FS_;
@@ -104,8 +113,8 @@ absl::StatusOr<std::vector<Eigen::Vector3f>> LoadPcd(const std::string& path) {
 
 absl::StatusOr<std::unique_ptr<RangeSensor>> MakeReplayRangeSensor(const config::ConfigNode& node,
                                                                    RigContext& context) {
-  if (absl::Status s = node.CheckKeys(
-          {"id", "driver", "frame_id", "pcd_file", "pose_frame", "xyz", "rpy", "points_per_line"});
+  if (absl::Status s = node.CheckKeys({"id", "driver", "frame_id", "kind", "pcd_file", "pose_frame",
+                                       "xyz", "rpy", "points_per_line"});
       !s.ok()) {
     return s;
   }
@@ -127,10 +136,15 @@ absl::StatusOr<std::unique_ptr<RangeSensor>> MakeReplayRangeSensor(const config:
   absl::StatusOr<int> link = context.model->FindLink(frame);
   if (!link.ok())
     return node.Error("pose_frame", absl::StrCat("'", frame, "' is not a link of the URDF"));
+  absl::StatusOr<geometry::SensorKind> kind = ReadSensorKind(
+      node, geometry::SensorKind::kFixed3d, {geometry::SensorKind::kFixed3d}, *link, context);
+  if (!kind.ok()) return kind.status();
   absl::StatusOr<Eigen::Isometry3d> X_FS = node.Pose("xyz", "rpy");
   if (!X_FS.ok()) return X_FS.status();
   absl::StatusOr<std::vector<Eigen::Vector3f>> points = LoadPcd(context.Resolve(*pcd_file));
   if (!points.ok()) return points.status();
+  if (points->empty())
+    return node.Error("pcd_file", absl::StrCat("'", *pcd_file, "' holds no valid point"));
   return std::make_unique<ReplayRangeSensor>(*id, *frame_id, *link, *X_FS, *std::move(points),
                                              *per_line, context);
 }

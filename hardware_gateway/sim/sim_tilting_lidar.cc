@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "hardware_gateway/driver_registry.h"
+#include "hardware_gateway/sensor_config.h"
 #include "hardware_gateway/sim/lidar_model.h"
 #include "hardware_gateway/sim/sim_world.h"
 #include "libs/config/config_node.h"
@@ -28,10 +29,21 @@ class SimTiltingLidar final : public RangeSensor {
         seed_(seed),
         world_(world),
         pan_tilt_(pan_tilt),
-        gate_(context.gate) {}
+        gate_(context.gate) {
+    // One line's fan; its thickness is the beam divergence (UTM-30LX: about 0.25 deg).
+    view_ = {.axes = geometry::FieldOfView::Axes::kForwardX,
+             .horizontal_min_rad = -options.fov_rad / 2,
+             .horizontal_max_rad = options.fov_rad / 2,
+             .vertical_min_rad = -0.125 * M_PI / 180,
+             .vertical_max_rad = 0.125 * M_PI / 180,
+             .min_range_m = options.min_range_m,
+             .max_range_m = options.max_range_m};
+  }
 
   const std::string& id() const override { return id_; }
   const std::string& frame_id() const override { return frame_id_; }
+  geometry::SensorKind kind() const override { return geometry::SensorKind::kSwept2d; }
+  const geometry::FieldOfView& view() const override { return view_; }
   ScanWindow DefaultWindow() const override { return default_window_; }
 
   absl::StatusOr<double> Sweep(const ScanWindow& window,
@@ -64,6 +76,7 @@ class SimTiltingLidar final : public RangeSensor {
   std::string id_, frame_id_;
   int sensor_link_;
   LidarOptions options_;
+  geometry::FieldOfView view_;
   double scan_speed_;
   ScanWindow default_window_;
   uint64_t seed_;
@@ -105,7 +118,7 @@ absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimTiltingLidar(const config::C
                                                                  RigContext& context) {
   if (absl::Status s = node.CheckKeys(
           {"id", "driver", "frame_id", "scan_speed", "default_tilt_center", "default_tilt_range",
-           "default_pan", "beams", "fov_deg", "min_range_m", "max_range_m", "rate_hz",
+           "default_pan", "kind", "beams", "fov_deg", "min_range_m", "max_range_m", "rate_hz",
            "noise_sigma_m", "dropout", "outliers", "mixed_pixels", "edge_jump_m"});
       !s.ok()) {
     return s;
@@ -127,6 +140,9 @@ absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimTiltingLidar(const config::C
   absl::StatusOr<int> link = context.model->FindLink(*frame_id);
   if (!link.ok())
     return node.Error("frame_id", absl::StrCat("'", *frame_id, "' is not a link of the URDF"));
+  absl::StatusOr<geometry::SensorKind> kind = ReadSensorKind(
+      node, geometry::SensorKind::kSwept2d, {geometry::SensorKind::kSwept2d}, *link, context);
+  if (!kind.ok()) return kind.status();
   LidarOptions options;
   if (absl::Status s = ReadOptions(node, &options); !s.ok()) return s;
   absl::StatusOr<SimWorld*> world = context.World();

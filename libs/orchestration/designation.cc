@@ -81,7 +81,10 @@ class Run {
   absl::Status Ray();
   absl::Status Estimate();
   absl::Status Acquire();
-  absl::Status PlanWindow(ScanWindow* window);
+  absl::Status ChooseSensor(ScanWindow* window);
+  int64_t ClickStamp() const {
+    return request_.frame_stamp_ns == 0 ? now_.stamp_ns : request_.frame_stamp_ns;
+  }
   absl::StatusOr<bool> CanReuse(const ScanWindow& window);
   absl::Status Aim(const ScanWindow& window, StageTimer* timer);
   absl::Status Scan(const ScanWindow& window);
@@ -101,7 +104,8 @@ class Run {
   const std::function<void(const Event&)>& emit_;
   const CancelFn& cancelled_;
   DesignationResult* result_;
-  JointState now_;  // every joint, at RAY.
+  JointState now_;                         // every joint, at RAY.
+  std::optional<RangeSensorInfo> sensor_;  // AIM's choice.
   orchestration::Ray ray_;
   PoiEstimate estimate_;
   JointState current_;  // the arm's joints, at IK.
@@ -115,7 +119,7 @@ absl::Status Run::Ray() {
   absl::StatusOr<JointState> now = JointsNow(Stage::kRay);
   if (!now.ok()) return now.status();
   now_ = *std::move(now);
-  const int64_t stamp = request_.frame_stamp_ns == 0 ? now_.stamp_ns : request_.frame_stamp_ns;
+  const int64_t stamp = ClickStamp();
   absl::StatusOr<Eigen::Isometry3d> X_BC =
       robot_.history->LookupTransform(robot_.base_frame, camera->frame_id, stamp);
   if (!X_BC.ok()) {
@@ -159,7 +163,7 @@ absl::Status Run::Acquire() {
   bool reuse = false;
   {
     StageTimer timer(Stage::kAim, result_);
-    if (absl::Status s = PlanWindow(&window); !s.ok()) return s;
+    if (absl::Status s = ChooseSensor(&window); !s.ok()) return s;
     absl::StatusOr<bool> can_reuse = CanReuse(window);
     if (!can_reuse.ok()) return can_reuse.status();
     reuse = *can_reuse;
@@ -171,63 +175,125 @@ absl::Status Run::Acquire() {
   return reuse ? absl::OkStatus() : Scan(window);
 }
 
-absl::Status Run::PlanWindow(ScanWindow* window) {
-  absl::StatusOr<ScanWindow> planned = ports_.perception->PlanScan(ray_, estimate_, now_);
-  if (!planned.ok()) return AtStage(Stage::kAim, planned.status());
-  *window = *planned;
+namespace {
+
+// Device work a plan needs, least first: a frame sensor that sees the segment, one to point, a
+// sweep (which points too, then tilts through the window).
+int Cost(const RangeSensorInfo& sensor, const ScanWindow& window) {
+  if (sensor.kind == geometry::SensorKind::kSwept2d) return 3;
+  return window.aim ? 2 : 1;
+}
+
+}  // namespace
+
+// Plans every sensor and keeps the cheapest that can cover the segment; when none can, the
+// first one's refusal (FAILED_PRECONDITION "outside depth_camera's view") names every sensor.
+absl::Status Run::ChooseSensor(ScanWindow* window) {
+  const std::vector<RangeSensorInfo> sensors =
+      robot_.sensors.empty() ? std::vector<RangeSensorInfo>{RangeSensorInfo{}} : robot_.sensors;
+  absl::Status refused;
+  std::string reasons;
+  int best = -1;
+  for (size_t k = 0; k < sensors.size(); ++k) {
+    absl::StatusOr<ScanWindow> planned =
+        ports_.perception->PlanScan(ray_, estimate_, now_, sensors[k], robot_.ptu_joint_names);
+    if (!planned.ok()) {
+      if (refused.ok()) refused = planned.status();
+      absl::StrAppend(&reasons, reasons.empty() ? "" : "; ", planned.status().message());
+      continue;
+    }
+    if (best < 0 || Cost(sensors[k], *planned) < Cost(*sensor_, *window)) {
+      best = static_cast<int>(k);
+      *window = *std::move(planned);
+      sensor_ = sensors[k];
+    }
+  }
+  if (best < 0) {
+    return AtStage(Stage::kAim,
+                   sensors.size() == 1 ? refused : absl::Status(refused.code(), reasons));
+  }
+  result_->sensor = sensor_;
   return absl::OkStatus();
 }
 
-// The sweep is unnecessary when the last one covered this ray's window, is fresh, and the map
-// (which a restart or ClearMap may have emptied since) has a hit along the ray. A hit from a sweep
-// aimed elsewhere is not enough: it may be a grazed edge in front of the object.
+// The map need not be refreshed when this sensor's last data covered this ray's window, is fresh,
+// and the map (which a restart or ClearMap may have emptied since) has a hit along the ray. A hit
+// from a sweep aimed elsewhere is not enough: it may be a grazed edge in front of the object. A
+// frame sensor's data must also be newer than the clicked frame (the object may have moved).
 absl::StatusOr<bool> Run::CanReuse(const ScanWindow& window) {
-  if (options_.reuse_age_s <= 0 || !sweeps_->valid) return false;
+  if (options_.reuse_age_s <= 0 || !sweeps_->valid || sweeps_->sensor_id != sensor_->id)
+    return false;
   const double age_s = (now_.stamp_ns - sweeps_->stamp_ns) * 1e-9;
   constexpr double kAngleTolerance = 1e-3;  // radians.
-  const double half = window.tilt_range / 2;
+  const bool frame_sensor = sensor_->kind != geometry::SensorKind::kSwept2d;
+  const double half = frame_sensor ? 0.0 : window.tilt_range / 2;
   const bool covered = std::abs(window.pan - sweeps_->pan) <= kAngleTolerance &&
                        window.tilt_center - half >= sweeps_->tilt_min - kAngleTolerance &&
                        window.tilt_center + half <= sweeps_->tilt_max + kAngleTolerance;
-  if (age_s > options_.reuse_age_s || !covered) return false;
+  // A click on "the latest frame" (no stamp) may be newer than any frame in the map.
+  const bool after_click = !frame_sensor || (request_.frame_stamp_ns != 0 &&
+                                             sweeps_->stamp_ns >= request_.frame_stamp_ns);
+  if (age_s > options_.reuse_age_s || !covered || !after_click) return false;
   absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(ray_, CastMode::kPaper);
   if (!cast.ok()) return AtStage(Stage::kScan, cast.status());
   if (!cast->hit) return false;  // nothing along the ray, or an empty map: sweep.
-  Emit(Stage::kScan, absl::StrCat("skipped the sweep: the last one, ", age_s,
-                                  " s ago, covered this ray's window"));
+  Emit(Stage::kScan,
+       absl::StrCat("skipped the ", frame_sensor ? "frame" : "sweep", ": the last one of ",
+                    sensor_->id, ", ", age_s, " s ago, covered this ray"));
   return true;
 }
 
 absl::Status Run::Aim(const ScanWindow& window, StageTimer* timer) {
+  const std::string& name = sensor_->id.empty() ? std::string("the 3D sensor") : sensor_->id;
+  if (!window.aim) {
+    Emit(Stage::kAim, absl::StrCat("skipped: ", window.message));
+    return Cancelled(Stage::kAim);
+  }
   const auto t0 = StageTimer::Clock::now();
   absl::StatusOr<int64_t> device_ns = ports_.devices->Aim(window.pan, window.tilt_center);
   if (!device_ns.ok()) return AtStage(Stage::kAim, device_ns.status());
   timer->AddDevice(*device_ns, StageTimer::Since(t0));
-  Emit(Stage::kAim, absl::StrCat("aimed the sensor: pan ", window.pan, " rad, tilt ",
-                                 window.tilt_center, " rad; sweeping ", window.tilt_range, " rad"));
+  if (sensor_->kind == geometry::SensorKind::kSwept2d) {
+    Emit(Stage::kAim,
+         absl::StrCat("aimed ", name, ": pan ", window.pan, " rad, tilt ", window.tilt_center,
+                      " rad; sweeping ", window.tilt_range, " rad"));
+  } else {
+    Emit(Stage::kAim, absl::StrCat("pointed ", name, " at the estimate: pan ", window.pan,
+                                   " rad, tilt ", window.tilt_center, " rad"));
+  }
   return Cancelled(Stage::kAim);
 }
 
 absl::Status Run::Scan(const ScanWindow& window) {
   StageTimer timer(Stage::kScan, result_);
+  const bool frame_sensor = sensor_->kind != geometry::SensorKind::kSwept2d;
   ScanWindow swept = window;
-  swept.tilt_range = std::max(window.tilt_range, options_.min_sweep_range_rad);
+  // A frame sensor's window is a point (where the PTU is to be); a swept one's at least a few
+  // lines.
+  constexpr double kFrameWindowRad = 1e-3;
+  // (A window cut at a tilt limit is swept as planned: widening it would leave the limits.)
+  swept.tilt_range = frame_sensor     ? kFrameWindowRad
+                     : window.clamped ? window.tilt_range
+                                      : std::max(window.tilt_range, options_.min_sweep_range_rad);
   absl::StatusOr<std::unique_ptr<MapWriter>> map = ports_.perception->BeginInsert();
   if (!map.ok()) return AtStage(Stage::kScan, map.status());
   const auto t0 = StageTimer::Clock::now();
-  absl::StatusOr<int64_t> device_ns = ports_.devices->Scan(swept, **map, cancelled_);
+  absl::StatusOr<int64_t> device_ns = ports_.devices->Scan(sensor_->id, swept, **map, cancelled_);
   absl::StatusOr<InsertSummary> inserted = (*map)->Finish();
   timer.AddDevice(device_ns.ok() ? *device_ns : 0, StageTimer::Since(t0));
   if (absl::Status s = Cancelled(Stage::kScan); !s.ok()) return s;
   if (!device_ns.ok()) return AtStage(Stage::kScan, device_ns.status());
   if (!inserted.ok()) return AtStage(Stage::kScan, inserted.status());
   sweeps_->valid = true;
+  sweeps_->sensor_id = sensor_->id;
   sweeps_->pan = swept.pan;
-  sweeps_->tilt_min = swept.tilt_center - swept.tilt_range / 2;
-  sweeps_->tilt_max = swept.tilt_center + swept.tilt_range / 2;
+  sweeps_->tilt_min = frame_sensor ? swept.tilt_center : swept.tilt_center - swept.tilt_range / 2;
+  sweeps_->tilt_max = frame_sensor ? swept.tilt_center : swept.tilt_center + swept.tilt_range / 2;
   sweeps_->stamp_ns = now_.stamp_ns;
   Emit(Stage::kScan,
-       absl::StrCat("swept ", inserted->points_received, " points: ", inserted->points_inserted,
+       absl::StrCat(frame_sensor ? "took one frame of " : "swept ",
+                    sensor_->id.empty() ? "the 3D sensor" : sensor_->id, ": ",
+                    inserted->points_received, " points, ", inserted->points_inserted,
                     " into the map, ", inserted->points_self_filtered, " on the robot itself"));
   return Cancelled(Stage::kScan);
 }
@@ -250,11 +316,27 @@ absl::Status Run::Refine() {
     return AtStage(Stage::kRefine,
                    absl::NotFoundError(absl::StrCat("perception: ", cast->miss_reason)));
   }
-  result_->refined = *cast->hit;
+  const Hit& hit = *cast->hit;
+  // Never a confident wrong answer: without a surface fitted along the ray, or one fitted too
+  // loosely, the POI may be a point of whatever lies around or behind the clicked surface.
+  if (!hit.refined || hit.confidence < options_.min_confidence) {
+    return AtStage(
+        Stage::kRefine,
+        absl::FailedPreconditionError(absl::StrCat(
+            "cannot tell the clicked surface from what is around it (",
+            hit.refined ? absl::StrCat("confidence ", hit.confidence, " < ",
+                                       options_.min_confidence, ", fit residual ", hit.fit_rms_m,
+                                       " m, ", hit.points_fitted, " points")
+                        : "no surface fits the points along the ray",
+            "): click again on a clear part of the object, or rescan")));
+  }
+  result_->refined = hit;
   emit_(Event{.stage = Stage::kRefine,
-              .message = absl::StrCat("refined POI ", cast->hit->distance_m,
-                                      " m along the ray, confidence ", cast->hit->confidence),
-              .point = cast->hit->p_BoPoi_B});
+              .message = absl::StrCat(
+                  "refined POI ", hit.distance_m, " m along the ray, confidence ", hit.confidence,
+                  " (fit residual ", 1e3 * hit.fit_rms_m, " mm over ", hit.points_fitted,
+                  " points, ", hit.incidence_rad * 180 / M_PI, " deg from the normal)"),
+              .point = hit.p_BoPoi_B});
   return Cancelled(Stage::kRefine);
 }
 
@@ -416,7 +498,8 @@ absl::Status DesignationOptions::Validate() const {
         Check{"allowed_zone_extra_m", allowed_zone_extra_m, allowed_zone_extra_m >= 0},
         Check{"max_solutions_tried", static_cast<double>(max_solutions_tried),
               max_solutions_tried >= 1},
-        Check{"min_sweep_range_rad", min_sweep_range_rad, min_sweep_range_rad >= 0}}) {
+        Check{"min_sweep_range_rad", min_sweep_range_rad, min_sweep_range_rad >= 0},
+        Check{"min_confidence", min_confidence, min_confidence >= 0 && min_confidence <= 1}}) {
     if (!std::isfinite(c.value) || !c.ok) {
       return absl::InvalidArgumentError(
           absl::StrCat("designation option ", c.name, " is out of range: ", c.value));

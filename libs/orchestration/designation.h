@@ -3,10 +3,14 @@
 // The Designate pipeline, SPEC steps 3-10, over the three ports of ports.h:
 //   RAY      camera pose at the clicked frame's stamp, pixel -> ray in B
 //   ESTIMATE the POI estimate from the workspace sphere and the ground
-//   AIM      plan the sensor window; reuse the last sweep when it covers the window, is fresh, and
-//            the map has a hit along the ray; otherwise point the sensor
-//   SCAN     sweep the window into the map (skipped on reuse)
-//   REFINE   refined ray cast; nothing found past the sphere is OUT_OF_RANGE (out of reach)
+//   AIM      plan how each 3D sensor covers the ray's segment and take the one that needs the
+//            least device time (a frame sensor that sees it already, then one to point, then a
+//            sweep); reuse the map when that sensor's last data covers the segment, is fresh (a
+//            frame sensor's: taken after the clicked frame) and holds a hit along the ray;
+//            otherwise point the sensor (skipped when it sees the segment already)
+//   SCAN     sweep the window, or take one frame, into the map (skipped on reuse)
+//   REFINE   refined ray cast; nothing found past the sphere is OUT_OF_RANGE (out of reach); a POI
+//            with no surface fitted, or below min_confidence, is FAILED_PRECONDITION (click again)
 //   GOAL     goal pose at the standoff
 //   IK       every solution, nearest first
 //   PLAN     a collision-checked path to the nearest solution; when its goal is in collision or
@@ -42,6 +46,7 @@ struct DesignationOptions {
   double allowed_zone_extra_m = 0.12;  // the hand may touch map voxels this far past the standoff.
   int max_solutions_tried = 3;         // IK solutions PLAN tries, nearest first.
   double min_sweep_range_rad = 0.02;   // a window of nearly one line still sweeps several.
+  double min_confidence = 0.2;         // REFINE refuses a POI it is less sure of (0..1).
   /// INVALID_ARGUMENT naming the first option out of range.
   absl::Status Validate() const;
 };
@@ -59,17 +64,21 @@ struct DesignationRequest {
 struct RobotContext {
   std::string base_frame;  // B.
   std::vector<std::string> arm_joint_names;
+  std::vector<std::string> ptu_joint_names;  // pan, tilt; empty without a PTU.
+  /// The 3D sensors (empty: one the perception service is configured for, swept).
+  std::vector<RangeSensorInfo> sensors;
   RobotBounds bounds;
   robot_model::TransformBuffer* history = nullptr;  // not owned.
 };
 
-/// The last sweep that went into the map, shared by the designations of one robot: one sweep at a
-/// time, and a designation may reuse another's. Thread-safe through `mutex`.
+/// The last sweep or frame that went into the map, shared by the designations of one robot: one
+/// at a time, and a designation may reuse another's. Thread-safe through `mutex`.
 struct SweepMemory {
   std::mutex mutex;  // held while a designation aims and sweeps.
   bool valid = false;
-  double pan = 0, tilt_min = 0, tilt_max = 0;  // radians.
-  int64_t stamp_ns = 0;                        // robot clock.
+  std::string sensor_id;
+  double pan = 0, tilt_min = 0, tilt_max = 0;  // radians (a frame sensor: where the PTU was).
+  int64_t stamp_ns = 0;                        // robot clock; the data was taken after this.
 };
 
 struct StageTime {
@@ -89,7 +98,8 @@ struct DesignationResult {
   std::string ik_mode;
   Trajectory path;
   bool executed = false;
-  bool swept = false;  // false when the last sweep was reused.
+  bool swept = false;                     // false when the last sweep was reused.
+  std::optional<RangeSensorInfo> sensor;  // the one whose data the refined POI came from.
   std::vector<StageTime> stage_times;
 };
 

@@ -26,6 +26,7 @@
 
 #include "absl/status/statusor.h"
 #include "libs/camera/camera_model.h"
+#include "libs/geometry/sensor_view.h"
 #include "libs/kinematics/plan_outcome.h"
 
 namespace designate::orchestration {
@@ -88,10 +89,23 @@ struct PoiEstimate {
   double segment_near_m = 0, segment_far_m = 0;  // along the ray.
 };
 
-/// Where to point and sweep the sensor (radians).
+/// A 3D sensor as the devices describe it (designate.v1.RangeSensorInfo).
+struct RangeSensorInfo {
+  std::string id;
+  geometry::SensorKind kind = geometry::SensorKind::kSwept2d;
+  std::string frame_id;    // the frame its points are in.
+  std::string mount_link;  // the URDF link that frame is fixed to.
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  geometry::FieldOfView view;
+};
+
+/// How to cover the ray with one sensor (radians): where to point it and, for a swept sensor,
+/// the tilt range to sweep.
 struct ScanWindow {
   double pan = 0, tilt_center = 0, tilt_range = 0;
   bool clamped = false;  // the window was cut at a tilt limit.
+  bool aim = true;       // false: the sensor sees the segment where it is.
+  std::string message;   // what was decided ("depth_camera already sees the segment").
 };
 
 /// The point a ray cast found.
@@ -100,6 +114,10 @@ struct Hit {
   Eigen::Vector3d p_BoPoi_B = Eigen::Vector3d::Zero();
   double distance_m = 0;  // along the ray.
   double confidence = 0;  // 0..1 (refined mode).
+  // Refined mode: whether a surface was fitted (else the paper point), and the fit's quality.
+  bool refined = false;
+  double fit_rms_m = 0, incidence_rad = 0;
+  int points_fitted = 0;
 };
 
 /// A ray cast's outcome: a hit, or why there is none (nothing along the ray, an empty map).
@@ -166,12 +184,12 @@ class Devices {
   virtual absl::StatusOr<CameraView> GetCamera(const std::string& camera_id) = 0;
   /// Every joint now, PTU included.
   virtual absl::StatusOr<JointState> GetJointState() = 0;
-  /// Points the 3D sensor; the device time it took (ns).
+  /// Points the pan-tilt unit; the device time it took (ns).
   virtual absl::StatusOr<int64_t> Aim(double pan, double tilt) = 0;
-  /// Sweeps `window` into `map`, chunk by chunk; the device time it took (ns). Stops early once
-  /// `cancelled` is true.
-  virtual absl::StatusOr<int64_t> Scan(const ScanWindow& window, MapWriter& map,
-                                       const CancelFn& cancelled) = 0;
+  /// Takes the sensor `sensor_id`'s data over `window` (a sweep, or one frame) into `map`, chunk
+  /// by chunk; the device time it took (ns). Stops early once `cancelled` is true.
+  virtual absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const ScanWindow& window,
+                                       MapWriter& map, const CancelFn& cancelled) = 0;
   /// Moves the arm along `trajectory`, calling `progress` with the fraction done; true when the
   /// end was reached. Stops the arm once `cancelled` is true.
   virtual absl::StatusOr<bool> Execute(const Trajectory& trajectory,
@@ -188,9 +206,11 @@ class Perception {
                                          const Eigen::Isometry3d& X_BC,
                                          const std::string& base_frame) = 0;
   virtual absl::StatusOr<PoiEstimate> EstimatePoi(const Ray& ray, const RobotBounds& bounds) = 0;
-  /// The sensor window that covers the ray's reachable segment, from the joints `now`.
+  /// How `sensor` covers the ray's reachable segment from the joints `now` (ptu_joint_names:
+  /// pan, tilt; empty without a PTU). FAILED_PRECONDITION when it cannot (outside its view).
   virtual absl::StatusOr<ScanWindow> PlanScan(const Ray& ray, const PoiEstimate& estimate,
-                                              const JointState& now) = 0;
+                                              const JointState& now, const RangeSensorInfo& sensor,
+                                              const std::vector<std::string>& ptu_joint_names) = 0;
   virtual absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) = 0;
   virtual absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() = 0;
   virtual absl::StatusOr<VoxelSet> GetOccupiedVoxels() = 0;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "absl/strings/str_cat.h"
@@ -40,47 +41,120 @@ int ClosestToOrigin(const VoxelMap& map, const std::vector<int>& indices,
   return best;
 }
 
-// The ray's intersection with a plane fitted to the points near it around the chosen voxel.
-bool RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                     const Eigen::Vector3d& voxel_center, double resolution, int min_points,
-                     CastResult* result) {
-  const double radius = 1.5 * resolution;
-  const double sigma = 0.2 * resolution;  // weight falloff with distance from the ray.
+struct PlaneFit {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  double total = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  // ascending.
+  int count = 0;
+  double effective_count = 0;  // (sum w)^2 / sum w^2: three heavy points fit any plane exactly.
+};
+
+// A plane fitted (weighted PCA) to the points around the voxel that lie within `tube` of the ray.
+PlaneFit FitNearRay(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                    const Eigen::Vector3d& voxel_center, double resolution, double tube) {
+  const double sigma = 0.5 * tube;  // weight falloff with distance from the ray.
+  PlaneFit fit;
+  double total = 0, total_squares = 0;
   std::vector<std::pair<Eigen::Vector3d, double>> weighted;
-  for (int i : map.PointsNear(voxel_center, radius)) {
+  for (int i : map.PointsNear(voxel_center, 1.5 * resolution)) {
     const Eigen::Vector3d p = map.point(i).cast<double>();
     const Eigen::Vector3d v = p - o;
     const double off_ray = (v - v.dot(d) * d).norm();
-    if (off_ray > 0.4 * resolution) continue;
+    if (off_ray > tube) continue;
     const double w = std::exp(-0.5 * off_ray * off_ray / (sigma * sigma));
     weighted.emplace_back(p, w);
-    mean += w * p;
+    fit.mean += w * p;
     total += w;
+    total_squares += w * w;
   }
-  if (static_cast<int>(weighted.size()) < std::max(3, min_points)) return false;
-  mean /= total;
+  fit.count = static_cast<int>(weighted.size());
+  if (fit.count < 3) return fit;
+  fit.effective_count = total * total / total_squares;
+  fit.mean /= total;
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& [p, w] : weighted) scatter += w * (p - mean) * (p - mean).transpose();
-  scatter /= total;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
-  const Eigen::Vector3d normal = eigen.eigenvectors().col(0);
-  const double incidence = std::abs(normal.dot(d));
-  if (incidence < 0.05 || eigen.eigenvalues()[1] < 1e-12) return false;
-  const double t = normal.dot(mean - o) / normal.dot(d);
-  const Eigen::Vector3d p = o + t * d;
-  // The ray must meet the surface at this voxel (within half a voxel of its box), or it only
-  // grazed points of a surface that lies elsewhere.
-  if (t <= 0 || ((p - voxel_center).cwiseAbs().array() > resolution).any()) return false;
-  const double rms = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
-  result->p_MPoi_M = p;
-  result->distance_m = t;
-  result->refined = true;
-  result->confidence = std::clamp(1.0 - rms / (0.5 * resolution), 0.0, 1.0) *
-                       std::min(1.0, weighted.size() / (4.0 * min_points)) *
-                       std::min(1.0, incidence / 0.5);
-  return true;
+  for (const auto& [p, w] : weighted) scatter += w * (p - fit.mean) * (p - fit.mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter / total);
+  fit.normal = eigen.eigenvectors().col(0);
+  fit.eigenvalues = eigen.eigenvalues();
+  return fit;
+}
+
+// Whether the surface's points surround p: seen along the ray, the tube cuts the plane in a disc
+// about p; split into eight sectors, no two side by side may be empty (at an edge, half of them
+// are: the ray leaves the surface there; sparse sampling leaves single sectors empty). Sectors
+// count points, not density, so the sampling's gradient across an oblique surface does not matter.
+// The points are gathered afresh within a ball about p (the fit's ball is about the voxel, off p),
+// within the tube, and on the plane (within 3 residuals, or a fifth of the tube).
+bool Surrounded(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                const PlaneFit& fit, const Eigen::Vector3d& p, double resolution, double tube) {
+  constexpr int kSectors = 8;
+  constexpr int kMaxEmptyRun = 1;  // two empty sectors side by side (a 90 degree gap): an edge.
+  const double rms = std::sqrt(std::max(0.0, fit.eigenvalues[0]));
+  const double on_plane = std::max(3 * rms, 0.2 * tube);
+  // In-plane axes: e1 along the ray's projection (the disc's long axis on the plane), e2 across.
+  Eigen::Vector3d e1 = d - fit.normal.dot(d) * fit.normal;
+  if (e1.norm() < 1e-9) e1 = fit.normal.unitOrthogonal();
+  e1.normalize();
+  const Eigen::Vector3d e2 = fit.normal.cross(e1);
+  const double squash = std::abs(fit.normal.dot(d));  // seen along the ray, e1 shrinks by this.
+  int filled = 0;
+  for (int i : map.PointsNear(p, 1.5 * resolution)) {
+    const Eigen::Vector3d q = map.point(i).cast<double>();
+    const Eigen::Vector3d v = q - o;
+    if ((v - v.dot(d) * d).norm() > tube) continue;
+    const Eigen::Vector3d w = q - p;
+    if (std::abs(fit.normal.dot(w)) > on_plane) continue;
+    const double angle = std::atan2(w.dot(e2), squash * w.dot(e1));
+    const int sector =
+        std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI / kSectors)), 0, kSectors - 1);
+    filled |= 1 << sector;
+  }
+  int run = 0, longest = 0;
+  for (int k = 0; k < 2 * kSectors; ++k) {  // twice round: runs wrap.
+    run = (filled >> (k % kSectors)) & 1 ? 0 : run + 1;
+    longest = std::max(longest, std::min(run, kSectors));
+  }
+  return longest <= kMaxEmptyRun;
+}
+
+enum class Surface { kFound, kNone, kAmbiguous };
+
+// The ray's intersection with a plane fitted to the points near it around the chosen voxel. The
+// points must spread in two directions (one scan line across a surface fits every plane through
+// it): the tube around the ray widens, up to 1.2 voxels, until they do. kNone: no surface here
+// (look further along the ray); kAmbiguous: at every tube that fits, the ray meets the surface at
+// the edge of its points, where it may pass the object by.
+Surface RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                        const Eigen::Vector3d& voxel_center, double resolution, int min_points,
+                        CastResult* result) {
+  bool ambiguous = false;
+  for (const double tube : {0.4 * resolution, 0.8 * resolution, 1.2 * resolution}) {
+    const PlaneFit fit = FitNearRay(map, o, d, voxel_center, resolution, tube);
+    if (fit.effective_count < std::max(3, min_points)) continue;
+    const double spread = 0.15 * tube;  // the middle axis's extent a plane needs.
+    if (fit.eigenvalues[1] < spread * spread) continue;
+    const double incidence = std::abs(fit.normal.dot(d));
+    if (incidence < 0.05) return ambiguous ? Surface::kAmbiguous : Surface::kNone;
+    const double t = fit.normal.dot(fit.mean - o) / fit.normal.dot(d);
+    const Eigen::Vector3d p = o + t * d;
+    // The ray must meet the surface at this voxel (within half a voxel of its box), or it only
+    // grazed points of a surface that lies elsewhere.
+    if (t <= 0 || ((p - voxel_center).cwiseAbs().array() > resolution).any())
+      return ambiguous ? Surface::kAmbiguous : Surface::kNone;
+    const double rms = std::sqrt(std::max(0.0, fit.eigenvalues[0]));
+    result->p_MPoi_M = p;
+    result->distance_m = t;
+    result->refined = true;
+    result->fit_rms_m = rms;
+    result->incidence_rad = std::acos(std::min(1.0, incidence));
+    result->points_fitted = fit.count;
+    result->confidence = std::clamp(1.0 - rms / (0.5 * resolution), 0.0, 1.0) *
+                         std::min(1.0, fit.effective_count / (4.0 * min_points)) *
+                         std::min(1.0, incidence / 0.5) * std::sqrt(0.4 * resolution / tube);
+    if (Surrounded(map, o, d, fit, p, resolution, tube)) return Surface::kFound;
+    ambiguous = true;  // a wider tube may hold the points that fill the gap; an edge stays one.
+  }
+  return ambiguous ? Surface::kAmbiguous : Surface::kNone;
 }
 
 }  // namespace
@@ -111,8 +185,16 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
     result.confidence = options.mode == CastMode::kPaper ? 1.0 : 0.0;
     if (options.mode == CastMode::kPaper) return result;
     if (!first_accepted) first_accepted = result;
-    if (RefineOnSurface(map, origin_M, d, voxel.center_M, resolution, options.min_points, &result))
-      return result;
+    const Surface surface =
+        RefineOnSurface(map, origin_M, d, voxel.center_M, resolution, options.min_points, &result);
+    if (surface == Surface::kFound) return result;
+    if (surface == Surface::kAmbiguous) {
+      // At the edge of the surface's points the ray may pass the object by to what lies behind
+      // it, seen or in the sensor's shadow; a hole in the points (the arm's shadow) looks the
+      // same. Neither is safe to answer.
+      result.refined = false;
+      break;  // the paper point, refined = false.
+    }
     // The ray passed this voxel's surface by: look further along it.
   }
   if (first_accepted) {

@@ -60,6 +60,10 @@ struct CastResult {
   Eigen::Vector3d voxel_center_M = Eigen::Vector3d::Zero();
   int64_t point_index = -1;  // paper mode: the chosen map point.
   bool refined = false;      // refined mode found a surface (else it fell back to the paper point).
+  // How sure the refined answer is (refined mode, when refined).
+  double fit_rms_m = 0.0;      // of the fitted points about the plane.
+  double incidence_rad = 0.0;  // between the ray and the surface normal (pi/2: grazing).
+  int points_fitted = 0;       // map points the plane was fitted to.
 };
 
 class VoxelMap {

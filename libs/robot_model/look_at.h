@@ -5,7 +5,7 @@
 // and elevation seen from the aimed frame, with the Jacobian from forward kinematics, so mount
 // offsets between the axes are honoured exactly.
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "absl/status/statusor.h"
 #include "libs/robot_model/robot_model.h"
@@ -18,11 +18,17 @@ struct LookAtAngles {
 };
 
 /// `q` holds every joint (the model's q order); pan_index and tilt_index are the PTU's entries
-/// in it; aimed_link's +x is the boresight. INVALID_ARGUMENT when the point is not finite or
+/// in it; the boresight is +x of the aimed frame A, fixed in aimed_link at X_LA (a camera's
+/// optical +z: see BoresightFrame). INVALID_ARGUMENT when the point is not finite or
 /// lies within 1 cm of the aimed frame's origin; FAILED_PRECONDITION when no angles reach it
 /// (the residual stays above 1 mrad), naming the residual. Angles are not clamped to limits.
-absl::StatusOr<LookAtAngles> SolveLookAt(const RobotModel& model, Eigen::VectorXd q, int pan_index,
-                                         int tilt_index, int aimed_link,
-                                         const Eigen::Vector3d& p_WTarget_W);
+absl::StatusOr<LookAtAngles> SolveLookAt(
+    const RobotModel& model, Eigen::VectorXd q, int pan_index, int tilt_index, int aimed_link,
+    const Eigen::Vector3d& p_WTarget_W,
+    const Eigen::Isometry3d& X_LA = Eigen::Isometry3d::Identity());
+
+/// A frame at X_LS's origin whose +x is the unit direction b_S (given in S): the aimed frame of
+/// SolveLookAt for a sensor S fixed in a link at X_LS whose boresight is b_S.
+Eigen::Isometry3d BoresightFrame(const Eigen::Isometry3d& X_LS, const Eigen::Vector3d& b_S);
 
 }  // namespace designate::robot_model

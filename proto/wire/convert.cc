@@ -87,4 +87,59 @@ void ToProto(const Eigen::Isometry3d& X, v1::Transform* out) {
   out->mutable_rotation()->set_w(q.w());
 }
 
+absl::StatusOr<geometry::FieldOfView> FromProto(const v1::FieldOfView& view,
+                                                absl::string_view field) {
+  const geometry::FieldOfView out{.axes = view.axes() == v1::FieldOfView::FORWARD_X
+                                              ? geometry::FieldOfView::Axes::kForwardX
+                                              : geometry::FieldOfView::Axes::kOptical,
+                                  .horizontal_min_rad = view.horizontal_min_rad(),
+                                  .horizontal_max_rad = view.horizontal_max_rad(),
+                                  .vertical_min_rad = view.vertical_min_rad(),
+                                  .vertical_max_rad = view.vertical_max_rad(),
+                                  .min_range_m = view.min_range_m(),
+                                  .max_range_m = view.max_range_m()};
+  if (!out.Valid()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field,
+                     " is not a valid field of view (ordered finite angles within (-pi, pi] and "
+                     "[-pi/2, pi/2], 0 <= min_range_m < max_range_m): ",
+                     out.Describe()));
+  }
+  return out;
+}
+
+void ToProto(const geometry::FieldOfView& view, v1::FieldOfView* out) {
+  out->set_axes(view.axes == geometry::FieldOfView::Axes::kForwardX ? v1::FieldOfView::FORWARD_X
+                                                                    : v1::FieldOfView::OPTICAL);
+  out->set_horizontal_min_rad(view.horizontal_min_rad);
+  out->set_horizontal_max_rad(view.horizontal_max_rad);
+  out->set_vertical_min_rad(view.vertical_min_rad);
+  out->set_vertical_max_rad(view.vertical_max_rad);
+  out->set_min_range_m(view.min_range_m);
+  out->set_max_range_m(view.max_range_m);
+}
+
+geometry::SensorKind FromProto(v1::RangeSensorInfo::Kind kind) {
+  switch (kind) {
+    case v1::RangeSensorInfo::FIXED_3D:
+      return geometry::SensorKind::kFixed3d;
+    case v1::RangeSensorInfo::POINTED_3D:
+      return geometry::SensorKind::kPointed3d;
+    default:
+      return geometry::SensorKind::kSwept2d;
+  }
+}
+
+v1::RangeSensorInfo::Kind ToProto(geometry::SensorKind kind) {
+  switch (kind) {
+    case geometry::SensorKind::kFixed3d:
+      return v1::RangeSensorInfo::FIXED_3D;
+    case geometry::SensorKind::kPointed3d:
+      return v1::RangeSensorInfo::POINTED_3D;
+    case geometry::SensorKind::kSwept2d:
+      break;
+  }
+  return v1::RangeSensorInfo::SWEPT_2D;
+}
+
 }  // namespace designate::wire

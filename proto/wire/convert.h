@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "designate/v1/common.pb.h"
+#include "libs/geometry/sensor_view.h"
 
 namespace designate::wire {
 
@@ -26,5 +27,13 @@ void ToProto(const Eigen::Vector3d& p, v1::Point* out);
 void ToProto(const Eigen::Isometry3d& X, v1::Pose* out);
 void ToProto(const Eigen::Vector3d& v, v1::Vector3* out);
 void ToProto(const Eigen::Isometry3d& X, v1::Transform* out);
+
+/// INVALID_ARGUMENT naming `field` when the view is not geometry::FieldOfView::Valid().
+absl::StatusOr<geometry::FieldOfView> FromProto(const v1::FieldOfView& view,
+                                                absl::string_view field);
+void ToProto(const geometry::FieldOfView& view, v1::FieldOfView* out);
+/// KIND_UNSPECIFIED is SWEPT_2D.
+geometry::SensorKind FromProto(v1::RangeSensorInfo::Kind kind);
+v1::RangeSensorInfo::Kind ToProto(geometry::SensorKind kind);
 
 }  // namespace designate::wire

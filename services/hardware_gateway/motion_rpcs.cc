@@ -16,14 +16,22 @@ grpc::Status NoDevice(const char* what) {
   return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat("this rig has no ", what)));
 }
 
-// The link whose +x the PTU aims: the range sensor's frame when it is a URDF link, else the tilt
-// joint's child link.
+// The link the PTU aims: the range sensor's mount link when it has one in the URDF, else the
+// tilt joint's child link (its +x).
 int AimedLink(const hardware::Rig& rig) {
   const robot_model::RobotModel& model = rig.model();
-  if (rig.range_sensor() != nullptr && model.HasLink(rig.range_sensor()->frame_id())) {
-    return *model.FindLink(rig.range_sensor()->frame_id());
+  if (rig.range_sensor() != nullptr && model.HasLink(rig.range_sensor()->mount_link())) {
+    return *model.FindLink(rig.range_sensor()->mount_link());
   }
   return model.joint(*model.FindJoint(rig.pan_tilt()->tilt_joint())).child_link;
+}
+
+// The aimed frame in AimedLink: the sensor's view centre (its boresight) on +x.
+Eigen::Isometry3d AimedFrame(const hardware::Rig& rig) {
+  const hardware::RangeSensor* sensor = rig.range_sensor();
+  if (sensor == nullptr || !rig.model().HasLink(sensor->mount_link()))
+    return Eigen::Isometry3d::Identity();
+  return robot_model::BoresightFrame(sensor->X_LS(), sensor->view().Boresight());
 }
 
 absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig,
@@ -32,7 +40,7 @@ absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig,
   const int pan = *joints.Index(rig.pan_tilt()->pan_joint());
   const int tilt = *joints.Index(rig.pan_tilt()->tilt_joint());
   return robot_model::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig),
-                                  p_W);
+                                  p_W, AimedFrame(rig));
 }
 
 absl::Status CheckAngle(const char* name, double value) {
@@ -105,7 +113,9 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
     absl::StatusOr<robot_model::LookAtAngles> angles = LookAt(*rig_, *p_W);
     if (!angles.ok()) return angles.status();
     const Eigen::Vector3d p_WS =
-        rig_->model().CalcLinkPose(AimedLink(*rig_), rig_->joints().Get().positions).translation();
+        (rig_->model().CalcLinkPose(AimedLink(*rig_), rig_->joints().Get().positions) *
+         AimedFrame(*rig_))
+            .translation();
     const double half = std::atan2(extent / 2, (*p_W - p_WS).norm());
     const robot_model::JointLimits limits = ptu->tilt_limits();
     return hardware::ScanWindow{angles->pan, std::max(limits.lower, angles->tilt - half),
@@ -140,6 +150,11 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
                                           grpc::ServerWriter<v1::ScanChunk>* writer) {
   hardware::RangeSensor* sensor = rig_->range_sensor();
   if (sensor == nullptr) return NoDevice("3D sensor");
+  if (!request->sensor_id().empty() && request->sensor_id() != sensor->id()) {
+    return wire::ToGrpcStatus(absl::NotFoundError(
+        absl::StrCat("sensor_id '", request->sensor_id(),
+                     "' is not a 3D sensor of this rig (it has '", sensor->id(), "')")));
+  }
   if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return wire::ToGrpcStatus(s);
   absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request);
   if (!window.ok()) return wire::ToGrpcStatus(window.status());

@@ -48,12 +48,25 @@ void ToProto(const orchestration::DesignationResult& r, const std::string& base_
     wire::ToProto(r.X_BC, pose->mutable_transform());
   }
   if (r.p_BoEstimate_B) ToProto(*r.p_BoEstimate_B, base_frame, out->mutable_estimated_poi());
-  if (r.refined) ToProto(r.refined->p_BoPoi_B, r.refined->frame_id, out->mutable_refined_poi());
+  if (r.refined) {
+    ToProto(r.refined->p_BoPoi_B, r.refined->frame_id, out->mutable_refined_poi());
+    v1::PoiQuality* quality = out->mutable_poi_quality();
+    quality->set_refined(r.refined->refined);
+    quality->set_fit_rms_m(r.refined->fit_rms_m);
+    quality->set_incidence_rad(r.refined->incidence_rad);
+    quality->set_points_fitted(r.refined->points_fitted);
+    quality->set_confidence(r.refined->confidence);
+  }
   if (r.X_BG) wire::ToProto(*r.X_BG, out->mutable_goal_pose());
   if (r.joint_solution) ToProto(*r.joint_solution, out->mutable_joint_solution());
   out->set_ik_mode(r.ik_mode);
   if (!r.path.points.empty()) ToProto(r.path, out->mutable_path());
   out->set_executed(r.executed);
+  out->set_swept(r.swept);
+  if (r.sensor) {
+    out->set_sensor_id(r.sensor->id);
+    out->set_sensor_kind(wire::ToProto(r.sensor->kind));
+  }
   for (const orchestration::StageTime& t : r.stage_times) {
     v1::StageTime* time = out->add_stage_times();
     time->set_stage(ToProto(t.stage));
@@ -82,6 +95,8 @@ orchestration::RobotContext RobotOf(const Session& session) {
   const v1::Sphere& sphere = session.workspace.sphere();
   return {.base_frame = d.arm_base_link(),
           .arm_joint_names = {d.arm_joint_names().begin(), d.arm_joint_names().end()},
+          .ptu_joint_names = {d.ptu_joint_names().begin(), d.ptu_joint_names().end()},
+          .sensors = session.sensors,
           .bounds = {.workspace_center_B = {sphere.center().x(), sphere.center().y(),
                                             sphere.center().z()},
                      .workspace_radius_m = sphere.radius(),

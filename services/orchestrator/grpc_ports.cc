@@ -82,11 +82,13 @@ class GrpcDevices final : public orchestration::Devices {
     return aimed.device_time_ns();
   }
 
-  absl::StatusOr<int64_t> Scan(const orchestration::ScanWindow& window,
+  absl::StatusOr<int64_t> Scan(const std::string& sensor_id,
+                               const orchestration::ScanWindow& window,
                                orchestration::MapWriter& map, const CancelFn& cancelled) override {
     grpc::ClientContext c;
     SetDeadline(&c, timeouts_.scan_s);
     v1::ScanRequest request;
+    request.set_sensor_id(sensor_id);
     request.set_pan(window.pan);
     request.set_tilt_center(window.tilt_center);
     request.set_tilt_range(window.tilt_range);
@@ -202,7 +204,8 @@ class GrpcPerception final : public orchestration::Perception {
 
   absl::StatusOr<orchestration::ScanWindow> PlanScan(
       const orchestration::Ray& ray, const orchestration::PoiEstimate& estimate,
-      const orchestration::JointState& now) override {
+      const orchestration::JointState& now, const orchestration::RangeSensorInfo& sensor,
+      const std::vector<std::string>& ptu_joint_names) override {
     grpc::ClientContext c;
     SetDeadline(&c, timeouts_.call_s);
     v1::PlanScanRequest request;
@@ -215,13 +218,17 @@ class GrpcPerception final : public orchestration::Perception {
     e->set_segment_near_m(estimate.segment_near_m);
     e->set_segment_far_m(estimate.segment_far_m);
     ToProto(now, request.mutable_joint_state());
+    if (!sensor.id.empty()) ToProto(sensor, request.mutable_sensor());
+    for (const std::string& name : ptu_joint_names) request.add_ptu_joint_names(name);
     v1::PlanScanResponse window;
     if (grpc::Status s = perception_->PlanScan(&c, request, &window); !s.ok())
       return Answer(s, "perception");
     return orchestration::ScanWindow{.pan = window.pan(),
                                      .tilt_center = window.tilt_center(),
                                      .tilt_range = window.tilt_range(),
-                                     .clamped = window.clamped()};
+                                     .clamped = window.clamped(),
+                                     .aim = window.aim(),
+                                     .message = window.message()};
   }
 
   absl::StatusOr<orchestration::CastOutcome> CastRay(const orchestration::Ray& ray,
@@ -241,10 +248,16 @@ class GrpcPerception final : public orchestration::Perception {
       return Answer(s, "perception");
     }
     if (!hit.found()) return orchestration::CastOutcome{.miss_reason = hit.message()};
-    return orchestration::CastOutcome{.hit = orchestration::Hit{.frame_id = hit.frame_id(),
-                                                                .p_BoPoi_B = Vec(hit.poi()),
-                                                                .distance_m = hit.distance_m(),
-                                                                .confidence = hit.confidence()}};
+    return orchestration::CastOutcome{
+        .hit =
+            orchestration::Hit{.frame_id = hit.frame_id(),
+                               .p_BoPoi_B = Vec(hit.poi()),
+                               .distance_m = hit.distance_m(),
+                               .confidence = hit.confidence(),
+                               .refined = hit.quality().refined(),
+                               .fit_rms_m = hit.quality().fit_rms_m(),
+                               .incidence_rad = hit.quality().incidence_rad(),
+                               .points_fitted = static_cast<int>(hit.quality().points_fitted())}};
   }
 
   absl::StatusOr<std::unique_ptr<orchestration::MapWriter>> BeginInsert() override {
@@ -411,6 +424,31 @@ void ToProto(const orchestration::Ray& ray, v1::Ray* out) {
   out->mutable_header()->set_frame_id(ray.frame_id);
   wire::ToProto(ray.origin, out->mutable_origin());
   wire::ToProto(ray.direction, out->mutable_direction());
+}
+
+void ToProto(const orchestration::RangeSensorInfo& sensor, v1::RangeSensorInfo* out) {
+  out->set_id(sensor.id);
+  out->set_kind(wire::ToProto(sensor.kind));
+  out->set_frame_id(sensor.frame_id);
+  out->set_mount_link(sensor.mount_link);
+  wire::ToProto(sensor.X_LS, out->mutable_mount());
+  wire::ToProto(sensor.view, out->mutable_view());
+}
+
+absl::StatusOr<orchestration::RangeSensorInfo> FromProto(const v1::RangeSensorInfo& sensor) {
+  const std::string field = absl::StrCat("range sensor '", sensor.id(), "'");
+  absl::StatusOr<Eigen::Isometry3d> X_LS = wire::FromProto(sensor.mount(), field + " mount");
+  if (!X_LS.ok()) return X_LS.status();
+  orchestration::RangeSensorInfo out{.id = sensor.id(),
+                                     .kind = wire::FromProto(sensor.kind()),
+                                     .frame_id = sensor.frame_id(),
+                                     .mount_link = sensor.mount_link(),
+                                     .X_LS = *X_LS};
+  if (out.kind == geometry::SensorKind::kSwept2d && !sensor.has_view()) return out;
+  absl::StatusOr<geometry::FieldOfView> view = wire::FromProto(sensor.view(), field + " view");
+  if (!view.ok()) return view.status();
+  out.view = *view;
+  return out;
 }
 
 }  // namespace designate::orchestrator_service

@@ -38,5 +38,8 @@ void ToProto(const orchestration::JointState& joints, v1::JointState* out);
 orchestration::Trajectory FromProto(const v1::JointTrajectory& trajectory);
 void ToProto(const orchestration::Trajectory& trajectory, v1::JointTrajectory* out);
 void ToProto(const orchestration::Ray& ray, v1::Ray* out);
+void ToProto(const orchestration::RangeSensorInfo& sensor, v1::RangeSensorInfo* out);
+/// INVALID_ARGUMENT naming the sensor when its mount or view is malformed.
+absl::StatusOr<orchestration::RangeSensorInfo> FromProto(const v1::RangeSensorInfo& sensor);
 
 }  // namespace designate::orchestrator_service

@@ -73,6 +73,15 @@ absl::Status OrchestratorService::StartSession(Session* session) {
       return wire::FromGrpcStatus(s, "gateway");
     }
   }
+  for (const v1::DeviceInfo& device : session->description.devices()) {
+    if (device.kind() != v1::DeviceInfo::RANGE_SENSOR || !device.has_range_sensor()) continue;
+    absl::StatusOr<orchestration::RangeSensorInfo> sensor = FromProto(device.range_sensor());
+    if (!sensor.ok()) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("gateway: the robot description: ", sensor.status().message()));
+    }
+    session->sensors.push_back(*std::move(sensor));
+  }
   {
     grpc::ClientContext context;
     SetDeadline(&context, 60.0);  // finding always-colliding link pairs takes a while.
@@ -273,7 +282,7 @@ absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* 
   orchestration::DesignationOptions& pipeline = settings->pipeline;
   if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
                                        "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
-                                       "max_solutions_tried"});
+                                       "max_solutions_tried", "min_confidence"});
       !s.ok()) {
     return s;
   }
@@ -299,6 +308,9 @@ absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* 
       node.Positive("max_solutions_tried", pipeline.max_solutions_tried, false);
   if (!tries.ok()) return tries.status();
   pipeline.max_solutions_tried = static_cast<int>(*tries);
+  absl::StatusOr<double> confidence = node.InRange("min_confidence", pipeline.min_confidence, 0, 1);
+  if (!confidence.ok()) return confidence.status();
+  pipeline.min_confidence = *confidence;
   return pipeline.Validate();
 }
 

@@ -43,6 +43,7 @@ std::string DefaultStateDir();
 /// What the session knows about the robot.
 struct Session {
   v1::RobotDescription description;
+  std::vector<orchestration::RangeSensorInfo> sensors;  // from the description's devices.
   v1::Workspace workspace;
   std::unique_ptr<robot_model::TransformBuffer> history;
   std::map<std::string, v1::CameraInfo> cameras;

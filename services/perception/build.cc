@@ -34,10 +34,11 @@ absl::StatusOr<std::string> UrdfText(const config::ConfigNode& node, const std::
 
 absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s) {
   if (!node.node() || node.node().IsNull()) return absl::OkStatus();
-  if (absl::Status st = node.CheckKeys(
-          {"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
-           "max_cloud_points", "max_scan_age_s", "self_filter", "self_filter_padding_m",
-           "mesh_capsule_radius_m", "pan_joint", "tilt_joint", "sensor_frame", "scan_margin_m"});
+  if (absl::Status st =
+          node.CheckKeys({"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
+                          "max_cloud_points", "max_scan_age_s", "self_filter",
+                          "self_filter_padding_m", "mesh_capsule_radius_m", "pan_joint",
+                          "tilt_joint", "sensor_frame", "scan_margin_m", "max_unseen_near_m"});
       !st.ok()) {
     return st;
   }
@@ -55,7 +56,8 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
         Number{"max_scan_age_s", &s->map.max_scan_age_s, true},
         Number{"self_filter_padding_m", &s->filter.padding_m, true},
         Number{"mesh_capsule_radius_m", &s->filter.mesh_capsule_radius_m, false},
-        Number{"scan_margin_m", &s->scan_margin_m, true}}) {
+        Number{"scan_margin_m", &s->scan_margin_m, true},
+        Number{"max_unseen_near_m", &s->max_unseen_near_m, true}}) {
     absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
     if (!v.ok()) return v.status();
     *n.value = *v;

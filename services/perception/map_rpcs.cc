@@ -131,6 +131,12 @@ void PerceptionService::FillCast(const perception::CastResult& result,
   response->set_voxels_crossed(result.voxels_crossed);
   response->set_voxels_rejected(result.voxels_rejected);
   response->set_points_in_voxel(result.points_in_voxel);
+  v1::PoiQuality* quality = response->mutable_quality();
+  quality->set_refined(result.refined);
+  quality->set_fit_rms_m(result.fit_rms_m);
+  quality->set_incidence_rad(result.incidence_rad);
+  quality->set_points_fitted(result.points_fitted);
+  quality->set_confidence(result.confidence);
 }
 
 grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayRequest* request,

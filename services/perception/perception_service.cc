@@ -194,62 +194,146 @@ grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+// The ray's segment PlanScan covers, in the map frame: the estimate and the segment's ends (both
+// the estimate when the ray misses the workspace sphere).
+struct ScanSegment {
+  Eigen::Vector3d p_MEstimate_M, p_MNear_M, p_MFar_M, p_MOrigin_M;
+};
+
+namespace {
+
+absl::StatusOr<ScanSegment> SegmentOf(const v1::PlanScanRequest& request,
+                                      const std::string& map_frame) {
+  if (!request.ray().header().frame_id().empty() &&
+      request.ray().header().frame_id() != map_frame) {
+    return absl::NotFoundError(
+        absl::StrCat("ray.header.frame_id '", request.ray().header().frame_id(),
+                     "': PlanScan takes rays in the map frame '", map_frame, "'"));
+  }
+  absl::StatusOr<Eigen::Vector3d> origin = wire::FromProto(request.ray().origin(), "ray.origin");
+  absl::StatusOr<Eigen::Vector3d> direction =
+      wire::FromProto(request.ray().direction(), "ray.direction");
+  absl::StatusOr<Eigen::Vector3d> poi = wire::FromProto(request.estimate().poi(), "estimate.poi");
+  for (const auto* v : {&origin, &direction, &poi}) {
+    if (!v->ok()) return v->status();
+  }
+  if (direction->norm() < 1e-12) return absl::InvalidArgumentError("ray.direction is zero");
+  ScanSegment segment{*poi, *poi, *poi, *origin};
+  if (request.estimate().segment_valid()) {
+    const Eigen::Vector3d u = direction->normalized();
+    segment.p_MNear_M = *origin + request.estimate().segment_near_m() * u;
+    segment.p_MFar_M = *origin + request.estimate().segment_far_m() * u;
+  }
+  return segment;
+}
+
+}  // namespace
+
+absl::StatusOr<int> PerceptionService::PtuIndex(const v1::PlanScanRequest& request,
+                                                int axis) const {
+  const std::string& joint = request.ptu_joint_names_size() == 2
+                                 ? request.ptu_joint_names(axis)
+                                 : (axis == 0 ? settings_.pan_joint : settings_.tilt_joint);
+  absl::StatusOr<int> j = model_->FindJoint(joint);
+  if (!j.ok() || model_->joint(*j).position_index < 0) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the robot has no movable joint '", joint,
+        "' to point the sensor with (the gateway's ptu_joint_names, or perception.pan_joint / "
+        "tilt_joint)"));
+  }
+  return model_->joint(*j).position_index;
+}
+
 grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanScanRequest* request,
                                          v1::PlanScanResponse* response) {
   absl::StatusOr<Eigen::VectorXd> q = PositionsFrom(request->joint_state());
   if (!q.ok()) return wire::ToGrpcStatus(q.status());
-  const auto index_of = [&](const std::string& joint) -> absl::StatusOr<int> {
-    absl::StatusOr<int> j = model_->FindJoint(joint);
-    if (!j.ok() || model_->joint(*j).position_index < 0) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("the robot has no movable joint '", joint,
-                       "' to scan with (perception.pan_joint / tilt_joint)"));
-    }
-    return model_->joint(*j).position_index;
-  };
-  absl::StatusOr<int> pan = index_of(settings_.pan_joint), tilt = index_of(settings_.tilt_joint);
-  if (!pan.ok()) return wire::ToGrpcStatus(pan.status());
-  if (!tilt.ok()) return wire::ToGrpcStatus(tilt.status());
-  absl::StatusOr<int> sensor = model_->FindLink(settings_.sensor_frame);
-  if (!sensor.ok()) return wire::ToGrpcStatus(sensor.status());
-  if (!request->ray().header().frame_id().empty() &&
-      request->ray().header().frame_id() != settings_.map_frame) {
-    return wire::ToGrpcStatus(absl::NotFoundError(
-        absl::StrCat("ray.header.frame_id '", request->ray().header().frame_id(),
-                     "': PlanScan takes rays in the map frame '", settings_.map_frame, "'")));
+  absl::StatusOr<ScanSegment> segment = SegmentOf(*request, settings_.map_frame);
+  if (!segment.ok()) return wire::ToGrpcStatus(segment.status());
+  const v1::RangeSensorInfo& sensor = request->sensor();
+  const absl::Status planned = request->has_sensor() &&
+                                       sensor.kind() != v1::RangeSensorInfo::SWEPT_2D &&
+                                       sensor.kind() != v1::RangeSensorInfo::KIND_UNSPECIFIED
+                                   ? PlanFrame(*request, *q, *segment, response)
+                                   : PlanSweep(*request, *q, *segment, response);
+  return wire::ToGrpcStatus(planned);
+}
+
+absl::Status PerceptionService::PlanSweep(const v1::PlanScanRequest& request,
+                                          const Eigen::VectorXd& q, const ScanSegment& segment,
+                                          v1::PlanScanResponse* response) const {
+  absl::StatusOr<int> pan = PtuIndex(request, 0), tilt = PtuIndex(request, 1);
+  if (!pan.ok()) return pan.status();
+  if (!tilt.ok()) return tilt.status();
+  const std::string& frame =
+      request.sensor().frame_id().empty() ? settings_.sensor_frame : request.sensor().frame_id();
+  absl::StatusOr<int> sensor = model_->FindLink(frame);
+  if (!sensor.ok()) {
+    return absl::NotFoundError(
+        absl::StrCat("the swept sensor's frame '", frame, "' is not a link of the robot"));
   }
-  absl::StatusOr<Eigen::Vector3d> origin = wire::FromProto(request->ray().origin(), "ray.origin");
-  absl::StatusOr<Eigen::Vector3d> direction =
-      wire::FromProto(request->ray().direction(), "ray.direction");
-  absl::StatusOr<Eigen::Vector3d> poi = wire::FromProto(request->estimate().poi(), "estimate.poi");
-  for (const auto* v : {&origin, &direction, &poi}) {
-    if (!v->ok()) return wire::ToGrpcStatus(v->status());
-  }
-  if (direction->norm() < 1e-12)
-    return wire::ToGrpcStatus(absl::InvalidArgumentError("ray.direction is zero"));
-  const double margin = request->margin_m() == 0 ? settings_.scan_margin_m : request->margin_m();
-  perception::ScanWindowRequest window_request{.q = *q,
-                                               .pan_index = *pan,
-                                               .tilt_index = *tilt,
-                                               .sensor_link = *sensor,
-                                               .map_link = map_link_,
-                                               .p_MEstimate_M = *poi,
-                                               .p_MNear_M = *poi,
-                                               .p_MFar_M = *poi,
-                                               .margin_m = margin};
-  if (request->estimate().segment_valid()) {
-    const Eigen::Vector3d u = direction->normalized();
-    window_request.p_MNear_M = *origin + request->estimate().segment_near_m() * u;
-    window_request.p_MFar_M = *origin + request->estimate().segment_far_m() * u;
-  }
+  const double margin = request.margin_m() == 0 ? settings_.scan_margin_m : request.margin_m();
   absl::StatusOr<perception::ScanWindow> window =
-      perception::PlanScanWindow(*model_, window_request);
-  if (!window.ok()) return wire::ToGrpcStatus(window.status());
+      perception::PlanScanWindow(*model_, {.q = q,
+                                           .pan_index = *pan,
+                                           .tilt_index = *tilt,
+                                           .sensor_link = *sensor,
+                                           .map_link = map_link_,
+                                           .p_MEstimate_M = segment.p_MEstimate_M,
+                                           .p_MNear_M = segment.p_MNear_M,
+                                           .p_MFar_M = segment.p_MFar_M,
+                                           .margin_m = margin});
+  if (!window.ok()) return window.status();
   response->set_pan(window->pan);
   response->set_tilt_center((window->tilt_min + window->tilt_max) / 2);
   response->set_tilt_range(window->tilt_max - window->tilt_min);
   response->set_clamped(window->clamped);
-  return grpc::Status::OK;
+  response->set_aim(true);
+  response->set_message(absl::StrCat("sweeping ", frame));
+  return absl::OkStatus();
+}
+
+absl::Status PerceptionService::PlanFrame(const v1::PlanScanRequest& request,
+                                          const Eigen::VectorXd& q, const ScanSegment& segment,
+                                          v1::PlanScanResponse* response) const {
+  const v1::RangeSensorInfo& sensor = request.sensor();
+  const std::string name = sensor.id().empty() ? sensor.frame_id() : sensor.id();
+  absl::StatusOr<int> mount = model_->FindLink(sensor.mount_link());
+  if (!mount.ok()) {
+    return absl::NotFoundError(absl::StrCat("sensor '", name, "': mount_link '",
+                                            sensor.mount_link(), "' is not a link of the robot"));
+  }
+  absl::StatusOr<Eigen::Isometry3d> X_LS = wire::FromProto(sensor.mount(), "sensor.mount");
+  if (!X_LS.ok()) return X_LS.status();
+  absl::StatusOr<geometry::FieldOfView> view = wire::FromProto(sensor.view(), "sensor.view");
+  if (!view.ok()) return view.status();
+  perception::FrameSensorRequest frame{.q = q,
+                                       .sensor_id = name,
+                                       .kind = wire::FromProto(sensor.kind()),
+                                       .mount_link = *mount,
+                                       .X_LS = *X_LS,
+                                       .view = *view,
+                                       .map_link = map_link_,
+                                       .p_MEstimate_M = segment.p_MEstimate_M,
+                                       .p_MNear_M = segment.p_MNear_M,
+                                       .p_MFar_M = segment.p_MFar_M,
+                                       .p_MOrigin_M = segment.p_MOrigin_M,
+                                       .max_unseen_near_m = settings_.max_unseen_near_m};
+  if (frame.kind == geometry::SensorKind::kPointed3d) {
+    absl::StatusOr<int> pan = PtuIndex(request, 0), tilt = PtuIndex(request, 1);
+    if (!pan.ok()) return pan.status();
+    if (!tilt.ok()) return tilt.status();
+    frame.pan_index = *pan;
+    frame.tilt_index = *tilt;
+  }
+  absl::StatusOr<perception::FramePlan> plan = perception::PlanFrameSensor(*model_, frame);
+  if (!plan.ok()) return plan.status();
+  response->set_pan(plan->pan);
+  response->set_tilt_center(plan->tilt);
+  response->set_tilt_range(0);
+  response->set_aim(plan->aim);
+  response->set_message(plan->message);
+  return absl::OkStatus();
 }
 
 }  // namespace designate::perception_service

@@ -20,6 +20,8 @@
 
 namespace designate::perception_service {
 
+struct ScanSegment;
+
 struct PerceptionSettings {
   std::string map_frame;  // a URDF link.
   perception::VoxelMapOptions map;
@@ -27,6 +29,7 @@ struct PerceptionSettings {
   perception::SelfFilterOptions filter;
   std::string pan_joint = "ptu_pan", tilt_joint = "ptu_tilt", sensor_frame = "lidar_link";
   double scan_margin_m = 0.15;
+  double max_unseen_near_m = 0.6;  // a frame sensor may miss the segment this near the camera.
   uint64_t max_cloud_points = 10'000'000;  // one InsertCloud beyond this: RESOURCE_EXHAUSTED.
   std::chrono::milliseconds gateway_deadline{2000};
 };
@@ -66,6 +69,12 @@ class PerceptionService final : public v1::Perception::Service {
                                                   const std::string& camera_id,
                                                   const v1::Pixel& pixel) const;
   absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const;
+  /// PlanScan by sensor kind, and the PTU's pan (axis 0) or tilt (1) entry of q it uses.
+  absl::Status PlanSweep(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
+                         const ScanSegment& segment, v1::PlanScanResponse* response) const;
+  absl::Status PlanFrame(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
+                         const ScanSegment& segment, v1::PlanScanResponse* response) const;
+  absl::StatusOr<int> PtuIndex(const v1::PlanScanRequest& request, int axis) const;
   /// InsertCloud's work, as a status.
   absl::Status InsertChunks(grpc::ServerReader<v1::PointCloudChunk>* reader,
                             v1::InsertCloudResponse* response);

@@ -96,7 +96,12 @@ else
   fail "the designation never reached AIM: $(cat "$work/k.txt" "$work/k.err")"
 fi
 podman start "$pod-pe" > /dev/null && healthy pe
-"${cli[@]}" designate --camera mast_camera --pixel 440,560 --client container-cli -o "" > "$work/d2.txt" 2>&1 \
+# The restarted perception's empty map takes a new sweep and REFINE answers; the hand that
+# system_test left over the red box may shadow it in that sweep, and then REFINE refuses ("click
+# again") rather than guess (tests/services/executables_test.sh checks the same).
+"${cli[@]}" designate --camera mast_camera --pixel 440,560 --client container-cli -o "" > "$work/d2.txt" 2>&1
+grep -q "^\[SCAN.*into the map" "$work/d2.txt" || fail "no sweep after perception's container restarted: $(cat "$work/d2.txt")"
+grep -Eq "^\[DONE|FAILED_PRECONDITION: REFINE: cannot tell the clicked surface" "$work/d2.txt" \
   || fail "designation after perception's container restarted: $(cat "$work/d2.txt")"
 
 # The orchestrator's container restarted: the audit log on its volume keeps every designation.

@@ -313,5 +313,98 @@ TEST_F(DesignationTest, AStaleFrameStampIsOutOfRangeAtRay) {
               StartsWith("RAY: camera pose at the frame's capture time 1"));
 }
 
+RangeSensorInfo Sensor(const std::string& id, geometry::SensorKind kind) {
+  return {.id = id, .kind = kind, .frame_id = id + "_frame", .mount_link = "base"};
+}
+
+bool Said(const std::vector<Event>& events, Stage stage, const std::string& text) {
+  for (const Event& e : events) {
+    if (e.stage == stage && e.message.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST_F(DesignationTest, AFixedSensorThatSeesTheSegmentSkipsTheAimAndTakesOneFrame) {
+  robot_.sensors = {Sensor("depth_camera", geometry::SensorKind::kFixed3d)};
+  robot_.ptu_joint_names = {"pan", "tilt"};
+  perception_.window = {.aim = false, .message = "depth_camera already sees the segment"};
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Aim"), 0);
+  EXPECT_EQ(log_.Count("Scan"), 1);
+  EXPECT_EQ(devices_.scanned_sensor, "depth_camera");
+  EXPECT_THAT(perception_.planned_ptu_joints, ElementsAre("pan", "tilt"));
+  EXPECT_TRUE(Said(events_, Stage::kAim, "skipped: depth_camera already sees the segment"));
+  EXPECT_TRUE(Said(events_, Stage::kScan, "took one frame of depth_camera"));
+  ASSERT_TRUE(result_.sensor.has_value());
+  EXPECT_EQ(result_.sensor->id, "depth_camera");
+}
+
+TEST_F(DesignationTest, ASensorThatCannotSeeTheObjectEndsAtAimNamingIt) {
+  robot_.sensors = {Sensor("depth_camera", geometry::SensorKind::kFixed3d)};
+  perception_.plans["depth_camera"] =
+      absl::FailedPreconditionError("perception: the object is outside depth_camera's view");
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("AIM: perception: the object is outside depth_camera's view"));
+  EXPECT_EQ(log_.Count("Aim") + log_.Count("Scan"), 0) << "nothing moved";
+}
+
+TEST_F(DesignationTest, OfSeveralSensorsTheOneNeedingLeastDeviceWorkIsUsed) {
+  robot_.sensors = {Sensor("lidar", geometry::SensorKind::kSwept2d),
+                    Sensor("ptu_rgbd", geometry::SensorKind::kPointed3d),
+                    Sensor("depth_camera", geometry::SensorKind::kFixed3d)};
+  perception_.plans["ptu_rgbd"] = ScanWindow{.pan = 0.4, .tilt_center = 0.1, .aim = true};
+  perception_.plans["depth_camera"] =
+      absl::FailedPreconditionError("the object is outside depth_camera's view");
+  ASSERT_TRUE(Run().ok());
+  EXPECT_THAT(perception_.planned_sensors, ElementsAre("lidar", "ptu_rgbd", "depth_camera"));
+  EXPECT_EQ(devices_.scanned_sensor, "ptu_rgbd") << "pointing beats sweeping";
+  EXPECT_EQ(devices_.aimed_pan, 0.4);
+  EXPECT_TRUE(Said(events_, Stage::kAim, "pointed ptu_rgbd at the estimate"));
+  // When every sensor refuses, the refusal names each.
+  perception_.plans["lidar"] = absl::FailedPreconditionError("lidar cannot");
+  perception_.plans["ptu_rgbd"] = absl::FailedPreconditionError("ptu_rgbd cannot");
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("lidar cannot; ptu_rgbd cannot; "));
+}
+
+TEST_F(DesignationTest, AFrameIsReusedOnlyWhenTakenAfterTheClickedFrame) {
+  robot_.sensors = {Sensor("depth_camera", geometry::SensorKind::kFixed3d)};
+  perception_.window = {.aim = false, .message = "depth_camera already sees the segment"};
+  ASSERT_TRUE(Run().ok());
+  ASSERT_EQ(log_.Count("Scan"), 1);
+  // A click on a frame captured before the last frame was taken: that frame serves.
+  request_.frame_stamp_ns = sweeps_.stamp_ns;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 1);
+  EXPECT_FALSE(result_.swept);
+  // A click on a newer frame (the object may have moved since): a new frame.
+  request_.frame_stamp_ns = sweeps_.stamp_ns + 1;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("Scan"), 2);
+  EXPECT_TRUE(result_.swept);
+}
+
+TEST_F(DesignationTest, APoiThatIsNotSureEndsAtRefineAskingForAnotherClick) {
+  perception_.refined_fitted = false;  // the paper point: no surface fits.
+  absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("REFINE: cannot tell the clicked surface from what is around it"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("click again"));
+  EXPECT_EQ(log_.Count("ComputeGoalPose"), 0) << "no goal from an unsure POI";
+  perception_.refined_fitted = true;
+  perception_.refined_confidence = 0.1;  // below the default 0.2.
+  status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("confidence 0.1 < 0.2"));
+  options_.min_confidence = 0.05;
+  EXPECT_TRUE(Run().ok());
+  options_.min_confidence = 1.5;
+  EXPECT_EQ(Run().code(), absl::StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace designate::orchestration

@@ -91,9 +91,10 @@ class FakeDevices final : public Devices, FakeCalls {
     aimed_tilt = tilt;
     return aim_device_ns;
   }
-  absl::StatusOr<int64_t> Scan(const ScanWindow& window, MapWriter& map,
-                               const CancelFn& cancelled) override {
+  absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const ScanWindow& window,
+                               MapWriter& map, const CancelFn& cancelled) override {
     if (absl::Status s = Called("Scan"); !s.ok()) return s;
+    scanned_sensor = sensor_id;
     scanned_range = window.tilt_range;
     for (int line = 0; line < 4 && !cancelled(); ++line) map.Write(ScanChunk(250));
     return int64_t{2'000'000'000};
@@ -114,6 +115,7 @@ class FakeDevices final : public Devices, FakeCalls {
   int64_t stamp_ns = 1'000'000'000;
   int64_t aim_device_ns = 500'000'000;
   double aimed_pan = 0, aimed_tilt = 0, scanned_range = 0;
+  std::string scanned_sensor;
   int executed_points = 0;
   std::function<void(double)> on_progress;
 };
@@ -139,9 +141,14 @@ class FakePerception final : public Perception, FakeCalls {
                        .segment_near_m = 0.2,
                        .segment_far_m = 1.1};
   }
-  absl::StatusOr<ScanWindow> PlanScan(const Ray&, const PoiEstimate&, const JointState&) override {
+  absl::StatusOr<ScanWindow> PlanScan(const Ray&, const PoiEstimate&, const JointState&,
+                                      const RangeSensorInfo& sensor,
+                                      const std::vector<std::string>& ptu_joint_names) override {
     if (absl::Status s = Called("PlanScan"); !s.ok()) return s;
-    return window;
+    planned_sensors.push_back(sensor.id);
+    planned_ptu_joints = ptu_joint_names;
+    const auto it = plans.find(sensor.id);
+    return it == plans.end() ? absl::StatusOr<ScanWindow>(window) : it->second;
   }
   absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) override {
     if (absl::Status s = Called(mode == CastMode::kPaper ? "CastPaper" : "CastRefined"); !s.ok())
@@ -151,7 +158,10 @@ class FakePerception final : public Perception, FakeCalls {
     return CastOutcome{.hit = Hit{.frame_id = ray.frame_id,
                                   .p_BoPoi_B = ray.origin + 0.75 * ray.direction,
                                   .distance_m = 0.75,
-                                  .confidence = 0.9}};
+                                  .confidence = refined_confidence,
+                                  .refined = refined_fitted,
+                                  .fit_rms_m = 0.002,
+                                  .points_fitted = 40}};
   }
   absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() override {
     if (absl::Status s = Called("BeginInsert"); !s.ok()) return s;
@@ -164,7 +174,11 @@ class FakePerception final : public Perception, FakeCalls {
 
   EstimateSource estimate_source = EstimateSource::kSphere;
   ScanWindow window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};
+  std::map<std::string, absl::StatusOr<ScanWindow>> plans;  // by sensor id; others: window.
+  std::vector<std::string> planned_sensors, planned_ptu_joints;
   bool paper_hits = true, refined_hits = true;
+  bool refined_fitted = true;  // the refined hit came from a fitted surface.
+  double refined_confidence = 0.9;
 };
 
 class FakeKinematics final : public Kinematics, FakeCalls {

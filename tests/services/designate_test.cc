@@ -28,9 +28,11 @@ using ::testing::HasSubstr;
 class DesignateTest : public ::testing::Test {
  protected:
   void SetUp() override { Start(0.0); }
-  void Start(double time_scale) {
+  /// `gateway_keys`: more keys of the hardware_gateway section ("variant: rgbd_mast").
+  void Start(double time_scale, const std::string& gateway_keys = "") {
     chassis::ChassisConfig config;
     config.document = YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
+                                 (gateway_keys.empty() ? "" : ", " + gateway_keys) +
                                  "}, orchestrator: {audit_db: ':memory:'}}");
     std::vector<chassis::NamedService> services;
     services.push_back(*gateway_service::BuildHardwareGatewayService(config));
@@ -129,6 +131,69 @@ TEST_F(DesignateTest, PlanOnlyThenExecuteOnTheRedBox) {
       << executed.DebugString();
   EXPECT_EQ(listed.designations(0).result().path().points_size(), executed.path().points_size());
 }
+
+// Every kind of 3D sensor, on the built-in rig variant that carries it, designates the default
+// scene's objects within 1 cm of their analytic surfaces, saying which sensor it used.
+struct SensorCase {
+  const char* variant;
+  const char* sensor_id;
+  v1::RangeSensorInfo::Kind kind;
+  bool aims;    // the first designation aims (else: AIM says skipped).
+  bool ground;  // the ground is sampled densely enough to designate (a 32-beam lidar's rings on
+                // it lie 5 cm apart at 1.3 m: REFINE refuses it, "click again").
+};
+
+class DesignateBySensorTest : public DesignateTest,
+                              public ::testing::WithParamInterface<SensorCase> {
+ protected:
+  void SetUp() override { Start(0.0, std::string("variant: ") + GetParam().variant); }
+};
+
+TEST_P(DesignateBySensorTest, DesignatesEachObjectWithinACentimetre) {
+  const SensorCase& c = GetParam();
+  bool first = true;
+  std::vector<Eigen::Vector3d> targets = {Eigen::Vector3d(1.05, 0.35, 0.12),  // the red box's
+                                          Eigen::Vector3d(1.0, 0.3, 0.12)};   // top, twice.
+  if (c.ground) targets.push_back(Eigen::Vector3d(0.8, 0.45, 0.0));
+  for (const Eigen::Vector3d& p_W : targets) {
+    const testing::Click click = ClickOn(p_W);
+    v1::DesignateRequest request;
+    request.set_camera_id("mast_camera");
+    *request.mutable_pixel() = click.pixel;
+    std::vector<v1::DesignateEvent> events;
+    const grpc::Status status = Designate(request, &events);
+    std::string said;
+    for (const v1::DesignateEvent& e : events) said += e.message() + "\n";
+    ASSERT_TRUE(status.ok()) << c.variant << " at " << p_W.transpose() << ": "
+                             << status.error_message() << "\n"
+                             << said;
+    const v1::DesignateResult& result = events.back().result();
+    const Eigen::Vector3d refined(result.refined_poi().point().x(),
+                                  result.refined_poi().point().y(),
+                                  result.refined_poi().point().z());
+    EXPECT_LT((refined - click.truth_B).norm(), 0.01)
+        << c.variant << ": refined " << refined.transpose() << " truth "
+        << click.truth_B.transpose();
+    EXPECT_EQ(result.sensor_id(), c.sensor_id);
+    EXPECT_EQ(result.sensor_kind(), c.kind);
+    bool skipped = false;
+    for (const v1::DesignateEvent& e : events) {
+      skipped |= e.stage() == v1::AIM && absl::StartsWith(e.message(), "skipped: ");
+    }
+    if (first || !c.aims) {
+      EXPECT_EQ(skipped, !c.aims) << c.variant;
+    }
+    first = false;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, DesignateBySensorTest,
+    ::testing::Values(
+        SensorCase{"rgbd_mast", "depth_camera", v1::RangeSensorInfo::FIXED_3D, false, true},
+        SensorCase{"rgbd_ptu", "ptu_rgbd", v1::RangeSensorInfo::POINTED_3D, true, true},
+        SensorCase{"lidar3d_mast", "lidar3d", v1::RangeSensorInfo::FIXED_3D, false, false}),
+    [](const auto& param_info) { return std::string(param_info.param.variant); });
 
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   const v1::RobotState before = State();

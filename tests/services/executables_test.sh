@@ -183,9 +183,13 @@ if ((stack_ok)) && start_orchestrator; then
   "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
   diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null || fail "the arm moved without perception"
   LISTEN=$pe start designate-perception && pe_pid=$pid
-  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute -o "" > "$work/d2.txt" 2>&1 \
+  # The restarted perception serves the whole pipeline again: the sweep goes into its new map and
+  # REFINE answers. (system_test left the hand over the red box, whose shadow may leave a hole in
+  # the new sweep's points there: then REFINE refuses, "click again", rather than guess.)
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute -o "" > "$work/d2.txt" 2>&1
+  grep -q "^\[SCAN.*into the map" "$work/d2.txt" || fail "no sweep after perception restarted: $(cat "$work/d2.txt")"
+  grep -Eq "executed|FAILED_PRECONDITION: REFINE: cannot tell the clicked surface" "$work/d2.txt" \
     || fail "designation after perception restarted: $(cat "$work/d2.txt")"
-  grep -q "executed" "$work/d2.txt" || fail "execute did not execute: $(cat "$work/d2.txt")"
   # kill -9 the orchestrator: the audit log keeps every designation above.
   "${cli[@]}" history --limit 100 > "$work/history_before.txt" 2>&1 || fail "history: $(cat "$work/history_before.txt")"
   kill -9 $or_pid; wait $or_pid 2>/dev/null

@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
 <!-- The simulated EOD rig (docs/hardware_gateway.md): a wheeled cart carrying a Jaco-like 6-DoF arm,
-     a PTU-D46-like pan-tilt unit with a UTM-30LX-EW-like lidar on a mast, and three cameras.
+     a PTU-D46-like pan-tilt unit with a UTM-30LX-EW-like lidar on a mast, three cameras, and the
+     mounts of the variants' RGB-D camera and 3D lidar.
      Written for this project. The arm follows Kinova's published Jaco link lengths (D1 0.2755,
      D2 0.41, e2 0.0098, D3 0.2073, D4 = D5 0.0743, D6 0.1687 m) with the curved wrist simplified
      to roll-pitch-roll; joint speeds are the Jaco's (36 and 48 deg/s). Frames follow ROS: x
@@ -52,6 +53,22 @@
   </link>
   <joint name="lidar_mount" type="fixed">
     <parent link="ptu_tilt_link"/><child link="lidar_link"/><origin xyz="0.02 0 0.05"/>
+  </joint>
+  <!-- Mounts of the rig variants' 3D sensors (rigs/variants/): an RGB-D camera on top of the
+       lidar on the PTU (clear of the PTU's own body at every tilt), and a spinning 3D lidar on the
+       mast's front pitched 0.6 rad down. -->
+  <link name="ptu_rgbd_link"/>
+  <joint name="ptu_rgbd_mount" type="fixed">
+    <parent link="ptu_tilt_link"/><child link="ptu_rgbd_link"/><origin xyz="0.04 0 0.11"/>
+  </joint>
+  <link name="ptu_rgbd_optical_frame"/>
+  <joint name="ptu_rgbd_optical" type="fixed">
+    <parent link="ptu_rgbd_link"/><child link="ptu_rgbd_optical_frame"/>
+    <origin rpy="-1.5707963267948966 0 -1.5707963267948966"/>
+  </joint>
+  <link name="mast_lidar3d_link"/>
+  <joint name="mast_lidar3d_mount" type="fixed">
+    <parent link="mast_link"/><child link="mast_lidar3d_link"/><origin xyz="0.06 0 0.55" rpy="0 0.6 0"/>
   </joint>
   <link name="mast_camera_link">
     <collision><origin xyz="-0.03 0 0"/><geometry><box size="0.08 0.06 0.06"/></geometry></collision>
