@@ -1,7 +1,8 @@
 // The orchestrator issue's benchmark: plan-only designations on the default simulated scene,
 // per-stage device time (the sim models time_scale 1: what the devices would take) and compute
 // time, median and p95, over the four services in one in-process server. Prints a markdown
-// table; asserts nothing. Usage: designate_benchmark [designations]
+// table; asserts nothing. Usage: designate_benchmark [designations] [rig variant]
+// (variants: lidar_ptu, the default; rgbd_mast; rgbd_ptu; lidar3d_mast: docs/hardware_gateway.md).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -32,11 +33,13 @@ using namespace designate;
 
 int main(int argc, char** argv) {
   const int count = argc > 1 ? std::atoi(argv[1]) : 100;
+  const std::string variant = argc > 2 ? argv[2] : "lidar_ptu";
   chassis::PeerChannels peers;
   // time_scale 0: devices report the time they would take, the run does not wait for it; every
   // designation scans (no reuse), so each one pays for a sweep.
-  const YAML::Node document = YAML::Load(
-      "{hardware_gateway: {time_scale: 0}, orchestrator: {audit_db: ':memory:', reuse_age_s: 0}}");
+  const YAML::Node document =
+      YAML::Load("{hardware_gateway: {time_scale: 0, variant: " + variant +
+                 "}, orchestrator: {audit_db: ':memory:', reuse_age_s: 0}}");
   chassis::ChassisConfig config;
   config.document = document;
   std::vector<chassis::NamedService> services;
@@ -115,8 +118,9 @@ int main(int argc, char** argv) {
   std::printf(
       "\nPlan-only designations on objects_on_ground from the mast camera (random pixels on "
       "objects),\n"
-      "four services in one process, every designation sweeping; %d requested. Outcomes:",
-      count);
+      "rig variant %s, four services in one process, every designation scanning; %d requested.\n"
+      "Outcomes:",
+      variant.c_str(), count);
   for (const auto& [what, n] : outcomes) std::printf(" %s %d;", what.c_str(), n);
   std::printf(
       "\n\n| stage | device median s | device p95 s | compute median s | compute p95 s |\n");

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
        .config_sections = {"kinematics", "hardware_gateway", "perception", "orchestrator"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          absl::StatusOr<chassis::NamedService> kinematics =
-             kinematics_service::BuildKinematicsService(config.document);
+             kinematics_service::BuildKinematicsService(config.document, BaseDir(config));
          if (!kinematics.ok()) return kinematics.status();
          absl::StatusOr<chassis::NamedService> gateway =
              gateway_service::BuildHardwareGatewayService(config);

@@ -1,5 +1,6 @@
 #include "services/kinematics/build.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -9,7 +10,8 @@
 namespace designate::kinematics_service {
 namespace {
 
-absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
+absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section,
+                                                 const std::string& base_dir) {
   v1::LoadRobotRequest request;
   for (const auto& entry : section) {
     const std::string key = entry.first.as<std::string>();
@@ -24,7 +26,10 @@ absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
   if (!section["urdf_file"] || !section["tip_link"]) {
     return absl::InvalidArgumentError("section 'kinematics' needs urdf_file and tip_link");
   }
-  const std::string path = section["urdf_file"].as<std::string>();
+  const std::filesystem::path configured = section["urdf_file"].as<std::string>();
+  const std::string path = configured.is_absolute() || base_dir.empty()
+                               ? configured.string()
+                               : (std::filesystem::path(base_dir) / configured).string();
   std::ifstream file(path);
   if (!file)
     return absl::NotFoundError(absl::StrCat("kinematics.urdf_file '", path, "' cannot be read"));
@@ -50,7 +55,8 @@ absl::StatusOr<v1::LoadRobotRequest> ReadSection(const YAML::Node& section) {
 
 }  // namespace
 
-absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& document) {
+absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& document,
+                                                             const std::string& base_dir) {
   const std::string name = v1::Kinematics::service_full_name();
   if (!document.IsMap() || !document["kinematics"]) {
     return chassis::NamedService{name, std::make_unique<KinematicsService>()};
@@ -58,7 +64,7 @@ absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& d
   const YAML::Node section = document["kinematics"];
   if (!section.IsMap()) return absl::InvalidArgumentError("section 'kinematics' must be a mapping");
   try {
-    absl::StatusOr<v1::LoadRobotRequest> request = ReadSection(section);
+    absl::StatusOr<v1::LoadRobotRequest> request = ReadSection(section, base_dir);
     if (!request.ok()) return request.status();
     absl::StatusOr<std::unique_ptr<LoadedArm>> arm = LoadArm(*request);
     if (!arm.ok()) {

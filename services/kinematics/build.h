@@ -14,11 +14,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <string>
+
 #include "absl/status/statusor.h"
 #include "services/chassis/server.h"
 
 namespace designate::kinematics_service {
 
-absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& document);
+/// A relative urdf_file resolves against `base_dir` (the config file's folder), as every other
+/// section's paths do.
+absl::StatusOr<chassis::NamedService> BuildKinematicsService(const YAML::Node& document,
+                                                             const std::string& base_dir = "");
 
 }  // namespace designate::kinematics_service

@@ -1,8 +1,11 @@
 // The kinematics service's implemented RPCs over a real in-process server.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "designate/v1/kinematics.grpc.pb.h"
@@ -404,6 +407,26 @@ TEST(KinematicsConfigTest, PreloadsAnArmFromTheConfigSection) {
   missing["kinematics"]["tip_link"] = "tool0";
   EXPECT_EQ(kinematics_service::BuildKinematicsService(missing).status().code(),
             absl::StatusCode::kNotFound);
+}
+
+TEST(KinematicsConfigTest, ARelativeUrdfFileResolvesAgainstTheConfigFilesFolder) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("kinematics_config_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir / "robot");
+  std::ofstream(dir / "robot" / "arm.urdf") << R"(<robot name="two">
+    <link name="base"/><link name="upper"/><link name="tool"/>
+    <joint name="j1" type="revolute"><parent link="base"/><child link="upper"/>
+      <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="j2" type="revolute"><parent link="upper"/><child link="tool"/>
+      <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/>
+    </joint></robot>)";
+  YAML::Node document;
+  document["kinematics"]["urdf_file"] = "robot/arm.urdf";
+  document["kinematics"]["tip_link"] = "tool";
+  EXPECT_TRUE(kinematics_service::BuildKinematicsService(document, dir.string()).ok());
+  EXPECT_EQ(kinematics_service::BuildKinematicsService(document, "/nonexistent").status().code(),
+            absl::StatusCode::kNotFound);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
