@@ -54,9 +54,13 @@ struct Row {
   int on_object = 0, found = 0, refused = 0, total = 0;
 };
 
-// The designation's own rule (DesignationOptions::min_confidence): a refined POI without a fitted
-// surface, or less sure than this, is refused rather than answered.
+// The designation's own rule (DesignationOptions min_confidence and max_incidence_deg): a refined
+// POI without a fitted surface, less sure than this, on a surface the ray grazes beyond 75
+// degrees from its normal, or found more than 0.3 m past the first points along the ray, is
+// refused rather than answered.
 constexpr double kMinConfidence = 0.2;
+constexpr double kMaxIncidenceRad = 75.0 * M_PI / 180;  // DesignationOptions::max_incidence_deg.
+constexpr double kMaxPassedM = 0.3;                     // DesignationOptions::max_passed_m.
 
 }  // namespace
 
@@ -134,7 +138,9 @@ int main(int argc, char** argv) {
                 {.mode = modes[m], .resolution_m = r == 0 ? 0.0 : resolutions[r]});
             if (!cast.ok()) continue;
             ++row.found;
-            if (m == 1 && (!cast->refined || cast->confidence < kMinConfidence)) {
+            if (m == 1 &&
+                (!cast->refined || cast->confidence < kMinConfidence ||
+                 cast->incidence_rad > kMaxIncidenceRad || cast->passed_m > kMaxPassedM)) {
               ++row.refused;
               continue;
             }
@@ -154,7 +160,9 @@ int main(int argc, char** argv) {
       "min_points 5. Error: 3D distance to the true surface point along the click's ray. On "
       "object:\n"
       "the POI within 2 cm of the clicked object's surface. Refined mode answers only when sure\n"
-      "(a fitted surface, confidence >= 0.2, as REFINE decides); its error columns are over the\n"
+      "(a fitted surface, confidence >= 0.2, at most 75 deg from its normal, at most 0.3 m past\n"
+      "the first points along the ray, as REFINE decides); "
+      "its error columns are over the\n"
       "answered clicks, and refused counts the rest of those found.\n\n",
       clicks_per_scene);
   std::printf(

@@ -319,6 +319,25 @@ absl::Status Run::Refine() {
   const Hit& hit = *cast->hit;
   // Never a confident wrong answer: without a surface fitted along the ray, or one fitted too
   // loosely, the POI may be a point of whatever lies around or behind the clicked surface.
+  // A ray that grazes what it found, or found it well past points it could fit no surface to, has
+  // often passed an object whose face the sensor did not see, to the ground behind it (seen in
+  // perception_accuracy: 0.2 m behind the red box, 2 m behind the bag).
+  const double incidence_deg = hit.incidence_rad * 180 / M_PI;
+  if (hit.refined && incidence_deg > options_.max_incidence_deg) {
+    return AtStage(Stage::kRefine,
+                   absl::FailedPreconditionError(absl::StrCat(
+                       "the ray grazes the surface it found (", incidence_deg,
+                       " deg from its normal, over ", options_.max_incidence_deg,
+                       "), which may lie behind the clicked object: click again where the "
+                       "object faces the camera, or rescan")));
+  }
+  if (hit.refined && hit.passed_m > options_.max_passed_m) {
+    return AtStage(Stage::kRefine,
+                   absl::FailedPreconditionError(absl::StrCat(
+                       "the surface found lies ", hit.passed_m,
+                       " m past the first points along the ray, which fit no surface: it may be "
+                       "behind the clicked object. Click again on a clear part of it, or rescan")));
+  }
   if (!hit.refined || hit.confidence < options_.min_confidence) {
     return AtStage(
         Stage::kRefine,
@@ -499,7 +518,10 @@ absl::Status DesignationOptions::Validate() const {
         Check{"max_solutions_tried", static_cast<double>(max_solutions_tried),
               max_solutions_tried >= 1},
         Check{"min_sweep_range_rad", min_sweep_range_rad, min_sweep_range_rad >= 0},
-        Check{"min_confidence", min_confidence, min_confidence >= 0 && min_confidence <= 1}}) {
+        Check{"min_confidence", min_confidence, min_confidence >= 0 && min_confidence <= 1},
+        Check{"max_incidence_deg", max_incidence_deg,
+              max_incidence_deg >= 0 && max_incidence_deg <= 90},
+        Check{"max_passed_m", max_passed_m, max_passed_m >= 0}}) {
     if (!std::isfinite(c.value) || !c.ok) {
       return absl::InvalidArgumentError(
           absl::StrCat("designation option ", c.name, " is out of range: ", c.value));

@@ -10,7 +10,9 @@
 //            otherwise point the sensor (skipped when it sees the segment already)
 //   SCAN     sweep the window, or take one frame, into the map (skipped on reuse)
 //   REFINE   refined ray cast; nothing found past the sphere is OUT_OF_RANGE (out of reach); a POI
-//            with no surface fitted, or below min_confidence, is FAILED_PRECONDITION (click again)
+//            with no surface fitted, below min_confidence, on a surface the ray grazes beyond
+//            max_incidence_deg, or found beyond max_passed_m past the first points along the ray
+//            is FAILED_PRECONDITION (click again)
 //   GOAL     goal pose at the standoff
 //   IK       every solution, nearest first
 //   PLAN     a collision-checked path to the nearest solution; when its goal is in collision or
@@ -47,6 +49,8 @@ struct DesignationOptions {
   int max_solutions_tried = 3;         // IK solutions PLAN tries, nearest first.
   double min_sweep_range_rad = 0.02;   // a window of nearly one line still sweeps several.
   double min_confidence = 0.2;         // REFINE refuses a POI it is less sure of (0..1).
+  double max_incidence_deg = 75;       // and one on a surface the ray grazes more (0..90),
+  double max_passed_m = 0.3;           // or found this far past the first points on the ray.
   /// INVALID_ARGUMENT naming the first option out of range.
   absl::Status Validate() const;
 };

@@ -118,6 +118,7 @@ struct Hit {
   bool refined = false;
   double fit_rms_m = 0, incidence_rad = 0;
   int points_fitted = 0;
+  double passed_m = 0;  // how far beyond the first points along the ray the surface was found.
 };
 
 /// A ray cast's outcome: a hit, or why there is none (nothing along the ray, an empty map).

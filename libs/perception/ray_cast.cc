@@ -187,7 +187,10 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
     if (!first_accepted) first_accepted = result;
     const Surface surface =
         RefineOnSurface(map, origin_M, d, voxel.center_M, resolution, options.min_points, &result);
-    if (surface == Surface::kFound) return result;
+    if (surface == Surface::kFound) {
+      result.passed_m = std::max(0.0, result.distance_m - first_accepted->distance_m);
+      return result;
+    }
     if (surface == Surface::kAmbiguous) {
       // At the edge of the surface's points the ray may pass the object by to what lies behind
       // it, seen or in the sensor's shadow; a hole in the points (the arm's shadow) looks the

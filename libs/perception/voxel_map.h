@@ -64,6 +64,7 @@ struct CastResult {
   double fit_rms_m = 0.0;      // of the fitted points about the plane.
   double incidence_rad = 0.0;  // between the ray and the surface normal (pi/2: grazing).
   int points_fitted = 0;       // map points the plane was fitted to.
+  double passed_m = 0.0;       // how far the answer lies beyond the first voxel of min_points.
 };
 
 class VoxelMap {

@@ -56,6 +56,7 @@ void ToProto(const orchestration::DesignationResult& r, const std::string& base_
     quality->set_incidence_rad(r.refined->incidence_rad);
     quality->set_points_fitted(r.refined->points_fitted);
     quality->set_confidence(r.refined->confidence);
+    quality->set_passed_m(r.refined->passed_m);
   }
   if (r.X_BG) wire::ToProto(*r.X_BG, out->mutable_goal_pose());
   if (r.joint_solution) ToProto(*r.joint_solution, out->mutable_joint_solution());

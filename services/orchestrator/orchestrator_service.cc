@@ -280,9 +280,10 @@ namespace {
 
 absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* settings) {
   orchestration::DesignationOptions& pipeline = settings->pipeline;
-  if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
-                                       "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
-                                       "max_solutions_tried", "min_confidence"});
+  if (absl::Status s =
+          node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
+                          "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
+                          "max_solutions_tried", "min_confidence", "max_incidence_deg"});
       !s.ok()) {
     return s;
   }
@@ -299,7 +300,8 @@ absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* 
                           Number{"call_timeout_s", &settings->call_timeout_s, false},
                           Number{"scan_timeout_s", &settings->scan_timeout_s, false},
                           Number{"plan_time_s", &pipeline.plan_time_s, false},
-                          Number{"allowed_zone_extra_m", &pipeline.allowed_zone_extra_m, true}}) {
+                          Number{"allowed_zone_extra_m", &pipeline.allowed_zone_extra_m, true},
+                          Number{"max_passed_m", &pipeline.max_passed_m, true}}) {
     absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
     if (!v.ok()) return v.status();
     *n.value = *v;
@@ -311,6 +313,10 @@ absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* 
   absl::StatusOr<double> confidence = node.InRange("min_confidence", pipeline.min_confidence, 0, 1);
   if (!confidence.ok()) return confidence.status();
   pipeline.min_confidence = *confidence;
+  absl::StatusOr<double> incidence =
+      node.InRange("max_incidence_deg", pipeline.max_incidence_deg, 0, 90);
+  if (!incidence.ok()) return incidence.status();
+  pipeline.max_incidence_deg = *incidence;
   return pipeline.Validate();
 }
 

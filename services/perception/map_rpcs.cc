@@ -137,6 +137,7 @@ void PerceptionService::FillCast(const perception::CastResult& result,
   quality->set_incidence_rad(result.incidence_rad);
   quality->set_points_fitted(result.points_fitted);
   quality->set_confidence(result.confidence);
+  quality->set_passed_m(result.passed_m);
 }
 
 grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayRequest* request,

@@ -404,6 +404,19 @@ TEST_F(DesignationTest, APoiThatIsNotSureEndsAtRefineAskingForAnotherClick) {
   EXPECT_TRUE(Run().ok());
   options_.min_confidence = 1.5;
   EXPECT_EQ(Run().code(), absl::StatusCode::kInvalidArgument);
+  options_.min_confidence = 0.05;
+  perception_.refined_incidence_rad = 80 * M_PI / 180;  // grazing, past the default 75 deg.
+  status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()), StartsWith("REFINE: the ray grazes the surface"));
+  options_.max_incidence_deg = 85;
+  EXPECT_TRUE(Run().ok());
+  perception_.refined_passed_m = 0.5;  // found well past points that fit no surface.
+  status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("may be behind the clicked object"));
+  options_.max_passed_m = 1.0;
+  EXPECT_TRUE(Run().ok());
 }
 
 }  // namespace

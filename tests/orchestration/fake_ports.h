@@ -161,7 +161,9 @@ class FakePerception final : public Perception, FakeCalls {
                                   .confidence = refined_confidence,
                                   .refined = refined_fitted,
                                   .fit_rms_m = 0.002,
-                                  .points_fitted = 40}};
+                                  .incidence_rad = refined_incidence_rad,
+                                  .points_fitted = 40,
+                                  .passed_m = refined_passed_m}};
   }
   absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() override {
     if (absl::Status s = Called("BeginInsert"); !s.ok()) return s;
@@ -179,6 +181,8 @@ class FakePerception final : public Perception, FakeCalls {
   bool paper_hits = true, refined_hits = true;
   bool refined_fitted = true;  // the refined hit came from a fitted surface.
   double refined_confidence = 0.9;
+  double refined_incidence_rad = 0.5;
+  double refined_passed_m = 0.05;
 };
 
 class FakeKinematics final : public Kinematics, FakeCalls {
