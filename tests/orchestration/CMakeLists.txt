@@ -1,2 +1,3 @@
-designate_test(orchestration_test SOURCES designation_test.cc DEPS designate_orchestration
-                   designate_robot_model)
+designate_test(orchestration_test
+  SOURCES designation_test.cc
+  DEPS designate_orchestration designate_robot_model)
