@@ -17,7 +17,7 @@ designate_library(designate_assets
 
 # The device interfaces, rig building and the pure simulation models.
 designate_library(designate_hardware
-  SOURCES device_clock.cc joint_state_store.cc rig.cc sensor_config.cc
+  SOURCES device_clock.cc joint_state_store.cc rig.cc scan_lines.cc sensor_config.cc
           sim/shapes.cc sim/scene.cc sim/sim_world.cc sim/lidar_model.cc sim/depth_models.cc
           sim/renderer.cc replay/pcd_header.cc
   PUBLIC_DEPS designate_robot_model designate_camera designate_config designate_assets Eigen3::Eigen

@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "hardware_gateway/driver_registry.h"
 #include "hardware_gateway/replay/pcd_header.h"
+#include "hardware_gateway/scan_lines.h"
 #include "hardware_gateway/sensor_config.h"
 #include "libs/config/config_node.h"
 
@@ -52,16 +53,11 @@ class ReplayRangeSensor final : public RangeSensor {
       return absl::AbortedError(absl::StrCat("a scan of '", id_, "' is already running"));
     const JointSnapshot joints = joints_->Get();
     const Eigen::Isometry3d X_WS = model_->CalcLinkPose(pose_link_, joints.positions) * X_FS_;
-    for (size_t start = 0; start < points_.size() || start == 0; start += points_per_line_) {
-      ScanLine line;
-      line.stamp_ns = clock_->NowNs();
-      line.X_WS = X_WS;
-      line.joints = joints;
-      const size_t end = std::min(points_.size(), start + points_per_line_);
-      line.p_SP_S.assign(points_.begin() + start, points_.begin() + end);
-      if (!on_line(std::move(line))) return absl::CancelledError("replay scan cancelled");
-      if (end >= points_.size()) break;
-    }
+    const auto header = [&] {
+      return ScanLine{.stamp_ns = clock_->NowNs(), .X_WS = X_WS, .joints = joints};
+    };
+    if (!DeliverInLines(points_, points_per_line_, header, on_line))
+      return absl::CancelledError("replay scan cancelled");
     return 0.0;
   }
 

@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "hardware_gateway/driver_registry.h"
+#include "hardware_gateway/scan_lines.h"
 #include "hardware_gateway/sensor_config.h"
 #include "hardware_gateway/sim/depth_models.h"
 #include "hardware_gateway/sim/sim_world.h"
@@ -72,14 +73,11 @@ class SimFrameSensor final : public RangeSensor {
     const double frame_s = 1.0 / spec_.rate_hz;
     clock_->Advance(frame_s);
     device_s += frame_s;
-    for (size_t start = 0; start < points.size() || start == 0; start += kPointsPerLine) {
-      ScanLine line{.stamp_ns = stamp_ns, .X_WS = X_WS, .joints = joints};
-      const size_t end = std::min(points.size(), start + kPointsPerLine);
-      line.p_SP_S.assign(points.begin() + start, points.begin() + end);
-      if (!on_line(std::move(line)))
-        return absl::CancelledError(absl::StrCat("the frame of '", spec_.id, "' was cancelled"));
-      if (end >= points.size()) break;
-    }
+    const auto header = [&] {
+      return ScanLine{.stamp_ns = stamp_ns, .X_WS = X_WS, .joints = joints};
+    };
+    if (!DeliverInLines(points, kPointsPerLine, header, on_line))
+      return absl::CancelledError(absl::StrCat("the frame of '", spec_.id, "' was cancelled"));
     return device_s;
   }
 
@@ -124,21 +122,6 @@ absl::StatusOr<FrameSensorSpec> ReadSpec(const config::ConfigNode& node, RigCont
   return spec;
 }
 
-struct Field {
-  const char* key;
-  double* value;
-  double lo, hi;
-};
-
-absl::Status ReadFields(const config::ConfigNode& node, std::initializer_list<Field> fields) {
-  for (const Field& f : fields) {
-    absl::StatusOr<double> v = node.InRange(f.key, *f.value, f.lo, f.hi);
-    if (!v.ok()) return v.status();
-    *f.value = *v;
-  }
-  return absl::OkStatus();
-}
-
 // The depth image's pinhole intrinsics: width..cy, or a camera_info_file without distortion.
 absl::Status ReadIntrinsics(const config::ConfigNode& node, RigContext& context,
                             DepthCameraOptions* o) {
@@ -173,7 +156,7 @@ absl::Status ReadIntrinsics(const config::ConfigNode& node, RigContext& context,
   o->height = *height;
   o->cx = (o->width - 1) / 2.0;
   o->cy = (o->height - 1) / 2.0;
-  return ReadFields(node, {{"fx", &o->fx, 1, 1e5},
+  return node.ReadInRange({{"fx", &o->fx, 1, 1e5},
                            {"fy", &o->fy, 1, 1e5},
                            {"cx", &o->cx, -1e4, 1e4},
                            {"cy", &o->cy, -1e4, 1e4}});
@@ -209,7 +192,7 @@ absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimRgbd(const config::ConfigNod
   DepthCameraOptions o;
   if (absl::Status s = ReadIntrinsics(node, context, &o); !s.ok()) return s;
   double incidence_deg = o.max_incidence_rad * 180 / M_PI;
-  if (absl::Status s = ReadFields(node, {{"min_range_m", &o.min_range_m, 0, 100},
+  if (absl::Status s = node.ReadInRange({{"min_range_m", &o.min_range_m, 0, 100},
                                          {"max_range_m", &o.max_range_m, 0.01, 100},
                                          {"axial_noise_per_m", &o.axial_noise_per_m, 0, 1},
                                          {"baseline_m", &o.baseline_m, 1e-3, 10},
@@ -259,7 +242,7 @@ absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimLidar3d(const config::Config
   o.beams = *beams;
   double min_el = o.min_elevation_rad * 180 / M_PI, max_el = o.max_elevation_rad * 180 / M_PI;
   double step = o.azimuth_step_rad * 180 / M_PI;
-  if (absl::Status s = ReadFields(node, {{"min_elevation_deg", &min_el, -90, 90},
+  if (absl::Status s = node.ReadInRange({{"min_elevation_deg", &min_el, -90, 90},
                                          {"max_elevation_deg", &max_el, -90, 90},
                                          {"azimuth_step_deg", &step, 0.01, 10},
                                          {"min_range_m", &o.min_range_m, 0, 1000},

@@ -92,21 +92,18 @@ absl::Status ReadOptions(const config::ConfigNode& node, LidarOptions* o) {
   if (!beams.ok()) return beams.status();
   if (*beams < 1 || *beams > 100000) return node.Error("beams", "must be in 1..100000");
   o->beams = *beams;
-  struct Field {
-    const char* key;
-    double* value;
-    double lo, hi;
-  };
   double fov_deg = o->fov_rad * 180 / M_PI;
-  for (const Field& f :
-       {Field{"fov_deg", &fov_deg, 1, 360}, Field{"min_range_m", &o->min_range_m, 0, 1000},
-        Field{"max_range_m", &o->max_range_m, 0.01, 1000}, Field{"rate_hz", &o->rate_hz, 0.1, 1000},
-        Field{"noise_sigma_m", &o->noise_sigma_m, 0, 10}, Field{"dropout", &o->dropout, 0, 1},
-        Field{"outliers", &o->outliers, 0, 1}, Field{"mixed_pixels", &o->mixed_pixels, 0, 1},
-        Field{"edge_jump_m", &o->edge_jump_m, 0, 100}}) {
-    absl::StatusOr<double> v = node.InRange(f.key, *f.value, f.lo, f.hi);
-    if (!v.ok()) return v.status();
-    *f.value = *v;
+  if (absl::Status s = node.ReadInRange({{"fov_deg", &fov_deg, 1, 360},
+                                         {"min_range_m", &o->min_range_m, 0, 1000},
+                                         {"max_range_m", &o->max_range_m, 0.01, 1000},
+                                         {"rate_hz", &o->rate_hz, 0.1, 1000},
+                                         {"noise_sigma_m", &o->noise_sigma_m, 0, 10},
+                                         {"dropout", &o->dropout, 0, 1},
+                                         {"outliers", &o->outliers, 0, 1},
+                                         {"mixed_pixels", &o->mixed_pixels, 0, 1},
+                                         {"edge_jump_m", &o->edge_jump_m, 0, 100}});
+      !s.ok()) {
+    return s;
   }
   o->fov_rad = fov_deg * M_PI / 180;
   if (o->min_range_m >= o->max_range_m)

@@ -64,6 +64,15 @@ absl::StatusOr<double> ConfigNode::InRange(const std::string& key, double fallba
   return value;
 }
 
+absl::Status ConfigNode::ReadInRange(std::initializer_list<Bounded> fields) const {
+  for (const Bounded& f : fields) {
+    absl::StatusOr<double> v = InRange(f.key, *f.value, f.lo, f.hi);
+    if (!v.ok()) return v.status();
+    *f.value = *v;
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<int> ConfigNode::Int(const std::string& key, int fallback) const {
   if (!Has(key)) return fallback;
   int value = 0;

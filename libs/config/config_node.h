@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,14 @@ class ConfigNode {
   /// A value in [lo, hi].
   absl::StatusOr<double> InRange(const std::string& key, double fallback, double lo,
                                  double hi) const;
+  /// InRange for several keys at once: each `value` holds its fallback and receives the value
+  /// read; the first key out of range stops the reads with its error.
+  struct Bounded {
+    const char* key;
+    double* value;
+    double lo, hi;
+  };
+  absl::Status ReadInRange(std::initializer_list<Bounded> fields) const;
   absl::StatusOr<int> Int(const std::string& key, int fallback) const;
   absl::StatusOr<std::vector<double>> Doubles(const std::string& key,
                                               std::vector<double> fallback) const;

@@ -1,5 +1,8 @@
 #include "services/perception/perception_service.h"
 
+#include <tuple>
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "libs/perception/poi_estimate.h"
@@ -229,19 +232,23 @@ absl::StatusOr<ScanSegment> SegmentOf(const v1::PlanScanRequest& request,
 
 }  // namespace
 
-absl::StatusOr<int> PerceptionService::PtuIndex(const v1::PlanScanRequest& request,
-                                                int axis) const {
-  const std::string& joint = request.ptu_joint_names_size() == 2
-                                 ? request.ptu_joint_names(axis)
-                                 : (axis == 0 ? settings_.pan_joint : settings_.tilt_joint);
-  absl::StatusOr<int> j = model_->FindJoint(joint);
-  if (!j.ok() || model_->joint(*j).position_index < 0) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "the robot has no movable joint '", joint,
-        "' to point the sensor with (the gateway's ptu_joint_names, or perception.pan_joint / "
-        "tilt_joint)"));
+absl::StatusOr<std::pair<int, int>> PerceptionService::PtuIndices(
+    const v1::PlanScanRequest& request) const {
+  const bool given = request.ptu_joint_names_size() == 2;
+  int index[2];
+  for (int axis = 0; axis < 2; ++axis) {
+    const std::string& joint = given ? request.ptu_joint_names(axis)
+                                     : (axis == 0 ? settings_.pan_joint : settings_.tilt_joint);
+    absl::StatusOr<int> j = model_->FindJoint(joint);
+    if (!j.ok() || model_->joint(*j).position_index < 0) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "the robot has no movable joint '", joint,
+          "' to point the sensor with (the gateway's ptu_joint_names, or perception.pan_joint / "
+          "tilt_joint)"));
+    }
+    index[axis] = model_->joint(*j).position_index;
   }
-  return model_->joint(*j).position_index;
+  return std::pair{index[0], index[1]};
 }
 
 grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanScanRequest* request,
@@ -251,20 +258,18 @@ grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanSca
   absl::StatusOr<ScanSegment> segment = SegmentOf(*request, settings_.map_frame);
   if (!segment.ok()) return wire::ToGrpcStatus(segment.status());
   const v1::RangeSensorInfo& sensor = request->sensor();
-  const absl::Status planned = request->has_sensor() &&
-                                       sensor.kind() != v1::RangeSensorInfo::SWEPT_2D &&
-                                       sensor.kind() != v1::RangeSensorInfo::KIND_UNSPECIFIED
-                                   ? PlanFrame(*request, *q, *segment, response)
-                                   : PlanSweep(*request, *q, *segment, response);
+  const absl::Status planned =
+      request->has_sensor() && wire::FromProto(sensor.kind()) != geometry::SensorKind::kSwept2d
+          ? PlanFrame(*request, *q, *segment, response)
+          : PlanSweep(*request, *q, *segment, response);
   return wire::ToGrpcStatus(planned);
 }
 
 absl::Status PerceptionService::PlanSweep(const v1::PlanScanRequest& request,
                                           const Eigen::VectorXd& q, const ScanSegment& segment,
                                           v1::PlanScanResponse* response) const {
-  absl::StatusOr<int> pan = PtuIndex(request, 0), tilt = PtuIndex(request, 1);
-  if (!pan.ok()) return pan.status();
-  if (!tilt.ok()) return tilt.status();
+  absl::StatusOr<std::pair<int, int>> ptu = PtuIndices(request);
+  if (!ptu.ok()) return ptu.status();
   const std::string& frame =
       request.sensor().frame_id().empty() ? settings_.sensor_frame : request.sensor().frame_id();
   absl::StatusOr<int> sensor = model_->FindLink(frame);
@@ -275,8 +280,8 @@ absl::Status PerceptionService::PlanSweep(const v1::PlanScanRequest& request,
   const double margin = request.margin_m() == 0 ? settings_.scan_margin_m : request.margin_m();
   absl::StatusOr<perception::ScanWindow> window =
       perception::PlanScanWindow(*model_, {.q = q,
-                                           .pan_index = *pan,
-                                           .tilt_index = *tilt,
+                                           .pan_index = ptu->first,
+                                           .tilt_index = ptu->second,
                                            .sensor_link = *sensor,
                                            .map_link = map_link_,
                                            .p_MEstimate_M = segment.p_MEstimate_M,
@@ -320,11 +325,9 @@ absl::Status PerceptionService::PlanFrame(const v1::PlanScanRequest& request,
                                        .p_MOrigin_M = segment.p_MOrigin_M,
                                        .max_unseen_near_m = settings_.max_unseen_near_m};
   if (frame.kind == geometry::SensorKind::kPointed3d) {
-    absl::StatusOr<int> pan = PtuIndex(request, 0), tilt = PtuIndex(request, 1);
-    if (!pan.ok()) return pan.status();
-    if (!tilt.ok()) return tilt.status();
-    frame.pan_index = *pan;
-    frame.tilt_index = *tilt;
+    absl::StatusOr<std::pair<int, int>> ptu = PtuIndices(request);
+    if (!ptu.ok()) return ptu.status();
+    std::tie(frame.pan_index, frame.tilt_index) = *ptu;
   }
   absl::StatusOr<perception::FramePlan> plan = perception::PlanFrameSensor(*model_, frame);
   if (!plan.ok()) return plan.status();

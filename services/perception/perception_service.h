@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
@@ -69,12 +70,12 @@ class PerceptionService final : public v1::Perception::Service {
                                                   const std::string& camera_id,
                                                   const v1::Pixel& pixel) const;
   absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const;
-  /// PlanScan by sensor kind, and the PTU's pan (axis 0) or tilt (1) entry of q it uses.
+  /// PlanScan by sensor kind, and the PTU's pan and tilt entries of q it uses.
   absl::Status PlanSweep(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
                          const ScanSegment& segment, v1::PlanScanResponse* response) const;
   absl::Status PlanFrame(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
                          const ScanSegment& segment, v1::PlanScanResponse* response) const;
-  absl::StatusOr<int> PtuIndex(const v1::PlanScanRequest& request, int axis) const;
+  absl::StatusOr<std::pair<int, int>> PtuIndices(const v1::PlanScanRequest& request) const;
   /// InsertCloud's work, as a status.
   absl::Status InsertChunks(grpc::ServerReader<v1::PointCloudChunk>* reader,
                             v1::InsertCloudResponse* response);

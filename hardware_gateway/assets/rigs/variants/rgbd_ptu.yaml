@@ -1,5 +1,5 @@
-# Built-in rig variant rgbd_ptu: the 3D sensor is an RGB-D camera on the pan-tilt unit (under the
-# lidar's place), pointed at the estimate before each frame. Its colour image is the camera
+# Built-in rig variant rgbd_ptu: the 3D sensor is an RGB-D camera on the pan-tilt unit (on top of
+# the lidar), pointed at the estimate before each frame. Its colour image is the camera
 # ptu_camera (same optical frame and intrinsics).
 range_sensor:
   id: ptu_rgbd
