@@ -19,15 +19,17 @@ designate_library(designate_assets
 designate_library(designate_hardware
   SOURCES device_clock.cc joint_state_store.cc rig.cc scan_lines.cc sensor_config.cc
           sim/shapes.cc sim/scene.cc sim/sim_world.cc sim/lidar_model.cc sim/depth_models.cc
-          sim/renderer.cc replay/pcd_header.cc
+          sim/renderer.cc replay/pcd_header.cc replay/recording.cc
   PUBLIC_DEPS designate_robot_model designate_camera designate_config designate_assets Eigen3::Eigen
               yaml-cpp absl::status absl::statusor absl::strings
-  DEPS absl::str_format opencv_core opencv_imgproc opencv_imgcodecs)
+  DEPS absl::str_format opencv_core opencv_imgproc opencv_imgcodecs ${PCL_COMMON_LIBRARIES}
+       ${PCL_IO_LIBRARIES})
+target_include_directories(designate_hardware PRIVATE ${PCL_INCLUDE_DIRS})
 
 # Drivers register themselves by name; an object library keeps every registration linked.
 add_library(designate_hardware_drivers OBJECT
   sim/sim_pan_tilt.cc sim/sim_arm.cc sim/sim_camera.cc sim/sim_tilting_lidar.cc sim/sim_frame_sensor.cc
-  replay/replay_camera.cc replay/replay_range_sensor.cc)
+  replay/replay_camera.cc replay/replay_range_sensor.cc replay/recording_devices.cc)
 target_link_libraries(designate_hardware_drivers PUBLIC designate_hardware opencv_core opencv_imgcodecs
                       ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 target_include_directories(designate_hardware_drivers PRIVATE ${PCL_INCLUDE_DIRS})

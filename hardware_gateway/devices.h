@@ -59,6 +59,10 @@ struct ScanWindow {
   double pan = 0.0;       // rad.
   double tilt_min = 0.0;  // rad.
   double tilt_max = 0.0;  // rad.
+  // A frame sensor's frame starts no earlier than this (the clicked camera frame's stamp); a
+  // live sensor takes its next frame anyway, a recording the frame that was showing then.
+  // 0: now.
+  int64_t not_before_ns = 0;
 };
 
 /// One line of a 3D sensor: points in the sensor frame S and the pose of S in W when it was

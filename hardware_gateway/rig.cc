@@ -3,15 +3,18 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "hardware_gateway/assets.h"
 #include "hardware_gateway/driver_registry.h"
 #include "hardware_gateway/sim/scene.h"
 #include "hardware_gateway/sim/sim_world.h"
 #include "libs/config/config_node.h"
+#include "libs/geometry/rigid_transform.h"
 #include "libs/robot_model/kinematic_chain.h"
 #include "libs/robot_model/urdf_parser.h"
 
@@ -70,16 +73,46 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
     const config::ConfigNode entry(list[i],
                                    absl::StrCat(robot.path(), ".static_transforms[", i, "]"));
     if (absl::Status s = entry.CheckKeys({"parent", "child", "xyz", "rpy"}); !s.ok()) return s;
-    StaticTransform transform;
     absl::StatusOr<std::string> parent = entry.String("parent", "");
     absl::StatusOr<std::string> child = entry.String("child", "");
     if (!parent.ok()) return parent.status();
     if (!child.ok()) return child.status();
     if (parent->empty() || child->empty()) return entry.Error("", "needs 'parent' and 'child'");
-    absl::StatusOr<Eigen::Isometry3d> X = entry.Pose("xyz", "rpy");
-    if (!X.ok()) return X.status();
-    description->static_transforms.push_back({*parent, *child, *X});
+    absl::StatusOr<Eigen::Vector3d> xyz = entry.Vector3("xyz", Eigen::Vector3d::Zero());
+    absl::StatusOr<Eigen::Vector3d> rpy = entry.Vector3("rpy", Eigen::Vector3d::Zero());
+    if (!xyz.ok()) return xyz.status();
+    if (!rpy.ok()) return rpy.status();
+    description->static_transforms.push_back(
+        {*parent, *child, geometry::MakeTransform(*xyz, *rpy), *xyz, *rpy});
   }
+  return absl::OkStatus();
+}
+
+/// Each static transform's child becomes a fixed link of the URDF (a camera or sensor frame an
+/// integrator adds without editing the robot's file), so every service sees the same frames.
+absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* description) {
+  if (description->static_transforms.empty()) return absl::OkStatus();
+  absl::StatusOr<RobotModel> stock = robot_model::ParseUrdf(description->urdf);
+  if (!stock.ok()) return stock.status();
+  std::string links;
+  std::set<std::string> added;
+  for (size_t i = 0; i < description->static_transforms.size(); ++i) {
+    const StaticTransform& t = description->static_transforms[i];
+    const std::string key = absl::StrCat("static_transforms[", i, "]");
+    if (!stock->HasLink(t.parent) && !added.contains(t.parent))
+      return robot.Error(key + ".parent", absl::StrCat("'", t.parent, "' is not a link"));
+    if (stock->HasLink(t.child) || !added.insert(t.child).second)
+      return robot.Error(key + ".child", absl::StrCat("'", t.child, "' is already a link"));
+    absl::StrAppendFormat(&links,
+                          "  <link name=\"%s\"/>\n  <joint name=\"%s_static\" type=\"fixed\">"
+                          "<parent link=\"%s\"/><child link=\"%s\"/>"
+                          "<origin xyz=\"%.9g %.9g %.9g\" rpy=\"%.9g %.9g %.9g\"/></joint>\n",
+                          t.child, t.child, t.parent, t.child, t.xyz.x(), t.xyz.y(), t.xyz.z(),
+                          t.rpy.x(), t.rpy.y(), t.rpy.z());
+  }
+  const size_t end = description->urdf.rfind("</robot>");
+  if (end == std::string::npos) return robot.Error("urdf_file", "has no </robot> end tag");
+  description->urdf.insert(end, links);
   return absl::OkStatus();
 }
 
@@ -157,7 +190,10 @@ absl::Status ReadRobot(const config::ConfigNode& robot, RigContext* context,
     if (!text.ok()) return text.status();
     description->urdf = *std::move(text);
   }
-  absl::StatusOr<RobotModel> parsed = robot_model::ParseUrdf(description->urdf);
+  if (absl::Status s = ReadStaticTransforms(robot, description); !s.ok()) return s;
+  absl::Status added = AddStaticLinks(robot, description);
+  absl::StatusOr<RobotModel> parsed =
+      added.ok() ? robot_model::ParseUrdf(description->urdf) : absl::StatusOr<RobotModel>(added);
   if (!parsed.ok()) {
     return absl::Status(
         parsed.status().code(),
@@ -188,7 +224,7 @@ absl::Status ReadRobot(const config::ConfigNode& robot, RigContext* context,
     description->p_WGround_W = *point;
     description->n_Ground_W = normal->normalized();
   }
-  return ReadStaticTransforms(robot, description);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::string> DriverOf(const config::ConfigNode& node) {
@@ -235,6 +271,11 @@ std::string RigContext::Resolve(const std::string& path) const {
     if (path == name) return path;
   }
   return (std::filesystem::path(base_dir) / path).string();
+}
+
+int64_t RigContext::PlaybackStartNs() {
+  if (playback_start_ns == 0) playback_start_ns = clock->NowNs();
+  return playback_start_ns;
 }
 
 Rig::~Rig() = default;

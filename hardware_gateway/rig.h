@@ -30,9 +30,11 @@ struct EndEffector {
   Eigen::Isometry3d X_TE = Eigen::Isometry3d::Identity();
 };
 
+/// A frame fixed to a link (robot.static_transforms), added to the URDF as a fixed link.
 struct StaticTransform {
   std::string parent, child;
   Eigen::Isometry3d X_PC = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();  // as given.
 };
 
 struct RigDescription {
@@ -69,8 +71,13 @@ struct RigContext {
   absl::StatusOr<SimWorld*> World();
   /// `path` resolved against base_dir unless absolute.
   std::string Resolve(const std::string& path) const;
+  /// When recorded sequences started playing (the first call's clock time): every replayed
+  /// device plays from it, so a camera and a 3D sensor replaying one recording show the same
+  /// frame at the same stamp.
+  int64_t PlaybackStartNs();
 
   std::shared_ptr<SimWorld> world;
+  int64_t playback_start_ns = 0;
 };
 
 /// The built rig. Thread safety: nothing is added or replaced after BuildRig, so every accessor

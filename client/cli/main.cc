@@ -9,6 +9,7 @@
 #include "client/cli/gateway_commands.h"
 #include "client/cli/kinematics_commands.h"
 #include "client/cli/orchestrator_commands.h"
+#include "client/cli/record_command.h"
 #include "client/probe.h"
 
 namespace {
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
 
   designate::cli::AddKinematicsCommands(app, common, &result);
   designate::cli::AddGatewayCommands(app, common, &result);
+  designate::cli::AddRecordCommand(app, common, &result);
   designate::cli::AddOrchestratorCommands(app, common, &result);
 
   try {

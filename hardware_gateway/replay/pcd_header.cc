@@ -100,7 +100,13 @@ absl::Status CheckBody(std::ifstream& file, const std::string& data, long long p
 
 }  // namespace
 
-absl::Status CheckPcdFile(const std::string& path) {
+bool PcdShape::Has(const std::string& field) const {
+  for (const std::string& f : fields)
+    if (f == field) return true;
+  return false;
+}
+
+absl::Status CheckPcdFile(const std::string& path, PcdShape* shape) {
   std::ifstream file(path, std::ios::binary);
   if (!file) return absl::NotFoundError(absl::StrCat("pcd_file '", path, "' cannot be read"));
   std::map<std::string, std::vector<std::string>> header;
@@ -121,6 +127,11 @@ absl::Status CheckPcdFile(const std::string& path) {
   if (!status.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("pcd_file '", path, "' is not a valid PCD file: ", status.message()));
+  }
+  if (shape != nullptr) {
+    shape->width = std::stoll(header["WIDTH"][0]);
+    shape->height = std::stoll(header["HEIGHT"][0]);
+    shape->fields = header["FIELDS"];
   }
   return absl::OkStatus();
 }

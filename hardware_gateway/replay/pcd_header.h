@@ -5,15 +5,24 @@
 // user points at must give a one-line error instead.
 
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 
 namespace designate::hardware {
 
+/// What a PCD header says about its points.
+struct PcdShape {
+  long long width = 0, height = 0;  // height 1: unorganised.
+  std::vector<std::string> fields;  // "x", "y", "z", "rgb", ...
+  bool Has(const std::string& field) const;
+};
+
 /// OK when `path` has a complete PCD v0.7 header (FIELDS, SIZE, TYPE, COUNT agree; WIDTH x
 /// HEIGHT = POINTS; DATA ascii, binary or binary_compressed) and, for binary data, enough bytes.
 /// INVALID_ARGUMENT naming the file and the problem otherwise; NOT_FOUND when it cannot be read.
-absl::Status CheckPcdFile(const std::string& path);
+/// `shape`, when given, receives the header's size and fields.
+absl::Status CheckPcdFile(const std::string& path, PcdShape* shape = nullptr);
 
 }  // namespace designate::hardware

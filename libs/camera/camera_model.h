@@ -44,6 +44,7 @@ class CameraModel {
 
   int width() const { return calibration_.width; }
   int height() const { return calibration_.height; }
+  const CameraCalibration& calibration() const { return calibration_; }
 
   /// The unit ray in the optical frame through pixel px of the raw or rectified image.
   /// INVALID_ARGUMENT for a pixel that is not finite or lies outside the image.

@@ -275,6 +275,8 @@ absl::Status Run::Scan(const ScanWindow& window) {
   swept.tilt_range = frame_sensor     ? kFrameWindowRad
                      : window.clamped ? window.tilt_range
                                       : std::max(window.tilt_range, options_.min_sweep_range_rad);
+  // A frame sensor's frame starts at the click or later (a recording: the clicked frame's cloud).
+  swept.not_before_ns = frame_sensor ? request_.frame_stamp_ns : 0;
   absl::StatusOr<std::unique_ptr<MapWriter>> map = ports_.perception->BeginInsert();
   if (!map.ok()) return AtStage(Stage::kScan, map.status());
   const auto t0 = StageTimer::Clock::now();

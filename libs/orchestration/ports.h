@@ -103,9 +103,10 @@ struct RangeSensorInfo {
 /// the tilt range to sweep.
 struct ScanWindow {
   double pan = 0, tilt_center = 0, tilt_range = 0;
-  bool clamped = false;  // the window was cut at a tilt limit.
-  bool aim = true;       // false: the sensor sees the segment where it is.
-  std::string message;   // what was decided ("depth_camera already sees the segment").
+  bool clamped = false;       // the window was cut at a tilt limit.
+  bool aim = true;            // false: the sensor sees the segment where it is.
+  std::string message;        // what was decided ("depth_camera already sees the segment").
+  int64_t not_before_ns = 0;  // a frame sensor's frame starts no earlier (the click); 0: now.
 };
 
 /// The point a ray cast found.

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "proto/wire/camera_info.h"
 #include "proto/wire/convert.h"
+#include "proto/wire/description_hash.h"
 #include "proto/wire/status.h"
 #include "services/hardware_gateway/proto_convert.h"
 
@@ -77,6 +78,7 @@ grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*,
           .inverse();
   wire::ToProto(Eigen::Vector3d(X_BW * d.p_WGround_W), response->mutable_ground_point());
   wire::ToProto(Eigen::Vector3d(X_BW.linear() * d.n_Ground_W), response->mutable_ground_normal());
+  response->set_content_hash(wire::ContentHash(*response));
   return grpc::Status::OK;
 }
 

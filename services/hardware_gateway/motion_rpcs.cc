@@ -158,6 +158,11 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
   if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return wire::ToGrpcStatus(s);
   absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request);
   if (!window.ok()) return wire::ToGrpcStatus(window.status());
+  if (request->not_before_ns() < 0) {
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("not_before_ns must be >= 0 (0: now), got ", request->not_before_ns())));
+  }
+  window->not_before_ns = request->not_before_ns();
   const std::string world_frame = rig_->model().link(rig_->model().root_link()).name;
   bool first = true;
   absl::StatusOr<double> device_time = sensor->Sweep(*window, [&](hardware::ScanLine line) {

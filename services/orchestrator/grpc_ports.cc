@@ -92,6 +92,7 @@ class GrpcDevices final : public orchestration::Devices {
     request.set_pan(window.pan);
     request.set_tilt_center(window.tilt_center);
     request.set_tilt_range(window.tilt_range);
+    request.set_not_before_ns(window.not_before_ns);
     auto reader = gateway_->Scan(&c, request);
     v1::ScanChunk chunk;
     int64_t device_ns = 0;

@@ -15,11 +15,9 @@ namespace {
 
 using config::ConfigNode;
 
-absl::StatusOr<std::string> UrdfText(const config::ConfigNode& node, const std::string& base_dir) {
-  absl::StatusOr<std::string> path = node.String("urdf_file", "");
-  if (!path.ok()) return path.status();
-  if (path->empty()) return std::string(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
-  std::string resolved = *path;
+/// The URDF of `perception.urdf_file`, resolved against the config's folder.
+absl::StatusOr<std::string> UrdfText(const std::string& path, const std::string& base_dir) {
+  std::string resolved = path;
   if (!base_dir.empty() && !std::filesystem::path(resolved).is_absolute()) {
     resolved = (std::filesystem::path(base_dir) / resolved).string();
   }
@@ -32,13 +30,47 @@ absl::StatusOr<std::string> UrdfText(const config::ConfigNode& node, const std::
   return text.str();
 }
 
+/// A fixed robot: the config's URDF (frames from the perception section, the map frame by
+/// default its arm_base_link, else its root), or without a gateway the built-in rig's.
+absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> FixedRobot(
+    const std::string& urdf_file, const std::string& base_dir, PerceptionSettings* settings,
+    v1::RobotDescription* described) {
+  absl::StatusOr<std::string> urdf = urdf_file.empty()
+                                         ? std::string(hardware::EmbeddedAsset("rigs/eod_rig.urdf"))
+                                         : UrdfText(urdf_file, base_dir);
+  if (!urdf.ok()) return urdf.status();
+  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(*urdf);
+  if (!model.ok()) {
+    return absl::Status(model.status().code(),
+                        absl::StrCat("perception.urdf_file: ", model.status().message()));
+  }
+  if (urdf_file.empty()) {  // the built-in rig's frames.
+    described->set_arm_base_link("arm_base_link");
+    described->add_ptu_joint_names("ptu_pan");
+    described->add_ptu_joint_names("ptu_tilt");
+    v1::DeviceInfo* lidar = described->add_devices();
+    lidar->set_kind(v1::DeviceInfo::RANGE_SENSOR);
+    lidar->set_frame_id("lidar_link");
+  } else {
+    described->set_arm_base_link(
+        model->HasLink("arm_base_link") ? "arm_base_link" : model->link(model->root_link()).name);
+  }
+  const std::string map_frame =
+      settings->map_frame.empty() ? described->arm_base_link() : settings->map_frame;
+  if (!model->HasLink(map_frame)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("perception.map_frame '", map_frame, "' is not a link of the URDF"));
+  }
+  return std::make_unique<robot_model::RobotModel>(*std::move(model));
+}
+
 absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s) {
   if (!node.node() || node.node().IsNull()) return absl::OkStatus();
-  if (absl::Status st =
-          node.CheckKeys({"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
-                          "max_cloud_points", "max_scan_age_s", "self_filter",
-                          "self_filter_padding_m", "mesh_capsule_radius_m", "pan_joint",
-                          "tilt_joint", "sensor_frame", "scan_margin_m", "max_unseen_near_m"});
+  if (absl::Status st = node.CheckKeys(
+          {"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
+           "max_cloud_points", "max_scan_age_s", "self_filter", "self_filter_padding_m",
+           "mesh_capsule_radius_m", "pan_joint", "tilt_joint", "sensor_frame", "scan_margin_m",
+           "max_unseen_near_m", "description_wait_s", "description_poll_s"});
       !st.ok()) {
     return st;
   }
@@ -61,6 +93,12 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
     absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
     if (!v.ok()) return v.status();
     *n.value = *v;
+  }
+  for (const auto& [key, value] : {std::pair{"description_wait_s", &s->description_patience},
+                                   std::pair{"description_poll_s", &s->description_poll}}) {
+    absl::StatusOr<double> seconds = node.InRange(key, value->count() / 1e3, 0.01, 3600);
+    if (!seconds.ok()) return seconds.status();
+    *value = std::chrono::milliseconds(static_cast<int64_t>(*seconds * 1e3));
   }
   s->map.max_points = static_cast<uint64_t>(max_points);
   s->max_cloud_points = static_cast<uint64_t>(max_cloud);
@@ -85,32 +123,35 @@ absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& d
         document.IsMap() && document["perception"] ? document["perception"] : YAML::Node(),
         "perception");
     PerceptionSettings settings;
-    settings.map_frame = "arm_base_link";
     if (absl::Status s = ReadSettings(node, &settings); !s.ok()) return s;
-    absl::StatusOr<std::string> urdf = UrdfText(node, base_dir);
-    if (!urdf.ok()) return urdf.status();
-    absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(*urdf);
-    if (!model.ok()) {
-      return absl::Status(model.status().code(),
-                          absl::StrCat("perception.urdf_file: ", model.status().message()));
-    }
-    if (!model->HasLink(settings.map_frame)) {
-      return absl::InvalidArgumentError(absl::StrCat("perception.map_frame '", settings.map_frame,
-                                                     "' is not a link of the URDF"));
-    }
+    absl::StatusOr<std::string> urdf_file = node.String("urdf_file", "");
+    if (!urdf_file.ok()) return urdf_file.status();
     absl::StatusOr<std::unique_ptr<perception::VoxelMap>> map =
         perception::VoxelMap::Create(settings.map);
     if (!map.ok())
       return absl::InvalidArgumentError(absl::StrCat("perception: ", map.status().message()));
-    if (absl::StatusOr<perception::SelfFilter> filter = perception::SelfFilter::Create(
-            &*model, *model->FindLink(settings.map_frame), settings.filter);
-        !filter.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("perception: ", filter.status().message()));
+    // The robot: the config's own URDF, else the gateway's description (the source of truth),
+    // else (no gateway at all) the built-in rig.
+    std::unique_ptr<robot_model::RobotModel> model;
+    v1::RobotDescription described;
+    if (!urdf_file->empty() || peers == nullptr) {
+      absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> fixed =
+          FixedRobot(*urdf_file, base_dir, &settings, &described);
+      if (!fixed.ok()) return fixed.status();
+      model = *std::move(fixed);
+      if (absl::StatusOr<perception::SelfFilter> filter = perception::SelfFilter::Create(
+              model.get(),
+              *model->FindLink(settings.map_frame.empty() ? described.arm_base_link()
+                                                          : settings.map_frame),
+              settings.filter);
+          !filter.ok()) {
+        return absl::InvalidArgumentError(absl::StrCat("perception: ", filter.status().message()));
+      }
     }
-    return chassis::NamedService{v1::Perception::service_full_name(),
-                                 std::make_unique<PerceptionService>(
-                                     std::make_unique<robot_model::RobotModel>(*std::move(model)),
-                                     std::move(settings), *std::move(map), peers)};
+    return chassis::NamedService{
+        v1::Perception::service_full_name(),
+        std::make_unique<PerceptionService>(std::move(model), described, std::move(settings),
+                                            *std::move(map), peers)};
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("section 'perception': ", e.what()));
   }

@@ -7,13 +7,14 @@
 int main(int argc, char** argv) {
   using namespace designate;
   static std::unique_ptr<chassis::PeerChannels>
-      peers;  // the gateway, for camera ids (peers.gateway).
+      peers;  // the gateway: the robot description, camera ids (peers.gateway, --gateway).
   return chassis::RunServiceMain(
       argc, argv,
       {.program = "designate-perception",
        .description = "Perception service: pixel to ray, POI estimate, octree map, ray casting",
        .default_listen = "127.0.0.1:50052",
-       .config_sections = {"perception", "peers"},
+       .takes_peers = true,  // only the gateway is used.
+       .config_sections = {"perception"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
          peers = std::make_unique<chassis::PeerChannels>(config.peers);
          const std::string base_dir =

@@ -86,6 +86,8 @@ absl::Status PerceptionService::InsertChunks(grpc::ServerReader<v1::PointCloudCh
 grpc::Status PerceptionService::InsertCloud(grpc::ServerContext*,
                                             grpc::ServerReader<v1::PointCloudChunk>* reader,
                                             v1::InsertCloudResponse* response) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   return wire::ToGrpcStatus(InsertChunks(reader, response));
 }
 
@@ -125,7 +127,7 @@ grpc::Status PerceptionService::AnswerCast(const absl::StatusOr<perception::Cast
 void PerceptionService::FillCast(const perception::CastResult& result,
                                  v1::CastRayResponse* response) const {
   wire::ToProto(result.p_MPoi_M, response->mutable_poi());
-  response->set_frame_id(settings_.map_frame);
+  response->set_frame_id(map_frame_);
   response->set_distance_m(result.distance_m);
   response->set_confidence(result.confidence);
   response->set_voxels_crossed(result.voxels_crossed);
@@ -142,10 +144,12 @@ void PerceptionService::FillCast(const perception::CastResult& result,
 
 grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayRequest* request,
                                         v1::CastRayResponse* response) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   const std::string& frame = request->ray().header().frame_id();
-  if (!frame.empty() && frame != settings_.map_frame) {
-    return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat(
-        "ray.header.frame_id '", frame, "': the map is in '", settings_.map_frame, "'")));
+  if (!frame.empty() && frame != map_frame_) {
+    return wire::ToGrpcStatus(absl::NotFoundError(
+        absl::StrCat("ray.header.frame_id '", frame, "': the map is in '", map_frame_, "'")));
   }
   absl::StatusOr<Eigen::Vector3d> o = wire::FromProto(request->ray().origin(), "ray.origin");
   absl::StatusOr<Eigen::Vector3d> d = wire::FromProto(request->ray().direction(), "ray.direction");
@@ -158,6 +162,8 @@ grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayR
 
 grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineRequest* request,
                                        v1::CastRayResponse* response) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   absl::StatusOr<Eigen::Vector3d> ray_C =
       RayThroughPixel(request->has_camera_info() ? &request->camera_info() : nullptr,
                       request->camera_id(), request->pixel());
@@ -167,9 +173,9 @@ grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineReq
         absl::InvalidArgumentError("X_map_camera (the camera pose at capture time) is required"));
   }
   const std::string& frame = request->x_map_camera().header().frame_id();
-  if (!frame.empty() && frame != settings_.map_frame) {
+  if (!frame.empty() && frame != map_frame_) {
     return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat(
-        "X_map_camera.header.frame_id '", frame, "': the map is in '", settings_.map_frame, "'")));
+        "X_map_camera.header.frame_id '", frame, "': the map is in '", map_frame_, "'")));
   }
   absl::StatusOr<Eigen::Isometry3d> X_MC =
       wire::FromProto(request->x_map_camera().transform(), "X_map_camera");
@@ -188,6 +194,8 @@ grpc::Status PerceptionService::ClearMap(grpc::ServerContext*, const v1::ClearMa
 
 grpc::Status PerceptionService::GetMapInfo(grpc::ServerContext*, const v1::GetMapInfoRequest*,
                                            v1::MapInfo* info) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   std::lock_guard lock(map_mutex_);
   FillMapInfo(info);
   return grpc::Status::OK;
@@ -196,8 +204,10 @@ grpc::Status PerceptionService::GetMapInfo(grpc::ServerContext*, const v1::GetMa
 grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
                                                   const v1::GetOccupiedVoxelsRequest* request,
                                                   v1::VoxelSet* voxels) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   std::lock_guard lock(map_mutex_);
-  voxels->set_frame_id(settings_.map_frame);
+  voxels->set_frame_id(map_frame_);
   voxels->set_resolution_m(map_->options().resolution_m);
   for (const Eigen::Vector3d& c :
        map_->OccupiedVoxels(request->min_points() == 0 ? kDefaultMinPointsPerVoxel
@@ -209,7 +219,7 @@ grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
 
 void PerceptionService::FillMapInfo(v1::MapInfo* info) const {
   const perception::MapStats stats = map_->Stats();
-  info->set_frame_id(settings_.map_frame);
+  info->set_frame_id(map_frame_);
   info->set_resolution_m(stats.resolution_m);
   info->set_points(stats.points);
   info->set_occupied_voxels(stats.occupied_voxels);

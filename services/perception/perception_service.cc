@@ -8,6 +8,7 @@
 #include "libs/perception/poi_estimate.h"
 #include "libs/perception/scan_window.h"
 #include "libs/robot_model/kinematic_chain.h"
+#include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/camera_info.h"
 #include "proto/wire/convert.h"
 #include "proto/wire/status.h"
@@ -73,18 +74,81 @@ void ToRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
 }  // namespace
 
 PerceptionService::PerceptionService(std::unique_ptr<robot_model::RobotModel> model,
+                                     const v1::RobotDescription& described,
                                      PerceptionSettings settings,
                                      std::unique_ptr<perception::VoxelMap> map,
                                      const chassis::PeerChannels* gateway)
-    : model_(std::move(model)),
-      settings_(std::move(settings)),
-      gateway_(gateway),
-      map_(std::move(map)) {
-  map_link_ = *model_->FindLink(settings_.map_frame);
-  if (settings_.self_filter) {
-    self_filter_ = std::make_unique<perception::SelfFilter>(
-        *perception::SelfFilter::Create(model_.get(), map_link_, settings_.filter));
+    : settings_(std::move(settings)), gateway_(gateway), map_(std::move(map)) {
+  if (model != nullptr) {
+    // The build checked the frames already; were one wrong, every RPC that needs it says so.
+    fixed_robot_error_ = UseRobot(described, std::move(model));
+    return;
   }
+  follower_ = std::make_unique<DescriptionFollower>(
+      gateway_, [this](const v1::RobotDescription& d) { return UseRobot(d, nullptr); },
+      FollowerOptions{.poll_period = settings_.description_poll,
+                      .call_deadline = settings_.gateway_deadline});
+}
+
+absl::Status PerceptionService::UseRobot(const v1::RobotDescription& described,
+                                         std::unique_ptr<robot_model::RobotModel> model) {
+  if (model == nullptr) {
+    absl::StatusOr<robot_model::RobotModel> parsed = robot_model::ParseUrdf(described.urdf());
+    if (!parsed.ok()) return parsed.status();
+    model = std::make_unique<robot_model::RobotModel>(*std::move(parsed));
+  }
+  // An override from the perception section wins over the description.
+  const auto pick = [](const std::string& override_value, const std::string& described_value) {
+    return override_value.empty() ? described_value : override_value;
+  };
+  std::string sensor_frame;
+  for (const v1::DeviceInfo& device : described.devices()) {
+    if (device.kind() == v1::DeviceInfo::RANGE_SENSOR && sensor_frame.empty())
+      sensor_frame = device.frame_id();
+  }
+  const std::string map_frame = pick(settings_.map_frame, described.arm_base_link());
+  const std::string pan =
+      pick(settings_.pan_joint,
+           described.ptu_joint_names_size() == 2 ? described.ptu_joint_names(0) : "");
+  const std::string tilt =
+      pick(settings_.tilt_joint,
+           described.ptu_joint_names_size() == 2 ? described.ptu_joint_names(1) : "");
+  absl::StatusOr<int> map_link = model->FindLink(map_frame);
+  if (!map_link.ok())
+    return absl::InvalidArgumentError(
+        absl::StrCat(settings_.map_frame.empty() ? "the arm base link" : "perception.map_frame",
+                     " '", map_frame, "' is not a link of the URDF"));
+  std::unique_ptr<perception::SelfFilter> filter;
+  if (settings_.self_filter) {
+    absl::StatusOr<perception::SelfFilter> created =
+        perception::SelfFilter::Create(model.get(), *map_link, settings_.filter);
+    if (!created.ok()) return created.status();
+    filter = std::make_unique<perception::SelfFilter>(*std::move(created));
+  }
+  std::unique_lock robot(robot_mutex_);
+  const bool changed = model_ != nullptr;
+  model_ = std::move(model);
+  map_frame_ = map_frame;
+  map_link_ = *map_link;
+  pan_joint_ = pan;
+  tilt_joint_ = tilt;
+  sensor_frame_ = pick(settings_.sensor_frame, sensor_frame);
+  self_filter_ = std::move(filter);
+  if (changed) {  // points seen with another robot (or in another frame) are not this map's.
+    std::lock_guard lock(map_mutex_);
+    map_->Clear();
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::shared_lock<std::shared_mutex>> PerceptionService::LockRobot() const {
+  if (follower_ != nullptr) {
+    if (absl::Status s = follower_->WaitUntilApplied(settings_.description_patience); !s.ok())
+      return s;
+  } else if (!fixed_robot_error_.ok()) {
+    return fixed_robot_error_;
+  }
+  return std::shared_lock(robot_mutex_);
 }
 
 PerceptionService::~PerceptionService() = default;
@@ -143,8 +207,7 @@ absl::StatusOr<Eigen::Isometry3d> PerceptionService::PoseInMap(const v1::Transfo
   absl::StatusOr<Eigen::Isometry3d> X_PC =
       wire::FromProto(X.transform(), absl::StrCat(field, ".transform"));
   if (!X_PC.ok()) return X_PC.status();
-  const std::string& parent =
-      X.header().frame_id().empty() ? settings_.map_frame : X.header().frame_id();
+  const std::string& parent = X.header().frame_id().empty() ? map_frame_ : X.header().frame_id();
   absl::StatusOr<int> link = model_->FindLink(parent);
   if (!link.ok()) {
     return absl::NotFoundError(
@@ -237,8 +300,8 @@ absl::StatusOr<std::pair<int, int>> PerceptionService::PtuIndices(
   const bool given = request.ptu_joint_names_size() == 2;
   int index[2];
   for (int axis = 0; axis < 2; ++axis) {
-    const std::string& joint = given ? request.ptu_joint_names(axis)
-                                     : (axis == 0 ? settings_.pan_joint : settings_.tilt_joint);
+    const std::string& joint =
+        given ? request.ptu_joint_names(axis) : (axis == 0 ? pan_joint_ : tilt_joint_);
     absl::StatusOr<int> j = model_->FindJoint(joint);
     if (!j.ok() || model_->joint(*j).position_index < 0) {
       return absl::FailedPreconditionError(absl::StrCat(
@@ -253,9 +316,11 @@ absl::StatusOr<std::pair<int, int>> PerceptionService::PtuIndices(
 
 grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanScanRequest* request,
                                          v1::PlanScanResponse* response) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   absl::StatusOr<Eigen::VectorXd> q = PositionsFrom(request->joint_state());
   if (!q.ok()) return wire::ToGrpcStatus(q.status());
-  absl::StatusOr<ScanSegment> segment = SegmentOf(*request, settings_.map_frame);
+  absl::StatusOr<ScanSegment> segment = SegmentOf(*request, map_frame_);
   if (!segment.ok()) return wire::ToGrpcStatus(segment.status());
   const v1::RangeSensorInfo& sensor = request->sensor();
   const absl::Status planned =
@@ -271,7 +336,7 @@ absl::Status PerceptionService::PlanSweep(const v1::PlanScanRequest& request,
   absl::StatusOr<std::pair<int, int>> ptu = PtuIndices(request);
   if (!ptu.ok()) return ptu.status();
   const std::string& frame =
-      request.sensor().frame_id().empty() ? settings_.sensor_frame : request.sensor().frame_id();
+      request.sensor().frame_id().empty() ? sensor_frame_ : request.sensor().frame_id();
   absl::StatusOr<int> sensor = model_->FindLink(frame);
   if (!sensor.ok()) {
     return absl::NotFoundError(

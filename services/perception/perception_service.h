@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <utility>
 
@@ -18,27 +19,38 @@
 #include "libs/robot_model/robot_model.h"
 #include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
+#include "services/perception/description_follower.h"
 
 namespace designate::perception_service {
 
 struct ScanSegment;
 
 struct PerceptionSettings {
+  // Overrides of the robot description's frames and joints; empty: the description's (the map
+  // frame: the arm's base link; the PTU joints; the first 3D sensor's frame).
   std::string map_frame;  // a URDF link.
   perception::VoxelMapOptions map;
   bool self_filter = true;
   perception::SelfFilterOptions filter;
-  std::string pan_joint = "ptu_pan", tilt_joint = "ptu_tilt", sensor_frame = "lidar_link";
+  std::string pan_joint, tilt_joint, sensor_frame;
   double scan_margin_m = 0.15;
   double max_unseen_near_m = 0.6;  // a frame sensor may miss the segment this near the camera.
   uint64_t max_cloud_points = 10'000'000;  // one InsertCloud beyond this: RESOURCE_EXHAUSTED.
   std::chrono::milliseconds gateway_deadline{2000};
+  // How long an RPC that needs the robot waits for the gateway's first description, and how
+  // often the description is taken again to see whether it changed.
+  std::chrono::milliseconds description_patience{3000};
+  std::chrono::milliseconds description_poll{2000};
 };
 
 class PerceptionService final : public v1::Perception::Service {
  public:
-  /// `gateway` (may be null) answers camera ids; `model` is the robot's.
-  PerceptionService(std::unique_ptr<robot_model::RobotModel> model, PerceptionSettings settings,
+  /// `gateway` (may be null) answers camera ids. With a `model` (a URDF of the config, or the
+  /// built-in rig's), the robot is fixed and `described` names its frames; without one, the robot
+  /// description comes from the gateway and follows it (RPCs that need the robot answer
+  /// UNAVAILABLE until it came).
+  PerceptionService(std::unique_ptr<robot_model::RobotModel> model,
+                    const v1::RobotDescription& described, PerceptionSettings settings,
                     std::unique_ptr<perception::VoxelMap> map,
                     const chassis::PeerChannels* gateway);
   ~PerceptionService() override;
@@ -63,6 +75,12 @@ class PerceptionService final : public v1::Perception::Service {
                                  v1::VoxelSet*) override;
 
  private:
+  /// Takes the robot from a description (its URDF unless `model` is given); clears the map when
+  /// the robot changes. INVALID_ARGUMENT naming the key when an override is not in it.
+  absl::Status UseRobot(const v1::RobotDescription& described,
+                        std::unique_ptr<robot_model::RobotModel> model);
+  /// Holds the robot steady for one RPC; UNAVAILABLE until it is described.
+  absl::StatusOr<std::shared_lock<std::shared_mutex>> LockRobot() const;
   absl::StatusOr<camera::CameraModel> CameraFor(const v1::CameraInfo* info,
                                                 const std::string& camera_id) const;
   /// The unit ray in the optical frame through `pixel` of the camera CameraFor finds.
@@ -90,13 +108,19 @@ class PerceptionService final : public v1::Perception::Service {
   grpc::Status AnswerCast(const absl::StatusOr<perception::CastResult>& result,
                           v1::CastRayResponse* response) const;
 
-  std::unique_ptr<robot_model::RobotModel> model_;
   PerceptionSettings settings_;
+  const chassis::PeerChannels* gateway_;
+  // The robot: replaced as a whole under a unique lock; RPCs read it under a shared one (taken
+  // before map_mutex_).
+  mutable std::shared_mutex robot_mutex_;
+  std::unique_ptr<robot_model::RobotModel> model_;
+  std::string map_frame_, pan_joint_, tilt_joint_, sensor_frame_;
   int map_link_ = -1;
   std::unique_ptr<perception::SelfFilter> self_filter_;
-  const chassis::PeerChannels* gateway_;
+  absl::Status fixed_robot_error_;
   mutable std::mutex map_mutex_;
   std::unique_ptr<perception::VoxelMap> map_;
+  std::unique_ptr<DescriptionFollower> follower_;  // last: stopped before the rest goes.
 };
 
 /// The service from the config's `perception` section (none: the built-in rig's URDF, the arm

@@ -71,7 +71,7 @@ expect_one_line_error "lisen" "$bin/designate-hardware-gateway" --config "$work/
 expect_one_line_error "broken.yaml" "$bin/designate-orchestrator" --config "$work/broken.yaml"
 expect_one_line_error "not HOST:PORT" "$bin/designate-allinone" --listen 50050
 expect_one_line_error "log level 'loud'" "$bin/designate-perception" --log-level loud
-expect_one_line_error "gateway" "$bin/designate-perception" --gateway 127.0.0.1:1  # not a peer taker.
+expect_one_line_error "gateway" "$bin/designate-kinematics" --gateway 127.0.0.1:1  # not a peer taker.
 
 if have_shared; then
 # Flags override the config file; the kinematics section preloads an arm.
@@ -149,7 +149,7 @@ printf 'hardware_gateway: {time_scale: 0}\n' > "$work/gateway.yaml"
 printf 'orchestrator: {audit_db: %s/audit.db}\n' "$work" > "$work/orchestrator.yaml"
 stack_ok=1
 start designate-hardware-gateway --config "$work/gateway.yaml" && gw_pid=$pid gw=$addr || stack_ok=0
-start designate-perception && pe_pid=$pid pe=$addr || stack_ok=0
+start designate-perception --gateway "$gw" && pe_pid=$pid pe=$addr || stack_ok=0
 start designate-kinematics && ki_pid=$pid ki=$addr || stack_ok=0
 start_orchestrator() {
   start designate-orchestrator --config "$work/orchestrator.yaml" --gateway "$gw" --perception "$pe" --kinematics "$ki" \
@@ -182,7 +182,7 @@ if ((stack_ok)) && start_orchestrator; then
   grep -q "UNAVAILABLE: RAY: perception" "$work/err.txt" || fail "perception down: $(cat "$work/err.txt")"
   "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
   diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null || fail "the arm moved without perception"
-  LISTEN=$pe start designate-perception && pe_pid=$pid
+  LISTEN=$pe start designate-perception --gateway "$gw" && pe_pid=$pid
   # The restarted perception serves the whole pipeline again: the sweep goes into its new map and
   # REFINE answers. (system_test left the hand over the red box, whose shadow may leave a hole in
   # the new sweep's points there: then REFINE refuses, "click again", rather than guess.)
@@ -215,7 +215,7 @@ printf 'orchestrator: {audit_db: %s/rt_audit.db}\n' "$work" > "$work/rt_orchestr
 rt_ok=1
 start designate-kinematics && ki_pid=$pid ki=$addr || rt_ok=0
 start designate-hardware-gateway --config "$work/rt_gateway.yaml" && gw_pid=$pid gw=$addr || rt_ok=0
-start designate-perception && pe_pid=$pid pe=$addr || rt_ok=0
+start designate-perception --gateway "$gw" && pe_pid=$pid pe=$addr || rt_ok=0
 if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yaml" --gateway "$gw" --perception "$pe" \
      --kinematics "$ki"; then
   or_pid=$pid or=$addr
@@ -234,7 +234,7 @@ if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yam
   else
     fail "the designation never reached AIM: $(cat "$work/k.txt" "$work/k.err")"; wait $k_pid
   fi
-  LISTEN=$pe start designate-perception && pe_pid=$pid
+  LISTEN=$pe start designate-perception --gateway "$gw" && pe_pid=$pid
   # Two clients execute at once: the first holds the arm, the second is refused naming it.
   "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client ocu-a -o "" > "$work/a.txt" 2>&1 &
   a_pid=$!

@@ -73,8 +73,11 @@ printf '%s\nhardware_gateway: {time_scale: 0}\n' "$srv" > "$work/gw.yaml"
 printf '%s\n' "$srv" > "$work/srv.yaml"
 printf '%s\norchestrator: {audit_db: %s/audit4.db}\n' "$srv" "$work" > "$work/or.yaml"
 printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/server.pem, key: %s/server.key}}\n' "$c" "$c" "$c" >> "$work/or.yaml"
+# Perception takes the robot description from the gateway, over TLS too.
+printf '%s\nperception: {}\n' "$srv" > "$work/pe.yaml"
+printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/server.pem, key: %s/server.key}}\n' "$c" "$c" "$c" >> "$work/pe.yaml"
 if start designate-hardware-gateway --config "$work/gw.yaml" && gw=$addr && gw_pid=$pid &&
-   start designate-perception --config "$work/srv.yaml" && pe=$addr && pe_pid=$pid &&
+   start designate-perception --config "$work/pe.yaml" --gateway "$gw" && pe=$addr && pe_pid=$pid &&
    start designate-kinematics --config "$work/srv.yaml" && ki=$addr && ki_pid=$pid &&
    start designate-orchestrator --config "$work/or.yaml" --gateway "$gw" --perception "$pe" --kinematics "$ki"; then
   "$bin/designate-cli" --server "$addr" "${good[@]}" designate --camera mast_camera --pixel 440,560 -o "" \

@@ -1,0 +1,61 @@
+#pragma once
+
+// Keeps a service's copy of the robot description in step with the hardware gateway, the one
+// source of truth: fetches GetRobotDescription at start (retrying until the gateway answers) and
+// again every `poll_period`, and hands each description whose content hash changed to `apply`.
+//
+// Thread safety: status() and WaitUntilApplied() may be called from any thread; `apply` runs on
+// the follower's own thread. The destructor stops and joins it.
+
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "absl/status/status.h"
+#include "designate/v1/hardware_gateway.pb.h"
+#include "services/chassis/peer_channels.h"
+
+namespace designate::perception_service {
+
+struct FollowerOptions {
+  std::chrono::milliseconds poll_period{2000};  // once described: how often to look again.
+  std::chrono::milliseconds retry_period{200};  // until then.
+  std::chrono::milliseconds call_deadline{2000};
+};
+
+class DescriptionFollower {
+ public:
+  using Apply = std::function<absl::Status(const v1::RobotDescription&)>;
+
+  DescriptionFollower(const chassis::PeerChannels* peers, Apply apply,
+                      FollowerOptions options = {});
+  ~DescriptionFollower();
+
+  /// OK once a description was applied; else UNAVAILABLE naming the gateway and the last failure
+  /// (the gateway unreachable, or a description `apply` refused).
+  absl::Status status() const;
+  /// Waits up to `patience` for the first description; returns status().
+  absl::Status WaitUntilApplied(std::chrono::milliseconds patience) const;
+  /// The content hash of the description applied last ("" before the first).
+  std::string hash() const;
+
+ private:
+  void Run();
+  absl::Status FetchAndApply();
+
+  const chassis::PeerChannels* peers_;
+  Apply apply_;
+  FollowerOptions options_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  bool stopping_ = false;
+  bool applied_ = false;
+  std::string hash_;
+  absl::Status last_error_ = absl::UnavailableError("not asked yet");
+  std::thread thread_;  // last: starts after every member above is ready.
+};
+
+}  // namespace designate::perception_service
