@@ -89,26 +89,43 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
 }
 
 /// Each static transform's child becomes a fixed link of the URDF (a camera or sensor frame an
-/// integrator adds without editing the robot's file), so every service sees the same frames.
+/// integrator adds without editing the robot's file), so every service sees the same frames. One
+/// transform may instead give the URDF's root a new parent (the robot placed in a world frame,
+/// which the scene and the ground are then given in).
 absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* description) {
   if (description->static_transforms.empty()) return absl::OkStatus();
   absl::StatusOr<RobotModel> stock = robot_model::ParseUrdf(description->urdf);
   if (!stock.ok()) return stock.status();
+  const std::string root = stock->link(stock->root_link()).name;
   std::string links;
   std::set<std::string> added;
+  bool rerooted = false;
+  const auto known = [&](const std::string& link) {
+    return stock->HasLink(link) || added.contains(link);
+  };
   for (size_t i = 0; i < description->static_transforms.size(); ++i) {
     const StaticTransform& t = description->static_transforms[i];
     const std::string key = absl::StrCat("static_transforms[", i, "]");
-    if (!stock->HasLink(t.parent) && !added.contains(t.parent))
-      return robot.Error(key + ".parent", absl::StrCat("'", t.parent, "' is not a link"));
-    if (stock->HasLink(t.child) || !added.insert(t.child).second)
-      return robot.Error(key + ".child", absl::StrCat("'", t.child, "' is already a link"));
+    if (t.child == root && !rerooted && !known(t.parent)) {
+      rerooted = true;  // a new root above the robot's.
+      added.insert(t.parent);
+      absl::StrAppendFormat(&links, "  <link name=\"%s\"/>\n", t.parent);
+    } else {
+      if (!known(t.parent))
+        return robot.Error(key + ".parent", absl::StrCat("'", t.parent, "' is not a link"));
+      if (known(t.child))
+        return robot.Error(key + ".child",
+                           absl::StrCat("'", t.child, "' is already a link (only the root '", root,
+                                        "' may be given a parent, once)"));
+      added.insert(t.child);
+      absl::StrAppendFormat(&links, "  <link name=\"%s\"/>\n", t.child);
+    }
     absl::StrAppendFormat(&links,
-                          "  <link name=\"%s\"/>\n  <joint name=\"%s_static\" type=\"fixed\">"
-                          "<parent link=\"%s\"/><child link=\"%s\"/>"
-                          "<origin xyz=\"%.9g %.9g %.9g\" rpy=\"%.9g %.9g %.9g\"/></joint>\n",
-                          t.child, t.child, t.parent, t.child, t.xyz.x(), t.xyz.y(), t.xyz.z(),
-                          t.rpy.x(), t.rpy.y(), t.rpy.z());
+                          "  <joint name=\"%s_static\" type=\"fixed\"><parent link=\"%s\"/>"
+                          "<child link=\"%s\"/><origin xyz=\"%.9g %.9g %.9g\" "
+                          "rpy=\"%.9g %.9g %.9g\"/></joint>\n",
+                          t.child, t.parent, t.child, t.xyz.x(), t.xyz.y(), t.xyz.z(), t.rpy.x(),
+                          t.rpy.y(), t.rpy.z());
   }
   const size_t end = description->urdf.rfind("</robot>");
   if (end == std::string::npos) return robot.Error("urdf_file", "has no </robot> end tag");
@@ -333,6 +350,14 @@ absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section,
       context.pan_tilt = rig->pan_tilt_.get();
       rig->description_.ptu_joint_names = {rig->pan_tilt_->pan_joint(),
                                            rig->pan_tilt_->tilt_joint()};
+      for (const std::string& joint : rig->description_.arm_joint_names) {
+        if (joint == rig->pan_tilt_->pan_joint() || joint == rig->pan_tilt_->tilt_joint()) {
+          return top.Child("robot").Error(
+              "arm_tip_link", absl::StrCat("the arm chain from '", rig->description_.arm_base_link,
+                                           "' to '", rig->description_.arm_tip_link,
+                                           "' runs through the pan-tilt joint '", joint, "'"));
+        }
+      }
     }
     if (top.Has("arm")) {
       auto arm = MakeDevice<Manipulator>("arm", top.Child("arm"), context, &rig->devices_,

@@ -306,5 +306,35 @@ TEST(RecordingTest, BadRecordingsEndTheStartNamingFileAndKey) {
       HasSubstr("cannot be a camera"));
 }
 
+TEST(StaticTransformsTest, AddFramesAndPlaceTheRobotInAWorldFrame) {
+  std::unique_ptr<Rig> rig = testing::MakeRig(
+      "robot: {arm_tip_link: arm_end_effector, static_transforms: ["
+      "{parent: world, child: base_link, xyz: [0.5, -0.25, 0]},"
+      "{parent: world, child: tripod, xyz: [0, 0, 1.2], rpy: [0, 0.5, 0]},"
+      "{parent: tripod, child: tripod_optical, rpy: [-1.5707963, 0, -1.5707963]}]}");
+  ASSERT_NE(rig, nullptr);
+  const robot_model::RobotModel& model = rig->model();
+  EXPECT_EQ(model.link(model.root_link()).name, "world");
+  const Eigen::VectorXd q = rig->joints().Get().positions;
+  EXPECT_TRUE(model.CalcLinkPose(*model.FindLink("base_link"), q)
+                  .translation()
+                  .isApprox(Eigen::Vector3d(0.5, -0.25, 0)));
+  // The optical frame looks along the tripod's x, pitched 0.5 rad down.
+  const Eigen::Vector3d z_W =
+      model.CalcLinkPose(*model.FindLink("tripod_optical"), q).linear().col(2);
+  EXPECT_TRUE(z_W.isApprox(Eigen::Vector3d(std::cos(0.5), 0, -std::sin(0.5)), 1e-6))
+      << z_W.transpose();
+  // A frame that does not exist as a parent, an arm chain through the pan-tilt unit.
+  EXPECT_THAT(std::string(testing::RigError("robot: {arm_tip_link: arm_end_effector, "
+                                            "static_transforms: [{parent: nowhere, child: c}]}")
+                              .message()),
+              HasSubstr("static_transforms[0].parent: 'nowhere' is not a link"));
+  EXPECT_THAT(std::string(testing::RigError("robot: {arm_base_link: base_link, arm_tip_link: "
+                                            "lidar_link}")
+                              .message()),
+              HasSubstr("robot.arm_tip_link: the arm chain from 'base_link' to 'lidar_link' runs "
+                        "through the pan-tilt joint 'ptu_pan'"));
+}
+
 }  // namespace
 }  // namespace designate::hardware

@@ -21,3 +21,10 @@ set_tests_properties(executables_test PROPERTIES TIMEOUT 600)
 add_test(NAME tls_test
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tls_test.sh" "${CMAKE_BINARY_DIR}/bin" "${PROJECT_SOURCE_DIR}/deploy")
 set_tests_properties(tls_test PROPERTIES TIMEOUT 400)
+
+# Bring your own robot (docs/bring_your_own_robot.md): the UR5 and the Panda of ../shared with
+# the example configs, in the sim and on a recording of it.
+add_test(NAME byo_robot_test
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/byo_robot_test.sh" "${CMAKE_BINARY_DIR}/bin"
+          "${PROJECT_SOURCE_DIR}/docs/examples/bring_your_own" "${DESIGNATE_SHARED_DIR}")
+set_tests_properties(byo_robot_test PROPERTIES TIMEOUT 400)
