@@ -309,6 +309,25 @@ absl::StatusOr<Camera*> Rig::FindCamera(const std::string& id) const {
       absl::StrCat("unknown camera '", id, "' (cameras: ", absl::StrJoin(ids, ", "), ")"));
 }
 
+absl::StatusOr<RangeSensor*> Rig::FindRangeSensor(const std::string& id) const {
+  if (range_sensors_.empty()) return absl::NotFoundError("this rig has no 3D sensor");
+  if (id.empty()) return range_sensors_.front().get();
+  std::vector<std::string> ids;
+  for (const auto& sensor : range_sensors_) {
+    if (sensor->id() == id) return sensor.get();
+    ids.push_back(sensor->id());
+  }
+  return absl::NotFoundError(absl::StrCat("sensor_id '", id, "' is not a 3D sensor of this rig (",
+                                          absl::StrJoin(ids, ", "), ")"));
+}
+
+RangeSensor* Rig::PointedSensor() const {
+  for (const auto& sensor : range_sensors_) {
+    if (sensor->kind() != geometry::SensorKind::kFixed3d) return sensor.get();
+  }
+  return nullptr;
+}
+
 absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section,
                                               const std::string& base_dir) {
   try {
@@ -365,12 +384,21 @@ absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section,
       if (!arm.ok()) return arm.status();
       rig->arm_ = *std::move(arm);
     }
-    if (top.Has("range_sensor")) {
-      auto sensor = MakeDevice<RangeSensor>("range_sensor", top.Child("range_sensor"), context,
-                                            &rig->devices_);
-      if (!sensor.ok()) return sensor.status();
-      rig->devices_.back().frame_id = (*sensor)->frame_id();
-      rig->range_sensor_ = *std::move(sensor);
+    if (top.Has("range_sensor")) {  // one sensor (a mapping) or several (a list).
+      const YAML::Node sensors = (*merged)["range_sensor"];
+      const size_t count = sensors.IsSequence() ? sensors.size() : 1;
+      if (sensors.IsSequence() && count == 0) return top.Error("range_sensor", "lists no sensor");
+      for (size_t i = 0; i < count; ++i) {
+        const config::ConfigNode node =
+            sensors.IsSequence()
+                ? config::ConfigNode(sensors[i],
+                                     absl::StrCat("hardware_gateway.range_sensor[", i, "]"))
+                : top.Child("range_sensor");
+        auto sensor = MakeDevice<RangeSensor>("range_sensor", node, context, &rig->devices_);
+        if (!sensor.ok()) return sensor.status();
+        rig->devices_.back().frame_id = (*sensor)->frame_id();
+        rig->range_sensors_.push_back(*std::move(sensor));
+      }
     }
     if (top.Has("cameras")) {
       const YAML::Node list = (*merged)["cameras"];

@@ -99,7 +99,16 @@ class Rig {
   /// The camera called `id` (empty: the first); NOT_FOUND listing the cameras.
   absl::StatusOr<Camera*> FindCamera(const std::string& id) const;
   PanTilt* pan_tilt() const { return pan_tilt_.get(); }
-  RangeSensor* range_sensor() const { return range_sensor_.get(); }
+  /// The rig's 3D sensors, in the order the config lists them; range_sensor() is the first.
+  const std::vector<std::unique_ptr<RangeSensor>>& range_sensors() const { return range_sensors_; }
+  RangeSensor* range_sensor() const {
+    return range_sensors_.empty() ? nullptr : range_sensors_.front().get();
+  }
+  /// The 3D sensor called `id` (empty: the first); NOT_FOUND listing the sensors.
+  absl::StatusOr<RangeSensor*> FindRangeSensor(const std::string& id) const;
+  /// The first sensor the pan-tilt unit carries (swept or pointed), which Aim points; nullptr
+  /// when every sensor is fixed.
+  RangeSensor* PointedSensor() const;
   Manipulator* arm() const { return arm_.get(); }
 
  private:
@@ -114,7 +123,7 @@ class Rig {
   RigContext context_;
   std::vector<DeviceEntry> devices_;
   std::unique_ptr<PanTilt> pan_tilt_;
-  std::unique_ptr<RangeSensor> range_sensor_;
+  std::vector<std::unique_ptr<RangeSensor>> range_sensors_;
   std::unique_ptr<Manipulator> arm_;
   std::vector<std::unique_ptr<Camera>> cameras_;
 };

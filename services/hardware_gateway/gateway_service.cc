@@ -48,15 +48,17 @@ grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*,
     device->set_kind(KindOf(entry.kind));
     device->set_driver(entry.driver);
     device->set_frame_id(entry.frame_id);
-    const hardware::RangeSensor* sensor = rig_->range_sensor();
-    if (entry.kind == "range_sensor" && sensor != nullptr && sensor->id() == entry.id) {
+    const absl::StatusOr<hardware::RangeSensor*> sensor =
+        entry.kind == "range_sensor" ? rig_->FindRangeSensor(entry.id)
+                                     : absl::NotFoundError("not a 3D sensor");
+    if (sensor.ok()) {
       v1::RangeSensorInfo* info = device->mutable_range_sensor();
-      info->set_id(sensor->id());
-      info->set_kind(wire::ToProto(sensor->kind()));
-      info->set_frame_id(sensor->frame_id());
-      info->set_mount_link(sensor->mount_link());
-      wire::ToProto(sensor->X_LS(), info->mutable_mount());
-      wire::ToProto(sensor->view(), info->mutable_view());
+      info->set_id((*sensor)->id());
+      info->set_kind(wire::ToProto((*sensor)->kind()));
+      info->set_frame_id((*sensor)->frame_id());
+      info->set_mount_link((*sensor)->mount_link());
+      wire::ToProto((*sensor)->X_LS(), info->mutable_mount());
+      wire::ToProto((*sensor)->view(), info->mutable_view());
     }
   }
   v1::EndEffectorDescription* ee = response->mutable_end_effector();

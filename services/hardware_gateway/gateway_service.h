@@ -45,7 +45,8 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
   void FillRobotState(v1::RobotState* state) const;
   absl::StatusOr<Eigen::Vector3d> PointInWorld(const v1::PointStamped& point,
                                                const char* field) const;
-  absl::StatusOr<hardware::ScanWindow> WindowFor(const v1::ScanRequest& request) const;
+  absl::StatusOr<hardware::ScanWindow> WindowFor(const v1::ScanRequest& request,
+                                                 const hardware::RangeSensor& sensor) const;
 
   std::unique_ptr<hardware::Rig> rig_;
 };

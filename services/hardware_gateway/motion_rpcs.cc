@@ -16,19 +16,20 @@ grpc::Status NoDevice(const char* what) {
   return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat("this rig has no ", what)));
 }
 
-// The link the PTU aims: the range sensor's mount link when it has one in the URDF, else the
-// tilt joint's child link (its +x).
+// The link the PTU aims: the mount link of the sensor it carries when it has one in the URDF,
+// else the tilt joint's child link (its +x).
 int AimedLink(const hardware::Rig& rig) {
   const robot_model::RobotModel& model = rig.model();
-  if (rig.range_sensor() != nullptr && model.HasLink(rig.range_sensor()->mount_link())) {
-    return *model.FindLink(rig.range_sensor()->mount_link());
+  const hardware::RangeSensor* sensor = rig.PointedSensor();
+  if (sensor != nullptr && model.HasLink(sensor->mount_link())) {
+    return *model.FindLink(sensor->mount_link());
   }
   return model.joint(*model.FindJoint(rig.pan_tilt()->tilt_joint())).child_link;
 }
 
 // The aimed frame in AimedLink: the sensor's view centre (its boresight) on +x.
 Eigen::Isometry3d AimedFrame(const hardware::Rig& rig) {
-  const hardware::RangeSensor* sensor = rig.range_sensor();
+  const hardware::RangeSensor* sensor = rig.PointedSensor();
   if (sensor == nullptr || !rig.model().HasLink(sensor->mount_link()))
     return Eigen::Isometry3d::Identity();
   return robot_model::BoresightFrame(sensor->X_LS(), sensor->view().Boresight());
@@ -82,8 +83,8 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
     if (!angles.ok()) return wire::ToGrpcStatus(angles.status());
     pan = angles->pan;
     tilt = angles->tilt;
-  } else if (rig_->range_sensor() != nullptr) {  // empty request: the default scan pose.
-    const hardware::ScanWindow window = rig_->range_sensor()->DefaultWindow();
+  } else if (rig_->PointedSensor() != nullptr) {  // empty request: the default scan pose.
+    const hardware::ScanWindow window = rig_->PointedSensor()->DefaultWindow();
     pan = window.pan;
     tilt = (window.tilt_min + window.tilt_max) / 2;
   }
@@ -97,8 +98,7 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
 }
 
 absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
-    const v1::ScanRequest& request) const {
-  hardware::RangeSensor* sensor = rig_->range_sensor();
+    const v1::ScanRequest& request, const hardware::RangeSensor& sensor) const {
   hardware::PanTilt* ptu = rig_->pan_tilt();
   if (request.use_look_at()) {
     if (ptu == nullptr)
@@ -121,7 +121,7 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
     return hardware::ScanWindow{angles->pan, std::max(limits.lower, angles->tilt - half),
                                 std::min(limits.upper, angles->tilt + half)};
   }
-  if (request.tilt_range() == 0) return sensor->DefaultWindow();
+  if (request.tilt_range() == 0) return sensor.DefaultWindow();
   for (const auto& [name, value] :
        {std::pair{"tilt_center", request.tilt_center()},
         std::pair{"tilt_range", request.tilt_range()}, std::pair{"pan", request.pan()}}) {
@@ -148,15 +148,12 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
 grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
                                           const v1::ScanRequest* request,
                                           grpc::ServerWriter<v1::ScanChunk>* writer) {
-  hardware::RangeSensor* sensor = rig_->range_sensor();
-  if (sensor == nullptr) return NoDevice("3D sensor");
-  if (!request->sensor_id().empty() && request->sensor_id() != sensor->id()) {
-    return wire::ToGrpcStatus(absl::NotFoundError(
-        absl::StrCat("sensor_id '", request->sensor_id(),
-                     "' is not a 3D sensor of this rig (it has '", sensor->id(), "')")));
-  }
+  if (rig_->range_sensors().empty()) return NoDevice("3D sensor");
+  absl::StatusOr<hardware::RangeSensor*> found = rig_->FindRangeSensor(request->sensor_id());
+  if (!found.ok()) return wire::ToGrpcStatus(found.status());
+  hardware::RangeSensor* sensor = *found;
   if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return wire::ToGrpcStatus(s);
-  absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request);
+  absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request, *sensor);
   if (!window.ok()) return wire::ToGrpcStatus(window.status());
   if (request->not_before_ns() < 0) {
     return wire::ToGrpcStatus(absl::InvalidArgumentError(

@@ -195,6 +195,66 @@ INSTANTIATE_TEST_SUITE_P(
         SensorCase{"lidar3d_mast", "lidar3d", v1::RangeSensorInfo::FIXED_3D, false, false}),
     [](const auto& param_info) { return std::string(param_info.param.variant); });
 
+// A rig with two 3D sensors (the lidar on the PTU and a depth camera on the mast): the
+// designation takes the one that sees the segment at the least device time, and Scan reaches each
+// by id.
+TEST_F(DesignateTest, ARigWithTwoSensorsUsesTheCheaperOne) {
+  Start(0.0,
+        "range_sensor: [{id: lidar, driver: sim, frame_id: lidar_link}, {id: depth_camera, "
+        "driver: sim_rgbd, kind: fixed_3d, frame_id: mast_camera_optical_frame, width: 640, "
+        "height: 480, fx: 525, fy: 525}]");
+  grpc::ClientContext describe;
+  v1::RobotDescription description;
+  ASSERT_TRUE(gateway_->GetRobotDescription(&describe, {}, &description).ok());
+  std::vector<std::string> sensors;
+  for (const v1::DeviceInfo& d : description.devices())
+    if (d.has_range_sensor()) sensors.push_back(d.range_sensor().id());
+  EXPECT_THAT(sensors, ::testing::ElementsAre("lidar", "depth_camera"));
+
+  const testing::Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top.
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  *request.mutable_pixel() = click.pixel;
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(request, &events);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const v1::DesignateResult& result = events.back().result();
+  EXPECT_EQ(result.sensor_id(), "depth_camera");  // in view already: one frame, no PTU motion.
+  bool one_frame = false;
+  for (const v1::DesignateEvent& e : events)
+    one_frame |=
+        e.stage() == v1::SCAN && absl::StartsWith(e.message(), "took one frame of depth_camera");
+  EXPECT_TRUE(one_frame);
+  const Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
+                                result.refined_poi().point().z());
+  EXPECT_LT((refined - click.truth_B).norm(), 0.01);
+
+  for (const std::string id : {"lidar", "depth_camera"}) {
+    grpc::ClientContext context;
+    v1::ScanRequest scan;
+    scan.set_sensor_id(id);
+    auto reader = gateway_->Scan(&context, scan);
+    v1::ScanChunk chunk;
+    std::string frame;
+    while (reader->Read(&chunk)) {
+      if (chunk.cloud().has_layout()) frame = chunk.cloud().layout().header().frame_id();
+    }
+    EXPECT_TRUE(reader->Finish().ok()) << id;
+    EXPECT_EQ(frame, id == "lidar" ? "lidar_link" : "mast_camera_optical_frame");
+  }
+  grpc::ClientContext context;
+  v1::ScanRequest unknown;
+  unknown.set_sensor_id("sonar");
+  auto reader = gateway_->Scan(&context, unknown);
+  v1::ScanChunk chunk;
+  while (reader->Read(&chunk)) {
+  }
+  const grpc::Status refused = reader->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_THAT(refused.error_message(), HasSubstr("'sonar' is not a 3D sensor of this rig (lidar, "
+                                                 "depth_camera)"));
+}
+
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   const v1::RobotState before = State();
   v1::DesignateRequest unknown;
