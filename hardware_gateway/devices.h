@@ -90,7 +90,9 @@ class RangeSensor {
   virtual const geometry::FieldOfView& view() const = 0;
   virtual ScanWindow DefaultWindow() const = 0;
   /// kSwept2d: sweeps the PTU over `window`; kPointed3d: points the PTU at the window's centre,
-  /// then takes one frame; kFixed3d: takes one frame that starts now, whatever the window.
+  /// then takes one frame; kFixed3d and kContinuous3d: take one frame that starts now (at
+  /// window.not_before_ns), whatever the window. The gateway streams a kContinuous3d sensor by
+  /// calling Sweep again and again.
   /// Hands each line (a frame comes in several) to `on_line` as it is taken; a false return ends
   /// the sweep early (CANCELLED). Returns the device time the sweep took, in seconds.
   virtual absl::StatusOr<double> Sweep(const ScanWindow& window,

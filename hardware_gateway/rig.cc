@@ -323,7 +323,9 @@ absl::StatusOr<RangeSensor*> Rig::FindRangeSensor(const std::string& id) const {
 
 RangeSensor* Rig::PointedSensor() const {
   for (const auto& sensor : range_sensors_) {
-    if (sensor->kind() != geometry::SensorKind::kFixed3d) return sensor.get();
+    if (sensor->kind() == geometry::SensorKind::kSwept2d ||
+        sensor->kind() == geometry::SensorKind::kPointed3d)
+      return sensor.get();
   }
   return nullptr;
 }

@@ -36,6 +36,7 @@ absl::StatusOr<geometry::SensorKind> ReadSensorKind(
     return node.Error("kind", absl::StrCat("'", *name, "' is not a kind this driver supports (",
                                            absl::StrJoin(names, ", "), ")"));
   }
+  if (kind == geometry::SensorKind::kContinuous3d) return kind;  // any mount: it is never aimed.
   const bool on_ptu = RidesOnPanTilt(sensor_link, context);
   if (kind == geometry::SensorKind::kFixed3d && on_ptu) {
     return node.Error("kind", "fixed_3d, but the pan-tilt unit moves its frame: use pointed_3d");

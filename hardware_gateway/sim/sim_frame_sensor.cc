@@ -106,9 +106,11 @@ absl::StatusOr<FrameSensorSpec> ReadSpec(const config::ConfigNode& node, RigCont
   absl::StatusOr<int> link = context.model->FindLink(*frame_id);
   if (!link.ok())
     return node.Error("frame_id", absl::StrCat("'", *frame_id, "' is not a link of the URDF"));
-  absl::StatusOr<geometry::SensorKind> kind = ReadSensorKind(
-      node, geometry::SensorKind::kFixed3d,
-      {geometry::SensorKind::kFixed3d, geometry::SensorKind::kPointed3d}, *link, context);
+  absl::StatusOr<geometry::SensorKind> kind =
+      ReadSensorKind(node, geometry::SensorKind::kFixed3d,
+                     {geometry::SensorKind::kFixed3d, geometry::SensorKind::kPointed3d,
+                      geometry::SensorKind::kContinuous3d},
+                     *link, context);
   if (!kind.ok()) return kind.status();
   spec.id = *id;
   spec.frame_id = *frame_id;

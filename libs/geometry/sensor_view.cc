@@ -14,12 +14,15 @@ const char* SensorKindName(SensorKind kind) {
       return "fixed_3d";
     case SensorKind::kPointed3d:
       return "pointed_3d";
+    case SensorKind::kContinuous3d:
+      return "continuous_3d";
   }
   return "unknown";
 }
 
 bool ParseSensorKind(const std::string& name, SensorKind* kind) {
-  for (SensorKind k : {SensorKind::kSwept2d, SensorKind::kFixed3d, SensorKind::kPointed3d}) {
+  for (SensorKind k : {SensorKind::kSwept2d, SensorKind::kFixed3d, SensorKind::kPointed3d,
+                       SensorKind::kContinuous3d}) {
     if (name == SensorKindName(k)) {
       *kind = k;
       return true;

@@ -16,9 +16,10 @@ namespace designate::geometry {
 /// How a 3D sensor is used to cover a ray (docs/perception.md "Acquisition by sensor kind"):
 /// kSwept2d: a 2D scanner swept by a pan-tilt unit; kFixed3d: a depth camera or 3D lidar fixed to
 /// a link, one frame on request; kPointed3d: a 3D sensor on a pan-tilt unit, aimed, then one
-/// frame. (A sensor that streams all the time into a rolling map is not supported yet.)
-enum class SensorKind { kSwept2d, kFixed3d, kPointed3d };
-/// "swept_2d", "fixed_3d", "pointed_3d".
+/// frame; kContinuous3d: a 3D sensor that streams all the time (a spinning lidar, a depth camera
+/// on a moving head) into perception's rolling map, never scanned on request.
+enum class SensorKind { kSwept2d, kFixed3d, kPointed3d, kContinuous3d };
+/// "swept_2d", "fixed_3d", "pointed_3d", "continuous_3d".
 const char* SensorKindName(SensorKind kind);
 /// The kind named `name`; false when there is none.
 bool ParseSensorKind(const std::string& name, SensorKind* kind);

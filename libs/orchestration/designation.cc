@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "libs/orchestration/stage_timer.h"
@@ -88,6 +89,7 @@ class Run {
   absl::StatusOr<bool> CanReuse(const ScanWindow& window);
   absl::Status Aim(const ScanWindow& window, StageTimer* timer);
   absl::Status Scan(const ScanWindow& window);
+  absl::Status AwaitStream();
   absl::Status Refine();
   absl::Status Goal(double standoff_m);
   absl::Status Ik();
@@ -161,25 +163,35 @@ absl::Status Run::Acquire() {
   std::lock_guard sensor(sweeps_->mutex);
   ScanWindow window;
   bool reuse = false;
+  bool streaming = false;
   {
     StageTimer timer(Stage::kAim, result_);
     if (absl::Status s = ChooseSensor(&window); !s.ok()) return s;
-    absl::StatusOr<bool> can_reuse = CanReuse(window);
-    if (!can_reuse.ok()) return can_reuse.status();
-    reuse = *can_reuse;
-    if (!reuse) {
-      if (absl::Status s = Aim(window, &timer); !s.ok()) return s;
+    streaming = sensor_->kind == geometry::SensorKind::kContinuous3d;
+    if (streaming) {
+      Emit(Stage::kAim, absl::StrCat("skipped: ", sensor_->id, " streams continuously and ",
+                                     window.message.empty() ? "sees the segment" : window.message));
+      if (absl::Status s = Cancelled(Stage::kAim); !s.ok()) return s;
+    } else {
+      absl::StatusOr<bool> can_reuse = CanReuse(window);
+      if (!can_reuse.ok()) return can_reuse.status();
+      reuse = *can_reuse;
+      if (!reuse) {
+        if (absl::Status s = Aim(window, &timer); !s.ok()) return s;
+      }
     }
   }
-  result_->swept = !reuse;
+  result_->swept = !reuse && !streaming;
+  if (streaming) return AwaitStream();
   return reuse ? absl::OkStatus() : Scan(window);
 }
 
 namespace {
 
-// Device work a plan needs, least first: a frame sensor that sees the segment, one to point, a
-// sweep (which points too, then tilts through the window).
+// Device work a plan needs, least first: a streaming sensor that sees the segment, a frame
+// sensor that does, one to point, a sweep (which points too, then tilts through the window).
 int Cost(const RangeSensorInfo& sensor, const ScanWindow& window) {
+  if (sensor.kind == geometry::SensorKind::kContinuous3d) return 0;  // its data comes anyway.
   if (sensor.kind == geometry::SensorKind::kSwept2d) return 3;
   return window.aim ? 2 : 1;
 }
@@ -262,6 +274,34 @@ absl::Status Run::Aim(const ScanWindow& window, StageTimer* timer) {
                                    " rad, tilt ", window.tilt_center, " rad"));
   }
   return Cancelled(Stage::kAim);
+}
+
+// A continuous_3d sensor feeds perception's rolling map by itself: SCAN only waits until the map
+// holds a frame taken after the clicked one (the object may have moved since).
+absl::Status Run::AwaitStream() {
+  StageTimer timer(Stage::kScan, result_);
+  const int64_t click_ns = ClickStamp();
+  const auto t0 = StageTimer::Clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<StageTimer::Clock::duration>(
+                                 std::chrono::duration<double>(options_.stream_wait_s));
+  for (;;) {
+    absl::StatusOr<int64_t> newest = ports_.perception->NewestScanStamp();
+    if (!newest.ok()) return AtStage(Stage::kScan, newest.status());
+    if (*newest >= click_ns) {
+      timer.AddDevice(0, StageTimer::Since(t0));
+      Emit(Stage::kScan, absl::StrCat("used ", sensor_->id, "'s stream: the map holds a frame ",
+                                      (*newest - click_ns) * 1e-9, " s newer than the click"));
+      return Cancelled(Stage::kScan);
+    }
+    if (absl::Status s = Cancelled(Stage::kScan); !s.ok()) return s;
+    if (StageTimer::Clock::now() > deadline) {
+      return AtStage(Stage::kScan,
+                     absl::DeadlineExceededError(absl::StrCat(
+                         "no frame of ", sensor_->id, " newer than the click reached the map in ",
+                         options_.stream_wait_s, " s (is perception receiving its stream?)")));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 absl::Status Run::Scan(const ScanWindow& window) {
@@ -523,7 +563,8 @@ absl::Status DesignationOptions::Validate() const {
         Check{"min_confidence", min_confidence, min_confidence >= 0 && min_confidence <= 1},
         Check{"max_incidence_deg", max_incidence_deg,
               max_incidence_deg >= 0 && max_incidence_deg <= 90},
-        Check{"max_passed_m", max_passed_m, max_passed_m >= 0}}) {
+        Check{"max_passed_m", max_passed_m, max_passed_m >= 0},
+        Check{"stream_wait_s", stream_wait_s, stream_wait_s > 0}}) {
     if (!std::isfinite(c.value) || !c.ok) {
       return absl::InvalidArgumentError(
           absl::StrCat("designation option ", c.name, " is out of range: ", c.value));

@@ -51,6 +51,8 @@ struct DesignationOptions {
   double min_confidence = 0.2;         // REFINE refuses a POI it is less sure of (0..1).
   double max_incidence_deg = 75;       // and one on a surface the ray grazes more (0..90),
   double max_passed_m = 0.3;           // or found this far past the first points on the ray.
+  double stream_wait_s =
+      3.0;  // how long SCAN waits for a continuous sensor's frame after the click.
   /// INVALID_ARGUMENT naming the first option out of range.
   absl::Status Validate() const;
 };

@@ -216,6 +216,9 @@ class Perception {
   virtual absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) = 0;
   virtual absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() = 0;
   virtual absl::StatusOr<VoxelSet> GetOccupiedVoxels() = 0;
+  /// The newest scan's stamp in the map (robot clock, ns; 0 for an empty map): a continuous_3d
+  /// sensor's stream feeds the map without the pipeline asking.
+  virtual absl::StatusOr<int64_t> NewestScanStamp() = 0;
 };
 
 /// The kinematics service, with the arm already loaded.

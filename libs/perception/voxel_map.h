@@ -14,6 +14,7 @@
 // non-const call.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -82,6 +83,12 @@ class VoxelMap {
   void Clear();
   MapStats Stats() const;
   const VoxelMapOptions& options() const { return options_; }
+  /// Scans older than this behind the newest are dropped from the next Insert on (a rolling map);
+  /// 0 keeps every scan. Negative or not finite: ignored.
+  void SetMaxScanAge(double max_scan_age_s) {
+    if (max_scan_age_s >= 0 && std::isfinite(max_scan_age_s))
+      options_.max_scan_age_s = max_scan_age_s;
+  }
 
   /// The map point indices in each occupied leaf voxel the ray crosses, front to back (by the
   /// distance along the ray at which it enters the voxel), with that distance and the voxel's

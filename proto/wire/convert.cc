@@ -125,6 +125,8 @@ geometry::SensorKind FromProto(v1::RangeSensorInfo::Kind kind) {
       return geometry::SensorKind::kFixed3d;
     case v1::RangeSensorInfo::POINTED_3D:
       return geometry::SensorKind::kPointed3d;
+    case v1::RangeSensorInfo::CONTINUOUS_3D:
+      return geometry::SensorKind::kContinuous3d;
     default:
       return geometry::SensorKind::kSwept2d;
   }
@@ -136,6 +138,8 @@ v1::RangeSensorInfo::Kind ToProto(geometry::SensorKind kind) {
       return v1::RangeSensorInfo::FIXED_3D;
     case geometry::SensorKind::kPointed3d:
       return v1::RangeSensorInfo::POINTED_3D;
+    case geometry::SensorKind::kContinuous3d:
+      return v1::RangeSensorInfo::CONTINUOUS_3D;
     case geometry::SensorKind::kSwept2d:
       break;
   }

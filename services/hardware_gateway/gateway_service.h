@@ -33,6 +33,8 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
   grpc::Status Aim(grpc::ServerContext*, const v1::AimRequest*, v1::AimResponse*) override;
   grpc::Status Scan(grpc::ServerContext*, const v1::ScanRequest*,
                     grpc::ServerWriter<v1::ScanChunk>*) override;
+  grpc::Status StreamScan(grpc::ServerContext*, const v1::StreamScanRequest*,
+                          grpc::ServerWriter<v1::ScanChunk>*) override;
   grpc::Status ExecuteTrajectory(grpc::ServerContext*, const v1::ExecuteTrajectoryRequest*,
                                  grpc::ServerWriter<v1::TrajectoryProgress>*) override;
   grpc::Status Stop(grpc::ServerContext*, const v1::GatewayStopRequest*,
@@ -47,6 +49,10 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
                                                const char* field) const;
   absl::StatusOr<hardware::ScanWindow> WindowFor(const v1::ScanRequest& request,
                                                  const hardware::RangeSensor& sensor) const;
+  /// One Sweep of `sensor`, each line written as a ScanChunk; the sweep's device time.
+  absl::StatusOr<double> SweepInto(hardware::RangeSensor& sensor,
+                                   const hardware::ScanWindow& window, grpc::ServerContext* context,
+                                   grpc::ServerWriter<v1::ScanChunk>* writer) const;
 
   std::unique_ptr<hardware::Rig> rig_;
 };

@@ -1,4 +1,7 @@
-// The gateway's motion RPCs: Aim, Scan and ExecuteTrajectory.
+// The gateway's motion RPCs: Aim, Scan, StreamScan and ExecuteTrajectory.
+#include <chrono>
+#include <thread>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "libs/robot_model/look_at.h"
@@ -10,7 +13,8 @@
 namespace designate::gateway_service {
 namespace {
 
-constexpr double kDefaultExtentM = 1.0;  // Scan look_at with extent_m = 0.
+constexpr double kDefaultExtentM = 1.0;       // Scan look_at with extent_m = 0.
+constexpr double kDefaultStreamRateHz = 2.0;  // StreamScan with rate_hz = 0.
 
 grpc::Status NoDevice(const char* what) {
   return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat("this rig has no ", what)));
@@ -160,15 +164,27 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
         absl::StrCat("not_before_ns must be >= 0 (0: now), got ", request->not_before_ns())));
   }
   window->not_before_ns = request->not_before_ns();
+  absl::StatusOr<double> device_time = SweepInto(*sensor, *window, context, writer);
+  if (!device_time.ok()) return wire::ToGrpcStatus(device_time.status());
+  v1::ScanChunk last;
+  last.set_last(true);
+  last.set_device_time_ns(static_cast<int64_t>(*device_time * 1e9));
+  writer->Write(last);
+  return grpc::Status::OK;
+}
+
+absl::StatusOr<double> HardwareGatewayService::SweepInto(
+    hardware::RangeSensor& sensor, const hardware::ScanWindow& window, grpc::ServerContext* context,
+    grpc::ServerWriter<v1::ScanChunk>* writer) const {
   const std::string world_frame = rig_->model().link(rig_->model().root_link()).name;
   bool first = true;
-  absl::StatusOr<double> device_time = sensor->Sweep(*window, [&](hardware::ScanLine line) {
+  return sensor.Sweep(window, [&](hardware::ScanLine line) {
     if (context->IsCancelled()) return false;
     v1::ScanChunk chunk;
     v1::PointCloudChunk* cloud = chunk.mutable_cloud();
     if (first) {
       FillXyzLayout(cloud->mutable_layout());
-      cloud->mutable_layout()->mutable_header()->set_frame_id(sensor->frame_id());
+      cloud->mutable_layout()->mutable_header()->set_frame_id(sensor.frame_id());
       cloud->mutable_layout()->mutable_header()->set_stamp_ns(line.stamp_ns);
       cloud->mutable_layout()->set_height(1);
       first = false;
@@ -177,18 +193,49 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
     v1::TransformStamped* pose = cloud->mutable_sensor_pose();
     pose->mutable_header()->set_frame_id(world_frame);
     pose->mutable_header()->set_stamp_ns(line.stamp_ns);
-    pose->set_child_frame_id(sensor->frame_id());
+    pose->set_child_frame_id(sensor.frame_id());
     wire::ToProto(line.X_WS, pose->mutable_transform());
     ToJointState(line.joints, chunk.mutable_joint_state());
     *cloud->mutable_joint_state() =
         chunk.joint_state();  // travels on with the cloud to perception.
     return writer->Write(chunk);
   });
-  if (!device_time.ok()) return wire::ToGrpcStatus(device_time.status());
-  v1::ScanChunk last;
-  last.set_last(true);
-  last.set_device_time_ns(static_cast<int64_t>(*device_time * 1e9));
-  writer->Write(last);
+}
+
+grpc::Status HardwareGatewayService::StreamScan(grpc::ServerContext* context,
+                                                const v1::StreamScanRequest* request,
+                                                grpc::ServerWriter<v1::ScanChunk>* writer) {
+  if (rig_->range_sensors().empty()) return NoDevice("3D sensor");
+  absl::StatusOr<hardware::RangeSensor*> found = rig_->FindRangeSensor(request->sensor_id());
+  if (!found.ok()) return wire::ToGrpcStatus(found.status());
+  hardware::RangeSensor& sensor = **found;
+  if (sensor.kind() != geometry::SensorKind::kContinuous3d) {
+    return wire::ToGrpcStatus(absl::FailedPreconditionError(
+        absl::StrCat("'", sensor.id(), "' is ", geometry::SensorKindName(sensor.kind()),
+                     ", not continuous_3d: use Scan")));
+  }
+  const double rate_hz = request->rate_hz() == 0 ? kDefaultStreamRateHz : request->rate_hz();
+  if (!(rate_hz > 0) || rate_hz > 100) {
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "rate_hz must be in (0, 100] (0: ", kDefaultStreamRateHz, "), got ", request->rate_hz())));
+  }
+  const auto period = std::chrono::duration<double>(1.0 / rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  while (!context->IsCancelled()) {
+    absl::StatusOr<double> device_time = SweepInto(sensor, {}, context, writer);
+    if (device_time.ok()) {
+      v1::ScanChunk last;  // the frame's end.
+      last.set_last(true);
+      last.set_device_time_ns(static_cast<int64_t>(*device_time * 1e9));
+      if (!writer->Write(last)) break;
+    } else if (!absl::IsAborted(device_time.status())) {  // ABORTED: a Scan has the sensor.
+      if (context->IsCancelled()) break;
+      return wire::ToGrpcStatus(device_time.status());
+    }
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    while (!context->IsCancelled() && std::chrono::steady_clock::now() < next)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   return grpc::Status::OK;
 }
 

@@ -278,6 +278,15 @@ class GrpcPerception final : public orchestration::Perception {
     return out;
   }
 
+  absl::StatusOr<int64_t> NewestScanStamp() override {
+    grpc::ClientContext c;
+    SetDeadline(&c, timeouts_.call_s);
+    v1::MapInfo info;
+    if (grpc::Status s = perception_->GetMapInfo(&c, {}, &info); !s.ok())
+      return Answer(s, "perception");
+    return info.newest_scan_stamp_ns();
+  }
+
  private:
   v1::Perception::Stub* perception_;
   CallTimeouts timeouts_;

@@ -70,7 +70,8 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
           {"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
            "max_cloud_points", "max_scan_age_s", "self_filter", "self_filter_padding_m",
            "mesh_capsule_radius_m", "pan_joint", "tilt_joint", "sensor_frame", "scan_margin_m",
-           "max_unseen_near_m", "description_wait_s", "description_poll_s"});
+           "max_unseen_near_m", "description_wait_s", "description_poll_s", "stream_rate_hz",
+           "rolling_window_s"});
       !st.ok()) {
     return st;
   }
@@ -99,6 +100,11 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
     absl::StatusOr<double> seconds = node.InRange(key, value->count() / 1e3, 0.01, 3600);
     if (!seconds.ok()) return seconds.status();
     *value = std::chrono::milliseconds(static_cast<int64_t>(*seconds * 1e3));
+  }
+  if (absl::Status st = node.ReadInRange({{"stream_rate_hz", &s->stream_rate_hz, 0.01, 100},
+                                          {"rolling_window_s", &s->rolling_window_s, 0.01, 3600}});
+      !st.ok()) {
+    return st;
   }
   s->map.max_points = static_cast<uint64_t>(max_points);
   s->max_cloud_points = static_cast<uint64_t>(max_cloud);

@@ -27,10 +27,10 @@ perception::CastMode ModeOf(v1::CastRayRequest::Mode mode) {
 
 // The adapter decodes each chunk (layout, bytes, the sensor pose and joints at its time); the
 // library's CloudBatch moves the points into the map frame, self-filters and inserts them.
-absl::Status PerceptionService::InsertChunks(grpc::ServerReader<v1::PointCloudChunk>* reader,
+absl::Status PerceptionService::InsertChunks(const NextChunk& next,
                                              v1::InsertCloudResponse* response) {
   v1::PointCloudChunk chunk;
-  if (!reader->Read(&chunk)) return absl::InvalidArgumentError("the stream held no chunk");
+  if (!next(&chunk)) return absl::InvalidArgumentError("the stream held no chunk");
   if (chunk.layout().fields_size() == 0) {
     return absl::InvalidArgumentError("the first chunk must carry the cloud's layout");
   }
@@ -64,7 +64,7 @@ absl::Status PerceptionService::InsertChunks(grpc::ServerReader<v1::PointCloudCh
     const uint64_t received = chunk.data().size() / decoder->point_step();
     if (absl::Status s = batch.AddLine(*X_MS, *q, std::move(p_S), received, invalid); !s.ok())
       return s;
-  } while (reader->Read(&chunk));
+  } while (next(&chunk));
   if (layout.width() > 0 && layout.height() > 0 &&
       batch.received() != static_cast<uint64_t>(layout.width()) * layout.height()) {
     return absl::InvalidArgumentError(absl::StrCat("the chunks hold ", batch.received(),
@@ -88,7 +88,22 @@ grpc::Status PerceptionService::InsertCloud(grpc::ServerContext*,
                                             v1::InsertCloudResponse* response) {
   auto robot = LockRobot();
   if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
-  return wire::ToGrpcStatus(InsertChunks(reader, response));
+  return wire::ToGrpcStatus(
+      InsertChunks([reader](v1::PointCloudChunk* chunk) { return reader->Read(chunk); }, response));
+}
+
+absl::Status PerceptionService::InsertFrame(const std::vector<v1::PointCloudChunk>& frame) {
+  auto robot = LockRobot();
+  if (!robot.ok()) return robot.status();
+  size_t at = 0;
+  v1::InsertCloudResponse ignored;
+  return InsertChunks(
+      [&](v1::PointCloudChunk* chunk) {
+        if (at == frame.size()) return false;
+        *chunk = frame[at++];
+        return true;
+      },
+      &ignored);
 }
 
 absl::StatusOr<perception::CastResult> PerceptionService::Cast(const Eigen::Vector3d& o_M,

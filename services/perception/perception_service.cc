@@ -138,7 +138,34 @@ absl::Status PerceptionService::UseRobot(const v1::RobotDescription& described,
     std::lock_guard lock(map_mutex_);
     map_->Clear();
   }
+  robot.unlock();  // a feed inserting a frame takes the robot lock shared.
+  FollowStreams(described);
   return absl::OkStatus();
+}
+
+void PerceptionService::FollowStreams(const v1::RobotDescription& described) {
+  if (gateway_ == nullptr) return;
+  std::vector<std::string> ids;
+  for (const v1::DeviceInfo& device : described.devices()) {
+    if (device.has_range_sensor() &&
+        device.range_sensor().kind() == v1::RangeSensorInfo::CONTINUOUS_3D)
+      ids.push_back(device.range_sensor().id());
+  }
+  std::lock_guard lock(feeds_mutex_);
+  if (stopping_) return;
+  std::vector<std::string> running;
+  for (const auto& feed : feeds_) running.push_back(feed->sensor_id());
+  if (running == ids) return;
+  feeds_.clear();  // joins them.
+  for (const std::string& id : ids) {
+    feeds_.push_back(std::make_unique<ContinuousFeed>(
+        gateway_, id, settings_.stream_rate_hz,
+        [this](const std::vector<v1::PointCloudChunk>& frame) { return InsertFrame(frame); }));
+  }
+  if (!ids.empty() && settings_.map.max_scan_age_s == 0) {
+    std::lock_guard map_lock(map_mutex_);
+    map_->SetMaxScanAge(settings_.rolling_window_s);
+  }
 }
 
 absl::StatusOr<std::shared_lock<std::shared_mutex>> PerceptionService::LockRobot() const {
@@ -151,7 +178,14 @@ absl::StatusOr<std::shared_lock<std::shared_mutex>> PerceptionService::LockRobot
   return std::shared_lock(robot_mutex_);
 }
 
-PerceptionService::~PerceptionService() = default;
+PerceptionService::~PerceptionService() {
+  {  // the feeds first: they insert through the robot (and the follower) still alive.
+    std::lock_guard lock(feeds_mutex_);
+    stopping_ = true;
+    feeds_.clear();
+  }
+  follower_.reset();  // its last description finds stopping_ set and starts no feed.
+}
 
 absl::StatusOr<camera::CameraModel> PerceptionService::CameraFor(
     const v1::CameraInfo* info, const std::string& camera_id) const {

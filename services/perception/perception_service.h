@@ -19,6 +19,7 @@
 #include "libs/robot_model/robot_model.h"
 #include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
+#include "services/perception/continuous_feed.h"
 #include "services/perception/description_follower.h"
 
 namespace designate::perception_service {
@@ -41,6 +42,10 @@ struct PerceptionSettings {
   // often the description is taken again to see whether it changed.
   std::chrono::milliseconds description_patience{3000};
   std::chrono::milliseconds description_poll{2000};
+  // A continuous_3d sensor's stream: frames a second taken into the map, and how far behind the
+  // newest scan points are kept (when max_scan_age_s is 0) so memory stays bounded.
+  double stream_rate_hz = 2.0;
+  double rolling_window_s = 3.0;
 };
 
 class PerceptionService final : public v1::Perception::Service {
@@ -94,9 +99,13 @@ class PerceptionService final : public v1::Perception::Service {
   absl::Status PlanFrame(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
                          const ScanSegment& segment, v1::PlanScanResponse* response) const;
   absl::StatusOr<std::pair<int, int>> PtuIndices(const v1::PlanScanRequest& request) const;
-  /// InsertCloud's work, as a status.
-  absl::Status InsertChunks(grpc::ServerReader<v1::PointCloudChunk>* reader,
-                            v1::InsertCloudResponse* response);
+  /// InsertCloud's work, as a status, over chunks `next` hands out until it returns false.
+  using NextChunk = std::function<bool(v1::PointCloudChunk*)>;
+  absl::Status InsertChunks(const NextChunk& next, v1::InsertCloudResponse* response);
+  /// One frame of a continuous_3d sensor's stream (ContinuousFeed) into the map.
+  absl::Status InsertFrame(const std::vector<v1::PointCloudChunk>& frame);
+  /// A feed for each continuous_3d sensor of the description (the ones running stay).
+  void FollowStreams(const v1::RobotDescription& described);
   absl::StatusOr<Eigen::Isometry3d> PoseInMap(const v1::TransformStamped& X,
                                               const Eigen::VectorXd& q, const char* field) const;
   absl::StatusOr<perception::CastResult> Cast(const Eigen::Vector3d& o_M,
@@ -120,7 +129,10 @@ class PerceptionService final : public v1::Perception::Service {
   absl::Status fixed_robot_error_;
   mutable std::mutex map_mutex_;
   std::unique_ptr<perception::VoxelMap> map_;
-  std::unique_ptr<DescriptionFollower> follower_;  // last: stopped before the rest goes.
+  std::mutex feeds_mutex_;
+  bool stopping_ = false;                               // set by the destructor: no new feed.
+  std::vector<std::unique_ptr<ContinuousFeed>> feeds_;  // stopped before the map goes.
+  std::unique_ptr<DescriptionFollower> follower_;       // last: stopped first.
 };
 
 /// The service from the config's `perception` section (none: the built-in rig's URDF, the arm

@@ -370,6 +370,29 @@ TEST_F(DesignationTest, OfSeveralSensorsTheOneNeedingLeastDeviceWorkIsUsed) {
   EXPECT_THAT(std::string(status.message()), HasSubstr("lidar cannot; ptu_rgbd cannot; "));
 }
 
+TEST_F(DesignationTest, AStreamingSensorIsNeverScannedTheMapNeedsAFrameAfterTheClick) {
+  robot_.sensors = {Sensor("lidar", geometry::SensorKind::kSwept2d),
+                    Sensor("lidar3d", geometry::SensorKind::kContinuous3d)};
+  perception_.plans["lidar3d"] = ScanWindow{.aim = false, .message = "sees the segment"};
+  // The click is "now" (no stamp): the joints read at RAY, 1 ms after devices_.stamp_ns.
+  perception_.newest_scan_stamp_ns = devices_.stamp_ns + 51'000'000;  // 50 ms after the click.
+  const absl::Status streamed = Run();
+  ASSERT_TRUE(streamed.ok()) << streamed;
+  EXPECT_EQ(log_.Count("Aim") + log_.Count("Scan"), 0) << "the stream needs no device call";
+  EXPECT_TRUE(Said(events_, Stage::kAim, "skipped: lidar3d streams continuously"));
+  EXPECT_TRUE(
+      Said(events_, Stage::kScan, "used lidar3d's stream: the map holds a frame 0.05 s newer"));
+  ASSERT_TRUE(result_.sensor.has_value());
+  EXPECT_EQ(result_.sensor->id, "lidar3d");
+  // Only frames from before the click: SCAN waits, then gives up naming the sensor.
+  perception_.newest_scan_stamp_ns = 1;
+  options_.stream_wait_s = 0.1;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("SCAN: no frame of lidar3d newer than the click reached the map"));
+}
+
 TEST_F(DesignationTest, AFrameIsReusedOnlyWhenTakenAfterTheClickedFrame) {
   robot_.sensors = {Sensor("depth_camera", geometry::SensorKind::kFixed3d)};
   perception_.window = {.aim = false, .message = "depth_camera already sees the segment"};

@@ -173,8 +173,13 @@ class FakePerception final : public Perception, FakeCalls {
     if (absl::Status s = Called("GetOccupiedVoxels"); !s.ok()) return s;
     return VoxelSet{.frame_id = "base", .resolution_m = 0.0762, .centers = {{0.75, 0, 0}}};
   }
+  absl::StatusOr<int64_t> NewestScanStamp() override {
+    if (absl::Status s = Called("NewestScanStamp"); !s.ok()) return s;
+    return newest_scan_stamp_ns;
+  }
 
   EstimateSource estimate_source = EstimateSource::kSphere;
+  int64_t newest_scan_stamp_ns = 0;  // what the map's newest scan says (a continuous feed).
   ScanWindow window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};
   std::map<std::string, absl::StatusOr<ScanWindow>> plans;  // by sensor id; others: window.
   std::vector<std::string> planned_sensors, planned_ptu_joints;

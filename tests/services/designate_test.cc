@@ -10,6 +10,7 @@
 
 #include "absl/strings/match.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
+#include "designate/v1/perception.grpc.pb.h"
 #include "hardware_gateway/assets.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/convert.h"
@@ -253,6 +254,64 @@ TEST_F(DesignateTest, ARigWithTwoSensorsUsesTheCheaperOne) {
   EXPECT_EQ(refused.error_code(), grpc::StatusCode::NOT_FOUND);
   EXPECT_THAT(refused.error_message(), HasSubstr("'sonar' is not a 3D sensor of this rig (lidar, "
                                                  "depth_camera)"));
+}
+
+// A continuous_3d sensor streams into perception's rolling map by itself: the designation scans
+// nothing, waits only for a frame newer than the click, and the map keeps a bounded window.
+TEST_F(DesignateTest, AStreamingLidarFeedsARollingMapThatDesignates) {
+  Start(0.0,
+        "range_sensor: {id: lidar3d, driver: sim_lidar3d, kind: continuous_3d, frame_id: "
+        "mast_lidar3d_link, beams: 32, min_elevation_deg: -16, max_elevation_deg: 15, "
+        "azimuth_step_deg: 0.2, noise_sigma_m: 0.01, rate_hz: 10}");
+  const testing::Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top.
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  *request.mutable_pixel() = click.pixel;
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(request, &events);
+  std::string said;
+  for (const v1::DesignateEvent& e : events) said += e.message() + "\n";
+  ASSERT_TRUE(status.ok()) << status.error_message() << "\n" << said;
+  const v1::DesignateResult& result = events.back().result();
+  EXPECT_EQ(result.sensor_id(), "lidar3d");
+  EXPECT_EQ(result.sensor_kind(), v1::RangeSensorInfo::CONTINUOUS_3D);
+  EXPECT_THAT(said, HasSubstr("skipped: lidar3d streams continuously"));
+  EXPECT_THAT(said, HasSubstr("used lidar3d's stream"));
+  const Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
+                                result.refined_poi().point().z());
+  EXPECT_LT((refined - click.truth_B).norm(), 0.01);
+  // Old frames age out (3 s of stamps behind the newest, at most 2 frames a second).
+  auto perception = v1::Perception::NewStub(server_->InProcessChannel());
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  grpc::ClientContext context;
+  v1::MapInfo info;
+  ASSERT_TRUE(perception->GetMapInfo(&context, {}, &info).ok());
+  EXPECT_GE(info.scans(), 2u);
+  EXPECT_LE(info.scans(), 8u) << "the rolling map keeps a bounded window";
+}
+
+TEST_F(DesignateTest, StreamScanRefusesWhatItCannotStream) {
+  const auto refused = [&](const std::string& sensor_id, double rate_hz) {
+    grpc::ClientContext context;
+    v1::StreamScanRequest request;
+    request.set_sensor_id(sensor_id);
+    request.set_rate_hz(rate_hz);
+    auto reader = gateway_->StreamScan(&context, request);
+    v1::ScanChunk chunk;
+    while (reader->Read(&chunk)) {
+    }
+    return reader->Finish();
+  };
+  const grpc::Status swept = refused("lidar", 0);
+  EXPECT_EQ(swept.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(swept.error_message(), HasSubstr("'lidar' is swept_2d, not continuous_3d"));
+  EXPECT_EQ(refused("sonar", 0).error_code(), grpc::StatusCode::NOT_FOUND);
+  Start(0.0,
+        "range_sensor: {id: lidar3d, driver: sim_lidar3d, kind: continuous_3d, frame_id: "
+        "mast_lidar3d_link}");
+  const grpc::Status fast = refused("lidar3d", 1000);
+  EXPECT_EQ(fast.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(fast.error_message(), HasSubstr("rate_hz must be in (0, 100]"));
 }
 
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
