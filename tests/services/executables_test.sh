@@ -210,8 +210,10 @@ wait_line() {  # waits up to 30 s for file $1 to hold a line starting with $2.
   for _ in $(seq 1500); do grep -q "^$2" "$1" && return 0; sleep 0.02; done
   return 1
 }
-printf 'hardware_gateway: {time_scale: 0.5}\n' > "$work/rt_gateway.yaml"
-printf 'orchestrator: {audit_db: %s/rt_audit.db}\n' "$work" > "$work/rt_orchestrator.yaml"
+# Run on the swept lidar and on a fixed depth camera (variant rgbd_mast).
+for variant in lidar_ptu rgbd_mast; do
+printf 'hardware_gateway: {time_scale: 0.5, variant: %s}\n' $variant > "$work/rt_gateway.yaml"
+printf 'orchestrator: {audit_db: %s/rt_audit_%s.db}\n' "$work" $variant > "$work/rt_orchestrator.yaml"
 rt_ok=1
 start designate-kinematics && ki_pid=$pid ki=$addr || rt_ok=0
 start designate-hardware-gateway --config "$work/rt_gateway.yaml" && gw_pid=$pid gw=$addr || rt_ok=0
@@ -221,16 +223,18 @@ if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yam
   or_pid=$pid or=$addr
   cli=("$bin/designate-cli" --server "$or")
   # Perception killed while the sensor sweeps: UNAVAILABLE naming perception, the arm never moves.
+  # (A depth camera's frame takes 17 ms here: the kill may land at SCAN or at the next call.)
   "$bin/designate-cli" --server "$gw" robot-state > "$work/before.txt"
   "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client sys-k -o "" > "$work/k.txt" 2> "$work/k.err" &
   k_pid=$!
   if wait_line "$work/k.txt" "\[AIM"; then
     kill -9 $pe_pid; wait $pe_pid 2>/dev/null
     wait $k_pid && fail "a designation went through with perception killed mid-sweep: $(cat "$work/k.txt")"
-    grep -q "UNAVAILABLE: SCAN: perception" "$work/k.err" || fail "perception killed mid-sweep: $(cat "$work/k.err")"
+    grep -Eq "UNAVAILABLE: (SCAN|REFINE|PLAN): perception" "$work/k.err" \
+      || fail "$variant: perception killed mid-designation: $(cat "$work/k.err")"
     "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
     diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null \
-      || fail "the arm moved after perception was killed mid-designation"
+      || fail "$variant: the arm moved after perception was killed mid-designation"
   else
     fail "the designation never reached AIM: $(cat "$work/k.txt" "$work/k.err")"; wait $k_pid
   fi
@@ -248,8 +252,9 @@ if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yam
   wait $a_pid || fail "the first client's execution failed: $(cat "$work/a.txt")"
   grep -q "executed" "$work/a.txt" || fail "the first client did not move: $(cat "$work/a.txt")"
   kill -TERM $or_pid $gw_pid $pe_pid $ki_pid; wait $or_pid $gw_pid $pe_pid $ki_pid 2>/dev/null
-  echo "ok: perception killed mid-sweep (nothing moved, recovered), two clients at once (exactly one moved)"
+  echo "ok: $variant: perception killed mid-designation (nothing moved, recovered), two clients at once (exactly one moved)"
 fi
+done
 
 # The configuration files deploy/ ships (compose, Kubernetes) are accepted by the executables.
 deploy_config=$(dirname "$0")/../../deploy/config
