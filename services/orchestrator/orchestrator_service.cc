@@ -110,10 +110,27 @@ absl::Status OrchestratorService::StartSession(Session* session) {
   return absl::OkStatus();
 }
 
+absl::StatusOr<std::string> OrchestratorService::GatewayDescriptionHash() const {
+  auto gateway = Gateway();
+  if (!gateway.ok()) return gateway.status();
+  grpc::ClientContext context;
+  SetDeadline(&context, settings_.call_timeout_s);
+  v1::RobotDescription description;
+  if (grpc::Status s = (*gateway)->GetRobotDescription(&context, {}, &description); !s.ok())
+    return wire::FromGrpcStatus(s, "gateway");
+  return description.content_hash();
+}
+
 absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
   std::lock_guard lock(session_mutex_);
   if (shutting_down_) return absl::UnavailableError("the orchestrator is shutting down");
-  if (session_) return session_;
+  if (session_) {
+    // The gateway is the robot's source of truth: a changed description (another robot, a new
+    // config) starts a new session, which loads the new arm into kinematics.
+    absl::StatusOr<std::string> hash = GatewayDescriptionHash();
+    if (!hash.ok()) return hash.status();
+    if (*hash == session_->description.content_hash()) return session_;
+  }
   auto session = std::make_shared<Session>();
   if (absl::Status s = StartSession(session.get()); !s.ok()) return s;
   session_ = session;

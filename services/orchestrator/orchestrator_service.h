@@ -94,6 +94,8 @@ class OrchestratorService final : public v1::Orchestrator::Service {
 
  private:
   absl::Status StartSession(Session* session);
+  /// The content hash of the gateway's robot description now.
+  absl::StatusOr<std::string> GatewayDescriptionHash() const;
   /// One designation through the pipeline; fills `result` as far as it gets.
   absl::Status RunPipeline(grpc::ServerContext* context, const v1::DesignateRequest& request,
                            grpc::ServerWriter<v1::DesignateEvent>* writer,
