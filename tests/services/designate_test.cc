@@ -415,8 +415,14 @@ TEST_F(DesignateSlowTest, TwoClientsExecutingAtOnceOnlyOneMovesAndPlansStillRun)
   EXPECT_TRUE(first_events.back().result().executed());
 }
 
-// Stop from a client that holds nothing halts a running execution; Resume lets motion go on.
-TEST_F(DesignateSlowTest, StopFromAnyClientHaltsARunningExecution) {
+// Stop from a client that holds nothing halts a running execution; Resume lets motion go on. On
+// the swept lidar and on a fixed depth camera.
+class StopBySensorTest : public DesignateTest, public ::testing::WithParamInterface<const char*> {
+ protected:
+  void SetUp() override { Start(0.2, std::string("variant: ") + GetParam()); }
+};
+
+TEST_P(StopBySensorTest, StopFromAnyClientHaltsARunningExecution) {
   v1::DesignateRequest request;
   request.set_camera_id("mast_camera");
   *request.mutable_pixel() = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12)).pixel;
@@ -453,6 +459,9 @@ TEST_F(DesignateSlowTest, StopFromAnyClientHaltsARunningExecution) {
   ASSERT_TRUE(stub_->Resume(&resume_context, {}, &resumed).ok());
   EXPECT_FALSE(State().stopped());
 }
+
+INSTANTIATE_TEST_SUITE_P(Kinds, StopBySensorTest, ::testing::Values("lidar_ptu", "rgbd_mast"),
+                         [](const auto& param_info) { return std::string(param_info.param); });
 
 }  // namespace
 }  // namespace designate
