@@ -385,9 +385,7 @@ absl::StatusOr<RecordedFrame> Recording::DecodePcd(const std::string& path) cons
     return absl::InvalidArgumentError(absl::StrCat("pcd_file '", path, "' changed size"));
   RecordedFrame frame;
   if (has_colour_) {
-    for (pcl::PCLPointField& field : blob.fields)
-      if (field.name == "rgba") field.name = "rgb";  // the same packing; PCL reads it as rgb.
-    pcl::PointCloud<pcl::PointXYZRGB> cloud;
+    pcl::PointCloud<pcl::PointXYZRGB> cloud;  // PCL reads an OpenNI rgba (U) field as rgb too.
     pcl::fromPCLPointCloud2(blob, cloud);
     cv::Mat bgr(height_, width_, CV_8UC3);
     for (int row = 0; row < height_; ++row) {

@@ -48,11 +48,15 @@ std::vector<Eigen::Vector3f> Wall(double depth_m) {
   return points;
 }
 
-void WriteColourPcd(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
+/// `colour_field`: "rgb F" (PCL's float packing) or "rgba U" (OpenNI's unsigned one).
+void WriteColourPcd(const std::string& path, const std::vector<Eigen::Vector3f>& points,
+                    const std::string& colour_field = "rgb F") {
+  const std::string name = colour_field.substr(0, colour_field.find(' '));
+  const std::string type = colour_field.substr(colour_field.find(' ') + 1);
   std::ofstream out(path, std::ios::binary);
-  out << "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH "
-      << kWidth << "\nHEIGHT " << kHeight << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points.size()
-      << "\nDATA binary\n";
+  out << "VERSION 0.7\nFIELDS x y z " << name << "\nSIZE 4 4 4 4\nTYPE F F F " << type
+      << "\nCOUNT 1 1 1 1\nWIDTH " << kWidth << "\nHEIGHT " << kHeight
+      << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points.size() << "\nDATA binary\n";
   for (size_t i = 0; i < points.size(); ++i) {
     out.write(reinterpret_cast<const char*>(points[i].data()), 12);
     const uint32_t rgb = (static_cast<uint32_t>(4 * (i % kWidth)) << 16) |
@@ -160,6 +164,13 @@ TEST(RecordingTest, AnOrganisedColourPcdIsACameraAndA3dFrame) {
   EXPECT_THAT(rig->description().urdf, HasSubstr("<link name=\"rec_optical\"/>"));
   EXPECT_TRUE(rig->model().HasLink("rec_optical"));
   EXPECT_EQ(rig->range_sensor()->kind(), geometry::SensorKind::kFixed3d);
+  // OpenNI's unsigned rgba field reads the same.
+  WriteColourPcd(dir + "/rgba.pcd", Wall(1.5), "rgba U");
+  std::unique_ptr<Rig> rgba = testing::MakeRig(RecordingRig(dir + "/rgba.pcd"));
+  ASSERT_NE(rgba, nullptr);
+  const cv::Mat rgba_bgr = camera::DecodeImage((*rgba->FindCamera("rec"))->Capture()->jpeg);
+  EXPECT_NEAR(rgba_bgr.at<cv::Vec3b>(20, 40)[2], 4 * 40, 12);
+  EXPECT_NEAR(rgba_bgr.at<cv::Vec3b>(20, 40)[0], 200, 12);
   EXPECT_TRUE(rig->range_sensor()->view().Contains(Eigen::Vector3d(0, 0, 1.5)));
   EXPECT_TRUE(rig->range_sensor()->view().Contains(Eigen::Vector3d(0, 0, 2.6)));  // behind it.
   EXPECT_FALSE(
