@@ -154,10 +154,11 @@ absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& d
         return absl::InvalidArgumentError(absl::StrCat("perception: ", filter.status().message()));
       }
     }
-    return chassis::NamedService{
-        v1::Perception::service_full_name(),
-        std::make_unique<PerceptionService>(std::move(model), described, std::move(settings),
-                                            *std::move(map), peers)};
+    auto service = std::make_unique<PerceptionService>(std::move(model), described,
+                                                       std::move(settings), *std::move(map), peers);
+    PerceptionService* raw = service.get();
+    return chassis::NamedService{v1::Perception::service_full_name(), std::move(service),
+                                 [raw] { raw->StopBackgroundWork(); }};
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("section 'perception': ", e.what()));
   }

@@ -13,13 +13,16 @@ DescriptionFollower::DescriptionFollower(const chassis::PeerChannels* peers, App
                                          FollowerOptions options)
     : peers_(peers), apply_(std::move(apply)), options_(options), thread_([this] { Run(); }) {}
 
-DescriptionFollower::~DescriptionFollower() {
+DescriptionFollower::~DescriptionFollower() { Stop(); }
+
+void DescriptionFollower::Stop() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
   }
   changed_.notify_all();
-  thread_.join();
+  std::lock_guard join(join_mutex_);
+  if (thread_.joinable()) thread_.join();
 }
 
 absl::Status DescriptionFollower::status() const {

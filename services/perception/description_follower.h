@@ -32,7 +32,10 @@ class DescriptionFollower {
 
   DescriptionFollower(const chassis::PeerChannels* peers, Apply apply,
                       FollowerOptions options = {});
-  ~DescriptionFollower();
+  ~DescriptionFollower();  // Stop().
+
+  /// Ends the thread (waiting for a fetch in flight); status() keeps answering. Idempotent.
+  void Stop();
 
   /// OK once a description was applied; else UNAVAILABLE naming the gateway and the last failure
   /// (the gateway unreachable, or a description `apply` refused).
@@ -55,6 +58,7 @@ class DescriptionFollower {
   bool applied_ = false;
   std::string hash_;
   absl::Status last_error_ = absl::UnavailableError("not asked yet");
+  std::mutex join_mutex_;
   std::thread thread_;  // last: starts after every member above is ready.
 };
 

@@ -175,16 +175,20 @@ absl::StatusOr<std::shared_lock<std::shared_mutex>> PerceptionService::LockRobot
   } else if (!fixed_robot_error_.ok()) {
     return fixed_robot_error_;
   }
-  return std::shared_lock(robot_mutex_);
+  std::shared_lock robot(robot_mutex_);
+  if (model_ == nullptr) return absl::UnavailableError("perception has no robot description");
+  return robot;
 }
 
-PerceptionService::~PerceptionService() {
+PerceptionService::~PerceptionService() { StopBackgroundWork(); }
+
+void PerceptionService::StopBackgroundWork() {
   {  // the feeds first: they insert through the robot (and the follower) still alive.
     std::lock_guard lock(feeds_mutex_);
     stopping_ = true;
     feeds_.clear();
   }
-  follower_.reset();  // its last description finds stopping_ set and starts no feed.
+  if (follower_ != nullptr) follower_->Stop();  // a last description starts no feed now.
 }
 
 absl::StatusOr<camera::CameraModel> PerceptionService::CameraFor(

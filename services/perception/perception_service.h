@@ -60,6 +60,10 @@ class PerceptionService final : public v1::Perception::Service {
                     const chassis::PeerChannels* gateway);
   ~PerceptionService() override;
 
+  /// Ends the description follower and the continuous feeds (threads that call the gateway):
+  /// the server runs it before it stops (NamedService::before_shutdown), while channels work.
+  void StopBackgroundWork();
+
   grpc::Status PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest*,
                           v1::PixelToRayResponse*) override;
   grpc::Status EstimatePoi(grpc::ServerContext*, const v1::EstimatePoiRequest*,

@@ -29,12 +29,19 @@ using ::testing::HasSubstr;
 class DesignateTest : public ::testing::Test {
  protected:
   void SetUp() override { Start(0.0); }
-  /// `gateway_keys`: more keys of the hardware_gateway section ("variant: rgbd_mast").
-  void Start(double time_scale, const std::string& gateway_keys = "") {
+  /// `gateway_keys`, `orchestrator_keys`: more keys of those sections ("variant: rgbd_mast").
+  void Start(double time_scale, const std::string& gateway_keys = "",
+             const std::string& orchestrator_keys = "") {
+    // A stack started before goes first, its background threads with it (before_shutdown), and
+    // the peers point nowhere until the new server listens.
+    server_.reset();
+    peers_.SetAll(nullptr);
     chassis::ChassisConfig config;
-    config.document = YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
-                                 (gateway_keys.empty() ? "" : ", " + gateway_keys) +
-                                 "}, orchestrator: {audit_db: ':memory:'}}");
+    config.document =
+        YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
+                   (gateway_keys.empty() ? "" : ", " + gateway_keys) +
+                   "}, orchestrator: {audit_db: ':memory:'" +
+                   (orchestrator_keys.empty() ? "" : ", " + orchestrator_keys) + "}}");
     std::vector<chassis::NamedService> services;
     services.push_back(*gateway_service::BuildHardwareGatewayService(config));
     services.push_back(*perception_service::BuildPerceptionService(config.document, "", &peers_));
@@ -262,7 +269,8 @@ TEST_F(DesignateTest, AStreamingLidarFeedsARollingMapThatDesignates) {
   Start(0.0,
         "range_sensor: {id: lidar3d, driver: sim_lidar3d, kind: continuous_3d, frame_id: "
         "mast_lidar3d_link, beams: 32, min_elevation_deg: -16, max_elevation_deg: 15, "
-        "azimuth_step_deg: 0.2, noise_sigma_m: 0.01, rate_hz: 10}");
+        "azimuth_step_deg: 0.2, noise_sigma_m: 0.01, rate_hz: 10}",
+        "stream_wait_s: 20");  // a sanitizer build simulates a revolution in seconds.
   const testing::Click click = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12));  // the red box's top.
   v1::DesignateRequest request;
   request.set_camera_id("mast_camera");
@@ -280,12 +288,19 @@ TEST_F(DesignateTest, AStreamingLidarFeedsARollingMapThatDesignates) {
   const Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
                                 result.refined_poi().point().z());
   EXPECT_LT((refined - click.truth_B).norm(), 0.01);
-  // Old frames age out (3 s of stamps behind the newest, at most 2 frames a second).
+  // Old frames age out (3 s of stamps behind the newest, at most 2 frames a second): after 5 s
+  // of streaming (10 frames in a release build) the map holds a window's worth.
   auto perception = v1::Perception::NewStub(server_->InProcessChannel());
-  std::this_thread::sleep_for(std::chrono::seconds(4));
-  grpc::ClientContext context;
-  v1::MapInfo info;
-  ASSERT_TRUE(perception->GetMapInfo(&context, {}, &info).ok());
+  const auto map_info = [&] {
+    grpc::ClientContext context;
+    v1::MapInfo info;
+    EXPECT_TRUE(perception->GetMapInfo(&context, {}, &info).ok());
+    return info;
+  };
+  for (int i = 0; i < 300 && map_info().scans() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  const v1::MapInfo info = map_info();
   EXPECT_GE(info.scans(), 2u);
   EXPECT_LE(info.scans(), 8u) << "the rolling map keeps a bounded window";
 }

@@ -65,6 +65,9 @@ class PerceptionMapTest : public ::testing::Test {
  protected:
   void SetUp() override { Start("perception: {max_cloud_points: 50000}"); }
   void Start(const std::string& yaml) {
+    server_.reset();  // perception first: its follower calls the gateway.
+    gateway_server_.reset();
+    peers_.SetAll(nullptr);
     chassis::ChassisConfig gateway_config;
     gateway_config.document = YAML::Load("hardware_gateway: {time_scale: 0}");
     std::vector<chassis::NamedService> gateway_services;
