@@ -78,6 +78,14 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
     if (!parent.ok()) return parent.status();
     if (!child.ok()) return child.status();
     if (parent->empty() || child->empty()) return entry.Error("", "needs 'parent' and 'child'");
+    for (const auto& [key, name] : {std::pair{"parent", *parent}, std::pair{"child", *child}}) {
+      // The names go into the URDF's XML: nothing that could end an attribute or a tag.
+      if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                 "0123456789_-./") != std::string::npos) {
+        return entry.Error(key,
+                           absl::StrCat("'", name, "' may hold only letters, digits and _ - . /"));
+      }
+    }
     absl::StatusOr<Eigen::Vector3d> xyz = entry.Vector3("xyz", Eigen::Vector3d::Zero());
     absl::StatusOr<Eigen::Vector3d> rpy = entry.Vector3("rpy", Eigen::Vector3d::Zero());
     if (!xyz.ok()) return xyz.status();
@@ -95,7 +103,7 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
 absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* description) {
   if (description->static_transforms.empty()) return absl::OkStatus();
   absl::StatusOr<RobotModel> stock = robot_model::ParseUrdf(description->urdf);
-  if (!stock.ok()) return stock.status();
+  if (!stock.ok()) return absl::OkStatus();  // the parse after this names the file and the fault.
   const std::string root = stock->link(stock->root_link()).name;
   std::string links;
   std::set<std::string> added;
@@ -208,9 +216,8 @@ absl::Status ReadRobot(const config::ConfigNode& robot, RigContext* context,
     description->urdf = *std::move(text);
   }
   if (absl::Status s = ReadStaticTransforms(robot, description); !s.ok()) return s;
-  absl::Status added = AddStaticLinks(robot, description);
-  absl::StatusOr<RobotModel> parsed =
-      added.ok() ? robot_model::ParseUrdf(description->urdf) : absl::StatusOr<RobotModel>(added);
+  if (absl::Status s = AddStaticLinks(robot, description); !s.ok()) return s;
+  absl::StatusOr<RobotModel> parsed = robot_model::ParseUrdf(description->urdf);
   if (!parsed.ok()) {
     return absl::Status(
         parsed.status().code(),

@@ -340,6 +340,11 @@ TEST(StaticTransformsTest, AddFramesAndPlaceTheRobotInAWorldFrame) {
                                             "static_transforms: [{parent: nowhere, child: c}]}")
                               .message()),
               HasSubstr("static_transforms[0].parent: 'nowhere' is not a link"));
+  EXPECT_THAT(std::string(testing::RigError("robot: {arm_tip_link: arm_end_effector, "
+                                            "static_transforms: [{parent: base_link, "
+                                            "child: 'cam\"/><link name=\"x'}]}")
+                              .message()),
+              HasSubstr("static_transforms[0].child: 'cam\"/><link name=\"x' may hold only"));
   EXPECT_THAT(std::string(testing::RigError("robot: {arm_base_link: base_link, arm_tip_link: "
                                             "lidar_link}")
                               .message()),
