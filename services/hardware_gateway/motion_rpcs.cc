@@ -152,7 +152,6 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
 grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
                                           const v1::ScanRequest* request,
                                           grpc::ServerWriter<v1::ScanChunk>* writer) {
-  if (rig_->range_sensors().empty()) return NoDevice("3D sensor");
   absl::StatusOr<hardware::RangeSensor*> found = rig_->FindRangeSensor(request->sensor_id());
   if (!found.ok()) return wire::ToGrpcStatus(found.status());
   hardware::RangeSensor* sensor = *found;
@@ -205,7 +204,6 @@ absl::StatusOr<double> HardwareGatewayService::SweepInto(
 grpc::Status HardwareGatewayService::StreamScan(grpc::ServerContext* context,
                                                 const v1::StreamScanRequest* request,
                                                 grpc::ServerWriter<v1::ScanChunk>* writer) {
-  if (rig_->range_sensors().empty()) return NoDevice("3D sensor");
   absl::StatusOr<hardware::RangeSensor*> found = rig_->FindRangeSensor(request->sensor_id());
   if (!found.ok()) return wire::ToGrpcStatus(found.status());
   hardware::RangeSensor& sensor = **found;

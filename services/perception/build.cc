@@ -33,8 +33,7 @@ absl::StatusOr<std::string> UrdfText(const std::string& path, const std::string&
 /// A fixed robot: the config's URDF (frames from the perception section, the map frame by
 /// default its arm_base_link, else its root), or without a gateway the built-in rig's.
 absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> FixedRobot(
-    const std::string& urdf_file, const std::string& base_dir, PerceptionSettings* settings,
-    v1::RobotDescription* described) {
+    const std::string& urdf_file, const std::string& base_dir, v1::RobotDescription* described) {
   absl::StatusOr<std::string> urdf = urdf_file.empty()
                                          ? std::string(hardware::EmbeddedAsset("rigs/eod_rig.urdf"))
                                          : UrdfText(urdf_file, base_dir);
@@ -54,12 +53,6 @@ absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> FixedRobot(
   } else {
     described->set_arm_base_link(
         model->HasLink("arm_base_link") ? "arm_base_link" : model->link(model->root_link()).name);
-  }
-  const std::string map_frame =
-      settings->map_frame.empty() ? described->arm_base_link() : settings->map_frame;
-  if (!model->HasLink(map_frame)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("perception.map_frame '", map_frame, "' is not a link of the URDF"));
   }
   return std::make_unique<robot_model::RobotModel>(*std::move(model));
 }
@@ -142,20 +135,17 @@ absl::StatusOr<chassis::NamedService> BuildPerceptionService(const YAML::Node& d
     v1::RobotDescription described;
     if (!urdf_file->empty() || peers == nullptr) {
       absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> fixed =
-          FixedRobot(*urdf_file, base_dir, &settings, &described);
+          FixedRobot(*urdf_file, base_dir, &described);
       if (!fixed.ok()) return fixed.status();
       model = *std::move(fixed);
-      if (absl::StatusOr<perception::SelfFilter> filter = perception::SelfFilter::Create(
-              model.get(),
-              *model->FindLink(settings.map_frame.empty() ? described.arm_base_link()
-                                                          : settings.map_frame),
-              settings.filter);
-          !filter.ok()) {
-        return absl::InvalidArgumentError(absl::StrCat("perception: ", filter.status().message()));
-      }
     }
     auto service = std::make_unique<PerceptionService>(std::move(model), described,
                                                        std::move(settings), *std::move(map), peers);
+    // A fixed robot is taken (frames, self-filter) by the service itself: its refusal ends the
+    // start here, through the same checks a gateway's description meets.
+    if (absl::Status s = service->fixed_robot_status(); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("perception: ", s.message()));
+    }
     PerceptionService* raw = service.get();
     return chassis::NamedService{v1::Perception::service_full_name(), std::move(service),
                                  [raw] { raw->StopBackgroundWork(); }};

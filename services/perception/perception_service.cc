@@ -80,7 +80,7 @@ PerceptionService::PerceptionService(std::unique_ptr<robot_model::RobotModel> mo
                                      const chassis::PeerChannels* gateway)
     : settings_(std::move(settings)), gateway_(gateway), map_(std::move(map)) {
   if (model != nullptr) {
-    // The build checked the frames already; were one wrong, every RPC that needs it says so.
+    // The build refuses to start when this fails (fixed_robot_status()).
     fixed_robot_error_ = UseRobot(described, std::move(model));
     return;
   }

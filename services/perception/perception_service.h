@@ -63,6 +63,8 @@ class PerceptionService final : public v1::Perception::Service {
   /// Ends the description follower and the continuous feeds (threads that call the gateway):
   /// the server runs it before it stops (NamedService::before_shutdown), while channels work.
   void StopBackgroundWork();
+  /// Why a fixed robot (given at construction) cannot be used; OK otherwise.
+  const absl::Status& fixed_robot_status() const { return fixed_robot_error_; }
 
   grpc::Status PixelToRay(grpc::ServerContext*, const v1::PixelToRayRequest*,
                           v1::PixelToRayResponse*) override;

@@ -26,6 +26,13 @@ namespace {
 
 using ::testing::HasSubstr;
 
+/// Every stage message of a designation, a line each (for failure output and substring checks).
+std::string Said(const std::vector<v1::DesignateEvent>& events) {
+  std::string said;
+  for (const v1::DesignateEvent& e : events) said += e.message() + "\n";
+  return said;
+}
+
 class DesignateTest : public ::testing::Test {
  protected:
   void SetUp() override { Start(0.0); }
@@ -170,8 +177,7 @@ TEST_P(DesignateBySensorTest, DesignatesEachObjectWithinACentimetre) {
     *request.mutable_pixel() = click.pixel;
     std::vector<v1::DesignateEvent> events;
     const grpc::Status status = Designate(request, &events);
-    std::string said;
-    for (const v1::DesignateEvent& e : events) said += e.message() + "\n";
+    const std::string said = Said(events);
     ASSERT_TRUE(status.ok()) << c.variant << " at " << p_W.transpose() << ": "
                              << status.error_message() << "\n"
                              << said;
@@ -277,8 +283,7 @@ TEST_F(DesignateTest, AStreamingLidarFeedsARollingMapThatDesignates) {
   *request.mutable_pixel() = click.pixel;
   std::vector<v1::DesignateEvent> events;
   const grpc::Status status = Designate(request, &events);
-  std::string said;
-  for (const v1::DesignateEvent& e : events) said += e.message() + "\n";
+  const std::string said = Said(events);
   ASSERT_TRUE(status.ok()) << status.error_message() << "\n" << said;
   const v1::DesignateResult& result = events.back().result();
   EXPECT_EQ(result.sensor_id(), "lidar3d");
