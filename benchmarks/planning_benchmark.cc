@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <string>
 
 #include "benchmarks/stats.h"
 #include "libs/kinematics/path_planner.h"
@@ -85,6 +87,14 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
         durations[p] += result->path.times_s.back();
       } else {
         ++timeouts[p];
+        if (std::getenv("DESIGNATE_PLAN_DEBUG") != nullptr) {
+          std::fprintf(stderr, "%s %s scene %d: %s\n", arm_case.urdf.c_str(), planners[p].c_str(),
+                       scene,
+                       result.ok() ? (std::string(kinematics::PlanOutcomeName(result->outcome)) +
+                                      " " + result->message)
+                                         .c_str()
+                                   : result.status().ToString().c_str());
+        }
       }
     }
   }

@@ -1,7 +1,5 @@
 #include "libs/kinematics/collision_checker.h"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/broadphase/default_broadphase_callbacks.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -14,6 +12,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/guarded.h"
+#include "libs/kinematics/primitive_shape.h"
+#include "libs/kinematics/voxel_blocks.h"
 
 namespace designate::kinematics {
 namespace {
@@ -27,9 +27,11 @@ using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 constexpr double kAlwaysCollidingShare = 0.95;
 
 struct Shape {
-  Geometry geometry;
+  Geometry geometry;         // FCL's, for the exact tests.
+  PrimitiveShape primitive;  // the same shape, for the fast bounds.
   Eigen::Isometry3d X_LG;
-  double extent;  // farthest point from the link origin, m.
+  double extent;                                        // farthest point from the link origin, m.
+  double bounding_radius = primitive.BoundingRadius();  // farthest point from the shape's centre.
 };
 
 Eigen::Isometry3d AlongSegment(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
@@ -48,10 +50,12 @@ Shape MeshCapsule(const RobotModel& model, const Link& link, double radius) {
     if (p.norm() > end.norm()) end = p;
   }
   if (end.norm() < 1e-6) {
-    return {std::make_shared<fcl::Sphered>(radius), Eigen::Isometry3d::Identity(), radius};
+    return {std::make_shared<fcl::Sphered>(radius), PrimitiveShape::Sphere(radius),
+            Eigen::Isometry3d::Identity(), radius};
   }
   return {std::make_shared<fcl::Capsuled>(radius, end.norm()),
-          AlongSegment(Eigen::Vector3d::Zero(), end), end.norm() + radius};
+          PrimitiveShape::Capsule(radius, end.norm()), AlongSegment(Eigen::Vector3d::Zero(), end),
+          end.norm() + radius};
 }
 
 Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& shape,
@@ -61,15 +65,17 @@ Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& s
   switch (shape.kind) {
     case CollisionShape::Kind::kBox: {
       const Eigen::Vector3d size = shape.box_size.array() + 2 * pad;
-      return {std::make_shared<fcl::Boxd>(size), shape.X_LG, offset + 0.5 * size.norm()};
+      return {std::make_shared<fcl::Boxd>(size), PrimitiveShape::Box(size), shape.X_LG,
+              offset + 0.5 * size.norm()};
     }
     case CollisionShape::Kind::kCylinder: {
       const double r = shape.radius + pad, l = shape.length + 2 * pad;
-      return {std::make_shared<fcl::Cylinderd>(r, l), shape.X_LG, offset + std::hypot(r, l / 2)};
+      return {std::make_shared<fcl::Cylinderd>(r, l), PrimitiveShape::Cylinder(r, l), shape.X_LG,
+              offset + std::hypot(r, l / 2)};
     }
     case CollisionShape::Kind::kSphere:
-      return {std::make_shared<fcl::Sphered>(shape.radius + pad), shape.X_LG,
-              offset + shape.radius + pad};
+      return {std::make_shared<fcl::Sphered>(shape.radius + pad),
+              PrimitiveShape::Sphere(shape.radius + pad), shape.X_LG, offset + shape.radius + pad};
     case CollisionShape::Kind::kMesh:
       break;
   }
@@ -109,10 +115,16 @@ absl::Status Environment::Validate() const {
   if (!allowed_center_B.allFinite() || !std::isfinite(allowed_radius_m) || allowed_radius_m < 0) {
     return absl::InvalidArgumentError("allowed zone centre must be finite and its radius >= 0");
   }
+  const double reach = VoxelBlocks::MaxReach(resolution_m);
   for (size_t i = 0; i < voxel_centers_B.size(); ++i) {
     if (!voxel_centers_B[i].allFinite()) {
       return absl::InvalidArgumentError(
           absl::StrCat("voxel ", i, " has a centre that is not finite"));
+    }
+    if (voxel_centers_B[i].cwiseAbs().maxCoeff() > reach) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "voxel ", i, " lies ", voxel_centers_B[i].cwiseAbs().maxCoeff(),
+          " m from the arm base; at resolution ", resolution_m, " m the limit is ", reach, " m"));
     }
   }
   return absl::OkStatus();
@@ -124,6 +136,8 @@ std::string Contact::Describe() const {
 }
 
 struct CollisionChecker::Impl {
+  using Poses = std::vector<std::vector<Eigen::Isometry3d>>;  // X_BG per link, per shape.
+
   RobotModel model;
   ArmKinematics arm;
   double padding_m;
@@ -133,8 +147,8 @@ struct CollisionChecker::Impl {
   std::vector<bool> moves_with_arm;        // per link.
   std::vector<std::pair<int, int>> pairs;  // link pairs checked for self-collision.
   std::vector<double> lever;               // per arm joint, m.
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> voxels;
-  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> environment;
+  VoxelBlocks environment;
+  std::shared_ptr<fcl::Boxd> voxel_box;  // one voxel, for the exact test.
 
   // Building steps of Create(), in order.
   void AddShapes(const robot_model::KinematicChain& chain, const CollisionOptions& options);
@@ -148,38 +162,51 @@ struct CollisionChecker::Impl {
   void AddEnvironment(const Environment& scene);
   static bool IsArmJoint(const robot_model::KinematicChain& chain, int joint);
 
-  std::vector<std::vector<fcl::CollisionObjectd>> Place(const Eigen::VectorXd& q) const {
+  Poses Place(const Eigen::VectorXd& q) const {
     Eigen::VectorXd full = q_model;
     for (size_t i = 0; i < arm_positions.size(); ++i) full[arm_positions[i]] = q[i];
-    const std::vector<Eigen::Isometry3d> X_RL = model.CalcLinkPoses(full);
-    std::vector<std::vector<fcl::CollisionObjectd>> placed(shapes.size());
+    const std::vector<Eigen::Isometry3d> X_BL = model.CalcLinkPoses(full);
+    Poses placed(shapes.size());
     for (size_t l = 0; l < shapes.size(); ++l) {
-      for (const Shape& shape : shapes[l]) {
-        const Eigen::Isometry3d X_RG = X_RL[l] * shape.X_LG;
-        placed[l].emplace_back(shape.geometry, X_RG.linear(), X_RG.translation());
-      }
+      for (const Shape& shape : shapes[l]) placed[l].push_back(X_BL[l] * shape.X_LG);
     }
     return placed;
   }
 
-  static bool Collide(std::vector<fcl::CollisionObjectd>& a,
-                      std::vector<fcl::CollisionObjectd>& b) {
+  static bool ExactlyCollide(const Geometry& a, const Eigen::Isometry3d& X_BA, const Geometry& b,
+                             const Eigen::Isometry3d& X_BB) {
+    fcl::CollisionObjectd object_a(a, X_BA.linear(), X_BA.translation());
+    fcl::CollisionObjectd object_b(b, X_BB.linear(), X_BB.translation());
     fcl::CollisionRequestd request;
-    for (auto& object_a : a) {
-      for (auto& object_b : b) {
-        fcl::CollisionResultd result;
-        if (fcl::collide(&object_a, &object_b, request, result) > 0) return true;
+    fcl::CollisionResultd result;
+    return fcl::collide(&object_a, &object_b, request, result) > 0;
+  }
+
+  /// Links a and b at their placed poses: bounding spheres first, FCL where they overlap.
+  bool LinksCollide(int a, int b, const Poses& placed) const {
+    for (size_t i = 0; i < shapes[a].size(); ++i) {
+      for (size_t k = 0; k < shapes[b].size(); ++k) {
+        const Shape &shape_a = shapes[a][i], &shape_b = shapes[b][k];
+        const double apart = (placed[a][i].translation() - placed[b][k].translation()).norm();
+        if (apart > shape_a.bounding_radius + shape_b.bounding_radius) continue;
+        if (ExactlyCollide(shape_a.geometry, placed[a][i], shape_b.geometry, placed[b][k])) {
+          return true;
+        }
       }
     }
     return false;
   }
 
-  bool HitsEnvironment(std::vector<fcl::CollisionObjectd>& link) const {
-    if (!environment) return false;
-    for (auto& object : link) {
-      fcl::DefaultCollisionData<double> data;
-      environment->collide(&object, &data, fcl::DefaultCollisionFunction<double>);
-      if (data.result.isCollision()) return true;
+  bool HitsEnvironment(int link, const Poses& placed) const {
+    for (size_t i = 0; i < shapes[link].size(); ++i) {
+      const Shape& shape = shapes[link][i];
+      const Eigen::Isometry3d& X_BG = placed[link][i];
+      auto exact = [&](const Eigen::Vector3d& p_BoV_B) {
+        Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
+        X_BV.translation() = p_BoV_B;
+        return ExactlyCollide(shape.geometry, X_BG, voxel_box, X_BV);
+      };
+      if (environment.Touches(shape.primitive, X_BG, exact)) return true;
     }
     return false;
   }
@@ -236,9 +263,9 @@ void CollisionChecker::Impl::KeepPairsThatCanSeparate(
   std::vector<int> hits(candidates.size(), 0);
   std::mt19937 rng(options.seed);
   for (int sample = 0; sample < options.always_colliding_samples; ++sample) {
-    auto placed = Place(arm.RandomPositions(rng));
+    const Poses placed = Place(arm.RandomPositions(rng));
     for (size_t p = 0; p < candidates.size(); ++p) {
-      hits[p] += Collide(placed[candidates[p].first], placed[candidates[p].second]);
+      hits[p] += LinksCollide(candidates[p].first, candidates[p].second, placed);
     }
   }
   for (size_t p = 0; p < candidates.size(); ++p) {
@@ -275,16 +302,13 @@ void CollisionChecker::Impl::CalcLeverArms(const robot_model::KinematicChain& ch
 
 void CollisionChecker::Impl::AddEnvironment(const Environment& scene) {
   const double size = scene.resolution_m;
-  const auto cube = std::make_shared<fcl::Boxd>(size, size, size);
+  voxel_box = std::make_shared<fcl::Boxd>(size, size, size);
+  std::vector<Eigen::Vector3d> kept;
+  kept.reserve(scene.voxel_centers_B.size());
   for (const Eigen::Vector3d& center : scene.voxel_centers_B) {
-    if ((center - scene.allowed_center_B).norm() <= scene.allowed_radius_m) continue;
-    voxels.push_back(
-        std::make_unique<fcl::CollisionObjectd>(cube, Eigen::Matrix3d::Identity(), center));
+    if ((center - scene.allowed_center_B).norm() > scene.allowed_radius_m) kept.push_back(center);
   }
-  if (voxels.empty()) return;
-  environment = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
-  for (auto& voxel : voxels) environment->registerObject(voxel.get());
-  environment->setup();
+  environment = VoxelBlocks(kept, size);
 }
 
 absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
@@ -296,7 +320,7 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
   if (absl::Status s = model.ValidatePositions(q_model); !s.ok()) return s;
   return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
     auto impl = std::make_unique<Impl>(
-        Impl{model, arm, options.padding_m, q_model, {}, {}, {}, {}, {}, {}, {}});
+        Impl{model, arm, options.padding_m, q_model, {}, {}, {}, {}, {}, {}, nullptr});
     for (int j : chain.movable_joints) {
       if (model.joint(j).position_index >= 0)
         impl->arm_positions.push_back(model.joint(j).position_index);
@@ -323,7 +347,7 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::WithScene(
                                           impl_->pairs,
                                           impl_->lever,
                                           {},
-                                          {}});
+                                          nullptr});
   return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
     impl->AddEnvironment(environment);
     return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
@@ -340,14 +364,14 @@ std::optional<Contact> CollisionChecker::FindContact(const Eigen::VectorXd& q) c
       return Contact{absl::StrCat(arm.joint_names()[i], " outside its limits (", q[i], ")"), ""};
     }
   }
-  auto placed = impl_->Place(q);
+  const Impl::Poses placed = impl_->Place(q);
   for (const auto& [a, b] : impl_->pairs) {
-    if (Impl::Collide(placed[a], placed[b])) {
+    if (impl_->LinksCollide(a, b, placed)) {
       return Contact{impl_->model.link(a).name, impl_->model.link(b).name};
     }
   }
   for (size_t l = 0; l < placed.size(); ++l) {
-    if (impl_->moves_with_arm[l] && impl_->HitsEnvironment(placed[l])) {
+    if (impl_->moves_with_arm[l] && impl_->HitsEnvironment(static_cast<int>(l), placed)) {
       return Contact{impl_->model.link(l).name, "environment"};
     }
   }

@@ -1,8 +1,10 @@
 #pragma once
 
-// Collision checking of arm configurations with FCL: self-collision between the robot's links
-// (their URDF collision geometry) and collision with the environment (occupied voxels of the
-// perception map, as boxes).
+// Collision checking of arm configurations: self-collision between the robot's links (their URDF
+// collision geometry) and collision with the environment (occupied voxels of the perception map,
+// as cubes). The answers are FCL's exact shape tests; the cheap bounds in front of them only decide
+// what FCL never needs to see: two shapes whose bounding spheres are apart, and voxels that are
+// certainly clear of a shape or certainly touching it (VoxelBlocks, built once per environment).
 //
 // Geometry: boxes, cylinders and spheres as the URDF gives them, padded by `padding_m`. A mesh is
 // never loaded (files are often missing); it becomes a capsule along the link, from the link

@@ -1,7 +1,9 @@
 #include "libs/kinematics/path_planner.h"
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
@@ -16,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -59,17 +62,40 @@ int StepsOn(const CollisionChecker& checker, const Eigen::VectorXd& a, const Eig
   return std::max(1, static_cast<int>(std::ceil(checker.MotionBound(b - a) / max_step_m)));
 }
 
-std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker,
-                                            const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                                            double max_step_m,
-                                            double* last_valid_fraction = nullptr) {
+/// The first state on the segment from a to b (a excluded) that is invalid, walking from a, and
+/// the fraction of the segment before it. For planners that extend to the last valid state.
+std::optional<Contact> FindFirstContactOnSegment(const CollisionChecker& checker,
+                                                 const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                                 double max_step_m, double* last_valid_fraction) {
   const int steps = StepsOn(checker, a, b, max_step_m);
   for (int k = 1; k <= steps; ++k) {
     const double t = static_cast<double>(k) / steps;
     if (std::optional<Contact> contact = checker.FindContact(a + t * (b - a))) {
-      if (last_valid_fraction != nullptr) *last_valid_fraction = static_cast<double>(k - 1) / steps;
+      *last_valid_fraction = static_cast<double>(k - 1) / steps;
       return contact;
     }
+  }
+  return std::nullopt;
+}
+
+/// Some invalid state on the segment from a to b (a excluded), checking b and then the midpoints
+/// of ever finer halves: the same states as walking from a, but a segment through an obstacle is
+/// usually refused after a few checks instead of after all those before the obstacle.
+std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker,
+                                            const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                            double max_step_m) {
+  const int steps = StepsOn(checker, a, b, max_step_m);
+  if (std::optional<Contact> contact = checker.FindContact(b)) return contact;
+  std::deque<std::pair<int, int>> halves = {{0, steps}};
+  while (!halves.empty()) {
+    const auto [low, high] = halves.front();
+    halves.pop_front();
+    if (high - low < 2) continue;
+    const int middle = (low + high) / 2;
+    const double t = static_cast<double>(middle) / steps;
+    if (std::optional<Contact> contact = checker.FindContact(a + t * (b - a))) return contact;
+    halves.push_back({low, middle});
+    halves.push_back({middle, high});
   }
   return std::nullopt;
 }
@@ -87,8 +113,8 @@ class DenseMotionValidator final : public ob::MotionValidator {
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
     double fraction = 1.0;
-    const bool valid =
-        !FindContactOnSegment(*checker_, ToEigen(s1, n_), ToEigen(s2, n_), max_step_m_, &fraction);
+    const bool valid = !FindFirstContactOnSegment(*checker_, ToEigen(s1, n_), ToEigen(s2, n_),
+                                                  max_step_m_, &fraction);
     if (!valid) {
       if (last_valid.first != nullptr) {
         si_->getStateSpace()->interpolate(s1, s2, fraction, last_valid.first);
@@ -133,6 +159,29 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm,
   }
   setup->setStartAndGoalStates(start, goal);
   return setup;
+}
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// Shortens the path by rounds of vertex reduction and shortcutting while a round gains at least
+/// kWorthwhileGain of its length, within `budget_s`. (OMPL's own simplify keeps going while any
+/// round changes anything, which on a cluttered scene spends the whole budget on millimetres.)
+void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double budget_s) {
+  constexpr double kWorthwhileGain = 0.01;
+  constexpr int kMaxRounds = 10;
+  if (budget_s <= 0) return;
+  const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(budget_s);
+  og::PathSimplifier simplifier(si);
+  double length = path->length();
+  for (int round = 0; round < kMaxRounds && !ptc; ++round) {
+    simplifier.reduceVertices(*path);
+    if (!ptc) simplifier.shortcutPath(*path);
+    const double shorter = path->length();
+    if (length - shorter < kWorthwhileGain * length) break;
+    length = shorter;
+  }
 }
 
 void QuietOmpl() {
@@ -223,8 +272,6 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     result.message = absl::StrCat("goal is not valid: ", contact->Describe());
     return result;
   }
-  QuietOmpl();
-  std::unique_ptr<og::SimpleSetup> setup = MakeSetup(arm, checker, q_start, q_goal, options);
   const double budget_s = std::min(options.max_planning_time_s,
                                    std::chrono::duration<double>(deadline - Clock::now()).count());
   const Clock::time_point started = Clock::now();
@@ -233,36 +280,45 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     result.outcome = PlanOutcome::kTimeout;
     return result;
   }
-  const ob::PlannerStatus status = setup->solve(budget_s);
-  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
-    if (options.simplify) {
-      const double left_s =
-          budget_s - std::chrono::duration<double>(Clock::now() - started).count();
-      setup->simplifySolution(std::max(0.0, left_s));
-    }
-    // OMPL's path repeats the start when the goal already holds it: repeated waypoints would take
-    // no time, and a trajectory's times must increase, so a repeat is dropped.
-    for (const ob::State* state : setup->getSolutionPath().getStates()) {
-      Eigen::VectorXd q = ToEigen(state, n);
-      const bool repeat =
-          !result.path.waypoints.empty() &&
-          (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
-      if (!repeat) result.path.waypoints.push_back(std::move(q));
-    }
-    if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
-      return absl::InternalError(
-          absl::StrCat("the planned path failed its final check at waypoint ", invalid->first, ": ",
-                       invalid->second.Describe()));
-    }
-    result.path.times_s = TimeParameterize(arm, result.path.waypoints, options.acceleration_limit);
-    result.outcome = PlanOutcome::kExact;
+  std::vector<Eigen::VectorXd> waypoints;
+  if (!FindContactOnSegment(checker, q_start, q_goal, options.max_step_m)) {
+    waypoints = {q_start, q_goal};  // the straight joint-space segment is free: nothing to search.
+    result.direct = true;
   } else {
-    result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? PlanOutcome::kApproximate
-                                                                       : PlanOutcome::kTimeout;
-    result.message =
-        absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
+    QuietOmpl();
+    std::unique_ptr<og::SimpleSetup> setup = MakeSetup(arm, checker, q_start, q_goal, options);
+    const ob::PlannerStatus status = setup->solve(budget_s);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? PlanOutcome::kApproximate
+                                                                         : PlanOutcome::kTimeout;
+      result.message =
+          absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
+      result.planning_time_s = SecondsSince(started);
+      return result;
+    }
+    if (options.simplify) {
+      Simplify(setup->getSpaceInformation(), &setup->getSolutionPath(),
+               budget_s - SecondsSince(started));
+    }
+    for (const ob::State* state : setup->getSolutionPath().getStates()) {
+      waypoints.push_back(ToEigen(state, n));
+    }
   }
-  result.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+  // A path may repeat a state (OMPL's repeats the start when the goal holds it; the direct one
+  // when start and goal are one): repeated waypoints would take no time, and a trajectory's times
+  // must increase, so a repeat is dropped.
+  for (Eigen::VectorXd& q : waypoints) {
+    const bool repeat = !result.path.waypoints.empty() &&
+                        (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
+    if (!repeat) result.path.waypoints.push_back(std::move(q));
+  }
+  if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
+    return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
+                                            invalid->first, ": ", invalid->second.Describe()));
+  }
+  result.path.times_s = TimeParameterize(arm, result.path.waypoints, options.acceleration_limit);
+  result.outcome = PlanOutcome::kExact;
+  result.planning_time_s = SecondsSince(started);
   return result;
 }
 

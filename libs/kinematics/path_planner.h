@@ -11,6 +11,12 @@
 // least that large the true (unpadded) geometry is free along the whole segment, not only at the
 // samples; PlanPath refuses a max_step_m above twice the padding.
 //
+// Search: the straight joint-space segment from start to goal is checked first (densely, as any
+// segment); when it is free it is the path, and OMPL is not called. Otherwise OMPL's planner
+// searches, and its path is simplified by rounds of vertex reduction and shortcutting while a round
+// shortens it by at least 1%. Segments are checked from their end and then at ever finer
+// midpoints, so a blocked segment is usually refused within a few checks.
+//
 // Outcomes follow OMPL's PlannerStatus: exact, approximate (never returned as a path: the arm does
 // not follow an approximate path), timeout, invalid start, invalid goal.
 //
@@ -57,6 +63,7 @@ struct PlanResult {
   TimedPath path;       // set only for kExact.
   std::string message;  // what collided, for invalid start or goal.
   double planning_time_s = 0;
+  bool direct = false;  // the straight joint-space segment was free, and is the path.
   /// The caller's deadline, not max_planning_time_s, bounded the search (so a timeout or an
   /// approximate outcome says the deadline passed, not that the budget was too short).
   bool deadline_bound = false;

@@ -92,7 +92,9 @@ TEST(PathPlannerTest, FindsAPathAroundAWallAndEveryStateOnItIsValid) {
   absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, start, goal, options);
   ASSERT_TRUE(result.ok()) << result.status();
   ASSERT_EQ(result->outcome, PlanOutcome::kExact) << result->message;
+  EXPECT_FALSE(result->direct);
   const TimedPath& path = result->path;
+  EXPECT_GT(path.waypoints.size(), 2u);
   EXPECT_TRUE(path.waypoints.front().isApprox(start));
   EXPECT_TRUE(path.waypoints.back().isApprox(goal));
   // Independently of the planner's own check: 500 states per segment, all free of the true
@@ -113,6 +115,22 @@ TEST(PathPlannerTest, FindsAPathAroundAWallAndEveryStateOnItIsValid) {
     }
   }
   EXPECT_FALSE(FindInvalidWaypoint(*checker, path.waypoints, options.max_step_m).has_value());
+}
+
+TEST(PathPlannerTest, AFreeStraightSegmentIsThePathWithoutASearch) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  // Both on the wall's near side: the straight way between them is free.
+  const Eigen::VectorXd start = Q(-1.2, 0, 0), goal = Q(-0.9, 0.4, -0.3);
+  ASSERT_FALSE(FindContactOnStraightLine(*checker, start, goal));
+  absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *checker, start, goal, {});
+  ASSERT_TRUE(result.ok()) << result.status();
+  ASSERT_EQ(result->outcome, PlanOutcome::kExact) << result->message;
+  EXPECT_TRUE(result->direct);
+  ASSERT_EQ(result->path.waypoints.size(), 2u);
+  EXPECT_TRUE(result->path.waypoints.front().isApprox(start));
+  EXPECT_TRUE(result->path.waypoints.back().isApprox(goal));
+  EXPECT_GT(result->path.times_s.back(), 0.0);
 }
 
 TEST(PathPlannerTest, GoalInsideAnObstacleIsRefusedUnlessInTheAllowedZone) {

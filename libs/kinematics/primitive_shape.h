@@ -1,0 +1,34 @@
+#pragma once
+
+// The four shapes the collision checker builds from a URDF (box, cylinder, sphere, capsule; a mesh
+// becomes a capsule), with what the fast checks need: the signed distance from a point to the
+// shape and the radius of the sphere about its centre that holds it.
+//
+// Frame G is the shape's own: centred on its origin, a cylinder's and a capsule's axis along z (as
+// FCL's shapes are). Lengths in metres. The distances are exact (a cylinder's is its rectangle's
+// in the plane through the axis and the point).
+
+#include <Eigen/Core>
+
+namespace designate::kinematics {
+
+struct PrimitiveShape {
+  enum class Kind { kBox, kCylinder, kSphere, kCapsule };
+  Kind kind = Kind::kSphere;
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();  // kBox.
+  double radius = 0.0;                                  // kCylinder, kSphere, kCapsule.
+  double half_length = 0.0;  // kCylinder, kCapsule: half the axis (a capsule's without its caps).
+
+  static PrimitiveShape Box(const Eigen::Vector3d& size);
+  static PrimitiveShape Cylinder(double radius, double length);
+  static PrimitiveShape Sphere(double radius);
+  static PrimitiveShape Capsule(double radius, double length);
+
+  /// Negative inside, zero on the surface, positive outside.
+  double SignedDistance(const Eigen::Vector3d& p_GoP_G) const;
+
+  /// The farthest point of the shape from its centre, m.
+  double BoundingRadius() const;
+};
+
+}  // namespace designate::kinematics
