@@ -16,7 +16,8 @@ designate_executable(gateway_benchmark SOURCES gateway_benchmark.cc
 designate_executable(perception_accuracy SOURCES perception_accuracy.cc
   DEPS designate_perception designate_hardware designate_hardware_drivers)
 find_package(PCL REQUIRED COMPONENTS common octree)
-designate_executable(perception_speed SOURCES perception_speed.cc DEPS designate_perception ${PCL_OCTREE_LIBRARIES})
+designate_executable(perception_speed SOURCES perception_speed.cc
+  DEPS designate_perception designate_assets ${PCL_OCTREE_LIBRARIES})
 target_include_directories(perception_speed PRIVATE ${PCL_INCLUDE_DIRS})
 designate_executable(designate_benchmark SOURCES designate_benchmark.cc
   DEPS designate_gateway_service designate_perception_service designate_kinematics_service

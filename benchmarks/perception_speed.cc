@@ -15,7 +15,10 @@
 #include <string>
 
 #include "benchmarks/stats.h"
+#include "hardware_gateway/assets.h"
+#include "libs/perception/cloud_batch.h"
 #include "libs/perception/ray_cast.h"
+#include "libs/robot_model/urdf_parser.h"
 
 namespace {
 
@@ -53,6 +56,88 @@ std::vector<Eigen::Vector3f> SceneCloud(size_t n, std::mt19937& rng) {
 struct Ray {
   Eigen::Vector3d o, d;
 };
+
+// A 640x480 depth frame in the camera frame S (z forward): a camera 1.5 m up, pitched 40 degrees
+// down, over the scene's ground and a wall 3 m ahead; pixels that see neither give no point.
+struct DepthFrame {
+  Eigen::Isometry3d X_MS;
+  std::vector<std::vector<Eigen::Vector3f>> rows;  // one line per image row, as a sensor sends.
+};
+
+DepthFrame MakeDepthFrame() {
+  DepthFrame frame;
+  const double pitch = 40.0 * M_PI / 180.0;
+  // Camera axes in M: z forward and down, x right, y down the image.
+  const Eigen::Vector3d forward(std::cos(pitch), 0, -std::sin(pitch)), right(0, -1, 0);
+  const Eigen::Vector3d down = forward.cross(right);
+  frame.X_MS = Eigen::Isometry3d::Identity();
+  frame.X_MS.linear().col(0) = right;
+  frame.X_MS.linear().col(1) = down;
+  frame.X_MS.linear().col(2) = forward;
+  frame.X_MS.translation() = Eigen::Vector3d(0.2, 0, 1.5);
+  const double f = 525.0, cx = 319.5, cy = 239.5;
+  for (int v = 0; v < 480; ++v) {
+    std::vector<Eigen::Vector3f> row;
+    for (int u = 0; u < 640; ++u) {
+      const Eigen::Vector3d ray_S((u - cx) / f, (v - cy) / f, 1.0);
+      const Eigen::Vector3d ray_M = frame.X_MS.linear() * ray_S;
+      const Eigen::Vector3d o = frame.X_MS.translation();
+      double t = ray_M.z() < 0 ? -o.z() / ray_M.z() : 1e9;            // ground z = 0.
+      if (ray_M.x() > 0) t = std::min(t, (3.0 - o.x()) / ray_M.x());  // wall x = 3.
+      if (t > 10.0) continue;
+      row.push_back((t * ray_S).cast<float>());
+    }
+    frame.rows.push_back(std::move(row));
+  }
+  return frame;
+}
+
+// Through the whole path a scan takes into the map (CloudBatch: transform, self-filter, insert),
+// on the default rig's robot, lines of 1081 points for the scene cloud, rows for the depth frame.
+void BenchmarkInsertPath(const std::vector<Eigen::Vector3f>& cloud) {
+  auto model = *designate::robot_model::ParseUrdf(
+      std::string(designate::hardware::EmbeddedAsset("rigs/eod_rig.urdf")));
+  const int base = *model.FindLink("base_link");
+  const SelfFilter filter = *SelfFilter::Create(&model, base, {});
+  const Eigen::VectorXd q = model.DefaultPositions();
+  std::printf(
+      "\nThe whole insert path (CloudBatch: transform to M, self-filter on the default rig's "
+      "%zu links, insert), one core\n\n",
+      model.links().size());
+  std::printf("| cloud | points | seconds | million points/s |\n|---|---|---|---|\n");
+  {
+    std::vector<std::vector<Eigen::Vector3f>> lines;
+    for (size_t i = 0; i < cloud.size(); i += 1081) {
+      lines.emplace_back(cloud.begin() + i, cloud.begin() + std::min(cloud.size(), i + 1081));
+    }
+    auto map = *VoxelMap::Create({.resolution_m = 0.0762});
+    const auto start = Clock::now();
+    CloudBatch batch({.max_points = cloud.size()}, &filter);
+    for (auto& line : lines)
+      (void)batch.AddLine(Eigen::Isometry3d::Identity(), q, line, line.size(), 0);
+    (void)batch.Commit(*map, 1);
+    const double seconds = Seconds(start);
+    std::printf("| scene, random order | %zu | %.3f | %.2f |\n", cloud.size(), seconds,
+                cloud.size() / seconds / 1e6);
+  }
+  const DepthFrame frame = MakeDepthFrame();
+  size_t points = 0;
+  for (const auto& row : frame.rows) points += row.size();
+  std::vector<double> seconds;
+  auto map = *VoxelMap::Create({.resolution_m = 0.0762});
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    const auto start = Clock::now();
+    CloudBatch batch({}, &filter);
+    for (const auto& row : frame.rows) (void)batch.AddLine(frame.X_MS, q, row, row.size(), 0);
+    (void)batch.Commit(*map, repeat);
+    seconds.push_back(Seconds(start));
+  }
+  const double median = designate::bench::Median(seconds);
+  std::printf(
+      "| 640x480 depth frame (median of 20, into a map holding the earlier ones) | %zu | %.4f | "
+      "%.2f |\n",
+      points, median, points / median / 1e6);
+}
 
 }  // namespace
 
@@ -153,5 +238,6 @@ int main(int argc, char** argv) {
                   "-", designate::bench::Median(ms), found);
     }
   }
+  BenchmarkInsertPath(SceneCloud(std::min<size_t>(max_points, 5'000'000), rng));
   return 0;
 }

@@ -108,8 +108,18 @@ bool SelfFilter::Inside(const Eigen::VectorXd& q, const Eigen::Vector3d& p_M) co
 
 size_t SelfFilter::Filter(const Eigen::VectorXd& q, std::vector<Eigen::Vector3f>* p_M) const {
   const std::vector<Posed> posed = PoseAll(q);
+  // The box around every solid's bounding sphere: most of a scan lies outside it, and costs one
+  // test instead of one per solid.
+  Eigen::AlignedBox3f around;
+  for (const Posed& solid : posed) {
+    // 0.1 mm more, so that float rounding never leaves out a point the solid's test would take.
+    const Eigen::Vector3d reach = Eigen::Vector3d::Constant(solid.solid->bound + 1e-4);
+    around.extend((solid.center_M - reach).cast<float>());
+    around.extend((solid.center_M + reach).cast<float>());
+  }
   const size_t before = p_M->size();
   std::erase_if(*p_M, [&](const Eigen::Vector3f& p) {
+    if (!around.contains(p)) return false;
     const Eigen::Vector3d point = p.cast<double>();
     for (const Posed& solid : posed) {
       if (InsideSolid(solid, point)) return true;

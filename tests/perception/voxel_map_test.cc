@@ -141,6 +141,32 @@ std::vector<Eigen::Vector3f> NoisyWall(double x, int n, double sigma, std::mt199
   return points;
 }
 
+TEST(VoxelMapTest, PointsNearAgreesWithBruteForce) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1), radius(0.0, 0.4);
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 2.0);
+  const std::vector<Eigen::Vector3f> points = RandomCloud(rng, 0.0762);
+  ASSERT_TRUE(map->Insert(points, 1).ok());
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d center(u(rng), u(rng), u(rng));
+    const double r = radius(rng);
+    std::vector<Eigen::Vector3f> expected, found;
+    for (const Eigen::Vector3f& p : points) {
+      if ((p - center.cast<float>()).squaredNorm() <= static_cast<float>(r * r)) {
+        expected.push_back(p);
+      }
+    }
+    for (int i : map->PointsNear(center, r)) found.push_back(map->point(i));
+    auto by_coordinates = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    };
+    std::sort(expected.begin(), expected.end(), by_coordinates);
+    std::sort(found.begin(), found.end(), by_coordinates);
+    EXPECT_EQ(found, expected) << "trial " << trial << " about " << center.transpose() << " r "
+                               << r;
+  }
+}
+
 TEST(VoxelMapTest, IsolatedOutliersInFrontAreSkippedAndTheSurfaceIsFound) {
   std::mt19937 rng(1);
   std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 5.0);
