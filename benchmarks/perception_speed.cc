@@ -168,6 +168,11 @@ int main(int argc, char** argv) {
       (void)map->Insert(cloud, 1);
       const double build = Seconds(start);
       const double memory = RssMb() - before;
+      const MapStats stats = map->Stats();
+      std::printf(
+          "| %7zu | ours: %.1f bytes a point by the map's own count (%llu voxels) | | | | |\n", n,
+          static_cast<double>(stats.memory_bytes) / n,
+          static_cast<unsigned long long>(stats.occupied_voxels));
       for (const CastMode mode : {CastMode::kPaper, CastMode::kRefined}) {
         std::vector<double> ms;
         int found = 0;

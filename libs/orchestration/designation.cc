@@ -359,6 +359,18 @@ absl::Status Run::Refine() {
                    absl::NotFoundError(absl::StrCat("perception: ", cast->miss_reason)));
   }
   const Hit& hit = *cast->hit;
+  // A point it could not be sure of, beyond where the ray leaves the arm's reach: clicking again
+  // will not help, driving closer may.
+  const bool unsure = !hit.refined || hit.confidence < options_.min_confidence;
+  if (unsure && estimate_.source == EstimateSource::kSphere &&
+      hit.distance_m > estimate_.segment_far_m) {
+    return AtStage(Stage::kRefine,
+                   absl::OutOfRangeError(absl::StrCat(
+                       "the first points along the ray lie ", hit.distance_m,
+                       " m along it, past where it leaves the arm's workspace sphere (radius ",
+                       robot_.bounds.workspace_radius_m, " m, at ", estimate_.segment_far_m,
+                       " m): the object is out of reach")));
+  }
   // Never a confident wrong answer: without a surface fitted along the ray, or one fitted too
   // loosely, the POI may be a point of whatever lies around or behind the clicked surface.
   // A ray that grazes what it found, or found it well past points it could fit no surface to, has

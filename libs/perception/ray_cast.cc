@@ -171,7 +171,10 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
       options.resolution_m > 0 ? options.resolution_m : map.options().resolution_m;
   CastResult result;
   std::optional<CastResult> first_accepted;  // the paper answer, refined mode's fallback.
-  for (const VoxelMap::CrossedVoxel& voxel : map.CrossedVoxels(origin_M, d, options.resolution_m)) {
+  const std::vector<VoxelMap::CrossedVoxel> crossed =
+      map.CrossedVoxels(origin_M, d, options.resolution_m);
+  for (size_t k = 0; k < crossed.size(); ++k) {
+    const VoxelMap::CrossedVoxel& voxel = crossed[k];
     ++result.voxels_crossed;
     if (static_cast<int>(voxel.indices.size()) < options.min_points) {
       ++result.voxels_rejected;
@@ -191,7 +194,10 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
       result.passed_m = std::max(0.0, result.distance_m - first_accepted->distance_m);
       return result;
     }
-    if (surface == Surface::kAmbiguous) {
+    // A ray in a voxel boundary plane enters the voxels on both sides at once: an edge seen from
+    // one of them may be the middle of the surface seen from the other.
+    const bool tied = k + 1 < crossed.size() && crossed[k + 1].t_enter - voxel.t_enter < 1e-9;
+    if (surface == Surface::kAmbiguous && !tied) {
       // At the edge of the surface's points the ray may pass the object by to what lies behind
       // it, seen or in the sensor's shadow; a hole in the points (the arm's shadow) looks the
       // same. Neither is safe to answer.

@@ -1,27 +1,45 @@
 #include "libs/perception/voxel_map.h"
 
-#include <pcl/octree/octree_search.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 
+#include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
-#include "libs/geometry/guarded.h"
 
 namespace designate::perception {
 namespace {
 
-using Octree = pcl::octree::OctreePointCloudSearch<pcl::PointXYZ>;
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+constexpr int kKeyBits = 21;  // per axis; the box is at most 2^20 voxels a side.
+constexpr int64_t kKeyOffset = int64_t{1} << (kKeyBits - 1);
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+constexpr int kBlockPoints = 8;  // points per block; a point's index is block * 8 + slot.
 
-struct Scan {
-  int64_t stamp_ns = 0;
-  size_t begin = 0, end = 0;  // point index range.
-};
+using Key = uint64_t;
+using Cell = Eigen::Matrix<int64_t, 3, 1>;
+
+Key KeyOf(const Cell& cell) {
+  Key key = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    key = (key << kKeyBits) | static_cast<Key>(cell[axis] + kKeyOffset);
+  }
+  return key;
+}
+
+Cell CellOfKey(Key key) {
+  Cell cell;
+  for (int axis = 2; axis >= 0; --axis) {
+    cell[axis] = static_cast<int64_t>(key & ((Key{1} << kKeyBits) - 1)) - kKeyOffset;
+    key >>= kKeyBits;
+  }
+  return cell;
+}
+
+Cell CellOf(const Eigen::Vector3d& p, double resolution) {
+  return (p / resolution).array().floor().cast<int64_t>();
+}
 
 // Entry and exit distances of a ray through an axis-aligned box; empty when it misses.
 bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
@@ -42,33 +60,175 @@ bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::
   return t0 <= t1;
 }
 
+/// Calls visit(cell, t_enter) for every grid cell the ray o + t d (d unit) passes through for t
+/// in [t0, t1], in order (Amanatides and Woo's traversal, "A Fast Voxel Traversal Algorithm",
+/// 1987). A ray lying in a boundary plane (within a micrometre all along) touches the cells on
+/// both sides of it, and visits both: a camera's centre column, say, lies in the plane y = 0 of
+/// a map anchored at its base, give or take the rounding of its pose.
+template <typename Visit>
+void WalkCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1,
+               double resolution, const Visit& visit) {
+  const Eigen::Vector3d start = o + t0 * d;
+  Cell cell = CellOf(start, resolution);
+  Eigen::Vector3d t_max, t_delta;
+  Eigen::Vector3i step;
+  Cell lower_side = Cell::Zero();    // 1 on each axis whose boundary plane holds the ray.
+  constexpr double kInPlane = 1e-6;  // m: a ray this close to a plane all along lies in it.
+  for (int i = 0; i < 3; ++i) {
+    const double plane = std::round(start[i] / resolution) * resolution;
+    const double end = start[i] + (t1 - t0) * d[i];
+    lower_side[i] = std::abs(start[i] - plane) < kInPlane && std::abs(end - plane) < kInPlane;
+    if (lower_side[i]) cell[i] = std::llround(plane / resolution);  // the upper side; lower: -1.
+    if (lower_side[i] || std::abs(d[i]) < 1e-15) {
+      step[i] = 0;
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    step[i] = d[i] > 0 ? 1 : -1;
+    const double boundary = (cell[i] + (d[i] > 0 ? 1 : 0)) * resolution;
+    t_max[i] = t0 + (boundary - start[i]) / d[i];
+    t_delta[i] = resolution / std::abs(d[i]);
+  }
+  double t = t0;
+  while (t <= t1) {
+    visit(cell, t);
+    for (int64_t x = 0; x <= lower_side.x(); ++x) {
+      for (int64_t y = 0; y <= lower_side.y(); ++y) {
+        for (int64_t z = 0; z <= lower_side.z(); ++z) {
+          if (x + y + z > 0) visit(Cell(cell - Cell(x, y, z)), t);
+        }
+      }
+    }
+    int axis = 0;
+    if (t_max[1] < t_max[axis]) axis = 1;
+    if (t_max[2] < t_max[axis]) axis = 2;
+    if (!std::isfinite(t_max[axis])) break;
+    t = t_max[axis];
+    cell[axis] += step[axis];
+    t_max[axis] += t_delta[axis];
+  }
+}
+
+struct Scan {
+  int64_t stamp_ns = 0;
+  uint32_t id = 0;  // the blocks holding its points carry it.
+};
+
+// Eight points of one voxel and one scan; a voxel's blocks are a list, newest first.
+struct Block {
+  std::array<Eigen::Vector3f, kBlockPoints> points;
+  uint32_t next = kNone;
+  uint32_t scan = 0;
+  uint32_t count = 0;
+};
+
+struct Voxel {
+  uint32_t head = kNone;  // newest block.
+  uint32_t points = 0;
+};
+
 }  // namespace
 
 struct VoxelMap::Impl {
-  Cloud::Ptr cloud = std::make_shared<Cloud>();
-  std::unique_ptr<Octree> octree;
-  double other_resolution = 0;    // of `other`, when it is set.
-  std::unique_ptr<Octree> other;  // IndexAt's second index.
-  std::vector<Scan> scans;
+  double resolution = 0;
   Eigen::Vector3d lo, hi;  // the box.
+  std::vector<Block> blocks;
+  std::vector<uint32_t> free_blocks;
+  absl::flat_hash_map<Key, Voxel> voxels;
+  uint64_t points = 0;
+  std::vector<Scan> scans;
+  uint32_t next_scan_id = 0;
   Eigen::Vector3f min_point, max_point;
+  // IndexAt's second index: point indices per cell at another resolution.
+  double other_resolution = 0;
+  absl::flat_hash_map<Key, std::vector<int>> other;
 
-  std::unique_ptr<Octree> MakeOctree(double resolution) const {
-    auto tree = std::make_unique<Octree>(resolution);
-    tree->defineBoundingBox(lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
-    return tree;
-  }
-  std::unique_ptr<Octree> IndexedAt(double resolution) const {
-    std::unique_ptr<Octree> tree = MakeOctree(resolution);
-    tree->setInputCloud(cloud);
-    tree->addPointsFromInputCloud();
-    return tree;
-  }
   void ResetBounds() {
     min_point = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
     max_point = -min_point;
   }
+
+  uint32_t NewBlock(uint32_t scan, uint32_t next) {
+    uint32_t b;
+    if (!free_blocks.empty()) {
+      b = free_blocks.back();
+      free_blocks.pop_back();
+    } else {
+      b = static_cast<uint32_t>(blocks.size());
+      blocks.emplace_back();
+    }
+    blocks[b].next = next;
+    blocks[b].scan = scan;
+    blocks[b].count = 0;
+    return b;
+  }
+
+  void Add(Voxel& voxel, const Eigen::Vector3f& p, uint32_t scan) {
+    if (voxel.head == kNone || blocks[voxel.head].scan != scan ||
+        blocks[voxel.head].count == kBlockPoints) {
+      voxel.head = NewBlock(scan, voxel.head);
+    }
+    Block& block = blocks[voxel.head];
+    block.points[block.count++] = p;
+    ++voxel.points;
+    ++points;
+  }
+
+  template <typename Visit>
+  void ForEachIndex(const Voxel& voxel, const Visit& visit) const {
+    for (uint32_t b = voxel.head; b != kNone; b = blocks[b].next) {
+      for (uint32_t slot = 0; slot < blocks[b].count; ++slot) {
+        visit(static_cast<int>(b * kBlockPoints + slot), blocks[b].points[slot]);
+      }
+    }
+  }
+
+  /// Drops the blocks of the scans in `old` (and voxels left empty), then recomputes the bounds.
+  void DropScans(const absl::flat_hash_set<uint32_t>& old);
+
+  /// Point indices per cell at another resolution.
+  absl::flat_hash_map<Key, std::vector<int>> IndexedAt(double resolution_m) const {
+    absl::flat_hash_map<Key, std::vector<int>> cells;
+    for (const auto& [key, voxel] : voxels) {
+      ForEachIndex(voxel, [&](int index, const Eigen::Vector3f& p) {
+        cells[KeyOf(CellOf(p.cast<double>(), resolution_m))].push_back(index);
+      });
+    }
+    for (auto& [key, indices] : cells) std::sort(indices.begin(), indices.end());
+    return cells;
+  }
 };
+
+void VoxelMap::Impl::DropScans(const absl::flat_hash_set<uint32_t>& old) {
+  for (auto it = voxels.begin(); it != voxels.end();) {
+    Voxel& voxel = it->second;
+    uint32_t* link = &voxel.head;
+    while (*link != kNone) {
+      Block& block = blocks[*link];
+      if (old.contains(block.scan)) {
+        voxel.points -= block.count;
+        points -= block.count;
+        free_blocks.push_back(*link);
+        *link = block.next;
+      } else {
+        link = &block.next;
+      }
+    }
+    if (voxel.head == kNone) {
+      voxels.erase(it++);
+    } else {
+      ++it;
+    }
+  }
+  std::erase_if(scans, [&](const Scan& s) { return old.contains(s.id); });
+  ResetBounds();
+  for (const auto& [key, voxel] : voxels) {
+    ForEachIndex(voxel, [&](int, const Eigen::Vector3f& p) {
+      min_point = min_point.cwiseMin(p);
+      max_point = max_point.cwiseMax(p);
+    });
+  }
+}
 
 VoxelMap::VoxelMap(const VoxelMapOptions& options)
     : impl_(std::make_unique<Impl>()), options_(options) {}
@@ -88,8 +248,14 @@ absl::StatusOr<std::unique_ptr<VoxelMap>> VoxelMap::Create(const VoxelMapOptions
                                                    options.resolution_m,
                                                    " m is more than 2^20 voxels a side"));
   }
+  if (options.max_points > uint64_t{kNone} * kBlockPoints / 2) {
+    return absl::InvalidArgumentError(absl::StrCat("max_points ", options.max_points,
+                                                   " is beyond the map's index range (",
+                                                   uint64_t{kNone} * kBlockPoints / 2, ")"));
+  }
   std::unique_ptr<VoxelMap> map(new VoxelMap(options));
   // The box's corners are multiples of the resolution, so voxel boundaries are too.
+  map->impl_->resolution = options.resolution_m;
   map->impl_->lo = Eigen::Vector3d::Constant(-cells * options.resolution_m);
   map->impl_->hi = Eigen::Vector3d::Constant(cells * options.resolution_m);
   map->Clear();
@@ -97,10 +263,11 @@ absl::StatusOr<std::unique_ptr<VoxelMap>> VoxelMap::Create(const VoxelMapOptions
 }
 
 void VoxelMap::Clear() {
-  impl_->cloud = std::make_shared<Cloud>();
-  impl_->octree = impl_->MakeOctree(options_.resolution_m);
-  impl_->octree->setInputCloud(impl_->cloud);
-  impl_->other.reset();
+  impl_->blocks = {};
+  impl_->free_blocks = {};
+  impl_->voxels = {};
+  impl_->points = 0;
+  impl_->other = {};
   impl_->scans.clear();
   impl_->ResetBounds();
 }
@@ -112,56 +279,46 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
       return absl::InvalidArgumentError(absl::StrCat("point ", i, " is not finite"));
     }
   }
-  if (impl_->cloud->size() + p_M.size() > options_.max_points) {
-    return absl::ResourceExhaustedError(
-        absl::StrCat("the map holds ", impl_->cloud->size(), " points; ", p_M.size(),
-                     " more would pass its limit of ", options_.max_points));
+  if (impl_->points + p_M.size() > options_.max_points) {
+    return absl::ResourceExhaustedError(absl::StrCat("the map holds ", impl_->points, " points; ",
+                                                     p_M.size(), " more would pass its limit of ",
+                                                     options_.max_points));
   }
-  const Eigen::Vector3f lo = impl_->lo.cast<float>(), hi = impl_->hi.cast<float>();
-  Scan scan{stamp_ns, impl_->cloud->size(), impl_->cloud->size()};
+  Impl& m = *impl_;
+  const Eigen::Vector3f lo = m.lo.cast<float>(), hi = m.hi.cast<float>();
+  const uint32_t scan = m.next_scan_id++;
+  m.scans.push_back({stamp_ns, scan});
+  // Room for the scan's blocks at the usual fill, growing geometrically (a reserve of just enough
+  // on every scan would copy the whole map each time).
+  const size_t needed = m.blocks.size() + p_M.size() / 4 + 1;
+  if (needed > m.blocks.capacity()) m.blocks.reserve(std::max(needed, 2 * m.blocks.capacity()));
   uint64_t outside = 0;
-  const absl::Status added = geometry::Guarded("PCL", [&] {
-    for (const Eigen::Vector3f& p : p_M) {
-      if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
-        ++outside;
-        continue;
-      }
-      impl_->octree->addPointToCloud(pcl::PointXYZ(p.x(), p.y(), p.z()), impl_->cloud);
-      impl_->min_point = impl_->min_point.cwiseMin(p);
-      impl_->max_point = impl_->max_point.cwiseMax(p);
+  Key last_key = ~Key{0};
+  Voxel* last = nullptr;  // consecutive points often share a voxel: skip the lookup.
+  for (const Eigen::Vector3f& p : p_M) {
+    if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
+      ++outside;
+      continue;
     }
-    return absl::OkStatus();
-  });
-  // A failure inside PCL (out of memory, say) keeps the points added before it, unrecorded as a
-  // scan: ClearMap empties them.
-  if (!added.ok()) return added;
-  scan.end = impl_->cloud->size();
-  impl_->scans.push_back(scan);
-  impl_->other.reset();
+    const Key key = KeyOf(CellOf(p.cast<double>(), m.resolution));
+    if (key != last_key) {
+      last = &m.voxels[key];
+      last_key = key;
+    }
+    m.Add(*last, p, scan);
+    m.min_point = m.min_point.cwiseMin(p);
+    m.max_point = m.max_point.cwiseMax(p);
+  }
+  m.other = {};
   if (options_.max_scan_age_s > 0) {
     int64_t newest = 0;
-    for (const Scan& s : impl_->scans) newest = std::max(newest, s.stamp_ns);
+    for (const Scan& s : m.scans) newest = std::max(newest, s.stamp_ns);
     const int64_t cutoff = newest - static_cast<int64_t>(options_.max_scan_age_s * 1e9);
-    if (std::any_of(impl_->scans.begin(), impl_->scans.end(),
-                    [&](const Scan& s) { return s.stamp_ns < cutoff; })) {
-      std::vector<Scan> kept;
-      for (const Scan& s : impl_->scans) {
-        if (s.stamp_ns >= cutoff) kept.push_back(s);
-      }
-      Cloud::Ptr old = impl_->cloud;
-      std::vector<Scan> old_scans = kept;
-      Clear();
-      for (const Scan& s : old_scans) {
-        Scan moved{s.stamp_ns, impl_->cloud->size(), 0};
-        for (size_t i = s.begin; i < s.end; ++i) {
-          impl_->octree->addPointToCloud((*old)[i], impl_->cloud);
-          impl_->min_point = impl_->min_point.cwiseMin((*old)[i].getVector3fMap());
-          impl_->max_point = impl_->max_point.cwiseMax((*old)[i].getVector3fMap());
-        }
-        moved.end = impl_->cloud->size();
-        impl_->scans.push_back(moved);
-      }
+    absl::flat_hash_set<uint32_t> old;
+    for (const Scan& s : m.scans) {
+      if (s.stamp_ns < cutoff) old.insert(s.id);
     }
+    if (!old.empty()) m.DropScans(old);
   }
   return outside;
 }
@@ -169,11 +326,18 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
 MapStats VoxelMap::Stats() const {
   MapStats stats;
   stats.resolution_m = options_.resolution_m;
-  stats.points = impl_->cloud->size();
-  stats.occupied_voxels = impl_->octree->getLeafCount();
+  stats.points = impl_->points;
+  stats.occupied_voxels = impl_->voxels.size();
   stats.scans = static_cast<uint32_t>(impl_->scans.size());
   for (const Scan& s : impl_->scans)
     stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
+  // Blocks in use (the vector's spare capacity is reserved address space, never written).
+  stats.memory_bytes = impl_->blocks.size() * sizeof(Block) +
+                       impl_->free_blocks.capacity() * sizeof(uint32_t) +
+                       impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1);
+  for (const auto& [key, indices] : impl_->other) {
+    stats.memory_bytes += sizeof(Key) + indices.capacity() * sizeof(int) + sizeof(indices);
+  }
   if (stats.points > 0) {
     stats.min_bound = impl_->min_point.cast<double>();
     stats.max_bound = impl_->max_point.cast<double>();
@@ -191,82 +355,110 @@ absl::Status VoxelMap::IndexAt(double resolution_m) {
                                                    " m box more than 2^20 voxels a side"));
   }
   if (resolution_m == options_.resolution_m) return absl::OkStatus();
-  if (impl_->other && impl_->other_resolution == resolution_m) return absl::OkStatus();
-  return geometry::Guarded("PCL", [&] {
-    impl_->other = impl_->IndexedAt(resolution_m);
-    impl_->other_resolution = resolution_m;
-    return absl::OkStatus();
-  });
+  if (!impl_->other.empty() && impl_->other_resolution == resolution_m) return absl::OkStatus();
+  impl_->other = impl_->IndexedAt(resolution_m);
+  impl_->other_resolution = resolution_m;
+  return absl::OkStatus();
 }
 
 std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3d& origin_M,
                                                             const Eigen::Vector3d& direction_M,
                                                             double resolution_m) const {
   std::vector<CrossedVoxel> crossed;
-  const Octree* tree = impl_->octree.get();
-  std::unique_ptr<Octree> temporary;
-  double resolution = options_.resolution_m;
-  if (resolution_m > 0 && resolution_m != options_.resolution_m) {
-    resolution = resolution_m;
-    if (impl_->other && impl_->other_resolution == resolution_m) {
-      tree = impl_->other.get();
+  const Impl& m = *impl_;
+  if (m.points == 0) return crossed;
+  const bool other = resolution_m > 0 && resolution_m != options_.resolution_m;
+  const double resolution = other ? resolution_m : options_.resolution_m;
+  absl::flat_hash_map<Key, std::vector<int>> temporary;  // a resolution IndexAt did not prepare.
+  const absl::flat_hash_map<Key, std::vector<int>>* other_cells = nullptr;
+  if (other) {
+    if (m.other.empty() || m.other_resolution != resolution_m) {
+      temporary = m.IndexedAt(resolution_m);
+      other_cells = &temporary;
     } else {
-      temporary = impl_->IndexedAt(resolution_m);
-      tree = temporary.get();
+      other_cells = &m.other;
     }
   }
-  if (impl_->cloud->empty()) return crossed;
   const Eigen::Vector3d d = direction_M.normalized();
-  // PCL's traversal misbehaves for rays that start outside the octree: start inside the box.
+  // Only the cells that can hold points: the points' bounds, widened to whole cells, in the box.
+  const Eigen::Vector3d lo = (m.min_point.cast<double>() / resolution).array().floor() * resolution;
+  const Eigen::Vector3d hi =
+      ((m.max_point.cast<double>() / resolution).array().floor() + 1) * resolution;
   double t0 = 0, t1 = 0;
-  if (!ClipToBox(origin_M, d, impl_->lo, impl_->hi, &t0, &t1)) return crossed;
-  const Eigen::Vector3d start = origin_M + (t0 + 1e-9) * d;
-  pcl::octree::OctreePointCloudSearch<pcl::PointXYZ>::AlignedPointTVector centers;
-  tree->getIntersectedVoxelCenters(start.cast<float>(), d.cast<float>(), centers);
+  if (!ClipToBox(origin_M, d, lo.cwiseMax(m.lo), hi.cwiseMin(m.hi), &t0, &t1)) return crossed;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(resolution / 2);
-  for (const pcl::PointXYZ& c : centers) {
+  WalkCells(origin_M, d, t0, t1, resolution, [&](const Cell& cell, double) {
+    const Key key = KeyOf(cell);
     CrossedVoxel voxel;
-    voxel.center_M = c.getVector3fMap().cast<double>();
+    if (other_cells != nullptr) {
+      const auto found = other_cells->find(key);
+      if (found == other_cells->end()) return;
+      voxel.indices = found->second;
+    } else {
+      const auto found = m.voxels.find(key);
+      if (found == m.voxels.end()) return;
+      m.ForEachIndex(found->second,
+                     [&](int index, const Eigen::Vector3f&) { voxel.indices.push_back(index); });
+      std::sort(voxel.indices.begin(), voxel.indices.end());
+    }
+    voxel.center_M = (cell.cast<double>().array() + 0.5) * resolution;
     double enter = 0, exit = 0;
-    if (!ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit))
-      continue;
+    ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit);
     voxel.t_enter = enter;
-    const_cast<Octree*>(tree)->voxelSearch(
-        c, voxel.indices);  // PCL declares it non-const; it reads only.
-    if (voxel.indices.empty()) continue;
-    std::sort(voxel.indices.begin(), voxel.indices.end());  // PCL leaves them unsorted.
     crossed.push_back(std::move(voxel));
-  }
-  std::stable_sort(
-      crossed.begin(), crossed.end(),
-      [](const CrossedVoxel& a, const CrossedVoxel& b) { return a.t_enter < b.t_enter; });
+  });
   return crossed;
 }
 
 std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
+  std::vector<Key> keys;
+  for (const auto& [key, voxel] : impl_->voxels) {
+    if (static_cast<int>(voxel.points) >= min_points) keys.push_back(key);
+  }
+  std::sort(keys.begin(), keys.end());  // an order that does not depend on the hash table.
   std::vector<Eigen::Vector3d> centers;
-  for (auto it = impl_->octree->leaf_depth_begin(); it != impl_->octree->leaf_depth_end(); ++it) {
-    const auto& leaf = it.getLeafContainer();
-    if (static_cast<int>(leaf.getSize()) < min_points) continue;
-    Eigen::Vector3f lo, hi;
-    impl_->octree->getVoxelBounds(it, lo, hi);
-    centers.push_back(((lo + hi) / 2).cast<double>());
+  centers.reserve(keys.size());
+  for (Key key : keys) {
+    centers.push_back((CellOfKey(key).cast<double>().array() + 0.5) * options_.resolution_m);
   }
   return centers;
 }
 
 std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double radius) const {
   std::vector<int> indices;
-  std::vector<float> distances;
-  if (impl_->cloud->empty()) return indices;
-  const pcl::PointXYZ c(static_cast<float>(center_M.x()), static_cast<float>(center_M.y()),
-                        static_cast<float>(center_M.z()));
-  impl_->octree->radiusSearch(c, radius, indices, distances);
+  const Impl& m = *impl_;
+  if (m.points == 0 || !(radius >= 0) || !center_M.allFinite()) return indices;
+  const double resolution = options_.resolution_m;
+  const Eigen::Vector3d reach = Eigen::Vector3d::Constant(radius);
+  // Only cells that can hold points: within the points' bounds.
+  const Cell low = CellOf((center_M - reach).cwiseMax(m.min_point.cast<double>()), resolution);
+  const Cell high = CellOf((center_M + reach).cwiseMin(m.max_point.cast<double>()), resolution);
+  const Eigen::Vector3f c = center_M.cast<float>();
+  const float r2 = static_cast<float>(radius * radius);
+  auto near = [&](int index, const Eigen::Vector3f& p) {
+    if ((p - c).squaredNorm() <= r2) indices.push_back(index);
+  };
+  if ((high - low).minCoeff() < 0) return indices;
+  const Cell extent = high - low + Cell::Ones();
+  if (static_cast<double>(extent.x()) * extent.y() * extent.z() >
+      static_cast<double>(m.voxels.size())) {
+    for (const auto& [key, voxel] : m.voxels) m.ForEachIndex(voxel, near);  // a radius this large
+    return indices;                                                         // reads every voxel.
+  }
+  for (int64_t x = low.x(); x <= high.x(); ++x) {
+    for (int64_t y = low.y(); y <= high.y(); ++y) {
+      for (int64_t z = low.z(); z <= high.z(); ++z) {
+        const auto found = m.voxels.find(KeyOf(Cell(x, y, z)));
+        if (found == m.voxels.end()) continue;
+        m.ForEachIndex(found->second, near);
+      }
+    }
+  }
   return indices;
 }
 
 const Eigen::Vector3f& VoxelMap::point(int index) const {
-  return reinterpret_cast<const Eigen::Vector3f&>((*impl_->cloud)[index].data[0]);
+  return impl_->blocks[index / kBlockPoints].points[index % kBlockPoints];
 }
 
 Eigen::Vector3d VoxelMap::grid_origin() const { return impl_->lo; }

@@ -1,10 +1,15 @@
 #pragma once
 
 // The map of SPEC step 7: every inserted point, in one fixed frame M (the arm base frame by
-// default), indexed by a PCL octree whose voxel grid is anchored at multiples of the resolution
-// (a fixed bounding box defined before any point arrives, so the grid never shifts). Points
-// outside the box are dropped and counted. Scans are kept until Clear() or until they are older
-// than max_scan_age_s behind the newest scan (then the octree is rebuilt without them).
+// default), in a voxel grid anchored at multiples of the resolution (a fixed bounding box defined
+// before any point arrives, so the grid never shifts). Points outside the box are dropped and
+// counted. Scans are kept until Clear() or until they are older than max_scan_age_s behind the
+// newest scan (then their points are unlinked; nothing is rebuilt).
+//
+// Structure (docs/perception.md "Map structure"): a hash table from occupied voxel to a list of
+// blocks of 8 points, each block holding one scan's points; the points are stored in the blocks.
+// It answers what the PCL octree it replaced answered (the leaf voxels a ray crosses, the points
+// in a voxel or near a point), at 2-3 times PCL's insertion rate, in about 14 bytes a point.
 //
 // Ray casting (SPEC step 8, ray_cast.h) reads the map through Cast(). PCL stays inside the .cc.
 //
@@ -41,6 +46,7 @@ struct MapStats {
   int64_t newest_scan_stamp_ns = 0;
   Eigen::Vector3d min_bound = Eigen::Vector3d::Zero();  // of the points, M.
   Eigen::Vector3d max_bound = Eigen::Vector3d::Zero();
+  uint64_t memory_bytes = 0;  // the map's own storage: blocks in use, voxel table, second index.
 };
 
 enum class CastMode { kPaper, kRefined };
@@ -90,7 +96,8 @@ class VoxelMap {
       options_.max_scan_age_s = max_scan_age_s;
   }
 
-  /// The map point indices in each occupied leaf voxel the ray crosses, front to back (by the
+  /// The map point indices (handles for point(), not insertion order) in each occupied voxel the
+  /// ray crosses, front to back (by the
   /// distance along the ray at which it enters the voxel), with that distance and the voxel's
   /// centre. Origin outside the box is fine (PCL's trap: handled by clipping to the box).
   struct CrossedVoxel {

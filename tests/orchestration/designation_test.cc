@@ -187,6 +187,24 @@ TEST_F(DesignationTest, NothingAlongTheRayInsideTheSphereIsOutOfReach) {
   EXPECT_EQ(log_.Count("ComputeGoalPose"), 0);
 }
 
+TEST_F(DesignationTest, AnUnsurePointBeyondTheReachIsOutOfReachNotClickAgain) {
+  perception_.refined_distance_m = 1.3;  // past the sphere's segment end at 1.1 m.
+  perception_.refined_fitted = false;
+  absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(status.message()), StartsWith("REFINE: the first points along the ray"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("out of reach"));
+  // Within reach, the same unsure point asks for another click.
+  perception_.refined_distance_m = 1.0;
+  status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("click again"));
+  // A surface found beyond the segment's end is left to IK (the standoff may bring it in).
+  perception_.refined_distance_m = 1.3;
+  perception_.refined_fitted = true;
+  EXPECT_TRUE(Run().ok());
+}
+
 TEST_F(DesignationTest, NothingAlongTheRayToTheGroundIsNotFound) {
   perception_.refined_hits = false;
   perception_.estimate_source = EstimateSource::kGround;

@@ -156,8 +156,8 @@ class FakePerception final : public Perception, FakeCalls {
     const bool hit = mode == CastMode::kPaper ? paper_hits : refined_hits;
     if (!hit) return CastOutcome{.miss_reason = "nothing along the ray holds 5 points"};
     return CastOutcome{.hit = Hit{.frame_id = ray.frame_id,
-                                  .p_BoPoi_B = ray.origin + 0.75 * ray.direction,
-                                  .distance_m = 0.75,
+                                  .p_BoPoi_B = ray.origin + refined_distance_m * ray.direction,
+                                  .distance_m = refined_distance_m,
                                   .confidence = refined_confidence,
                                   .refined = refined_fitted,
                                   .fit_rms_m = 0.002,
@@ -188,6 +188,7 @@ class FakePerception final : public Perception, FakeCalls {
   double refined_confidence = 0.9;
   double refined_incidence_rad = 0.5;
   double refined_passed_m = 0.05;
+  double refined_distance_m = 0.75;  // along the ray; the sphere's segment ends at 1.1 m.
 };
 
 class FakeKinematics final : public Kinematics, FakeCalls {

@@ -115,7 +115,9 @@ TEST(VoxelMapTest, CastAgreesWithBruteForceOnRandomRaysAndClouds) {
       }
       ++hits;
       EXPECT_LT((cast->voxel_center_M - expected.center).norm(), 1e-6) << "ray " << rays;
-      EXPECT_EQ(cast->point_index, expected.point) << "ray " << rays;
+      // Indices are the map's own handles (not insertion order): compare the points.
+      EXPECT_EQ(map->point(static_cast<int>(cast->point_index)), points[expected.point])
+          << "ray " << rays;
     }
   }
   EXPECT_GE(rays, 1000);
@@ -165,6 +167,30 @@ TEST(VoxelMapTest, PointsNearAgreesWithBruteForce) {
     EXPECT_EQ(found, expected) << "trial " << trial << " about " << center.transpose() << " r "
                                << r;
   }
+}
+
+TEST(VoxelMapTest, ARayInVoxelBoundaryPlanesCrossesTheVoxelsOnBothSides) {
+  // The ray runs along x in the planes y = 0 and z = 0 (both voxel boundaries); each of the four
+  // voxels around it holds points on one side only.
+  std::unique_ptr<VoxelMap> map = MakeMap(0.1, 2.0);
+  const std::vector<Eigen::Vector3f> points = {{0.55f, -0.05f, -0.05f},
+                                               {0.75f, 0.05f, -0.05f},
+                                               {0.95f, -0.05f, 0.05f},
+                                               {1.15f, 0.05f, 0.05f}};
+  ASSERT_TRUE(map->Insert(points, 1).ok());
+  const std::vector<VoxelMap::CrossedVoxel> crossed =
+      map->CrossedVoxels(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX());
+  ASSERT_EQ(crossed.size(), 4u);
+  for (size_t i = 0; i < crossed.size(); ++i) {
+    EXPECT_EQ(map->point(crossed[i].indices.at(0)), points[i]) << "voxel " << i;
+    if (i > 0) {
+      EXPECT_GT(crossed[i].t_enter, crossed[i - 1].t_enter);
+    }
+  }
+  absl::StatusOr<CastResult> cast = CastRay(*map, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
+                                            {.mode = CastMode::kPaper, .min_points = 1});
+  ASSERT_TRUE(cast.ok()) << cast.status();
+  EXPECT_NEAR(cast->voxel_center_M.x(), 0.55, 1e-9);
 }
 
 TEST(VoxelMapTest, IsolatedOutliersInFrontAreSkippedAndTheSurfaceIsFound) {
