@@ -60,11 +60,11 @@ bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::
   return t0 <= t1;
 }
 
-/// Calls visit(cell, t_enter) for every grid cell the ray o + t d (d unit) passes through for t
-/// in [t0, t1], in order (Amanatides and Woo's traversal, "A Fast Voxel Traversal Algorithm",
-/// 1987). A ray lying in a boundary plane (within a micrometre all along) touches the cells on
-/// both sides of it, and visits both: a camera's centre column, say, lies in the plane y = 0 of
-/// a map anchored at its base, give or take the rounding of its pose.
+/// Calls visit(cell, t_enter) (false: stop) for every grid cell the ray o + t d (d unit) passes
+/// through for t in [t0, t1], in order (Amanatides and Woo's traversal, "A Fast Voxel Traversal
+/// Algorithm", 1987). A ray lying in a boundary plane (within a micrometre all along) touches the
+/// cells on both sides of it, and visits both: a camera's centre column, say, lies in the plane y =
+/// 0 of a map anchored at its base, give or take the rounding of its pose.
 template <typename Visit>
 void WalkCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1,
                double resolution, const Visit& visit) {
@@ -91,11 +91,11 @@ void WalkCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, do
   }
   double t = t0;
   while (t <= t1) {
-    visit(cell, t);
+    if (!visit(cell, t)) return;
     for (int64_t x = 0; x <= lower_side.x(); ++x) {
       for (int64_t y = 0; y <= lower_side.y(); ++y) {
         for (int64_t z = 0; z <= lower_side.z(); ++z) {
-          if (x + y + z > 0) visit(Cell(cell - Cell(x, y, z)), t);
+          if (x + y + z > 0 && !visit(Cell(cell - Cell(x, y, z)), t)) return;
         }
       }
     }
@@ -127,14 +127,63 @@ struct Voxel {
   uint32_t points = 0;
 };
 
+/// Blocks in chunks that never move: growing the map never copies it (a vector's doubling copied
+/// the whole map, a pause of hundreds of milliseconds at 10^7 points). Freed blocks are reused.
+class BlockPool {
+ public:
+  Block& operator[](uint32_t b) { return chunks_[b >> kChunkBits][b & kChunkMask]; }
+  const Block& operator[](uint32_t b) const { return chunks_[b >> kChunkBits][b & kChunkMask]; }
+
+  uint32_t Allocate() {
+    if (!free_.empty()) {
+      const uint32_t b = free_.back();
+      free_.pop_back();
+      return b;
+    }
+    if ((size_ & kChunkMask) == 0) chunks_.push_back(std::make_unique<Block[]>(kChunk));
+    return size_++;
+  }
+  void Free(uint32_t b) { free_.push_back(b); }
+  size_t bytes() const {
+    return chunks_.size() * kChunk * sizeof(Block) + free_.capacity() * sizeof(uint32_t);
+  }
+
+ private:
+  static constexpr int kChunkBits = 12;
+  static constexpr uint32_t kChunk = 1u << kChunkBits, kChunkMask = kChunk - 1;
+  std::vector<std::unique_ptr<Block[]>> chunks_;
+  std::vector<uint32_t> free_;
+  uint32_t size_ = 0;
+};
+
 }  // namespace
 
 struct VoxelMap::Impl {
   double resolution = 0;
   Eigen::Vector3d lo, hi;  // the box.
-  std::vector<Block> blocks;
-  std::vector<uint32_t> free_blocks;
+  uint32_t max_points_per_voxel = 0;
+  BlockPool blocks;
   absl::flat_hash_map<Key, Voxel> voxels;
+  // One bit per hashed voxel key, set when the voxel gains points (never cleared until Clear): a
+  // ray's empty cells, most of those it walks, are answered from this (512 KiB, in cache) instead
+  // of a probe of the table. A set bit may be another voxel's: the table decides.
+  static constexpr int kBitsLog2 = 22;
+  std::vector<uint64_t> maybe_occupied = std::vector<uint64_t>((size_t{1} << kBitsLog2) / 64, 0);
+
+  static size_t BitOf(Key key) { return (key * 0x9E3779B97F4A7C15ull) >> (64 - kBitsLog2); }
+  void MarkOccupied(Key key) {
+    const size_t bit = BitOf(key);
+    maybe_occupied[bit >> 6] |= uint64_t{1} << (bit & 63);
+  }
+  bool MaybeOccupied(Key key) const {
+    const size_t bit = BitOf(key);
+    return (maybe_occupied[bit >> 6] >> (bit & 63)) & 1;
+  }
+  const Voxel* Find(Key key) const {
+    if (!MaybeOccupied(key)) return nullptr;
+    const auto found = voxels.find(key);
+    return found == voxels.end() ? nullptr : &found->second;
+  }
   uint64_t points = 0;
   std::vector<Scan> scans;
   uint32_t next_scan_id = 0;
@@ -149,14 +198,7 @@ struct VoxelMap::Impl {
   }
 
   uint32_t NewBlock(uint32_t scan, uint32_t next) {
-    uint32_t b;
-    if (!free_blocks.empty()) {
-      b = free_blocks.back();
-      free_blocks.pop_back();
-    } else {
-      b = static_cast<uint32_t>(blocks.size());
-      blocks.emplace_back();
-    }
+    const uint32_t b = blocks.Allocate();
     blocks[b].next = next;
     blocks[b].scan = scan;
     blocks[b].count = 0;
@@ -186,6 +228,25 @@ struct VoxelMap::Impl {
   /// Drops the blocks of the scans in `old` (and voxels left empty), then recomputes the bounds.
   void DropScans(const absl::flat_hash_set<uint32_t>& old);
 
+  /// Frees the oldest blocks of a voxel over max_points_per_voxel, never those of `newest`.
+  void Trim(Voxel& voxel, uint32_t newest) {
+    uint32_t kept = 0;
+    uint32_t* link = &voxel.head;
+    while (*link != kNone) {
+      Block& block = blocks[*link];
+      if (block.scan == newest || kept + block.count <= max_points_per_voxel) {
+        kept += block.count;
+        link = &block.next;
+        continue;
+      }
+      const uint32_t dropped = *link;
+      voxel.points -= block.count;
+      points -= block.count;
+      *link = block.next;
+      blocks.Free(dropped);
+    }
+  }
+
   /// Point indices per cell at another resolution.
   absl::flat_hash_map<Key, std::vector<int>> IndexedAt(double resolution_m) const {
     absl::flat_hash_map<Key, std::vector<int>> cells;
@@ -208,8 +269,9 @@ void VoxelMap::Impl::DropScans(const absl::flat_hash_set<uint32_t>& old) {
       if (old.contains(block.scan)) {
         voxel.points -= block.count;
         points -= block.count;
-        free_blocks.push_back(*link);
+        const uint32_t dropped = *link;
         *link = block.next;
+        blocks.Free(dropped);
       } else {
         link = &block.next;
       }
@@ -264,8 +326,9 @@ absl::StatusOr<std::unique_ptr<VoxelMap>> VoxelMap::Create(const VoxelMapOptions
 
 void VoxelMap::Clear() {
   impl_->blocks = {};
-  impl_->free_blocks = {};
+  impl_->max_points_per_voxel = options_.max_points_per_voxel;
   impl_->voxels = {};
+  std::fill(impl_->maybe_occupied.begin(), impl_->maybe_occupied.end(), 0);
   impl_->points = 0;
   impl_->other = {};
   impl_->scans.clear();
@@ -288,13 +351,10 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
   const Eigen::Vector3f lo = m.lo.cast<float>(), hi = m.hi.cast<float>();
   const uint32_t scan = m.next_scan_id++;
   m.scans.push_back({stamp_ns, scan});
-  // Room for the scan's blocks at the usual fill, growing geometrically (a reserve of just enough
-  // on every scan would copy the whole map each time).
-  const size_t needed = m.blocks.size() + p_M.size() / 4 + 1;
-  if (needed > m.blocks.capacity()) m.blocks.reserve(std::max(needed, 2 * m.blocks.capacity()));
   uint64_t outside = 0;
   Key last_key = ~Key{0};
-  Voxel* last = nullptr;  // consecutive points often share a voxel: skip the lookup.
+  Voxel* last = nullptr;     // consecutive points often share a voxel: skip the lookup.
+  std::vector<Key> touched;  // voxels this scan added to, each once.
   for (const Eigen::Vector3f& p : p_M) {
     if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
       ++outside;
@@ -304,10 +364,17 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
     if (key != last_key) {
       last = &m.voxels[key];
       last_key = key;
+      m.MarkOccupied(key);
     }
+    const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
+    if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
     m.Add(*last, p, scan);
     m.min_point = m.min_point.cwiseMin(p);
     m.max_point = m.max_point.cwiseMax(p);
+  }
+  for (Key key : touched) {
+    Voxel& voxel = m.voxels[key];
+    if (voxel.points > m.max_points_per_voxel) m.Trim(voxel, scan);
   }
   m.other = {};
   if (options_.max_scan_age_s > 0) {
@@ -331,10 +398,8 @@ MapStats VoxelMap::Stats() const {
   stats.scans = static_cast<uint32_t>(impl_->scans.size());
   for (const Scan& s : impl_->scans)
     stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
-  // Blocks in use (the vector's spare capacity is reserved address space, never written).
-  stats.memory_bytes = impl_->blocks.size() * sizeof(Block) +
-                       impl_->free_blocks.capacity() * sizeof(uint32_t) +
-                       impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1);
+  stats.memory_bytes =
+      impl_->blocks.bytes() + impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1);
   for (const auto& [key, indices] : impl_->other) {
     stats.memory_bytes += sizeof(Key) + indices.capacity() * sizeof(int) + sizeof(indices);
   }
@@ -363,7 +428,8 @@ absl::Status VoxelMap::IndexAt(double resolution_m) {
 
 std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3d& origin_M,
                                                             const Eigen::Vector3d& direction_M,
-                                                            double resolution_m) const {
+                                                            double resolution_m,
+                                                            size_t max_voxels) const {
   std::vector<CrossedVoxel> crossed;
   const Impl& m = *impl_;
   if (m.points == 0) return crossed;
@@ -392,12 +458,12 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
     CrossedVoxel voxel;
     if (other_cells != nullptr) {
       const auto found = other_cells->find(key);
-      if (found == other_cells->end()) return;
+      if (found == other_cells->end()) return true;
       voxel.indices = found->second;
     } else {
-      const auto found = m.voxels.find(key);
-      if (found == m.voxels.end()) return;
-      m.ForEachIndex(found->second,
+      const Voxel* found = m.Find(key);
+      if (found == nullptr) return true;
+      m.ForEachIndex(*found,
                      [&](int index, const Eigen::Vector3f&) { voxel.indices.push_back(index); });
       std::sort(voxel.indices.begin(), voxel.indices.end());
     }
@@ -406,6 +472,7 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
     ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit);
     voxel.t_enter = enter;
     crossed.push_back(std::move(voxel));
+    return max_voxels == 0 || crossed.size() < max_voxels;
   });
   return crossed;
 }
@@ -448,9 +515,8 @@ std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double ra
   for (int64_t x = low.x(); x <= high.x(); ++x) {
     for (int64_t y = low.y(); y <= high.y(); ++y) {
       for (int64_t z = low.z(); z <= high.z(); ++z) {
-        const auto found = m.voxels.find(KeyOf(Cell(x, y, z)));
-        if (found == m.voxels.end()) continue;
-        m.ForEachIndex(found->second, near);
+        const Voxel* found = m.Find(KeyOf(Cell(x, y, z)));
+        if (found != nullptr) m.ForEachIndex(*found, near);
       }
     }
   }

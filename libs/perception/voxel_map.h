@@ -36,6 +36,9 @@ struct VoxelMapOptions {
   double half_extent_m = 50.0;       // the box is [-h, h]^3 about M's origin (grid-aligned).
   uint64_t max_points = 20'000'000;  // inserting beyond this: RESOURCE_EXHAUSTED.
   double max_scan_age_s = 0.0;       // 0: keep every scan.
+  // A voxel keeps at most this many points, the newest scan's always (its older blocks go first):
+  // a scene scanned again and again stays the same size. 0: no limit.
+  uint32_t max_points_per_voxel = 256;
 };
 
 struct MapStats {
@@ -107,9 +110,10 @@ class VoxelMap {
   };
   /// At another resolution than the map's, the points are indexed at that one: by the index
   /// IndexAt built when it matches, else by a temporary one built for this call (O(points)).
+  /// `max_voxels` > 0 stops the walk once that many occupied voxels are found.
   std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M,
                                           const Eigen::Vector3d& direction_M,
-                                          double resolution_m = 0.0) const;
+                                          double resolution_m = 0.0, size_t max_voxels = 0) const;
 
   /// Keeps a second index of the points at `resolution_m`, for casts at that resolution (one at a
   /// time: it replaces the previous; Insert and Clear drop it). INVALID_ARGUMENT for a resolution

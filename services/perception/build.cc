@@ -59,12 +59,26 @@ absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> FixedRobot(
 
 absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s) {
   if (!node.node() || node.node().IsNull()) return absl::OkStatus();
-  if (absl::Status st = node.CheckKeys(
-          {"urdf_file", "map_frame", "resolution_m", "half_extent_m", "max_points",
-           "max_cloud_points", "max_scan_age_s", "self_filter", "self_filter_padding_m",
-           "mesh_capsule_radius_m", "pan_joint", "tilt_joint", "sensor_frame", "scan_margin_m",
-           "max_unseen_near_m", "description_wait_s", "description_poll_s", "stream_rate_hz",
-           "rolling_window_s"});
+  if (absl::Status st = node.CheckKeys({"urdf_file",
+                                        "map_frame",
+                                        "resolution_m",
+                                        "half_extent_m",
+                                        "max_points",
+                                        "max_cloud_points",
+                                        "max_scan_age_s",
+                                        "self_filter",
+                                        "self_filter_padding_m",
+                                        "mesh_capsule_radius_m",
+                                        "pan_joint",
+                                        "tilt_joint",
+                                        "sensor_frame",
+                                        "scan_margin_m",
+                                        "max_unseen_near_m",
+                                        "description_wait_s",
+                                        "description_poll_s",
+                                        "stream_rate_hz",
+                                        "rolling_window_s",
+                                        "max_points_per_voxel"});
       !st.ok()) {
     return st;
   }
@@ -99,6 +113,10 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
       !st.ok()) {
     return st;
   }
+  absl::StatusOr<double> per_voxel =
+      node.InRange("max_points_per_voxel", s->map.max_points_per_voxel, 0, 1e6);
+  if (!per_voxel.ok()) return per_voxel.status();
+  s->map.max_points_per_voxel = static_cast<uint32_t>(*per_voxel);
   s->map.max_points = static_cast<uint64_t>(max_points);
   s->max_cloud_points = static_cast<uint64_t>(max_cloud);
   if (node.Has("self_filter")) s->self_filter = node.node()["self_filter"].as<bool>();

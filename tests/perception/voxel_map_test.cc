@@ -169,6 +169,32 @@ TEST(VoxelMapTest, PointsNearAgreesWithBruteForce) {
   }
 }
 
+TEST(VoxelMapTest, AVoxelScannedAgainAndAgainKeepsItsNewestPointsWithinTheLimit) {
+  // 100 points in one voxel per scan, scanned 10 times: at most 256 + one scan's points stay, and
+  // the newest scan's are among them.
+  std::unique_ptr<VoxelMap> map =
+      *VoxelMap::Create({.resolution_m = 0.1, .half_extent_m = 2.0, .max_points_per_voxel = 256});
+  std::unique_ptr<VoxelMap> unlimited =
+      *VoxelMap::Create({.resolution_m = 0.1, .half_extent_m = 2.0, .max_points_per_voxel = 0});
+  for (int scan = 0; scan < 10; ++scan) {
+    std::vector<Eigen::Vector3f> points;
+    for (int i = 0; i < 100; ++i) points.emplace_back(0.01f + 0.0008f * i, 0.05f, 0.01f * scan);
+    ASSERT_TRUE(map->Insert(points, scan).ok());
+    ASSERT_TRUE(unlimited->Insert(points, scan).ok());
+    EXPECT_LE(map->Stats().points, 256u + 100u) << "scan " << scan;
+    EXPECT_EQ(map->Stats().occupied_voxels, 1u);
+    std::vector<Eigen::Vector3f> kept;
+    for (int i : map->PointsNear(Eigen::Vector3d(0.05, 0.05, 0.05), 0.2)) {
+      kept.push_back(map->point(i));
+    }
+    for (const Eigen::Vector3f& p : points) {
+      EXPECT_NE(std::find(kept.begin(), kept.end(), p), kept.end()) << "scan " << scan;
+    }
+  }
+  EXPECT_GE(map->Stats().points, 256u);
+  EXPECT_EQ(unlimited->Stats().points, 1000u);
+}
+
 TEST(VoxelMapTest, ARayInVoxelBoundaryPlanesCrossesTheVoxelsOnBothSides) {
   // The ray runs along x in the planes y = 0 and z = 0 (both voxel boundaries); each of the four
   // voxels around it holds points on one side only.
