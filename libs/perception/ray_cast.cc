@@ -49,17 +49,32 @@ struct PlaneFit {
   double effective_count = 0;  // (sum w)^2 / sum w^2: three heavy points fit any plane exactly.
 };
 
+// The map points within 1.5 voxels of the voxel's centre, each with its distance from the ray:
+// gathered once for all the tubes a fit tries.
+struct NearRay {
+  Eigen::Vector3d p;
+  double off_ray;
+};
+
+std::vector<NearRay> PointsAroundVoxel(const VoxelMap& map, const Eigen::Vector3d& o,
+                                       const Eigen::Vector3d& d,
+                                       const Eigen::Vector3d& voxel_center, double resolution) {
+  std::vector<NearRay> near;
+  for (int i : map.PointsNear(voxel_center, 1.5 * resolution)) {
+    const Eigen::Vector3d p = map.point(i).cast<double>();
+    const Eigen::Vector3d v = p - o;
+    near.push_back({p, (v - v.dot(d) * d).norm()});
+  }
+  return near;
+}
+
 // A plane fitted (weighted PCA) to the points around the voxel that lie within `tube` of the ray.
-PlaneFit FitNearRay(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                    const Eigen::Vector3d& voxel_center, double resolution, double tube) {
+PlaneFit FitNearRay(const std::vector<NearRay>& around, double tube) {
   const double sigma = 0.5 * tube;  // weight falloff with distance from the ray.
   PlaneFit fit;
   double total = 0, total_squares = 0;
   std::vector<std::pair<Eigen::Vector3d, double>> weighted;
-  for (int i : map.PointsNear(voxel_center, 1.5 * resolution)) {
-    const Eigen::Vector3d p = map.point(i).cast<double>();
-    const Eigen::Vector3d v = p - o;
-    const double off_ray = (v - v.dot(d) * d).norm();
+  for (const auto& [p, off_ray] : around) {
     if (off_ray > tube) continue;
     const double w = std::exp(-0.5 * off_ray * off_ray / (sigma * sigma));
     weighted.emplace_back(p, w);
@@ -128,8 +143,9 @@ Surface RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eig
                         const Eigen::Vector3d& voxel_center, double resolution, int min_points,
                         CastResult* result) {
   bool ambiguous = false;
+  const std::vector<NearRay> around = PointsAroundVoxel(map, o, d, voxel_center, resolution);
   for (const double tube : {0.4 * resolution, 0.8 * resolution, 1.2 * resolution}) {
-    const PlaneFit fit = FitNearRay(map, o, d, voxel_center, resolution, tube);
+    const PlaneFit fit = FitNearRay(around, tube);
     if (fit.effective_count < std::max(3, min_points)) continue;
     const double spread = 0.15 * tube;  // the middle axis's extent a plane needs.
     if (fit.eigenvalues[1] < spread * spread) continue;
@@ -225,7 +241,7 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
 
 absl::StatusOr<CastResult> CastRay(const VoxelMap& map, const Eigen::Vector3d& origin_M,
                                    const Eigen::Vector3d& direction_M, const CastOptions& options) {
-  return geometry::Guarded("PCL",
+  return geometry::Guarded("the map",
                            [&] { return CastRayUnguarded(map, origin_M, direction_M, options); });
 }
 

@@ -8,6 +8,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
+#include "libs/geometry/guarded.h"
 
 namespace designate::perception {
 namespace {
@@ -310,10 +311,11 @@ absl::StatusOr<std::unique_ptr<VoxelMap>> VoxelMap::Create(const VoxelMapOptions
                                                    options.resolution_m,
                                                    " m is more than 2^20 voxels a side"));
   }
-  if (options.max_points > uint64_t{kNone} * kBlockPoints / 2) {
-    return absl::InvalidArgumentError(absl::StrCat("max_points ", options.max_points,
-                                                   " is beyond the map's index range (",
-                                                   uint64_t{kNone} * kBlockPoints / 2, ")"));
+  // A point's index (an int) is its block's times 8 plus its slot, and a block may hold one point.
+  constexpr uint64_t kMaxPoints = std::numeric_limits<int>::max() / kBlockPoints;
+  if (options.max_points > kMaxPoints) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_points ", options.max_points, " is beyond the map's index range (", kMaxPoints, ")"));
   }
   std::unique_ptr<VoxelMap> map(new VoxelMap(options));
   // The box's corners are multiples of the resolution, so voxel boundaries are too.
@@ -352,30 +354,36 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
   const uint32_t scan = m.next_scan_id++;
   m.scans.push_back({stamp_ns, scan});
   uint64_t outside = 0;
-  Key last_key = ~Key{0};
-  Voxel* last = nullptr;     // consecutive points often share a voxel: skip the lookup.
-  std::vector<Key> touched;  // voxels this scan added to, each once.
-  for (const Eigen::Vector3f& p : p_M) {
-    if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
-      ++outside;
-      continue;
+  // Out of memory midway keeps the points added before it, recorded under this scan: ClearMap
+  // empties them.
+  const absl::Status added = geometry::Guarded("the map", [&] {
+    Key last_key = ~Key{0};
+    Voxel* last = nullptr;     // consecutive points often share a voxel: skip the lookup.
+    std::vector<Key> touched;  // voxels this scan added to, each once.
+    for (const Eigen::Vector3f& p : p_M) {
+      if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
+        ++outside;
+        continue;
+      }
+      const Key key = KeyOf(CellOf(p.cast<double>(), m.resolution));
+      if (key != last_key) {
+        last = &m.voxels[key];
+        last_key = key;
+        m.MarkOccupied(key);
+      }
+      const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
+      if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
+      m.Add(*last, p, scan);
+      m.min_point = m.min_point.cwiseMin(p);
+      m.max_point = m.max_point.cwiseMax(p);
     }
-    const Key key = KeyOf(CellOf(p.cast<double>(), m.resolution));
-    if (key != last_key) {
-      last = &m.voxels[key];
-      last_key = key;
-      m.MarkOccupied(key);
+    for (Key key : touched) {
+      Voxel& voxel = m.voxels[key];
+      if (voxel.points > m.max_points_per_voxel) m.Trim(voxel, scan);
     }
-    const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
-    if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
-    m.Add(*last, p, scan);
-    m.min_point = m.min_point.cwiseMin(p);
-    m.max_point = m.max_point.cwiseMax(p);
-  }
-  for (Key key : touched) {
-    Voxel& voxel = m.voxels[key];
-    if (voxel.points > m.max_points_per_voxel) m.Trim(voxel, scan);
-  }
+    return absl::OkStatus();
+  });
+  if (!added.ok()) return added;
   m.other = {};
   if (options_.max_scan_age_s > 0) {
     int64_t newest = 0;
@@ -398,8 +406,9 @@ MapStats VoxelMap::Stats() const {
   stats.scans = static_cast<uint32_t>(impl_->scans.size());
   for (const Scan& s : impl_->scans)
     stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
-  stats.memory_bytes =
-      impl_->blocks.bytes() + impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1);
+  stats.memory_bytes = impl_->blocks.bytes() +
+                       impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1) +
+                       impl_->maybe_occupied.size() * sizeof(uint64_t);
   for (const auto& [key, indices] : impl_->other) {
     stats.memory_bytes += sizeof(Key) + indices.capacity() * sizeof(int) + sizeof(indices);
   }
