@@ -12,8 +12,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/guarded.h"
-#include "libs/kinematics/primitive_shape.h"
+#include "libs/geometry/primitive_shape.h"
 #include "libs/kinematics/voxel_blocks.h"
+#include "libs/robot_model/padded_shape.h"
 
 namespace designate::kinematics {
 namespace {
@@ -23,6 +24,7 @@ using robot_model::Joint;
 using robot_model::Link;
 using robot_model::RobotModel;
 using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+using geometry::PrimitiveShape;
 
 constexpr double kAlwaysCollidingShare = 0.95;
 
@@ -34,52 +36,27 @@ struct Shape {
   double bounding_radius = primitive.BoundingRadius();  // farthest point from the shape's centre.
 };
 
-Eigen::Isometry3d AlongSegment(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = 0.5 * (from + to);
-  X.linear() =
-      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), to - from).toRotationMatrix();
-  return X;
-}
-
-/// The capsule that stands in for a mesh: link origin to its farthest child joint origin.
-Shape MeshCapsule(const RobotModel& model, const Link& link, double radius) {
-  Eigen::Vector3d end = Eigen::Vector3d::Zero();
-  for (int j : link.child_joints) {
-    const Eigen::Vector3d p = model.joint(j).X_PJ.translation();
-    if (p.norm() > end.norm()) end = p;
+/// FCL's geometry for a shape, for the exact tests.
+Geometry FclGeometry(const PrimitiveShape& shape) {
+  switch (shape.kind) {
+    case PrimitiveShape::Kind::kBox:
+      return std::make_shared<fcl::Boxd>(2 * shape.half_size);
+    case PrimitiveShape::Kind::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(shape.radius, 2 * shape.half_length);
+    case PrimitiveShape::Kind::kSphere:
+      return std::make_shared<fcl::Sphered>(shape.radius);
+    case PrimitiveShape::Kind::kCapsule:
+      return std::make_shared<fcl::Capsuled>(shape.radius, 2 * shape.half_length);
   }
-  if (end.norm() < 1e-6) {
-    return {std::make_shared<fcl::Sphered>(radius), PrimitiveShape::Sphere(radius),
-            Eigen::Isometry3d::Identity(), radius};
-  }
-  return {std::make_shared<fcl::Capsuled>(radius, end.norm()),
-          PrimitiveShape::Capsule(radius, end.norm()), AlongSegment(Eigen::Vector3d::Zero(), end),
-          end.norm() + radius};
+  return nullptr;
 }
 
 Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& shape,
               const CollisionOptions& options) {
-  const double pad = options.padding_m;
-  const double offset = shape.X_LG.translation().norm();
-  switch (shape.kind) {
-    case CollisionShape::Kind::kBox: {
-      const Eigen::Vector3d size = shape.box_size.array() + 2 * pad;
-      return {std::make_shared<fcl::Boxd>(size), PrimitiveShape::Box(size), shape.X_LG,
-              offset + 0.5 * size.norm()};
-    }
-    case CollisionShape::Kind::kCylinder: {
-      const double r = shape.radius + pad, l = shape.length + 2 * pad;
-      return {std::make_shared<fcl::Cylinderd>(r, l), PrimitiveShape::Cylinder(r, l), shape.X_LG,
-              offset + std::hypot(r, l / 2)};
-    }
-    case CollisionShape::Kind::kSphere:
-      return {std::make_shared<fcl::Sphered>(shape.radius + pad),
-              PrimitiveShape::Sphere(shape.radius + pad), shape.X_LG, offset + shape.radius + pad};
-    case CollisionShape::Kind::kMesh:
-      break;
-  }
-  return MeshCapsule(model, link, options.mesh_capsule_radius_m + pad);
+  const robot_model::PaddedShape padded =
+      robot_model::PadShape(model, link, shape, options.padding_m, options.mesh_capsule_radius_m);
+  return {FclGeometry(padded.shape), padded.shape, padded.X_LG,
+          padded.X_LG.translation().norm() + padded.shape.BoundingRadius()};
 }
 
 /// Joints between two links: their root paths with the common part removed.

@@ -19,9 +19,11 @@
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
-#include "libs/kinematics/primitive_shape.h"
+#include "libs/geometry/primitive_shape.h"
 
 namespace designate::kinematics {
+
+using geometry::PrimitiveShape;
 
 class VoxelBlocks {
  public:

@@ -1,8 +1,7 @@
 #include "libs/perception/self_filter.h"
 
-#include <cmath>
-
 #include "absl/strings/str_cat.h"
+#include "libs/robot_model/padded_shape.h"
 
 namespace designate::perception {
 
@@ -20,49 +19,12 @@ absl::StatusOr<SelfFilter> SelfFilter::Create(const robot_model::RobotModel* mod
   SelfFilter filter;
   filter.model_ = model;
   filter.map_link_ = map_link;
-  const double pad = options.padding_m;
   for (int l = 0; l < static_cast<int>(model->links().size()); ++l) {
     const robot_model::Link& link = model->link(l);
     for (const robot_model::CollisionShape& c : link.collisions) {
-      Solid s{
-          .kind = Solid::Kind::kBox, .link = l, .X_LS = c.X_LG, .half = Eigen::Vector3d::Zero()};
-      switch (c.kind) {
-        case robot_model::CollisionShape::Kind::kBox:
-          s.half = c.box_size / 2 + Eigen::Vector3d::Constant(pad);
-          s.bound = s.half.norm();
-          break;
-        case robot_model::CollisionShape::Kind::kCylinder:
-          s.kind = Solid::Kind::kCylinder;
-          s.radius = c.radius + pad;
-          s.half_length = c.length / 2 + pad;
-          s.bound = std::hypot(s.radius, s.half_length);
-          break;
-        case robot_model::CollisionShape::Kind::kSphere:
-          s.kind = Solid::Kind::kSphere;
-          s.radius = c.radius + pad;
-          s.bound = s.radius;
-          break;
-        case robot_model::CollisionShape::Kind::kMesh: {
-          Eigen::Vector3d end = Eigen::Vector3d::Zero();
-          for (int joint : link.child_joints) {
-            const Eigen::Vector3d p = model->joint(joint).X_PJ.translation();
-            if (p.norm() > end.norm()) end = p;
-          }
-          s.kind = Solid::Kind::kCapsule;
-          s.radius = options.mesh_capsule_radius_m + pad;
-          s.half_length = end.norm() / 2;
-          s.X_LS = Eigen::Isometry3d::Identity();
-          if (end.norm() > 1e-9) {
-            s.X_LS.linear() =
-                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), end.normalized())
-                    .toRotationMatrix();
-          }
-          s.X_LS.translation() = end / 2;
-          s.bound = s.radius + s.half_length;
-          break;
-        }
-      }
-      filter.solids_.push_back(s);
+      const robot_model::PaddedShape padded =
+          robot_model::PadShape(*model, link, c, options.padding_m, options.mesh_capsule_radius_m);
+      filter.solids_.push_back({l, padded.shape, padded.X_LG, padded.shape.BoundingRadius()});
     }
   }
   return filter;
@@ -83,20 +45,7 @@ std::vector<SelfFilter::Posed> SelfFilter::PoseAll(const Eigen::VectorXd& q) con
 bool SelfFilter::InsideSolid(const Posed& posed, const Eigen::Vector3d& p_M) {
   const Solid& s = *posed.solid;
   if ((p_M - posed.center_M).squaredNorm() > s.bound * s.bound) return false;
-  const Eigen::Vector3d p = posed.X_SM * p_M;
-  switch (s.kind) {
-    case Solid::Kind::kBox:
-      return (p.cwiseAbs().array() <= s.half.array()).all();
-    case Solid::Kind::kCylinder:
-      return std::abs(p.z()) <= s.half_length && p.head<2>().squaredNorm() <= s.radius * s.radius;
-    case Solid::Kind::kSphere:
-      return p.squaredNorm() <= s.radius * s.radius;
-    case Solid::Kind::kCapsule: {
-      const double z = std::clamp(p.z(), -s.half_length, s.half_length);
-      return (p - Eigen::Vector3d(0, 0, z)).squaredNorm() <= s.radius * s.radius;
-    }
-  }
-  return false;
+  return s.shape.SignedDistance(posed.X_SM * p_M) <= 0;
 }
 
 bool SelfFilter::Inside(const Eigen::VectorXd& q, const Eigen::Vector3d& p_M) const {

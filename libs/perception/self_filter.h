@@ -3,7 +3,7 @@
 // The robot self-filter (the paper's future work, Figure 9): removes the points of a scan that
 // lie inside the robot's own links at the scan's joint state. Each link's URDF collision shapes
 // are grown by a padding; a mesh (never loaded) becomes a capsule from the link origin to its
-// farthest child joint origin, as in collision checking.
+// farthest child joint origin: robot_model/padded_shape.h, the geometry collision checking uses.
 //
 // Frames: points are in the map frame M, a link of the model (the arm base by default); joint
 // positions are the model's q. Thread safety: immutable after Create(); Filter() is const.
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "libs/geometry/primitive_shape.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::perception {
@@ -35,12 +36,10 @@ class SelfFilter {
 
  private:
   struct Solid {
-    enum class Kind { kBox, kCylinder, kSphere, kCapsule } kind;
     int link;
+    geometry::PrimitiveShape shape;  // padded (robot_model/padded_shape.h).
     Eigen::Isometry3d X_LS;
-    Eigen::Vector3d half;                // box half extents (padded).
-    double radius = 0, half_length = 0;  // padded.
-    double bound = 0;                    // bounding sphere radius about S's origin.
+    double bound = 0;  // bounding sphere radius about S's origin.
   };
   struct Posed {
     const Solid* solid;

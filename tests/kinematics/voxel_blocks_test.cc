@@ -14,10 +14,12 @@
 #include <memory>
 #include <random>
 
-#include "libs/kinematics/primitive_shape.h"
+#include "libs/geometry/primitive_shape.h"
 
 namespace designate::kinematics {
 namespace {
+
+using geometry::PrimitiveShape;
 
 using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 

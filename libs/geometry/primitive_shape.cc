@@ -1,9 +1,9 @@
-#include "libs/kinematics/primitive_shape.h"
+#include "libs/geometry/primitive_shape.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace designate::kinematics {
+namespace designate::geometry {
 namespace {
 
 /// Signed distance to a box of half size h centred at the origin (any number of dimensions).
@@ -11,6 +11,15 @@ template <typename Vector>
 double BoxDistance(const Vector& p, const Vector& h) {
   const Vector q = p.cwiseAbs() - h;
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+/// A shape with a radius about an axis of `length` (a cylinder's, or a capsule's between its caps).
+PrimitiveShape Axial(PrimitiveShape::Kind kind, double radius, double length) {
+  PrimitiveShape shape;
+  shape.kind = kind;
+  shape.radius = radius;
+  shape.half_length = 0.5 * length;
+  return shape;
 }
 
 }  // namespace
@@ -23,11 +32,7 @@ PrimitiveShape PrimitiveShape::Box(const Eigen::Vector3d& size) {
 }
 
 PrimitiveShape PrimitiveShape::Cylinder(double radius, double length) {
-  PrimitiveShape shape;
-  shape.kind = Kind::kCylinder;
-  shape.radius = radius;
-  shape.half_length = 0.5 * length;
-  return shape;
+  return Axial(Kind::kCylinder, radius, length);
 }
 
 PrimitiveShape PrimitiveShape::Sphere(double radius) {
@@ -38,11 +43,7 @@ PrimitiveShape PrimitiveShape::Sphere(double radius) {
 }
 
 PrimitiveShape PrimitiveShape::Capsule(double radius, double length) {
-  PrimitiveShape shape;
-  shape.kind = Kind::kCapsule;
-  shape.radius = radius;
-  shape.half_length = 0.5 * length;
-  return shape;
+  return Axial(Kind::kCapsule, radius, length);
 }
 
 double PrimitiveShape::SignedDistance(const Eigen::Vector3d& p) const {
@@ -76,4 +77,4 @@ double PrimitiveShape::BoundingRadius() const {
   return 0.0;
 }
 
-}  // namespace designate::kinematics
+}  // namespace designate::geometry

@@ -1,8 +1,9 @@
 #pragma once
 
-// The four shapes the collision checker builds from a URDF (box, cylinder, sphere, capsule; a mesh
-// becomes a capsule), with what the fast checks need: the signed distance from a point to the
-// shape and the radius of the sphere about its centre that holds it.
+// The four shapes collision checking and the self-filter build from a URDF (box, cylinder, sphere,
+// capsule; a mesh becomes a capsule: robot_model/padded_shape.h), with what fast checks need: the
+// signed distance from a point to the shape and the radius of the sphere about its centre that
+// holds it.
 //
 // Frame G is the shape's own: centred on its origin, a cylinder's and a capsule's axis along z (as
 // FCL's shapes are). Lengths in metres. The distances are exact (a cylinder's is its rectangle's
@@ -10,7 +11,7 @@
 
 #include <Eigen/Core>
 
-namespace designate::kinematics {
+namespace designate::geometry {
 
 struct PrimitiveShape {
   enum class Kind { kBox, kCylinder, kSphere, kCapsule };
@@ -31,4 +32,4 @@ struct PrimitiveShape {
   double BoundingRadius() const;
 };
 
-}  // namespace designate::kinematics
+}  // namespace designate::geometry
