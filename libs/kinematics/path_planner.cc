@@ -312,7 +312,10 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
                         (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
     if (!repeat) result.path.waypoints.push_back(std::move(q));
   }
-  if (auto invalid = FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
+  // OMPL's path is checked again whole (the direct one was just checked, by the same function).
+  if (auto invalid =
+          result.direct ? std::nullopt
+                        : FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
     return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
                                             invalid->first, ": ", invalid->second.Describe()));
   }

@@ -6,7 +6,7 @@
 // Validity: a state is valid when CollisionChecker finds no contact. A segment is valid when
 // every state on it, sampled so that no point of any link moves more than `max_step_m` between
 // two samples (CollisionChecker::MotionBound), is valid; OMPL uses the same segment check, so
-// simplification cannot skip it either, and the final path is checked again. Between two samples
+// simplification cannot skip it either, and OMPL's final path is checked again. Between two samples
 // no point is more than max_step_m / 2 from where it was checked, so with the checker's padding at
 // least that large the true (unpadded) geometry is free along the whole segment, not only at the
 // samples; PlanPath refuses a max_step_m above twice the padding.
