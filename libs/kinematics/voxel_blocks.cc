@@ -2,13 +2,9 @@
 
 #include <cmath>
 
+#include "libs/geometry/grid_key.h"
+
 namespace designate::kinematics {
-namespace {
-
-constexpr int kKeyBits = 21;  // per axis: +-1M blocks, far beyond any map.
-constexpr int64_t kKeyOffset = int64_t{1} << (kKeyBits - 1);
-
-}  // namespace
 
 VoxelBlocks::VoxelBlocks(const std::vector<Eigen::Vector3d>& centers_B, double resolution_m)
     : resolution_m_(resolution_m), block_m_(kVoxelsPerBlockSide * resolution_m) {
@@ -19,21 +15,17 @@ VoxelBlocks::VoxelBlocks(const std::vector<Eigen::Vector3d>& centers_B, double r
 }
 
 double VoxelBlocks::MaxReach(double resolution_m) {
-  return static_cast<double>(kKeyOffset - 2) * kVoxelsPerBlockSide * resolution_m;
+  return static_cast<double>(geometry::kGridKeyReach - 2) * kVoxelsPerBlockSide * resolution_m;
 }
 
 Eigen::Vector3i VoxelBlocks::BlockOf(const Eigen::Vector3d& p_B) const {
   const Eigen::Vector3d cell = (p_B / block_m_).array().floor();
-  const Eigen::Vector3d limit = Eigen::Vector3d::Constant(kKeyOffset - 1);
+  const Eigen::Vector3d limit = Eigen::Vector3d::Constant(geometry::kGridKeyReach - 1);
   return cell.cwiseMax(-limit).cwiseMin(limit).cast<int>();
 }
 
 VoxelBlocks::Key VoxelBlocks::KeyOf(const Eigen::Vector3i& block) const {
-  Key key = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    key = (key << kKeyBits) | static_cast<Key>(block[axis] + kKeyOffset);
-  }
-  return key;
+  return geometry::GridKey(block.cast<int64_t>());
 }
 
 bool VoxelBlocks::Touches(const PrimitiveShape& shape, const Eigen::Isometry3d& X_BG,

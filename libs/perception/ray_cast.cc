@@ -187,16 +187,9 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
       options.resolution_m > 0 ? options.resolution_m : map.options().resolution_m;
   CastResult result;
   std::optional<CastResult> first_accepted;  // the paper answer, refined mode's fallback.
-  // Most casts decide within the first few voxels: walk the rest of the ray only when needed.
-  constexpr size_t kFirstVoxels = 8;
-  std::vector<VoxelMap::CrossedVoxel> crossed =
-      map.CrossedVoxels(origin_M, d, options.resolution_m, kFirstVoxels);
-  bool whole_ray = crossed.size() < kFirstVoxels;
+  const std::vector<VoxelMap::CrossedVoxel> crossed =
+      map.CrossedVoxels(origin_M, d, options.resolution_m);
   for (size_t k = 0; k < crossed.size(); ++k) {
-    if (!whole_ray && k + 2 >= crossed.size()) {  // the tie test looks one voxel ahead.
-      crossed = map.CrossedVoxels(origin_M, d, options.resolution_m);
-      whole_ray = true;
-    }
     const VoxelMap::CrossedVoxel& voxel = crossed[k];
     ++result.voxels_crossed;
     if (static_cast<int>(voxel.indices.size()) < options.min_points) {

@@ -8,35 +8,19 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
+#include "libs/geometry/grid_key.h"
 #include "libs/geometry/guarded.h"
 
 namespace designate::perception {
 namespace {
 
-constexpr int kKeyBits = 21;  // per axis; the box is at most 2^20 voxels a side.
-constexpr int64_t kKeyOffset = int64_t{1} << (kKeyBits - 1);
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 constexpr int kBlockPoints = 8;  // points per block; a point's index is block * 8 + slot.
 
 using Key = uint64_t;
-using Cell = Eigen::Matrix<int64_t, 3, 1>;
+using Cell = geometry::GridCell;
 
-Key KeyOf(const Cell& cell) {
-  Key key = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    key = (key << kKeyBits) | static_cast<Key>(cell[axis] + kKeyOffset);
-  }
-  return key;
-}
-
-Cell CellOfKey(Key key) {
-  Cell cell;
-  for (int axis = 2; axis >= 0; --axis) {
-    cell[axis] = static_cast<int64_t>(key & ((Key{1} << kKeyBits) - 1)) - kKeyOffset;
-    key >>= kKeyBits;
-  }
-  return cell;
-}
+Key KeyOf(const Cell& cell) { return geometry::GridKey(cell); }
 
 Cell CellOf(const Eigen::Vector3d& p, double resolution) {
   return (p / resolution).array().floor().cast<int64_t>();
@@ -61,7 +45,7 @@ bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::
   return t0 <= t1;
 }
 
-/// Calls visit(cell, t_enter) (false: stop) for every grid cell the ray o + t d (d unit) passes
+/// Calls visit(cell, t_enter) for every grid cell the ray o + t d (d unit) passes
 /// through for t in [t0, t1], in order (Amanatides and Woo's traversal, "A Fast Voxel Traversal
 /// Algorithm", 1987). A ray lying in a boundary plane (within a micrometre all along) touches the
 /// cells on both sides of it, and visits both: a camera's centre column, say, lies in the plane y =
@@ -92,11 +76,11 @@ void WalkCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, do
   }
   double t = t0;
   while (t <= t1) {
-    if (!visit(cell, t)) return;
+    visit(cell, t);
     for (int64_t x = 0; x <= lower_side.x(); ++x) {
       for (int64_t y = 0; y <= lower_side.y(); ++y) {
         for (int64_t z = 0; z <= lower_side.z(); ++z) {
-          if (x + y + z > 0 && !visit(Cell(cell - Cell(x, y, z)), t)) return;
+          if (x + y + z > 0) visit(Cell(cell - Cell(x, y, z)), t);
         }
       }
     }
@@ -157,6 +141,14 @@ class BlockPool {
   uint32_t size_ = 0;
 };
 
+/// Point indices per cell at another resolution than the map's, with what they occupy (counted
+/// once, when built: Stats() is called for every cast).
+struct SecondIndex {
+  double resolution = 0;  // 0: none.
+  absl::flat_hash_map<Key, std::vector<int>> cells;
+  uint64_t bytes = 0;
+};
+
 }  // namespace
 
 struct VoxelMap::Impl {
@@ -165,33 +157,16 @@ struct VoxelMap::Impl {
   uint32_t max_points_per_voxel = 0;
   BlockPool blocks;
   absl::flat_hash_map<Key, Voxel> voxels;
-  // One bit per hashed voxel key, set when the voxel gains points (never cleared until Clear): a
-  // ray's empty cells, most of those it walks, are answered from this (512 KiB, in cache) instead
-  // of a probe of the table. A set bit may be another voxel's: the table decides.
-  static constexpr int kBitsLog2 = 22;
-  std::vector<uint64_t> maybe_occupied = std::vector<uint64_t>((size_t{1} << kBitsLog2) / 64, 0);
-
-  static size_t BitOf(Key key) { return (key * 0x9E3779B97F4A7C15ull) >> (64 - kBitsLog2); }
-  void MarkOccupied(Key key) {
-    const size_t bit = BitOf(key);
-    maybe_occupied[bit >> 6] |= uint64_t{1} << (bit & 63);
-  }
-  bool MaybeOccupied(Key key) const {
-    const size_t bit = BitOf(key);
-    return (maybe_occupied[bit >> 6] >> (bit & 63)) & 1;
-  }
-  const Voxel* Find(Key key) const {
-    if (!MaybeOccupied(key)) return nullptr;
-    const auto found = voxels.find(key);
-    return found == voxels.end() ? nullptr : &found->second;
-  }
   uint64_t points = 0;
   std::vector<Scan> scans;
   uint32_t next_scan_id = 0;
   Eigen::Vector3f min_point, max_point;
-  // IndexAt's second index: point indices per cell at another resolution.
-  double other_resolution = 0;
-  absl::flat_hash_map<Key, std::vector<int>> other;
+  SecondIndex other;  // IndexAt's.
+
+  const Voxel* Find(Key key) const {
+    const auto found = voxels.find(key);
+    return found == voxels.end() ? nullptr : &found->second;
+  }
 
   void ResetBounds() {
     min_point = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
@@ -229,14 +204,13 @@ struct VoxelMap::Impl {
   /// Drops the blocks of the scans in `old` (and voxels left empty), then recomputes the bounds.
   void DropScans(const absl::flat_hash_set<uint32_t>& old);
 
-  /// Frees the oldest blocks of a voxel over max_points_per_voxel, never those of `newest`.
-  void Trim(Voxel& voxel, uint32_t newest) {
-    uint32_t kept = 0;
+  /// Unlinks and frees the voxel's blocks for which drop(block) is true, asked newest first.
+  template <typename Drop>
+  void UnlinkBlocks(Voxel& voxel, const Drop& drop) {
     uint32_t* link = &voxel.head;
     while (*link != kNone) {
       Block& block = blocks[*link];
-      if (block.scan == newest || kept + block.count <= max_points_per_voxel) {
-        kept += block.count;
+      if (!drop(block)) {
         link = &block.next;
         continue;
       }
@@ -248,36 +222,35 @@ struct VoxelMap::Impl {
     }
   }
 
-  /// Point indices per cell at another resolution.
-  absl::flat_hash_map<Key, std::vector<int>> IndexedAt(double resolution_m) const {
-    absl::flat_hash_map<Key, std::vector<int>> cells;
+  /// Frees the oldest blocks of a voxel over max_points_per_voxel, never those of `newest`.
+  void Trim(Voxel& voxel, uint32_t newest) {
+    uint32_t kept = 0;
+    UnlinkBlocks(voxel, [&](const Block& block) {
+      if (block.scan != newest && kept + block.count > max_points_per_voxel) return true;
+      kept += block.count;
+      return false;
+    });
+  }
+
+  SecondIndex IndexedAt(double resolution_m) const {
+    SecondIndex index{.resolution = resolution_m};
     for (const auto& [key, voxel] : voxels) {
-      ForEachIndex(voxel, [&](int index, const Eigen::Vector3f& p) {
-        cells[KeyOf(CellOf(p.cast<double>(), resolution_m))].push_back(index);
+      ForEachIndex(voxel, [&](int i, const Eigen::Vector3f& p) {
+        index.cells[KeyOf(CellOf(p.cast<double>(), resolution_m))].push_back(i);
       });
     }
-    for (auto& [key, indices] : cells) std::sort(indices.begin(), indices.end());
-    return cells;
+    for (auto& [key, indices] : index.cells) {
+      std::sort(indices.begin(), indices.end());
+      index.bytes += sizeof(Key) + sizeof(indices) + indices.capacity() * sizeof(int);
+    }
+    return index;
   }
 };
 
 void VoxelMap::Impl::DropScans(const absl::flat_hash_set<uint32_t>& old) {
   for (auto it = voxels.begin(); it != voxels.end();) {
-    Voxel& voxel = it->second;
-    uint32_t* link = &voxel.head;
-    while (*link != kNone) {
-      Block& block = blocks[*link];
-      if (old.contains(block.scan)) {
-        voxel.points -= block.count;
-        points -= block.count;
-        const uint32_t dropped = *link;
-        *link = block.next;
-        blocks.Free(dropped);
-      } else {
-        link = &block.next;
-      }
-    }
-    if (voxel.head == kNone) {
+    UnlinkBlocks(it->second, [&](const Block& block) { return old.contains(block.scan); });
+    if (it->second.head == kNone) {
       voxels.erase(it++);
     } else {
       ++it;
@@ -330,7 +303,6 @@ void VoxelMap::Clear() {
   impl_->blocks = {};
   impl_->max_points_per_voxel = options_.max_points_per_voxel;
   impl_->voxels = {};
-  std::fill(impl_->maybe_occupied.begin(), impl_->maybe_occupied.end(), 0);
   impl_->points = 0;
   impl_->other = {};
   impl_->scans.clear();
@@ -369,7 +341,6 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
       if (key != last_key) {
         last = &m.voxels[key];
         last_key = key;
-        m.MarkOccupied(key);
       }
       const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
       if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
@@ -406,12 +377,9 @@ MapStats VoxelMap::Stats() const {
   stats.scans = static_cast<uint32_t>(impl_->scans.size());
   for (const Scan& s : impl_->scans)
     stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
-  stats.memory_bytes = impl_->blocks.bytes() +
-                       impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1) +
-                       impl_->maybe_occupied.size() * sizeof(uint64_t);
-  for (const auto& [key, indices] : impl_->other) {
-    stats.memory_bytes += sizeof(Key) + indices.capacity() * sizeof(int) + sizeof(indices);
-  }
+  stats.memory_bytes =
+      impl_->blocks.bytes() + impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1);
+  stats.memory_bytes += impl_->other.bytes;
   if (stats.points > 0) {
     stats.min_bound = impl_->min_point.cast<double>();
     stats.max_bound = impl_->max_point.cast<double>();
@@ -429,30 +397,24 @@ absl::Status VoxelMap::IndexAt(double resolution_m) {
                                                    " m box more than 2^20 voxels a side"));
   }
   if (resolution_m == options_.resolution_m) return absl::OkStatus();
-  if (!impl_->other.empty() && impl_->other_resolution == resolution_m) return absl::OkStatus();
+  if (impl_->other.resolution == resolution_m) return absl::OkStatus();
   impl_->other = impl_->IndexedAt(resolution_m);
-  impl_->other_resolution = resolution_m;
   return absl::OkStatus();
 }
 
 std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3d& origin_M,
                                                             const Eigen::Vector3d& direction_M,
-                                                            double resolution_m,
-                                                            size_t max_voxels) const {
+                                                            double resolution_m) const {
   std::vector<CrossedVoxel> crossed;
   const Impl& m = *impl_;
   if (m.points == 0) return crossed;
   const bool other = resolution_m > 0 && resolution_m != options_.resolution_m;
   const double resolution = other ? resolution_m : options_.resolution_m;
-  absl::flat_hash_map<Key, std::vector<int>> temporary;  // a resolution IndexAt did not prepare.
+  SecondIndex temporary;  // for a resolution IndexAt did not prepare.
   const absl::flat_hash_map<Key, std::vector<int>>* other_cells = nullptr;
   if (other) {
-    if (m.other.empty() || m.other_resolution != resolution_m) {
-      temporary = m.IndexedAt(resolution_m);
-      other_cells = &temporary;
-    } else {
-      other_cells = &m.other;
-    }
+    if (m.other.resolution != resolution_m) temporary = m.IndexedAt(resolution_m);
+    other_cells = m.other.resolution == resolution_m ? &m.other.cells : &temporary.cells;
   }
   const Eigen::Vector3d d = direction_M.normalized();
   // Only the cells that can hold points: the points' bounds, widened to whole cells, in the box.
@@ -467,11 +429,11 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
     CrossedVoxel voxel;
     if (other_cells != nullptr) {
       const auto found = other_cells->find(key);
-      if (found == other_cells->end()) return true;
+      if (found == other_cells->end()) return;
       voxel.indices = found->second;
     } else {
       const Voxel* found = m.Find(key);
-      if (found == nullptr) return true;
+      if (found == nullptr) return;
       m.ForEachIndex(*found,
                      [&](int index, const Eigen::Vector3f&) { voxel.indices.push_back(index); });
       std::sort(voxel.indices.begin(), voxel.indices.end());
@@ -481,7 +443,6 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
     ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit);
     voxel.t_enter = enter;
     crossed.push_back(std::move(voxel));
-    return max_voxels == 0 || crossed.size() < max_voxels;
   });
   return crossed;
 }
@@ -495,7 +456,8 @@ std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
   std::vector<Eigen::Vector3d> centers;
   centers.reserve(keys.size());
   for (Key key : keys) {
-    centers.push_back((CellOfKey(key).cast<double>().array() + 0.5) * options_.resolution_m);
+    centers.push_back((geometry::CellOfGridKey(key).cast<double>().array() + 0.5) *
+                      options_.resolution_m);
   }
   return centers;
 }

@@ -110,10 +110,9 @@ class VoxelMap {
   };
   /// At another resolution than the map's, the points are indexed at that one: by the index
   /// IndexAt built when it matches, else by a temporary one built for this call (O(points)).
-  /// `max_voxels` > 0 stops the walk once that many occupied voxels are found.
   std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M,
                                           const Eigen::Vector3d& direction_M,
-                                          double resolution_m = 0.0, size_t max_voxels = 0) const;
+                                          double resolution_m = 0.0) const;
 
   /// Keeps a second index of the points at `resolution_m`, for casts at that resolution (one at a
   /// time: it replaces the previous; Insert and Clear drop it). INVALID_ARGUMENT for a resolution
