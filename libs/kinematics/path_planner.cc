@@ -168,7 +168,11 @@ double SecondsSince(Clock::time_point start) {
 /// Shortens the path by rounds of vertex reduction and shortcutting while a round gains at least
 /// kWorthwhileGain of its length, within `budget_s`. (OMPL's own simplify keeps going while any
 /// round changes anything, which on a cluttered scene spends the whole budget on millimetres.)
-void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double budget_s) {
+/// A round whose path fails `passes` (our dense check of the whole path) is undone: a shortcut
+/// starts at a state between two checked ones, and the pieces it leaves of the old segments are
+/// then sampled afresh, where the padded geometry may touch.
+void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double budget_s,
+              const std::function<bool(const og::PathGeometric&)>& passes) {
   constexpr double kWorthwhileGain = 0.01;
   constexpr int kMaxRounds = 10;
   if (budget_s <= 0) return;
@@ -176,8 +180,13 @@ void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double
   og::PathSimplifier simplifier(si);
   double length = path->length();
   for (int round = 0; round < kMaxRounds && !ptc; ++round) {
+    const og::PathGeometric before = *path;
     simplifier.reduceVertices(*path);
     if (!ptc) simplifier.shortcutPath(*path);
+    if (!passes(*path)) {
+      *path = before;
+      break;
+    }
     const double shorter = path->length();
     if (length - shorter < kWorthwhileGain * length) break;
     length = shorter;
@@ -297,8 +306,15 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
       return result;
     }
     if (options.simplify) {
+      auto passes = [&](const og::PathGeometric& path) {
+        std::vector<Eigen::VectorXd> states;
+        for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+          states.push_back(ToEigen(path.getState(i), n));
+        }
+        return !FindInvalidWaypoint(checker, states, options.max_step_m).has_value();
+      };
       Simplify(setup->getSpaceInformation(), &setup->getSolutionPath(),
-               budget_s - SecondsSince(started));
+               budget_s - SecondsSince(started), passes);
     }
     for (const ob::State* state : setup->getSolutionPath().getStates()) {
       waypoints.push_back(ToEigen(state, n));
