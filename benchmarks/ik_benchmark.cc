@@ -3,9 +3,11 @@
 //   build/bin/ik_benchmark [poses per robot, default 1000]
 //
 // Success: the returned joints put the tool within 1e-5 m and 1e-4 rad of the target and lie
-// within the joint limits. KDL solvers run once from the same random seed our solver starts from;
-// ours restarts as it needs. "ours, first" stops at the first solution (what KDL returns);
-// "ours, all" enumerates every distinct solution, which is what the designation pipeline uses.
+// within the joint limits. "closed form, all" enumerates every distinct solution through the
+// arm's closed form (what the designation pipeline uses), "closed form, first" stops at the
+// first; "numerical, all" is our damped least squares enumeration alone. "KDL LMA x30" is what
+// an integrator would do with KDL: LMA from the seed, then from up to 29 random restarts, until
+// an answer within the limits. KDL NR_JL runs once from the seed.
 
 #include <algorithm>
 #include <chrono>
@@ -67,7 +69,7 @@ void Print(const Row& row) {
     successes += o.success;
     solutions += o.solutions;
   }
-  std::printf("| %-10s | %-16s | %6.1f%% | %10.0f | %10.0f | %9.2f |\n", row.robot.c_str(),
+  std::printf("| %-10s | %-18s | %6.1f%% | %10.0f | %10.0f | %9.2f |\n", row.robot.c_str(),
               row.solver.c_str(), 100.0 * successes / row.outcomes.size(),
               bench::Quantile(times, 0.5), bench::Quantile(times, 0.99),
               solutions / row.outcomes.size());
@@ -114,8 +116,11 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
   KDL::ChainIkSolverPos_LMA lma(*chain, 1e-6, 500);
 
   const std::string robot = arm_case.urdf.substr(0, arm_case.urdf.find_first_of("_."));
-  Row first{robot, "ours, first", {}}, all{robot, "ours, all", {}}, kdl_lma{robot, "KDL LMA", {}},
+  Row first{robot, "closed form, first", {}}, all{robot, "closed form, all", {}},
+      numeric{robot, "numerical, all", {}}, kdl_lma{robot, "KDL LMA x30", {}},
       kdl_nr{robot, "KDL NR_JL", {}};
+  std::vector<std::string> structures;
+  structures.push_back(robot + ": " + solver.closed_form_summary());
   std::mt19937 rng(1000);
   double worst_fk_mismatch = 0;
   for (int pose = 0; pose < poses; ++pose) {
@@ -133,8 +138,9 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
     kinematics::IkOptions options;
     options.mode = kinematics::IkMode::kPose6D;
     options.seed = pose + 1;
-    for (Row* row : {&first, &all}) {
+    for (Row* row : {&first, &all, &numeric}) {
       options.max_solutions = row == &first ? 1 : 0;
+      options.use_closed_form = row != &numeric;
       row->outcomes.push_back(Time([&] {
         absl::StatusOr<kinematics::IkResult> result = solver.Solve(request, options);
         Outcome o;
@@ -146,19 +152,33 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
         return o;
       }));
     }
-    for (Row* row : {&kdl_lma, &kdl_nr}) {
-      row->outcomes.push_back(Time([&] {
-        KDL::JntArray q_out(arm.num_joints());
-        const int code = row == &kdl_lma ? lma.CartToJnt(ToJnt(q_seed), kdl_target, q_out)
-                                         : nr_jl.CartToJnt(ToJnt(q_seed), kdl_target, q_out);
-        Outcome o;
-        o.solutions = code >= 0 ? 1 : 0;
-        o.success = code >= 0 && Reaches(arm, FromJnt(q_out), target);
-        return o;
-      }));
-    }
+    std::mt19937 restart_rng(pose + 1);
+    kdl_lma.outcomes.push_back(Time([&] {
+      KDL::JntArray q_out(arm.num_joints());
+      Outcome o;
+      Eigen::VectorXd q_start = q_seed;
+      for (int attempt = 0; attempt < 30 && !o.success; ++attempt) {
+        if (attempt > 0) q_start = testing::RandomArmPositions(arm, restart_rng);
+        const int code = lma.CartToJnt(ToJnt(q_start), kdl_target, q_out);
+        // LMA ignores limits: an answer counts at the turn of each joint nearest the limits.
+        o.success =
+            code >= 0 && Reaches(arm, arm.NearestEquivalent(FromJnt(q_out), q_seed), target);
+      }
+      o.solutions = o.success ? 1 : 0;
+      return o;
+    }));
+    kdl_nr.outcomes.push_back(Time([&] {
+      KDL::JntArray q_out(arm.num_joints());
+      const int code = nr_jl.CartToJnt(ToJnt(q_seed), kdl_target, q_out);
+      Outcome o;
+      o.solutions = code >= 0 ? 1 : 0;
+      o.success = code >= 0 && Reaches(arm, FromJnt(q_out), target);
+      return o;
+    }));
   }
-  for (const Row* row : {&first, &all, &kdl_lma, &kdl_nr}) Print(*row);
+  for (const Row* row : {&first, &all, &numeric, &kdl_lma, &kdl_nr}) Print(*row);
+  for (const std::string& structure : structures)
+    std::printf("|            | %s |\n", structure.c_str());
   if (worst_fk_mismatch > 1e-9) {
     std::printf("|            | warning: KDL and our FK differ by up to %g |\n", worst_fk_mismatch);
   }
@@ -174,9 +194,9 @@ int main(int argc, char** argv) {
       "and the joint limits)\n\n",
       poses);
   std::printf(
-      "| robot      | solver           | success | median us  | p99 us     | solutions |\n");
+      "| robot      | solver             | success | median us  | p99 us     | solutions |\n");
   std::printf(
-      "|------------|------------------|---------|------------|------------|-----------|\n");
+      "|------------|--------------------|---------|------------|------------|-----------|\n");
   for (const auto& arm_case : designate::testing::SharedArms()) {
     designate::benchmarks::Benchmark(arm_case, poses);
   }

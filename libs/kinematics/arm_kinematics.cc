@@ -48,6 +48,7 @@ absl::StatusOr<ArmKinematics> ArmKinematics::Create(const robot_model::RobotMode
             "', which is not an earlier joint of the arm chain"));
       }
       element.q_index = source->second;
+      arm.has_mimic_joints_ = true;
       element.multiplier = joint.mimic->multiplier;
       element.offset = joint.mimic->offset;
     }

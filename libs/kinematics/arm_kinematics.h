@@ -38,6 +38,8 @@ class ArmKinematics {
   bool is_continuous(int i) const { return kinds_[i] == Kind::kContinuous; }
   bool is_prismatic(int i) const { return kinds_[i] == Kind::kPrismatic; }
   const Eigen::Isometry3d& X_TipTool() const { return X_TipTool_; }
+  /// True when a mimic joint inside the chain follows one of the actuated joints.
+  bool has_mimic_joints() const { return has_mimic_joints_; }
 
   /// X_BTool at q.
   Eigen::Isometry3d CalcToolPose(const Eigen::VectorXd& q) const;
@@ -85,6 +87,7 @@ class ArmKinematics {
   std::vector<Kind> kinds_;
   Eigen::VectorXd lower_, upper_, velocity_;
   Eigen::Isometry3d X_TipTool_ = Eigen::Isometry3d::Identity();
+  bool has_mimic_joints_ = false;
 };
 
 }  // namespace designate::kinematics

@@ -51,6 +51,16 @@ Residual CalcResidual(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d
 
 }  // namespace
 
+IkSolver::IkSolver(ArmKinematics arm) : arm_(std::move(arm)) {
+  absl::StatusOr<ClosedFormIk> closed_form = ClosedFormIk::Create(arm_);
+  if (closed_form.ok()) {
+    closed_form_summary_ = absl::StrCat("closed form: ", closed_form->description());
+    closed_form_ = std::make_shared<const ClosedFormIk>(*std::move(closed_form));
+  } else {
+    closed_form_summary_ = absl::StrCat("numerical only: ", closed_form.status().message());
+  }
+}
+
 const char* IkModeName(IkMode mode) {
   switch (mode) {
     case IkMode::kAuto:
@@ -78,6 +88,10 @@ absl::Status IkOptions::Validate() const {
         max_iterations, ", max_restarts ", max_restarts, ", stall_restarts ", stall_restarts,
         ", max_solutions ", max_solutions));
   }
+  if (locked_joint_samples < 0 || locked_joint_samples > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("locked_joint_samples must be in [0, 1000], got ", locked_joint_samples));
+  }
   if (!positive(distinct_tolerance) || !positive(spread_distance)) {
     return absl::InvalidArgumentError("distinct_tolerance and spread_distance must be > 0");
   }
@@ -90,6 +104,9 @@ struct IkSolver::Attempt {
   double orientation_error = std::numeric_limits<double>::infinity();
   int missed_pitch = 0;  // 5D solutions culled for their pitch.
   double smallest_pitch_miss = std::numeric_limits<double>::infinity();  // rad.
+  int outside_limits = 0;      // converged, but outside the joint limits at every turn.
+  int closed_form_solves = 0;  // modes the closed form was asked for.
+  int closed_form_candidates = 0;
 };
 
 bool IkSolver::Converge(const IkRequest& request, const IkOptions& options, IkMode mode,
@@ -150,17 +167,156 @@ bool IkSolver::Converge(const IkRequest& request, const IkOptions& options, IkMo
          r.orientation_error <= options.orientation_tolerance_rad;
 }
 
+/// The distinct in-limit solutions found so far, each at the turn nearest q_current.
+class IkSolver::SolutionSet {
+ public:
+  SolutionSet(const IkSolver& solver, const IkRequest& request, const IkOptions& options,
+              IkMode mode, Attempt* closest)
+      : arm_(solver.arm_),
+        request_(request),
+        options_(options),
+        mode_(mode),
+        closest_(closest),
+        continuum_(mode == IkMode::kPose6D ? arm_.num_joints() > 6 : arm_.num_joints() > 5) {}
+
+  /// Keeps q when it is within limits, within the pitch tolerance (5D) and new; true if kept.
+  bool Add(Eigen::VectorXd q) {
+    q = arm_.NearestEquivalent(q, request_.q_current);
+    if (!arm_.WithinLimits(q)) {
+      ++closest_->outside_limits;
+      return false;
+    }
+    if (mode_ == IkMode::kPositionDirection5D) {
+      const double pitch_miss = std::abs(
+          geometry::WrapToPi(PitchOf(arm_.CalcToolPose(q).linear()) - request_.desired_pitch_rad));
+      if (pitch_miss > options_.pitch_tolerance_rad) {
+        ++closest_->missed_pitch;
+        closest_->smallest_pitch_miss = std::min(closest_->smallest_pitch_miss, pitch_miss);
+        return false;
+      }
+    }
+    const bool known = std::any_of(found_.begin(), found_.end(), [&](const Eigen::VectorXd& f) {
+      return continuum_ ? arm_.Distance(f, q) < options_.spread_distance
+                        : arm_.SameConfiguration(f, q, options_.distinct_tolerance);
+    });
+    if (known) return false;
+    found_.push_back(std::move(q));
+    return true;
+  }
+
+  bool empty() const { return found_.empty(); }
+
+  bool full() const {
+    return options_.max_solutions > 0 && static_cast<int>(found_.size()) >= options_.max_solutions;
+  }
+
+  /// The solutions, nearest to q_current first.
+  std::vector<IkSolution> Sorted() const {
+    std::vector<IkSolution> out;
+    for (const Eigen::VectorXd& q : found_) {
+      out.push_back({q, arm_.Distance(request_.q_current, q)});
+    }
+    std::sort(out.begin(), out.end(),
+              [](const IkSolution& a, const IkSolution& b) { return a.distance < b.distance; });
+    return out;
+  }
+
+ private:
+  const ArmKinematics& arm_;
+  const IkRequest& request_;
+  const IkOptions& options_;
+  IkMode mode_;
+  Attempt* closest_;
+  bool continuum_;
+  std::vector<Eigen::VectorXd> found_;
+};
+
+bool IkSolver::SolveClosedForm(const IkRequest& request, const IkOptions& options, IkMode mode,
+                               Attempt* closest, SolutionSet* set) const {
+  // 6D: the target itself. 5D: the target turned about its own X axis, every 2.5 degrees, where
+  // the turned pose's pitch is within the tolerance (the tool's X axis and position stay).
+  std::vector<Eigen::Isometry3d> targets;
+  if (mode == IkMode::kPose6D) {
+    targets.push_back(request.X_BTool);
+  } else {
+    constexpr int kTurns = 144;
+    for (int i = 0; i < kTurns; ++i) {
+      const double turn = (i % 2 == 0 ? 1 : -1) * ((i + 1) / 2) * (2 * std::numbers::pi / kTurns);
+      Eigen::Isometry3d X = request.X_BTool;
+      X.linear() = X.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitX());
+      if (std::abs(geometry::WrapToPi(PitchOf(X.linear()) - request.desired_pitch_rad)) <=
+          options.pitch_tolerance_rad) {
+        targets.push_back(X);
+      }
+    }
+  }
+  // A held joint: the current value, then locked_joint_samples values across its range; when
+  // those find nothing, eight times as many before the numerical search takes over.
+  const int k = closed_form_->locked_joint();
+  std::vector<std::vector<double>> passes = {{0.0}};
+  if (k >= 0) {
+    const double lo = std::isfinite(arm_.lower()[k]) ? arm_.lower()[k] : -std::numbers::pi;
+    const double hi = std::isfinite(arm_.upper()[k]) ? arm_.upper()[k] : std::numbers::pi;
+    auto spread = [&](int count) {
+      std::vector<double> values;
+      for (int i = 0; i < count; ++i) values.push_back(lo + (i + 0.5) * (hi - lo) / count);
+      return values;
+    };
+    passes = {spread(options.locked_joint_samples), spread(8 * options.locked_joint_samples)};
+    passes[0].insert(passes[0].begin(), request.q_current[k]);
+  }
+  ++closest->closed_form_solves;
+  std::vector<Eigen::VectorXd> candidates;
+  for (const std::vector<double>& held : passes) {
+    if (!set->empty()) break;
+    for (const Eigen::Isometry3d& X_BTool : targets) {
+      IkRequest target = request;
+      target.X_BTool = X_BTool;
+      for (double value : held) {
+        if (set->full() || std::chrono::steady_clock::now() >= request.deadline) return false;
+        candidates.clear();
+        closed_form_->Solve(X_BTool, value, &candidates);
+        closest->closed_form_candidates += static_cast<int>(candidates.size());
+        for (Eigen::VectorXd& q : candidates) {
+          // Limits first: they are cheap and most candidates of a tightly limited arm fail them.
+          q = arm_.NearestEquivalent(q, request.q_current);
+          if (!arm_.WithinLimits(q, 1e-6)) {
+            ++closest->outside_limits;
+            continue;
+          }
+          // Exact up to rounding; the polish settles a search's near double roots.
+          const Residual r = CalcResidual(X_BTool, arm_.CalcToolPose(q), IkMode::kPose6D, nullptr);
+          const bool exact = r.position_error <= options.position_tolerance_m &&
+                             r.orientation_error <= options.orientation_tolerance_rad;
+          if (exact || Converge(target, options, IkMode::kPose6D, &q, closest)) {
+            set->Add(std::move(q));
+          }
+        }
+      }
+    }
+  }
+  return closed_form_->exhaustive();
+}
+
 IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options, IkMode mode,
                              Attempt* closest) const {
-  const int n = arm_.num_joints();
-  const bool continuum = mode == IkMode::kPose6D ? n > 6 : n > 5;
   std::mt19937 rng(options.seed);
   IkResult result;
   result.mode_used = mode;
-  std::vector<Eigen::VectorXd> found;
+  SolutionSet set(*this, request, options, mode, closest);
+  if (closed_form_ != nullptr && options.use_closed_form) {
+    if (std::chrono::steady_clock::now() >= request.deadline) {
+      result.complete = false;
+      return result;
+    }
+    const bool exhaustive = SolveClosedForm(request, options, mode, closest, &set);
+    result.solutions = set.Sorted();
+    result.closed_form = !result.solutions.empty();
+    if (!result.solutions.empty() || exhaustive) return result;
+  }
   int stalled = 0;
   while (result.restarts < options.max_restarts && stalled < options.stall_restarts &&
-         (options.max_solutions == 0 || static_cast<int>(found.size()) < options.max_solutions)) {
+         !set.full()) {
     if (std::chrono::steady_clock::now() >= request.deadline) {
       result.complete = false;
       break;
@@ -169,30 +325,9 @@ IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options,
     ++result.restarts;
     ++stalled;
     if (!Converge(request, options, mode, &q, closest)) continue;
-    q = arm_.NearestEquivalent(q, request.q_current);
-    if (!arm_.WithinLimits(q)) continue;
-    if (mode == IkMode::kPositionDirection5D) {
-      const double pitch_miss = std::abs(
-          geometry::WrapToPi(PitchOf(arm_.CalcToolPose(q).linear()) - request.desired_pitch_rad));
-      if (pitch_miss > options.pitch_tolerance_rad) {
-        ++closest->missed_pitch;
-        closest->smallest_pitch_miss = std::min(closest->smallest_pitch_miss, pitch_miss);
-        continue;
-      }
-    }
-    const bool known = std::any_of(found.begin(), found.end(), [&](const Eigen::VectorXd& f) {
-      return continuum ? arm_.Distance(f, q) < options.spread_distance
-                       : arm_.SameConfiguration(f, q, options.distinct_tolerance);
-    });
-    if (known) continue;
-    found.push_back(q);
-    stalled = 0;
+    if (set.Add(std::move(q))) stalled = 0;
   }
-  for (Eigen::VectorXd& q : found) {
-    result.solutions.push_back({q, arm_.Distance(request.q_current, q)});
-  }
-  std::sort(result.solutions.begin(), result.solutions.end(),
-            [](const IkSolution& a, const IkSolution& b) { return a.distance < b.distance; });
+  result.solutions = set.Sorted();
   return result;
 }
 
@@ -222,6 +357,14 @@ absl::StatusOr<IkResult> IkSolver::Solve(const IkRequest& request, const IkOptio
         absl::StrCat("IK found no solution before the deadline (", restarts, " restarts)"));
   }
   std::string detail;
+  if (closest_6d.closed_form_solves + closest_5d.closed_form_solves > 0) {
+    const int candidates = closest_6d.closed_form_candidates + closest_5d.closed_form_candidates;
+    const int outside = closest_6d.outside_limits + closest_5d.outside_limits;
+    absl::StrAppend(&detail, "; closed form (", closed_form_->description(), "): ",
+                    candidates == 0 ? "the arm's geometry cannot reach the target"
+                                    : absl::StrCat(candidates, " candidate solutions, ", outside,
+                                                   " of them outside the joint limits"));
+  }
   if (std::isfinite(closest_6d.position_error)) {
     absl::StrAppend(&detail, "; 6D: the closest attempt was ", closest_6d.position_error, " m and ",
                     closest_6d.orientation_error, " rad from the target pose");

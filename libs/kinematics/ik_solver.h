@@ -15,15 +15,25 @@
 // freedom (a 7-DoF arm in 6D, any arm in 5D) solutions form a continuum, and a kept solution must
 // differ from every other by `spread_distance`, giving a finite, spread sample of the self-motion.
 //
+// Closed forms: where the arm has one (closed_form_ik.h), it gives the solutions and the damped
+// least squares only polishes them to the tolerances; a seven-joint arm is solved with its held
+// joint at the current value and at `locked_joint_samples` values across its range, a 5D target
+// as 6D targets turned about the tool's X axis, every 2.5 degrees within the pitch tolerance. An
+// exhaustive closed form that finds nothing is the answer (OUT_OF_RANGE); otherwise the numerical
+// enumeration runs as before.
+//
 // Thread safety: Solve() is const and keeps its state local; one solver may serve many threads.
 
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "libs/kinematics/arm_kinematics.h"
+#include "libs/kinematics/closed_form_ik.h"
 
 namespace designate::kinematics {
 
@@ -43,6 +53,8 @@ struct IkOptions {
   double distinct_tolerance = 1e-3;  // rad or m, per joint.
   double spread_distance = 0.25;     // SPEC distance between samples of a continuum.
   uint32_t seed = 1;                 // random restarts are reproducible.
+  bool use_closed_form = true;       // false: the numerical enumeration alone.
+  int locked_joint_samples = 8;      // seven joints: values of the held joint besides the current.
 
   /// INVALID_ARGUMENT naming the first bad option.
   absl::Status Validate() const;
@@ -63,15 +75,22 @@ struct IkSolution {
 struct IkResult {
   std::vector<IkSolution> solutions;  // nearest to q_current first; never empty on success.
   IkMode mode_used = IkMode::kPose6D;
-  int restarts = 0;      // seeds tried, over all modes.
-  bool complete = true;  // false when the deadline cut the enumeration short.
+  int restarts = 0;          // seeds tried, over all modes.
+  bool complete = true;      // false when the deadline cut the enumeration short.
+  bool closed_form = false;  // the solutions came from the arm's closed form.
 };
 
 class IkSolver {
  public:
-  explicit IkSolver(ArmKinematics arm) : arm_(std::move(arm)) {}
+  /// Looks for the arm's closed form (a few microseconds to classify, a fraction of a
+  /// millisecond to check).
+  explicit IkSolver(ArmKinematics arm);
 
   const ArmKinematics& arm() const { return arm_; }
+  /// The arm's closed form, or null.
+  const ClosedFormIk* closed_form() const { return closed_form_.get(); }
+  /// What the closed form is, or why the arm has none: for logs and LoadRobot replies.
+  const std::string& closed_form_summary() const { return closed_form_summary_; }
 
   /// INVALID_ARGUMENT for bad options, a q_current of the wrong size or with NaN, a target that
   /// is not finite. OUT_OF_RANGE when no solution exists, saying how far the closest attempt was.
@@ -80,12 +99,18 @@ class IkSolver {
 
  private:
   struct Attempt;
+  class SolutionSet;
+  /// Closed-form solutions into *set; true when the closed form is exhaustive for this mode.
+  bool SolveClosedForm(const IkRequest& request, const IkOptions& options, IkMode mode,
+                       Attempt* closest, SolutionSet* set) const;
   IkResult SolveMode(const IkRequest& request, const IkOptions& options, IkMode mode,
                      Attempt* closest) const;
   bool Converge(const IkRequest& request, const IkOptions& options, IkMode mode, Eigen::VectorXd* q,
                 Attempt* closest) const;
 
   ArmKinematics arm_;
+  std::shared_ptr<const ClosedFormIk> closed_form_;  // shared: IkSolver stays cheap to copy.
+  std::string closed_form_summary_;
 };
 
 }  // namespace designate::kinematics
