@@ -179,8 +179,10 @@ class IkSolver::SolutionSet {
         closest_(closest),
         continuum_(mode == IkMode::kPose6D ? arm_.num_joints() > 6 : arm_.num_joints() > 5) {}
 
-  /// Keeps q when it is within limits, within the pitch tolerance (5D) and new; true if kept.
+  /// Keeps q when the set is not full and q is within limits, within the pitch tolerance (5D)
+  /// and new; true if kept.
   bool Add(Eigen::VectorXd q) {
+    if (full()) return false;
     q = arm_.NearestEquivalent(q, request_.q_current);
     if (!arm_.WithinLimits(q)) {
       ++closest_->outside_limits;

@@ -91,6 +91,7 @@ grpc::Status KinematicsService::LoadRobot(grpc::ServerContext*, const v1::LoadRo
   for (const std::string& name : arm.solver.arm().joint_names()) response->add_joint_names(name);
   response->set_link_count(static_cast<uint32_t>(arm.model.links().size()));
   FillWorkspace(arm, response->mutable_workspace());
+  response->set_ik_method(arm.solver.closed_form_summary());
   std::lock_guard<std::mutex> lock(mutex_);
   arm_ = *std::move(loaded);
   return grpc::Status::OK;

@@ -67,6 +67,7 @@ TEST_F(KinematicsServiceTest, LoadsTheJacoAndReportsItsWorkspace) {
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(response.robot_name(), "j2n6s300");
   EXPECT_EQ(response.link_count(), 16u);
+  EXPECT_THAT(response.ik_method(), HasSubstr("closed form: joints 4, 5 meeting"));
   EXPECT_THAT(response.joint_names(),
               ElementsAre("j2n6s300_joint_1", "j2n6s300_joint_2", "j2n6s300_joint_3",
                           "j2n6s300_joint_4", "j2n6s300_joint_5", "j2n6s300_joint_6"));
