@@ -104,8 +104,9 @@ struct IkSolver::Attempt {
   double orientation_error = std::numeric_limits<double>::infinity();
   int missed_pitch = 0;  // 5D solutions culled for their pitch.
   double smallest_pitch_miss = std::numeric_limits<double>::infinity();  // rad.
-  int outside_limits = 0;      // converged, but outside the joint limits at every turn.
-  int closed_form_solves = 0;  // modes the closed form was asked for.
+  bool pitch_unreachable = false;  // 5D: no tool orientation with the target's X has the pitch.
+  int outside_limits = 0;          // converged, but outside the joint limits at every turn.
+  int closed_form_solves = 0;      // modes the closed form was asked for.
   int closed_form_candidates = 0;
 };
 
@@ -246,11 +247,16 @@ bool IkSolver::SolveClosedForm(const IkRequest& request, const IkOptions& option
       const double turn = (i % 2 == 0 ? 1 : -1) * ((i + 1) / 2) * (2 * std::numbers::pi / kTurns);
       Eigen::Isometry3d X = request.X_BTool;
       X.linear() = X.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitX());
-      if (std::abs(geometry::WrapToPi(PitchOf(X.linear()) - request.desired_pitch_rad)) <=
-          options.pitch_tolerance_rad) {
+      const double miss =
+          std::abs(geometry::WrapToPi(PitchOf(X.linear()) - request.desired_pitch_rad));
+      if (miss <= options.pitch_tolerance_rad) {
         targets.push_back(X);
+      } else {
+        closest->smallest_pitch_miss = std::min(closest->smallest_pitch_miss, miss);
       }
     }
+    // No turn about X gives the pitch (an X axis near vertical keeps Z near level).
+    closest->pitch_unreachable = targets.empty();
   }
   // A held joint: the current value, then locked_joint_samples values across its range; when
   // those find nothing, eight times as many before the numerical search takes over.
@@ -371,7 +377,13 @@ absl::StatusOr<IkResult> IkSolver::Solve(const IkRequest& request, const IkOptio
     absl::StrAppend(&detail, "; 6D: the closest attempt was ", closest_6d.position_error, " m and ",
                     closest_6d.orientation_error, " rad from the target pose");
   }
-  if (closest_5d.missed_pitch > 0) {
+  if (closest_5d.pitch_unreachable) {
+    absl::StrAppend(&detail,
+                    "; 5D: no tool orientation with the target's X axis has the desired pitch (the "
+                    "closest misses it by ",
+                    closest_5d.smallest_pitch_miss, " rad, tolerance ", options.pitch_tolerance_rad,
+                    ")");
+  } else if (closest_5d.missed_pitch > 0) {
     absl::StrAppend(&detail, "; 5D: ", closest_5d.missed_pitch,
                     " solutions reached the position and X axis but missed the pitch by at least ",
                     closest_5d.smallest_pitch_miss, " rad (tolerance ", options.pitch_tolerance_rad,

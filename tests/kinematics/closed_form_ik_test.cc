@@ -203,3 +203,30 @@ TEST(ClosedFormIkTest, OutOfReachIsAnsweredByTheGeometry) {
 
 }  // namespace
 }  // namespace designate::kinematics
+
+namespace designate::kinematics {
+namespace {
+
+TEST(ClosedFormIkTest, FiveDWithAnUnreachablePitchSaysSo) {
+  // With the tool's X axis vertical, every turn about it keeps Z level: pitch 0 only.
+  const IkSolver solver(LoadSynthetic(SyntheticArms()[1].joints));
+  std::mt19937 rng(3);
+  IkRequest request;
+  request.X_BTool = solver.arm().CalcToolPose(solver.arm().RandomPositions(rng));
+  Eigen::Matrix3d R;
+  R.col(0) = -V::UnitZ();
+  R.col(1) = V::UnitY();
+  R.col(2) = V::UnitX();
+  request.X_BTool.linear() = R;
+  request.desired_pitch_rad = 0.8;
+  request.q_current = Eigen::VectorXd::Zero(6);
+  IkOptions options;
+  options.mode = IkMode::kPositionDirection5D;
+  absl::StatusOr<IkResult> result = solver.Solve(request, options);
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(result.status().message()),
+              HasSubstr("no tool orientation with the target's X axis has the desired pitch"));
+}
+
+}  // namespace
+}  // namespace designate::kinematics
