@@ -81,26 +81,22 @@ Placements PlaceIntersectBC(const JointScrew& a, const JointScrew& b, const Join
 class Positioner {
  public:
   Positioner(Positioning positioning, const JointScrew& a, const JointScrew& b, const JointScrew& c)
-      : positioning_(positioning) {
-    const bool reversed =
-        positioning == Positioning::kParallelAB || positioning == Positioning::kIntersectAB;
+      : reversed_(positioning == Positioning::kParallelAB ||
+                  positioning == Positioning::kIntersectAB),
+        intersect_(positioning == Positioning::kIntersectBC ||
+                   positioning == Positioning::kIntersectAB) {
     // e_a e_b e_c x = y is e_c' e_b' e_a' y = x on the reversed screws.
-    a_ = reversed ? c.Reversed() : a;
-    b_ = reversed ? b.Reversed() : b;
-    c_ = reversed ? a.Reversed() : c;
-    reversed_ = reversed;
-    if (positioning == Positioning::kIntersectBC || positioning == Positioning::kIntersectAB) {
-      meet_ = MeetingPoint(b_, c_);
-    }
+    a_ = reversed_ ? c.Reversed() : a;
+    b_ = reversed_ ? b.Reversed() : b;
+    c_ = reversed_ ? a.Reversed() : c;
+    if (intersect_) meet_ = MeetingPoint(b_, c_);
   }
 
   Placements Place(const Vector3d& x, const Vector3d& y) const {
-    const bool intersect =
-        positioning_ == Positioning::kIntersectBC || positioning_ == Positioning::kIntersectAB;
     const Vector3d& from = reversed_ ? y : x;
     const Vector3d& to = reversed_ ? x : y;
-    Placements out = intersect ? PlaceIntersectBC(a_, b_, c_, meet_, from, to)
-                               : PlaceParallelBC(a_, b_, c_, from, to);
+    Placements out = intersect_ ? PlaceIntersectBC(a_, b_, c_, meet_, from, to)
+                                : PlaceParallelBC(a_, b_, c_, from, to);
     if (reversed_) {
       for (Joints3& q : out.q) std::swap(q[0], q[2]);
     }
@@ -108,9 +104,9 @@ class Positioner {
   }
 
  private:
-  Positioning positioning_;
+  bool reversed_;   // an AB positioning, solved as BC on the reversed triple.
+  bool intersect_;  // b and c meet (else they are parallel).
   JointScrew a_, b_, c_;
-  bool reversed_ = false;
   Vector3d meet_ = Vector3d::Zero();
 };
 
@@ -133,8 +129,7 @@ Matrix3d Rotation123(const std::vector<JointScrew>& s, const Joints3& q) {
 
 void SolveSphericalWrist(const Structure& structure, const std::vector<JointScrew>& s,
                          const Eigen::Isometry3d& G, std::vector<Joints6>* out) {
-  const Vector3d w =
-      (MeetingPoint(s[3], s[4]) + MeetingPoint(s[4], s[5]) + MeetingPoint(s[3], s[5])) / 3.0;
+  const Vector3d w = MeetingPoint(s[3], s[4], s[5]);
   const Positioner positioner(structure.positioning, s[0], s[1], s[2]);
   const Placements placements = positioner.Place(w, G * w);
   for (int k = 0; k < 4; ++k) {
@@ -322,18 +317,14 @@ class WristPairSearch {
       t[count] = at;
       f[count++] = sample.residual[k];
     }
+    // The samples run from `valid` towards `end`, down or up: neither false position nor the
+    // golden section needs its interval in increasing order.
     for (int j = 0; j + 1 < count; ++j) {
-      const double lo = std::min(t[j], t[j + 1]), hi = std::max(t[j], t[j + 1]);
-      const double f_lo = t[j] < t[j + 1] ? f[j] : f[j + 1],
-                   f_hi = t[j] < t[j + 1] ? f[j + 1] : f[j];
-      if ((f_lo > 0) != (f_hi > 0)) {
-        RootBetween(k, lo, f_lo, hi, f_hi, out);
+      if ((f[j] > 0) != (f[j + 1] > 0)) {
+        RootBetween(k, t[j], f[j], t[j + 1], f[j + 1], out);
       } else if (j > 0 && (f[j - 1] > 0) == (f[j] > 0) && std::abs(f[j]) <= std::abs(f[j - 1]) &&
                  std::abs(f[j]) <= std::abs(f[j + 1])) {
-        const double a = std::min(t[j - 1], t[j + 1]), b = std::max(t[j - 1], t[j + 1]);
-        const double fa = t[j - 1] < t[j + 1] ? f[j - 1] : f[j + 1];
-        const double fb = t[j - 1] < t[j + 1] ? f[j + 1] : f[j - 1];
-        RootsInDip(k, a, fa, b, fb, f[j] > 0 ? 1.0 : -1.0, out);
+        RootsInDip(k, t[j - 1], f[j - 1], t[j + 1], f[j + 1], f[j] > 0 ? 1.0 : -1.0, out);
       }
     }
   }

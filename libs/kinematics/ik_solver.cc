@@ -308,7 +308,6 @@ bool IkSolver::SolveClosedForm(const IkRequest& request, const IkOptions& option
 
 IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options, IkMode mode,
                              Attempt* closest) const {
-  std::mt19937 rng(options.seed);
   IkResult result;
   result.mode_used = mode;
   SolutionSet set(*this, request, options, mode, closest);
@@ -322,6 +321,7 @@ IkResult IkSolver::SolveMode(const IkRequest& request, const IkOptions& options,
     result.closed_form = !result.solutions.empty();
     if (!result.solutions.empty() || exhaustive) return result;
   }
+  std::mt19937 rng(options.seed);  // seeding it costs about as much as a closed-form solve.
   int stalled = 0;
   while (result.restarts < options.max_restarts && stalled < options.stall_restarts &&
          !set.full()) {

@@ -41,6 +41,10 @@ Eigen::Vector3d MeetingPoint(const JointScrew& a, const JointScrew& b) {
   return 0.5 * (a.p + s * a.h + b.p + t * b.h);
 }
 
+Eigen::Vector3d MeetingPoint(const JointScrew& a, const JointScrew& b, const JointScrew& c) {
+  return (MeetingPoint(a, b) + MeetingPoint(b, c) + MeetingPoint(a, c)) / 3.0;
+}
+
 bool Intersect(const JointScrew& a, const JointScrew& b, double tolerance,
                Eigen::Vector3d* meet_B) {
   const Eigen::Vector3d n = a.h.cross(b.h);
@@ -58,7 +62,7 @@ bool MeetAtPoint(const JointScrew& a, const JointScrew& b, const JointScrew& c, 
     return false;
   }
   if ((ab - bc).norm() > tolerance || (ab - ac).norm() > tolerance) return false;
-  *meet_B = (ab + bc + ac) / 3.0;
+  *meet_B = MeetingPoint(a, b, c);
   return true;
 }
 

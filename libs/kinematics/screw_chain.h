@@ -40,6 +40,9 @@ bool AreParallel(const JointScrew& a, const JointScrew& b, double tolerance);
 /// The midpoint of the closest points of two axes that are not parallel.
 Eigen::Vector3d MeetingPoint(const JointScrew& a, const JointScrew& b);
 
+/// The mean of the pairwise meeting points of three axes, no two of them parallel.
+Eigen::Vector3d MeetingPoint(const JointScrew& a, const JointScrew& b, const JointScrew& c);
+
 /// True when the two axes are not parallel and pass within `tolerance` m of each other; then
 /// *meet_B is the midpoint of their closest points.
 bool Intersect(const JointScrew& a, const JointScrew& b, double tolerance, Eigen::Vector3d* meet_B);
