@@ -59,14 +59,34 @@ Shape ToShape(const RobotModel& model, const Link& link, const CollisionShape& s
           padded.X_LG.translation().norm() + padded.shape.BoundingRadius()};
 }
 
-/// Joints between two links: their root paths with the common part removed.
-std::vector<int> JointsBetween(const RobotModel& model, int a, int b) {
-  std::vector<int> up_a = model.JointsFromRoot(a), up_b = model.JointsFromRoot(b);
-  size_t common = 0;
-  while (common < up_a.size() && common < up_b.size() && up_a[common] == up_b[common]) ++common;
-  std::vector<int> between(up_a.begin() + common, up_a.end());
-  between.insert(between.end(), up_b.begin() + common, up_b.end());
-  return between;
+/// What lies on the tree path from one link to every other: the movable joints on it, and
+/// whether an arm joint is among them. One walk of the tree, so all pairs cost O(links^2).
+struct PathsFrom {
+  std::vector<int> movable;       // per link.
+  std::vector<bool> through_arm;  // per link.
+};
+
+PathsFrom WalkFrom(const RobotModel& model, const std::vector<bool>& is_arm_joint, int from) {
+  const size_t n = model.links().size();
+  PathsFrom paths{std::vector<int>(n, -1), std::vector<bool>(n, false)};
+  std::vector<int> stack = {from};
+  paths.movable[from] = 0;
+  auto visit = [&](int link, int joint, int next) {
+    if (paths.movable[next] >= 0) return;
+    paths.movable[next] = paths.movable[link] + (model.joint(joint).is_movable() ? 1 : 0);
+    paths.through_arm[next] = paths.through_arm[link] || is_arm_joint[joint];
+    stack.push_back(next);
+  };
+  while (!stack.empty()) {
+    const int link = stack.back();
+    stack.pop_back();
+    const Link& here = model.link(link);
+    if (here.parent_joint >= 0) {
+      visit(link, here.parent_joint, model.joint(here.parent_joint).parent_link);
+    }
+    for (int joint : here.child_joints) visit(link, joint, model.joint(joint).child_link);
+  }
+  return paths;
 }
 
 }  // namespace
@@ -137,7 +157,8 @@ struct CollisionChecker::Impl {
   /// For each arm joint, the farthest any downstream geometry can be from its origin.
   void CalcLeverArms(const robot_model::KinematicChain& chain);
   void AddEnvironment(const Environment& scene);
-  static bool IsArmJoint(const robot_model::KinematicChain& chain, int joint);
+  /// Per model joint: whether it is one of the arm's.
+  std::vector<bool> ArmJointFlags(const robot_model::KinematicChain& chain) const;
 
   Poses Place(const Eigen::VectorXd& q) const {
     Eigen::VectorXd full = q_model;
@@ -193,42 +214,38 @@ void CollisionChecker::Impl::AddShapes(const robot_model::KinematicChain& chain,
                                        const CollisionOptions& options) {
   const int num_links = static_cast<int>(model.links().size());
   shapes.resize(num_links);
-  moves_with_arm.assign(num_links, false);
   for (int l = 0; l < num_links; ++l) {
     for (const CollisionShape& shape : model.link(l).collisions) {
       shapes[l].push_back(ToShape(model, model.link(l), shape, options));
     }
-    for (int j : model.JointsFromRoot(l))
-      moves_with_arm[l] = moves_with_arm[l] || IsArmJoint(chain, j);
   }
+  moves_with_arm = WalkFrom(model, ArmJointFlags(chain), model.root_link()).through_arm;
 }
 
-bool CollisionChecker::Impl::IsArmJoint(const robot_model::KinematicChain& chain, int joint) {
-  return std::find(chain.movable_joints.begin(), chain.movable_joints.end(), joint) !=
-         chain.movable_joints.end();
+std::vector<bool> CollisionChecker::Impl::ArmJointFlags(
+    const robot_model::KinematicChain& chain) const {
+  std::vector<bool> is_arm_joint(model.joints().size(), false);
+  for (int j : chain.movable_joints) is_arm_joint[j] = true;
+  return is_arm_joint;
 }
 
 std::vector<std::pair<int, int>> CollisionChecker::Impl::CandidatePairs(
     const robot_model::KinematicChain& chain, const CollisionOptions& options) const {
-  auto ignored = [&](int a, int b) {
-    const std::string &name_a = model.link(a).name, &name_b = model.link(b).name;
-    return std::any_of(options.ignored_pairs.begin(), options.ignored_pairs.end(),
-                       [&](const auto& pair) {
-                         return (pair.first == name_a && pair.second == name_b) ||
-                                (pair.first == name_b && pair.second == name_a);
-                       });
-  };
-  std::vector<std::pair<int, int>> candidates;
   const int num_links = static_cast<int>(model.links().size());
+  std::vector<std::vector<bool>> ignored(num_links, std::vector<bool>(num_links, false));
+  for (const auto& [name_a, name_b] : options.ignored_pairs) {
+    const absl::StatusOr<int> a = model.FindLink(name_a), b = model.FindLink(name_b);
+    if (a.ok() && b.ok()) ignored[*a][*b] = ignored[*b][*a] = true;
+  }
+  const std::vector<bool> is_arm_joint = ArmJointFlags(chain);
+  std::vector<std::pair<int, int>> candidates;
   for (int a = 0; a < num_links; ++a) {
+    if (shapes[a].empty()) continue;
+    const PathsFrom paths = WalkFrom(model, is_arm_joint, a);
     for (int b = a + 1; b < num_links; ++b) {
-      if (shapes[a].empty() || shapes[b].empty() || ignored(a, b)) continue;
-      const std::vector<int> between = JointsBetween(model, a, b);
-      const auto movable = std::count_if(between.begin(), between.end(),
-                                         [&](int j) { return model.joint(j).is_movable(); });
-      const bool arm_changes_it =
-          std::any_of(between.begin(), between.end(), [&](int j) { return IsArmJoint(chain, j); });
-      if (movable <= 1 || !arm_changes_it) continue;  // rigid, adjacent, or fixed relative pose.
+      if (shapes[b].empty() || ignored[a][b]) continue;
+      // Rigid, adjacent, or a relative pose the arm does not change.
+      if (paths.movable[b] <= 1 || !paths.through_arm[b]) continue;
       candidates.push_back({a, b});
     }
   }

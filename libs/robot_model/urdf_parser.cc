@@ -14,6 +14,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "libs/robot_model/urdf_limits.h"
 
 namespace designate::robot_model {
 namespace {
@@ -228,6 +229,7 @@ absl::Status CheckJointsFormATree(const TiXmlDocument& document) {
 
 absl::StatusOr<RobotModel> ParseUrdf(absl::string_view urdf_xml) {
   static std::mutex parse_mutex;
+  if (absl::Status s = CheckUrdfLimits(urdf_xml); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(parse_mutex);
   TiXmlDocument document;
   document.Parse(std::string(urdf_xml).c_str());

@@ -5,6 +5,8 @@
 // Errors are INVALID_ARGUMENT with the reason and the element: text that is not XML, no root
 // link, a cycle, a revolute or prismatic joint without limits, an unknown parent or child link, a
 // value that is not a finite number (NaN in an origin), a floating or planar joint (unsupported).
+// Text over the size, depth, link or joint limits of urdf_limits.h: RESOURCE_EXHAUSTED, before any
+// XML parser runs.
 // urdfdom reports its own errors through console_bridge; they are captured into the status
 // message, not printed.
 //

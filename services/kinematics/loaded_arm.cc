@@ -51,6 +51,11 @@ absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& r
   absl::StatusOr<robot_model::KinematicChain> chain =
       robot_model::GetChain(*model, base_link, request.tip_link());
   if (!chain.ok()) return chain.status();
+  if (chain->movable_joints.size() > kMaxArmJoints) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the arm from '", base_link, "' to '", request.tip_link(), "' has ",
+        chain->movable_joints.size(), " movable joints, over the limit of ", kMaxArmJoints));
+  }
   absl::StatusOr<robot_model::WorkspaceSphere> workspace =
       robot_model::CalcWorkspaceSphere(*model, *chain);
   if (!workspace.ok()) return absl::InvalidArgumentError(workspace.status().message());

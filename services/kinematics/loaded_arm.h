@@ -28,7 +28,11 @@ struct LoadedArm {
   std::unique_ptr<kinematics::CollisionChecker> self_collision;
 };
 
-/// Parses and checks a LoadRobot request. INVALID_ARGUMENT with the reason.
+/// An arm's movable joints at most (docs/limits.md): loading costs grow with their cube.
+inline constexpr size_t kMaxArmJoints = 64;
+
+/// Parses and checks a LoadRobot request. INVALID_ARGUMENT with the reason; RESOURCE_EXHAUSTED
+/// for a URDF or an arm over the limits (urdf_limits.h, kMaxArmJoints).
 absl::StatusOr<std::unique_ptr<LoadedArm>> LoadArm(const v1::LoadRobotRequest& request);
 
 /// The arm's joints from a JointState that names them all (other joints are ignored).

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
+#include "libs/robot_model/urdf_limits.h"
 #include "tests/support/shared_data.h"
 
 namespace designate::robot_model {
@@ -143,6 +145,61 @@ INSTANTIATE_TEST_SUITE_P(
                    <mimic joint="nobody"/></joint></robot>)",
                               "nobody"}),
     [](const auto& param_info) { return std::string(param_info.param.case_name); });
+
+std::string Nested(int depth) {
+  std::string xml = "<robot name=\"r\"><link name=\"a\"><visual>";
+  for (int i = 0; i < depth; ++i) xml += "<x>";
+  for (int i = 0; i < depth; ++i) xml += "</x>";
+  return xml + "</visual></link></robot>";
+}
+
+std::string Chain(int links) {
+  std::string xml = "<robot name=\"r\">";
+  for (int i = 0; i < links; ++i) absl::StrAppend(&xml, "<link name=\"l", i, "\"/>");
+  for (int i = 1; i < links; ++i) {
+    absl::StrAppend(&xml, "<joint name=\"j", i, "\" type=\"fixed\"><parent link=\"l", i - 1,
+                    "\"/><child link=\"l", i, "\"/></joint>");
+  }
+  return xml + "</robot>";
+}
+
+// TinyXML recurses per element: this depth overflowed the stack of the process that parsed it.
+TEST(UrdfLimitsTest, DeepNestingIsResourceExhaustedBeforeAnyParserRuns) {
+  absl::StatusOr<RobotModel> model = ParseUrdf(Nested(200'000));
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(model.status().message(), HasSubstr("element nesting depth 33"));
+  EXPECT_THAT(model.status().message(), HasSubstr("limit of 32"));
+}
+
+TEST(UrdfLimitsTest, NestingWithinTheLimitParses) { EXPECT_TRUE(ParseUrdf(Nested(20)).ok()); }
+
+TEST(UrdfLimitsTest, MarkupInCommentsCdataAndAttributesIsNotNesting) {
+  std::string xml = "<?xml version=\"1.0\"?><!DOCTYPE robot><robot name=\"r\"><!-- ";
+  for (int i = 0; i < 100; ++i) xml += "<x>";
+  xml += " --><link name=\"a\"><visual><geometry><box size=\"1 1 1\"/></geometry>";
+  xml += "<material name=\"<x><x>\"/></visual></link></robot>";
+  EXPECT_TRUE(CheckUrdfLimits(xml).ok());
+  EXPECT_TRUE(ParseUrdf(xml).ok()) << ParseUrdf(xml).status();
+}
+
+TEST(UrdfLimitsTest, TooManyLinksOrJointsOrBytesAreResourceExhausted) {
+  EXPECT_TRUE(ParseUrdf(Chain(1000)).ok());
+  absl::StatusOr<RobotModel> links = ParseUrdf(Chain(1001));
+  EXPECT_EQ(links.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(links.status().message(), HasSubstr("link count 1001 is over the limit of 1000"));
+  EXPECT_THAT(CheckUrdfLimits(Chain(20), {.max_joints = 10}).message(),
+              HasSubstr("joint count 11 is over the limit of 10"));
+  EXPECT_THAT(CheckUrdfLimits(std::string(100, ' '), {.max_bytes = 99}).message(),
+              HasSubstr("size in bytes 100 is over the limit of 99"));
+}
+
+TEST(UrdfLimitsTest, UnclosedMarkupIsLeftToTheParser) {
+  for (const char* xml : {"<robot name=\"r\"><!-- never closed", "<robot name=\"r", "<", "</"}) {
+    EXPECT_TRUE(CheckUrdfLimits(xml).ok()) << xml;
+    EXPECT_EQ(ParseUrdf(xml).status().code(), absl::StatusCode::kInvalidArgument) << xml;
+  }
+}
 
 }  // namespace
 }  // namespace designate::robot_model

@@ -12,6 +12,7 @@
 #include "services/chassis/server.h"
 #include "services/kinematics/build.h"
 #include "tests/kinematics/planar_arm.h"
+#include "tests/kinematics/serial_urdf.h"
 #include "tests/support/shared_data.h"
 
 namespace designate {
@@ -102,6 +103,36 @@ TEST_F(KinematicsServiceTest, BadRequestsAreInvalidArgumentsAndKeepTheLoadedRobo
   v1::Workspace workspace;
   ASSERT_TRUE(Workspace(&workspace).ok());
   EXPECT_EQ(workspace.frame_id(), "j2n6s300_link_base");  // still the Jaco loaded first.
+}
+
+// A request over a limit is RESOURCE_EXHAUSTED naming it, and the arm loaded before stays. The
+// nesting overflowed the service's stack while parsing; the long chain took seconds a request.
+TEST_F(KinematicsServiceTest, RequestsOverTheLimitsAreResourceExhaustedAndKeepTheLoadedRobot) {
+  v1::LoadRobotResponse response;
+  ASSERT_TRUE(Load(testing::kPlanarArm, "base", "tool", &response).ok());
+  std::string deep = "<robot name=\"r\"><link name=\"a\"><visual>";
+  for (int i = 0; i < 100'000; ++i) deep += "<x>";
+  std::vector<testing::SerialJoint> joints(65,
+                                           {Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d::UnitZ()});
+  for (size_t i = 0; i < joints.size(); i += 2) joints[i].axis = Eigen::Vector3d::UnitY();
+  struct Case {
+    std::string urdf, tip, reason;
+  };
+  const std::vector<Case> cases = {
+      {deep, "a", "element nesting depth 33 is over the limit of 32"},
+      {testing::SerialUrdf(joints), "tool", "65 movable joints, over the limit of 64"},
+  };
+  for (const Case& c : cases) {
+    grpc::Status status = Load(c.urdf, "", c.tip, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << c.reason;
+    EXPECT_THAT(status.error_message(), HasSubstr(c.reason));
+  }
+  v1::Workspace workspace;
+  ASSERT_TRUE(Workspace(&workspace).ok());
+  EXPECT_EQ(workspace.frame_id(), "base");  // still the planar arm.
+  joints.resize(64);
+  EXPECT_TRUE(Load(testing::SerialUrdf(joints), "", "tool", &response).ok());
+  EXPECT_EQ(response.joint_names_size(), 64);
 }
 
 TEST_F(KinematicsServiceTest, GoalPoseFollowsTheEndEffectorsPitchMethod) {
