@@ -18,7 +18,9 @@ JointStateStore::JointStateStore(std::vector<std::string> names, Eigen::VectorXd
 
 JointSnapshot JointStateStore::Get() const {
   std::lock_guard lock(mutex_);
-  return {names_, positions_, velocities_, stamp_ns_};
+  // Joints hold until written again, so the latest state holds now: a still arm's state is
+  // stamped now, not at its last change (a frame stamped after that change must find it).
+  return {names_, positions_, velocities_, std::max(stamp_ns_, clock_->NowNs())};
 }
 
 absl::StatusOr<int> JointStateStore::Index(absl::string_view name) const {

@@ -29,6 +29,7 @@ class JointStateStore {
   JointStateStore(std::vector<std::string> names, Eigen::VectorXd initial,
                   const DeviceClock* clock);
 
+  /// The latest state, stamped now (joints hold until written again).
   JointSnapshot Get() const;
   const std::vector<std::string>& names() const { return names_; }
 

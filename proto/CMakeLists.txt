@@ -19,5 +19,6 @@ designate_proto_library(designate_probe_proto
 # types, absl::Status to and from grpc::Status (the one mapping), and TLS credentials.
 designate_library(designate_wire
   SOURCES wire/status.cc wire/convert.cc wire/camera_info.cc wire/tls.cc wire/description_hash.cc
+          wire/limits.cc
   PUBLIC_DEPS designate_proto designate_geometry designate_camera gRPC::grpc++ absl::status absl::statusor
   DEPS absl::strings absl::str_format)

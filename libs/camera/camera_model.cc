@@ -52,8 +52,11 @@ absl::StatusOr<CameraModel> CameraModel::Create(const CameraCalibration& calibra
     return absl::InvalidArgumentError(
         absl::StrCat(c.distortion_model, " needs ", expected, " coefficients, got ", c.D.size()));
   }
-  if (!AllFinite(c))
-    return absl::InvalidArgumentError("calibration has a value that is not finite");
+  if (!AllFinite(c)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("calibration has a value that is not finite (K: ", absl::StrJoin(c.K, " "),
+                     "; D: ", absl::StrJoin(c.D, " "), ")"));
+  }
   if (c.K[0] <= 0 || c.K[4] <= 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("focal lengths must be positive, got fx ", c.K[0], " fy ", c.K[4]));

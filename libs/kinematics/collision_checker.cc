@@ -110,7 +110,9 @@ absl::Status Environment::Validate() const {
         absl::StrCat("voxel resolution must be > 0, got ", resolution_m));
   }
   if (!allowed_center_B.allFinite() || !std::isfinite(allowed_radius_m) || allowed_radius_m < 0) {
-    return absl::InvalidArgumentError("allowed zone centre must be finite and its radius >= 0");
+    return absl::InvalidArgumentError(absl::StrCat(
+        "allowed zone centre must be finite and its radius >= 0, got allowed_zone_radius_m ",
+        allowed_radius_m));
   }
   const double reach = VoxelBlocks::MaxReach(resolution_m);
   for (size_t i = 0; i < voxel_centers_B.size(); ++i) {

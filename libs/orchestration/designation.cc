@@ -11,6 +11,10 @@
 namespace designate::orchestration {
 namespace {
 
+// A clicked frame may be stamped this far after the robot's clock (two machines' clocks, a
+// stamp rounded up) before it is refused as a frame that cannot exist.
+constexpr int64_t kFutureStampSlackNs = 1'000'000'000;
+
 absl::Status AtStage(Stage stage, const absl::Status& status) {
   if (status.ok()) return status;
   return absl::Status(status.code(), absl::StrCat(StageName(stage), ": ", status.message()));
@@ -121,6 +125,12 @@ absl::Status Run::Ray() {
   absl::StatusOr<JointState> now = JointsNow(Stage::kRay);
   if (!now.ok()) return now.status();
   now_ = *std::move(now);
+  if (request_.frame_stamp_ns > now_.stamp_ns + kFutureStampSlackNs) {
+    return AtStage(Stage::kRay,
+                   absl::OutOfRangeError(absl::StrCat(
+                       "frame_stamp_ns ", request_.frame_stamp_ns, " is after the robot's clock (",
+                       now_.stamp_ns, "): no frame was captured then")));
+  }
   const int64_t stamp = ClickStamp();
   absl::StatusOr<Eigen::Isometry3d> X_BC =
       robot_.history->LookupTransform(robot_.base_frame, camera->frame_id, stamp);
@@ -590,6 +600,14 @@ absl::Status ValidateRequest(const DesignationRequest& request, const Designatio
   if (!std::isfinite(request.standoff_m) || request.standoff_m < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("standoff_m must be >= 0, got ", request.standoff_m));
+  }
+  if (request.frame_stamp_ns < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "frame_stamp_ns must be >= 0 (0: the latest frame), got ", request.frame_stamp_ns));
+  }
+  if (request.standoff_m > kMaxStandoffM) {
+    return absl::InvalidArgumentError(absl::StrCat("standoff_m ", request.standoff_m,
+                                                   " is over the limit of ", kMaxStandoffM, " m"));
   }
   if (!request.pixel.allFinite()) {
     return absl::InvalidArgumentError(absl::StrCat("pixel must be finite, got (", request.pixel.x(),

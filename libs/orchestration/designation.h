@@ -57,6 +57,9 @@ struct DesignationOptions {
   absl::Status Validate() const;
 };
 
+/// The largest standoff a request may ask for, m: far beyond any arm's reach.
+inline constexpr double kMaxStandoffM = 10.0;
+
 struct DesignationRequest {
   std::string camera_id;  // empty: the first camera.
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();

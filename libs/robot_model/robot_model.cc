@@ -12,19 +12,54 @@ namespace {
 
 using geometry::IsFinite;
 
-absl::Status CheckShapeFinite(const Link& link, const CollisionShape& shape) {
+/// A length or joint value beyond this (m or rad) is refused: no robot is that large, and the
+/// squares and products of such values overflow or lose all precision.
+constexpr double kMaxMagnitude = 1e4;
+
+absl::Status CheckShapeValues(const Link& link, const CollisionShape& shape) {
   const bool finite = IsFinite(shape.X_LG) && shape.box_size.allFinite() &&
                       std::isfinite(shape.radius) && std::isfinite(shape.length) &&
                       shape.mesh_scale.allFinite();
-  if (finite) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrCat("link '", link.name, "': a collision shape has a value that is not finite"));
+  if (!finite) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("link '", link.name, "': a collision shape has a value that is not finite"));
+  }
+  auto in_range = [](double v) { return v > 0 && v <= kMaxMagnitude; };
+  bool sizes_ok = true;
+  switch (shape.kind) {
+    case CollisionShape::Kind::kBox:
+      sizes_ok = in_range(shape.box_size.x()) && in_range(shape.box_size.y()) &&
+                 in_range(shape.box_size.z());
+      break;
+    case CollisionShape::Kind::kCylinder:
+      sizes_ok = in_range(shape.radius) && in_range(shape.length);
+      break;
+    case CollisionShape::Kind::kSphere:
+      sizes_ok = in_range(shape.radius);
+      break;
+    case CollisionShape::Kind::kMesh:
+      sizes_ok = shape.mesh_scale.cwiseAbs().maxCoeff() <= kMaxMagnitude;
+      break;
+  }
+  if (!sizes_ok || shape.X_LG.translation().cwiseAbs().maxCoeff() > kMaxMagnitude) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "link '", link.name, "': a collision shape's size (box ", shape.box_size.x(), " ",
+        shape.box_size.y(), " ", shape.box_size.z(), ", radius ", shape.radius, ", length ",
+        shape.length, ") or origin is not within (0, ", kMaxMagnitude, "] m"));
+  }
+  return absl::OkStatus();
 }
 
 absl::Status CheckJointValues(const Joint& joint) {
   if (!IsFinite(joint.X_PJ)) {
     return absl::InvalidArgumentError(
         absl::StrCat("joint '", joint.name, "': origin is not finite"));
+  }
+  if (joint.X_PJ.translation().cwiseAbs().maxCoeff() > kMaxMagnitude) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("joint '", joint.name, "': origin (", joint.X_PJ.translation().x(), ", ",
+                     joint.X_PJ.translation().y(), ", ", joint.X_PJ.translation().z(),
+                     ") is beyond +-", kMaxMagnitude, " m"));
   }
   // urdfdom leaves a fixed joint's axis zero; only movable joints need one.
   if (joint.is_movable() && (!joint.axis_J.allFinite() || joint.axis_J.norm() < 1e-12)) {
@@ -36,6 +71,13 @@ absl::Status CheckJointValues(const Joint& joint) {
   if (std::isnan(lim.lower) || std::isnan(lim.upper) || std::isnan(lim.velocity) ||
       std::isnan(lim.effort)) {
     return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "': limit is NaN"));
+  }
+  const bool bounded = joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic;
+  auto too_large = [](double v) { return std::isfinite(v) && std::abs(v) > kMaxMagnitude; };
+  if (bounded && (too_large(lim.lower) || too_large(lim.upper))) {
+    return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "': limits [", lim.lower,
+                                                   ", ", lim.upper, "] are beyond +-",
+                                                   kMaxMagnitude, " (use a continuous joint)"));
   }
   if (lim.lower > lim.upper) {
     return absl::InvalidArgumentError(absl::StrCat("joint '", joint.name, "': lower limit ",
@@ -128,7 +170,7 @@ absl::Status RobotModel::CheckValues() const {
   }
   for (const Link& link : links_) {
     for (const CollisionShape& shape : link.collisions) {
-      if (absl::Status s = CheckShapeFinite(link, shape); !s.ok()) return s;
+      if (absl::Status s = CheckShapeValues(link, shape); !s.ok()) return s;
     }
   }
   return absl::OkStatus();

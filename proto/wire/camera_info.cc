@@ -1,6 +1,7 @@
 #include "proto/wire/camera_info.h"
 
 #include <algorithm>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 
@@ -41,6 +42,20 @@ absl::StatusOr<camera::CameraModel> CameraModelFromProto(const v1::CameraInfo& i
   if (info.k_size() != 9) {
     return absl::InvalidArgumentError(
         absl::StrCat("camera_info.k needs 9 values, got ", info.k_size()));
+  }
+  for (const auto& [field, count, needed] :
+       {std::tuple{"r", info.r_size(), 9}, std::tuple{"p", info.p_size(), 12}}) {
+    if (count != 0 && count != needed) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("camera_info.", field, " needs ", needed, " values (or none), got ", count));
+    }
+  }
+  constexpr uint32_t kMaxSide = 1u << 16;
+  if (info.width() == 0 || info.height() == 0 || info.width() > kMaxSide ||
+      info.height() > kMaxSide) {
+    return absl::InvalidArgumentError(absl::StrCat("camera_info size ", info.width(), "x",
+                                                   info.height(), " is not within 1..", kMaxSide,
+                                                   " pixels a side"));
   }
   return camera::CameraModel::Create(CalibrationFromProto(info));
 }

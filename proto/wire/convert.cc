@@ -10,7 +10,16 @@ namespace {
 
 absl::StatusOr<Eigen::Vector3d> Checked(const Eigen::Vector3d& v, absl::string_view field) {
   if (absl::Status s = geometry::CheckFinite(v, field); !s.ok()) return s;
+  if (v.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " (", v.x(), ", ", v.y(), ", ", v.z(),
+                                                   ") is beyond +-", kMaxCoordinate));
+  }
   return v;
+}
+
+/// A response always carries a unit quaternion, even for a rotation accumulated with rounding.
+Eigen::Quaterniond UnitQuaternion(const Eigen::Isometry3d& X) {
+  return Eigen::Quaterniond(X.linear()).normalized();
 }
 
 }  // namespace
@@ -65,7 +74,7 @@ void ToProto(const Eigen::Vector3d& p, v1::Point* out) {
 
 void ToProto(const Eigen::Isometry3d& X, v1::Pose* out) {
   ToProto(Eigen::Vector3d(X.translation()), out->mutable_position());
-  const Eigen::Quaterniond q(X.linear());
+  const Eigen::Quaterniond q = UnitQuaternion(X);
   out->mutable_orientation()->set_x(q.x());
   out->mutable_orientation()->set_y(q.y());
   out->mutable_orientation()->set_z(q.z());
@@ -80,7 +89,7 @@ void ToProto(const Eigen::Vector3d& v, v1::Vector3* out) {
 
 void ToProto(const Eigen::Isometry3d& X, v1::Transform* out) {
   ToProto(Eigen::Vector3d(X.translation()), out->mutable_translation());
-  const Eigen::Quaterniond q(X.linear());
+  const Eigen::Quaterniond q = UnitQuaternion(X);
   out->mutable_rotation()->set_x(q.x());
   out->mutable_rotation()->set_y(q.y());
   out->mutable_rotation()->set_z(q.z());

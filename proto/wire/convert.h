@@ -1,7 +1,8 @@
 #pragma once
 
 // designate.v1 geometry messages to and from Eigen, with the checks every service applies to what a
-// client sends: NaN or infinite values, and quaternions far from unit length, are INVALID_ARGUMENT
+// client sends: NaN or infinite values, coordinates beyond kMaxCoordinate (whose norms and products
+// would overflow or lose all precision), and quaternions far from unit length, are INVALID_ARGUMENT
 // naming the field.
 
 #include <Eigen/Geometry>
@@ -12,6 +13,10 @@
 #include "libs/geometry/sensor_view.h"
 
 namespace designate::wire {
+
+/// The largest coordinate a Point or Vector3 may carry, m (or the vector's unit): a thousand
+/// kilometres, far beyond any robot's reach, far below where squares overflow.
+inline constexpr double kMaxCoordinate = 1e6;
 
 absl::StatusOr<Eigen::Vector3d> FromProto(const v1::Point& point, absl::string_view field);
 absl::StatusOr<Eigen::Vector3d> FromProto(const v1::Vector3& vector, absl::string_view field);

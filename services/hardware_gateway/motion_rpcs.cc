@@ -204,6 +204,11 @@ absl::StatusOr<double> HardwareGatewayService::SweepInto(
 grpc::Status HardwareGatewayService::StreamScan(grpc::ServerContext* context,
                                                 const v1::StreamScanRequest* request,
                                                 grpc::ServerWriter<v1::ScanChunk>* writer) {
+  const double rate_hz = request->rate_hz() == 0 ? kDefaultStreamRateHz : request->rate_hz();
+  if (!(rate_hz > 0) || rate_hz > 100) {
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "rate_hz must be in (0, 100] (0: ", kDefaultStreamRateHz, "), got ", request->rate_hz())));
+  }
   absl::StatusOr<hardware::RangeSensor*> found = rig_->FindRangeSensor(request->sensor_id());
   if (!found.ok()) return wire::ToGrpcStatus(found.status());
   hardware::RangeSensor& sensor = **found;
@@ -211,11 +216,6 @@ grpc::Status HardwareGatewayService::StreamScan(grpc::ServerContext* context,
     return wire::ToGrpcStatus(absl::FailedPreconditionError(
         absl::StrCat("'", sensor.id(), "' is ", geometry::SensorKindName(sensor.kind()),
                      ", not continuous_3d: use Scan")));
-  }
-  const double rate_hz = request->rate_hz() == 0 ? kDefaultStreamRateHz : request->rate_hz();
-  if (!(rate_hz > 0) || rate_hz > 100) {
-    return wire::ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
-        "rate_hz must be in (0, 100] (0: ", kDefaultStreamRateHz, "), got ", request->rate_hz())));
   }
   const auto period = std::chrono::duration<double>(1.0 / rate_hz);
   auto next = std::chrono::steady_clock::now();

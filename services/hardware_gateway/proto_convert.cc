@@ -26,6 +26,14 @@ absl::StatusOr<hardware::ArmTrajectory> FromProto(const v1::JointTrajectory& tra
                                                      point.positions_size(), " positions for ", n,
                                                      " joint names"));
     }
+    for (const auto& [field, count] : {std::pair{"velocities", point.velocities_size()},
+                                       std::pair{"accelerations", point.accelerations_size()}}) {
+      if (count != 0 && count != n) {
+        return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ", count,
+                                                       " ", field, " for ", n,
+                                                       " joint names (give none or one each)"));
+      }
+    }
     out.times_s.push_back(static_cast<double>(point.time_from_start_ns()) * 1e-9);
     out.positions.push_back(Eigen::Map<const Eigen::VectorXd>(point.positions().data(), n));
   }

@@ -20,6 +20,9 @@ absl::Status CheckVoxelFrame(const LoadedArm& arm, const v1::VoxelSet& voxels) {
   return absl::OkStatus();
 }
 
+// One PlanPath holds a worker thread this long at most (docs/limits.md).
+constexpr double kMaxPlanningTimeS = 600.0;
+
 /// The environment a request describes: its voxels, minus the allowed zone.
 template <typename Request>
 absl::StatusOr<kinematics::Environment> EnvironmentOf(const LoadedArm& arm,
@@ -84,6 +87,12 @@ absl::StatusOr<std::vector<Eigen::VectorXd>> Waypoints(const LoadedArm& arm,
                                                        const v1::JointTrajectory& trajectory) {
   std::vector<Eigen::VectorXd> waypoints;
   for (int i = 0; i < trajectory.points_size(); ++i) {
+    const int64_t t_ns = trajectory.points(i).time_from_start_ns();
+    if (t_ns < 0 || (i > 0 && t_ns < trajectory.points(i - 1).time_from_start_ns())) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "trajectory.points[", i, "].time_from_start_ns ", t_ns,
+          t_ns < 0 ? " is negative" : " is before the previous point's: times must not decrease"));
+    }
     v1::JointState state;
     *state.mutable_name() = trajectory.joint_names();
     *state.mutable_position() = trajectory.points(i).positions();
@@ -119,6 +128,11 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   if (!checker.ok()) return ToGrpcStatus(checker.status());
   kinematics::PlannerOptions options;
   if (!request->planner().empty()) options.planner = request->planner();
+  if (request->max_planning_time_s() > kMaxPlanningTimeS) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("max_planning_time_s ", request->max_planning_time_s(),
+                     " is over the limit of ", kMaxPlanningTimeS, " s")));
+  }
   if (request->max_planning_time_s() != 0.0)
     options.max_planning_time_s = request->max_planning_time_s();
   absl::StatusOr<kinematics::PlanResult> result = kinematics::PlanPath(

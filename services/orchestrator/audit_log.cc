@@ -45,7 +45,11 @@ absl::StatusOr<std::unique_ptr<AuditLog>> AuditLog::Open(const std::string& path
        {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL",
         "CREATE TABLE IF NOT EXISTS designations (id TEXT PRIMARY KEY, client_id TEXT, "
         "started_ns INTEGER, finished_ns INTEGER, request BLOB, outcome TEXT, message TEXT, "
-        "result BLOB)"}) {
+        "result BLOB)",
+        // A designation still RUNNING when the log opens was cut short by the process that ran
+        // it (a kill, a crash, a power loss): it never finished and never will.
+        "UPDATE designations SET outcome = 'ABORTED', message = 'interrupted: the orchestrator "
+        "stopped before the designation ended' WHERE outcome = 'RUNNING'"}) {
     if (absl::Status s = log->Exec(sql); !s.ok()) {
       return absl::UnavailableError(absl::StrCat("audit log '", path, "': ", s.message()));
     }

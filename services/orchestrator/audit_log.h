@@ -29,7 +29,8 @@ struct AuditRecord {
 class AuditLog {
  public:
   /// Opens or creates the database at `path` (":memory:" for tests). UNAVAILABLE naming the
-  /// path when it cannot be opened.
+  /// path when it cannot be opened. Rows left RUNNING by a process that died are marked ABORTED
+  /// ("interrupted: ..."): one orchestrator owns a log, so nothing else can still be running them.
   static absl::StatusOr<std::unique_ptr<AuditLog>> Open(const std::string& path);
   ~AuditLog();
 

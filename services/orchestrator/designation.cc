@@ -161,6 +161,7 @@ absl::Status OrchestratorService::RunPipeline(grpc::ServerContext* context,
 grpc::Status OrchestratorService::Designate(grpc::ServerContext* context,
                                             const v1::DesignateRequest* request,
                                             grpc::ServerWriter<v1::DesignateEvent>* writer) {
+  if (absl::Status s = CheckRequestText(*request); !s.ok()) return wire::ToGrpcStatus(s);
   const std::string client = ClientOf(*context, request->client_id());
   v1::DesignateResult result;
   result.set_designation_id(absl::StrCat("d", WallNowNs(), "-", counter_++));

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "libs/config/config_node.h"
 #include "libs/robot_model/urdf_parser.h"
+#include "proto/wire/limits.h"
 #include "proto/wire/status.h"
 #include "proto/wire/tls.h"
 #include "services/orchestrator/grpc_ports.h"
@@ -232,14 +233,27 @@ grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_conte
   grpc::ClientContext context;
   auto reader = (*gateway)->StreamFrames(&context, *request);
   v1::Frame frame;
-  while (!server_context->IsCancelled() && reader->Read(&frame)) {
-    if (!writer->Write(frame)) break;
+  bool client_gone = false;
+  while (reader->Read(&frame)) {
+    if (server_context->IsCancelled() || !writer->Write(frame)) {
+      client_gone = true;
+      break;
+    }
   }
-  context.TryCancel();
+  // Cancelled only when the client went away: the gateway's own error (an unknown camera, a bad
+  // rate) ends its stream by itself and reaches the client as it is.
+  if (client_gone) context.TryCancel();
   grpc::Status s = reader->Finish();
-  if (server_context->IsCancelled() || s.error_code() == grpc::StatusCode::CANCELLED)
-    return grpc::Status::OK;
+  if (client_gone) return grpc::Status::OK;
   return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
+}
+
+absl::Status CheckRequestText(const v1::DesignateRequest& request) {
+  if (absl::Status s = wire::CheckText(request.client_id(), "client_id", wire::kMaxIdBytes);
+      !s.ok()) {
+    return s;
+  }
+  return wire::CheckText(request.camera_id(), "camera_id", wire::kMaxIdBytes);
 }
 
 std::string ClientOf(const grpc::ServerContext& context, const std::string& claimed) {
@@ -249,14 +263,18 @@ std::string ClientOf(const grpc::ServerContext& context, const std::string& clai
 
 grpc::Status OrchestratorService::Stop(grpc::ServerContext* server_context,
                                        const v1::StopRequest* request, v1::StopResponse*) {
+  // Stop is never refused for its text: a client that sends a bad reason still stops the arm,
+  // and the text is cut and cleaned before it reaches the log.
   auto gateway = Gateway();
   if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   v1::GatewayStopRequest stop;
-  stop.set_reason(absl::StrCat("Stop from client '",
-                               ClientOf(*server_context, request->client_id()), "'",
-                               request->reason().empty() ? "" : ": ", request->reason()));
+  stop.set_reason(absl::StrCat(
+      "Stop from client '",
+      wire::Printable(ClientOf(*server_context, request->client_id()), wire::kMaxIdBytes), "'",
+      request->reason().empty() ? "" : ": ",
+      wire::Printable(request->reason(), wire::kMaxReasonBytes)));
   v1::GatewayStopResponse stopped;
   grpc::Status s = (*gateway)->Stop(&context, stop, &stopped);
   return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
@@ -276,6 +294,14 @@ grpc::Status OrchestratorService::Resume(grpc::ServerContext*, const v1::Orchest
 grpc::Status OrchestratorService::ListDesignations(grpc::ServerContext*,
                                                    const v1::ListDesignationsRequest* request,
                                                    v1::ListDesignationsResponse* response) {
+  if (absl::Status s = wire::CheckText(request->client_id(), "client_id", wire::kMaxIdBytes);
+      !s.ok()) {
+    return wire::ToGrpcStatus(s);
+  }
+  if (absl::Status s = wire::CheckAtMost(request->limit(), "limit", kMaxListedDesignations);
+      !s.ok()) {
+    return wire::ToGrpcStatus(s);
+  }
   absl::StatusOr<std::vector<AuditRecord>> records = audit_->List(
       request->limit() == 0 ? 50 : static_cast<int>(request->limit()), request->client_id());
   if (!records.ok()) return wire::ToGrpcStatus(records.status());

@@ -54,6 +54,12 @@ struct Session {
 /// else the peer address.
 std::string ClientOf(const grpc::ServerContext& context, const std::string& claimed);
 
+/// A Designate request's client_id and camera_id: short printable text (proto/wire/limits.h).
+absl::Status CheckRequestText(const v1::DesignateRequest& request);
+
+/// ListDesignations answers at most this many records (each holds its request and result).
+inline constexpr uint32_t kMaxListedDesignations = 1000;
+
 class OrchestratorService final : public v1::Orchestrator::Service {
  public:
   /// `peers` must outlive the service.

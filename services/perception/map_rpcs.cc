@@ -5,6 +5,7 @@
 #include "libs/perception/cloud_batch.h"
 #include "libs/perception/ray_cast.h"
 #include "proto/wire/convert.h"
+#include "proto/wire/limits.h"
 #include "proto/wire/status.h"
 #include "services/perception/cloud_decoder.h"
 #include "services/perception/perception_service.h"
@@ -23,6 +24,29 @@ perception::CastMode ModeOf(v1::CastRayRequest::Mode mode) {
                                            : perception::CastMode::kRefined;
 }
 
+// Casts at another resolution than the map's index the points again at it (docs/limits.md):
+// bounded below so the walk along a ray stays short, above so the cells mean something.
+constexpr double kMinCastResolutionM = 0.001, kMaxCastResolutionM = 1.0;
+// No voxel holds more points than this by default (VoxelMapOptions.max_points_per_voxel is 256).
+constexpr uint32_t kMaxMinPoints = 1'000'000;
+
+absl::Status CheckCastOptions(v1::CastRayRequest::Mode mode, uint32_t min_points,
+                              double resolution) {
+  if (!v1::CastRayRequest::Mode_IsValid(mode)) {
+    return absl::InvalidArgumentError(absl::StrCat("mode ", mode, " is not a CastRayRequest.Mode"));
+  }
+  if (absl::Status s = wire::CheckAtMost(min_points, "min_points", kMaxMinPoints); !s.ok()) {
+    return s;
+  }
+  if (resolution != 0 &&
+      !(resolution >= kMinCastResolutionM && resolution <= kMaxCastResolutionM)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("resolution_m ", resolution, " is not 0 (the map's) or within [",
+                     kMinCastResolutionM, ", ", kMaxCastResolutionM, "] m"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 // The adapter decodes each chunk (layout, bytes, the sensor pose and joints at its time); the
@@ -32,7 +56,8 @@ absl::Status PerceptionService::InsertChunks(const NextChunk& next,
   v1::PointCloudChunk chunk;
   if (!next(&chunk)) return absl::InvalidArgumentError("the stream held no chunk");
   if (chunk.layout().fields_size() == 0) {
-    return absl::InvalidArgumentError("the first chunk must carry the cloud's layout");
+    return absl::InvalidArgumentError(
+        "the first chunk must carry the cloud's layout: it has no fields (x, y and z are needed)");
   }
   const v1::PointCloud layout = chunk.layout();
   absl::StatusOr<XyzDecoder> decoder = XyzDecoder::Create(layout);
@@ -111,6 +136,7 @@ absl::StatusOr<perception::CastResult> PerceptionService::Cast(const Eigen::Vect
                                                                v1::CastRayRequest::Mode mode,
                                                                uint32_t min_points,
                                                                double resolution) {
+  if (absl::Status s = CheckCastOptions(mode, min_points, resolution); !s.ok()) return s;
   std::lock_guard lock(map_mutex_);
   if (resolution != 0) {  // index once at that resolution, not once per cast.
     if (absl::Status s = map_->IndexAt(resolution); !s.ok()) return s;
@@ -221,6 +247,10 @@ grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
                                                   v1::VoxelSet* voxels) {
   auto robot = LockRobot();
   if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
+  if (absl::Status s = wire::CheckAtMost(request->min_points(), "min_points", kMaxMinPoints);
+      !s.ok()) {
+    return wire::ToGrpcStatus(s);
+  }
   std::lock_guard lock(map_mutex_);
   voxels->set_frame_id(map_frame_);
   voxels->set_resolution_m(map_->options().resolution_m);

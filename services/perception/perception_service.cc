@@ -16,6 +16,8 @@
 namespace designate::perception_service {
 namespace {
 
+constexpr double kMaxScanMarginM = 10.0;
+
 absl::StatusOr<perception::PoiEstimateInput> ToInput(const v1::EstimatePoiRequest& request) {
   perception::PoiEstimateInput input;
   struct Field {
@@ -214,7 +216,7 @@ absl::StatusOr<camera::CameraModel> PerceptionService::CameraFor(
     info = &fetched;
   }
   if (absl::Status s = CheckCameraInfo(*info); !s.ok()) return s;
-  return camera::CameraModel::Create(wire::CalibrationFromProto(*info));
+  return wire::CameraModelFromProto(*info);
 }
 
 absl::StatusOr<Eigen::VectorXd> PerceptionService::PositionsFrom(
@@ -324,6 +326,13 @@ absl::StatusOr<ScanSegment> SegmentOf(const v1::PlanScanRequest& request,
   if (direction->norm() < 1e-12) return absl::InvalidArgumentError("ray.direction is zero");
   ScanSegment segment{*poi, *poi, *poi, *origin};
   if (request.estimate().segment_valid()) {
+    const double near = request.estimate().segment_near_m(),
+                 far = request.estimate().segment_far_m();
+    if (!(near >= 0 && near <= far && far <= wire::kMaxCoordinate)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("estimate.segment_near_m ", near, " and segment_far_m ", far,
+                       ": a valid segment needs 0 <= near <= far <= ", wire::kMaxCoordinate));
+    }
     const Eigen::Vector3d u = direction->normalized();
     segment.p_MNear_M = *origin + request.estimate().segment_near_m() * u;
     segment.p_MFar_M = *origin + request.estimate().segment_far_m() * u;
@@ -341,6 +350,10 @@ absl::StatusOr<std::pair<int, int>> PerceptionService::PtuIndices(
     const std::string& joint =
         given ? request.ptu_joint_names(axis) : (axis == 0 ? pan_joint_ : tilt_joint_);
     absl::StatusOr<int> j = model_->FindJoint(joint);
+    if ((!j.ok() || model_->joint(*j).position_index < 0) && given) {
+      return absl::NotFoundError(absl::StrCat("ptu_joint_names[", axis, "] '", joint,
+                                              "' is not a movable joint of the robot"));
+    }
     if (!j.ok() || model_->joint(*j).position_index < 0) {
       return absl::FailedPreconditionError(absl::StrCat(
           "the robot has no movable joint '", joint,
@@ -354,6 +367,10 @@ absl::StatusOr<std::pair<int, int>> PerceptionService::PtuIndices(
 
 grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanScanRequest* request,
                                          v1::PlanScanResponse* response) {
+  if (!(request->margin_m() >= 0 && request->margin_m() <= kMaxScanMarginM)) {
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "margin_m ", request->margin_m(), " is not within [0, ", kMaxScanMarginM, "] m")));
+  }
   auto robot = LockRobot();
   if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
   absl::StatusOr<Eigen::VectorXd> q = PositionsFrom(request->joint_state());

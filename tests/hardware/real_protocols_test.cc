@@ -204,15 +204,28 @@ TEST(SensorClock, MapsWithinAMillisecondDespiteDriftJitterAndSpikes) {
 
 TEST(JointHistory, InterpolatesBetweenWritesAndHoldsAfterTheLast) {
   DeviceClock clock(1.0);
-  JointStateStore store({"a", "b"}, Eigen::Vector2d(0, 0), &clock);
-  const int64_t t0 = store.Get().stamp_ns;
+  const int64_t t0 = clock.NowNs();
+  JointStateStore store({"a", "b"}, Eigen::Vector2d(0, 0), &clock);  // written now.
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   store.Set({0}, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Zero(1));
-  const int64_t t1 = store.Get().stamp_ns;
+  const int64_t t1 = clock.NowNs();
   const int64_t mid = t0 + (t1 - t0) / 2;
   EXPECT_NEAR(store.At(mid)->positions[0], 0.5, 0.01);
   EXPECT_DOUBLE_EQ(store.At(t1 + 1'000'000'000)->positions[0], 1.0);
   EXPECT_EQ(store.At(t0 - 1).status().code(), absl::StatusCode::kOutOfRange);
+}
+
+// A still robot's state holds now: its stamp follows the clock, not the last write, so a frame
+// captured after the arm stopped finds the arm in the history (the wrist camera's click).
+TEST(JointHistory, TheLatestStateIsStampedNow) {
+  DeviceClock clock(1.0);
+  JointStateStore store({"a"}, Eigen::VectorXd::Zero(1), &clock);
+  store.Set({0}, Eigen::VectorXd::Constant(1, 0.5), Eigen::VectorXd::Zero(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const int64_t before = clock.NowNs();
+  const JointSnapshot now = store.Get();
+  EXPECT_GE(now.stamp_ns, before);
+  EXPECT_DOUBLE_EQ(now.positions[0], 0.5);
 }
 
 }  // namespace

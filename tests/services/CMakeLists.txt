@@ -1,9 +1,20 @@
 designate_test(services_test
   SOURCES server_test.cc kinematics_service_test.cc perception_service_test.cc chassis_test.cc
           gateway_service_test.cc perception_map_test.cc designate_test.cc sim_truth.cc
-          perception_description_test.cc emulated_rig_test.cc
+          perception_description_test.cc emulated_rig_test.cc audit_log_test.cc
   DEPS designate_emulators designate_gateway_service designate_perception_service designate_kinematics_service
        designate_orchestrator_service designate_client designate_hardware_drivers designate_wire)
+
+# The bad-input suite: table-driven refusals across the four services (bad_input_cases.h). One
+# ctest for the whole table, so the four services start once, not once per case.
+add_executable(bad_input_test bad_input_test.cc)
+target_link_libraries(bad_input_test PRIVATE designate_emulators designate_gateway_service
+  designate_perception_service designate_kinematics_service designate_orchestrator_service
+  designate_client designate_hardware_drivers designate_wire designate_test_support
+  GTest::gtest_main GTest::gmock)
+designate_warnings(bad_input_test)
+add_test(NAME bad_input_test COMMAND bad_input_test)
+set_tests_properties(bad_input_test PROPERTIES TIMEOUT 600)
 
 # The system test's ground-truth checks: run by executables_test.sh against separate processes.
 add_executable(system_test system_test.cc sim_truth.cc)

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "absl/strings/match.h"
@@ -21,6 +22,7 @@ namespace designate {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 /// Every stage message of a designation, a line each (for failure output and substring checks).
 std::string Said(const std::vector<v1::DesignateEvent>& events) {
@@ -320,6 +322,51 @@ TEST_F(DesignateTest, StreamScanRefusesWhatItCannotStream) {
   const grpc::Status fast = refused("lidar3d", 1000);
   EXPECT_EQ(fast.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(fast.error_message(), HasSubstr("rate_hz must be in (0, 100]"));
+}
+
+// The OCU sends the clicked frame's own stamp. A still arm's state used to carry the stamp of its
+// last change, so once the arm had been still for half a second the wrist camera's pose at the
+// frame's stamp was "outside the kept joint-state history" and the click failed at RAY.
+TEST_F(DesignateTest, AWristCameraFrameStampedAfterTheArmStoppedFindsItsPose) {
+  v1::DesignateRequest outside;  // starts the orchestrator's session (and its joint history).
+  outside.set_camera_id("wrist_camera");
+  outside.mutable_pixel()->set_u(-1);
+  std::vector<v1::DesignateEvent> ignored;
+  EXPECT_EQ(Designate(outside, &ignored).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // the arm has been still a while.
+  grpc::ClientContext frame_context;
+  v1::GetFrameRequest get;
+  get.set_camera_id("wrist_camera");
+  v1::Frame frame;
+  ASSERT_TRUE(stub_->GetFrame(&frame_context, get, &frame).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  v1::DesignateRequest request;
+  request.set_camera_id("wrist_camera");
+  request.mutable_pixel()->set_u(320);
+  request.mutable_pixel()->set_v(240);
+  request.set_frame_stamp_ns(frame.stamp_ns());
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(request, &events);
+  EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
+  ASSERT_FALSE(events.empty()) << status.error_message();
+  EXPECT_EQ(events.front().stage(), v1::RAY);
+}
+
+// A clicked frame cannot be stamped after the robot's clock, nor before the epoch.
+TEST_F(DesignateTest, AFrameStampInTheFutureOrNegativeIsRefused) {
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  request.mutable_pixel()->set_u(640);
+  request.mutable_pixel()->set_v(500);
+  request.set_frame_stamp_ns(std::numeric_limits<int64_t>::max());
+  std::vector<v1::DesignateEvent> events;
+  grpc::Status status = Designate(request, &events);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE);
+  EXPECT_THAT(status.error_message(), HasSubstr("frame_stamp_ns"));
+  request.set_frame_stamp_ns(-5);
+  status = Designate(request, &events);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("frame_stamp_ns must be >= 0"));
 }
 
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
