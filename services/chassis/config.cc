@@ -52,12 +52,14 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
   if (absl::Status s = CheckKeys(doc, "the file", sections); !s.ok()) return s;
   if (const YAML::Node server = doc["server"]) {
     if (absl::Status s =
-            CheckKeys(server, "section 'server'", {"listen", "max_message_mb", "log_level", "tls"});
+            CheckKeys(server, "section 'server'",
+                      {"listen", "max_message_mb", "log_level", "tls", "client_timeout_s"});
         !s.ok()) {
       return s;
     }
     ReadIfPresent(server, "listen", &config->server.listen_address);
     ReadIfPresent(server, "max_message_mb", &config->server.max_message_mb);
+    ReadIfPresent(server, "client_timeout_s", &config->server.client_timeout_s);
     ReadIfPresent(server, "log_level", &config->log_level);
     if (const YAML::Node tls = server["tls"]) {
       absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "server.tls", "client_ca", base_dir);

@@ -32,6 +32,10 @@ absl::Status ServerOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("max_message_mb must be 1..1024, got ", max_message_mb));
   }
+  if (client_timeout_s != 0 && !(client_timeout_s >= 0.05 && client_timeout_s <= 600)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "client_timeout_s must be 0 (off) or within [0.05, 600] s, got ", client_timeout_s));
+  }
   return absl::OkStatus();
 }
 
@@ -53,6 +57,18 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port already in use and
   // silently share its traffic; a designate server must own its port or fail to start.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  if (options.client_timeout_s > 0) {
+    // A ping every quarter of the timeout, each given the other three quarters to be answered
+    // (room for a loaded machine); pings go out during calls even when no data flows (a
+    // designation waiting on the arm sends nothing).
+    const int interval_ms = static_cast<int>(options.client_timeout_s * 250);
+    const int answer_ms = static_cast<int>(options.client_timeout_s * 750);
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, interval_ms);
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, answer_ms);
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 0);
+    builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+    builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_SENT_PING_INTERVAL_WITHOUT_DATA_MS, interval_ms);
+  }
   const int max_bytes = options.max_message_mb * 1024 * 1024;
   builder.SetMaxReceiveMessageSize(max_bytes);
   builder.SetMaxSendMessageSize(max_bytes);

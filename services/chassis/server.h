@@ -27,8 +27,13 @@ struct ServerOptions {
   std::string listen_address = "127.0.0.1:0";  // HOST:PORT; port 0 picks a free port.
   int max_message_mb = 64;                     // receive and send limit per message, MiB.
   std::optional<wire::TlsPem> tls;  // mutual TLS when set (chassis/tls.h); plaintext otherwise.
+  // The dead-man (docs/deploy.md): while a client has calls in flight, the server pings it every
+  // quarter of this; a client that has not answered a ping within the rest (a frozen process, a cut
+  // cable) is dropped and its calls cancelled, which stops the motion they drive. 0: off.
+  double client_timeout_s = 0.5;
 
-  /// INVALID_ARGUMENT naming the option: an address without a port, a size outside 1..1024 MiB.
+  /// INVALID_ARGUMENT naming the option: an address without a port, a size outside 1..1024 MiB,
+  /// a client timeout outside [0.05, 600] s (or 0).
   absl::Status Validate() const;
 };
 

@@ -33,6 +33,11 @@ add_test(NAME tls_test
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tls_test.sh" "${CMAKE_BINARY_DIR}/bin" "${PROJECT_SOURCE_DIR}/deploy")
 set_tests_properties(tls_test PROPERTIES TIMEOUT 400)
 
+# The dead-man: a client frozen by SIGSTOP mid-motion stops the arm within client_timeout_s.
+add_test(NAME dead_man_test
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/dead_man_test.sh" "${CMAKE_BINARY_DIR}/bin")
+set_tests_properties(dead_man_test PROPERTIES TIMEOUT 300)
+
 # Bring your own robot (docs/bring_your_own_robot.md): the UR5 and the Panda of ../shared with
 # the example configs, in the sim and on a recording of it.
 add_test(NAME byo_robot_test
