@@ -369,6 +369,31 @@ TEST_F(DesignateTest, AFrameStampInTheFutureOrNegativeIsRefused) {
   EXPECT_THAT(status.error_message(), HasSubstr("frame_stamp_ns must be >= 0"));
 }
 
+// Valid clicks at the edges of the mast camera's view: the bottom rows asked for sweep windows
+// beyond the tilt limits (INVALID_ARGUMENT at AIM or SCAN), and the centre column's ray lies in a
+// voxel boundary plane (it crossed no voxel, where the next column's ray found the object).
+// Whatever the outcome (an object out of reach, the robot's own cart below the view), the click
+// itself is never refused, and the centre column answers as its neighbour does.
+TEST_F(DesignateTest, ClicksAtTheEdgesOfTheViewAreNeverRefusedAsArguments) {
+  auto designate = [&](double u, double v) {
+    v1::DesignateRequest request;
+    request.set_camera_id("mast_camera");
+    request.mutable_pixel()->set_u(u);
+    request.mutable_pixel()->set_v(v);
+    std::vector<v1::DesignateEvent> events;
+    return Designate(request, &events);
+  };
+  for (const auto& [u, v] : std::vector<std::pair<double, double>>{
+           {640, 719}, {100, 719}, {1200, 719}, {0, 719}, {1279, 719}, {640, 700}}) {
+    const grpc::Status status = designate(u, v);
+    EXPECT_NE(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << u << "," << v << ": " << status.error_message();
+  }
+  for (double v : {560.0, 450.0}) {
+    EXPECT_EQ(designate(640, v).error_code(), designate(641, v).error_code()) << "row " << v;
+  }
+}
+
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   const v1::RobotState before = State();
   v1::DesignateRequest unknown;
