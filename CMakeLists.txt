@@ -14,6 +14,7 @@ endif()
 option(DESIGNATE_WERROR "Treat warnings in our own targets as errors" OFF)
 option(DESIGNATE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DESIGNATE_BUILD_TESTS "Build the tests" ON)
+option(DESIGNATE_FUZZ "Build tests/fuzz as libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -32,6 +33,13 @@ if(DESIGNATE_SANITIZE)
   # allocator, which cannot free memory that Debian's PCL (built without ASan, trusting malloc)
   # allocated for Eigen-aligned containers (point clouds, voxel centre lists), and vice versa.
   # Keep the release build's allocation scheme so both sides agree.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
+if(DESIGNATE_FUZZ)
+  # Coverage for libFuzzer in every library a target reaches; the targets add the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 

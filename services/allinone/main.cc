@@ -1,5 +1,7 @@
-// designate-allinone: the four services in one process on one port, the embedded default. The
-// orchestrator reaches the others through the server's in-process channel.
+// designate-allinone: the four services in one process, the embedded default. Only the
+// orchestrator listens on the OCU's port (--listen); the gateway, perception and kinematics are
+// served apart (server.internal_listen, or in process only), and the orchestrator and perception
+// reach them through that server's in-process channel (docs/deploy.md "Roles").
 #include <filesystem>
 
 #include "services/chassis/service_main.h"
@@ -22,7 +24,7 @@ int main(int argc, char** argv) {
   return chassis::RunServiceMain(
       argc, argv,
       {.program = "designate-allinone",
-       .description = "All four designate services in one process on one port",
+       .description = "All four designate services in one process (the orchestrator on --listen)",
        .default_listen = "127.0.0.1:50050",
        .config_sections = {"kinematics", "hardware_gateway", "perception", "orchestrator"},
        .build = [](const chassis::ChassisConfig& config) -> absl::StatusOr<chassis::ServiceBundle> {
@@ -33,12 +35,12 @@ int main(int argc, char** argv) {
              gateway_service::BuildHardwareGatewayService(config);
          if (!gateway.ok()) return gateway.status();
          chassis::ServiceBundle bundle;
-         bundle.services.push_back(*std::move(gateway));
+         bundle.internal_services.push_back(*std::move(gateway));
          absl::StatusOr<chassis::NamedService> perception =
              perception_service::BuildPerceptionService(config.document, BaseDir(config), &peers);
          if (!perception.ok()) return perception.status();
-         bundle.services.push_back(*std::move(perception));
-         bundle.services.push_back(*std::move(kinematics));
+         bundle.internal_services.push_back(*std::move(perception));
+         bundle.internal_services.push_back(*std::move(kinematics));
          absl::StatusOr<chassis::NamedService> orchestrator =
              orchestrator_service::BuildOrchestratorService(config.document, BaseDir(config),
                                                             &peers);

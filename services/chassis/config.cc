@@ -51,9 +51,9 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
   sections.insert(sections.end(), allowed_sections.begin(), allowed_sections.end());
   if (absl::Status s = CheckKeys(doc, "the file", sections); !s.ok()) return s;
   if (const YAML::Node server = doc["server"]) {
-    if (absl::Status s =
-            CheckKeys(server, "section 'server'",
-                      {"listen", "max_message_mb", "log_level", "tls", "client_timeout_s"});
+    if (absl::Status s = CheckKeys(server, "section 'server'",
+                                   {"listen", "max_message_mb", "log_level", "tls",
+                                    "client_timeout_s", "internal_listen", "internal_tls"});
         !s.ok()) {
       return s;
     }
@@ -65,6 +65,12 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
       absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "server.tls", "client_ca", base_dir);
       if (!pem.ok()) return pem.status();
       config->server.tls = *std::move(pem);
+    }
+    ReadIfPresent(server, "internal_listen", &config->internal_listen);
+    if (const YAML::Node tls = server["internal_tls"]) {
+      absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "server.internal_tls", "client_ca", base_dir);
+      if (!pem.ok()) return pem.status();
+      config->internal_tls = *std::move(pem);
     }
   }
   if (const YAML::Node peers = doc["peers"]; peers && Contains(allowed_sections, "peers")) {
@@ -89,6 +95,14 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
 
 absl::Status ChassisConfig::Validate() const {
   if (absl::Status s = server.Validate(); !s.ok()) return s;
+  if (server.listen_address.empty()) {
+    return absl::InvalidArgumentError("server.listen is empty: the server needs a HOST:PORT");
+  }
+  if (!internal_listen.empty() && server.tls && !internal_tls) {
+    return absl::InvalidArgumentError(
+        "server.internal_listen on a TLS server needs server.internal_tls (the internal "
+        "services accept only the internal certificates)");
+  }
   if (!Contains(kLogLevels, log_level)) {
     return absl::InvalidArgumentError(absl::StrCat("log level '", log_level, "' is not one of ",
                                                    absl::StrJoin(kLogLevels, ", ")));

@@ -8,6 +8,9 @@
 //     max_message_mb: 64
 //     log_level: info       # trace, debug, info, warn, error
 //     tls: {cert: server.pem, key: server.key, client_ca: ca.pem}   # mutual TLS (chassis/tls.h)
+//     client_timeout_s: 0.5 # the dead-man
+//     internal_listen: 127.0.0.1:50054   # designate-allinone: the internal services' port
+//     internal_tls: {cert: ..., key: ..., client_ca: internal-ca.pem}
 //   peers:                  # the orchestrator (and perception's gateway)
 //     gateway: 127.0.0.1:50051
 //     perception: 127.0.0.1:50052
@@ -40,6 +43,10 @@ struct PeerAddresses {
 
 struct ChassisConfig {
   ServerOptions server;
+  // designate-allinone only: the internal services' listener (docs/deploy.md "Roles"). Empty:
+  // none, they are reached in process only; with server.tls it needs its own internal_tls.
+  std::string internal_listen;
+  std::optional<wire::TlsPem> internal_tls;
   std::string log_level = "info";
   PeerAddresses peers;
   YAML::Node document;  // the whole file (null without one), for services' own sections.

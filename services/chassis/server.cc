@@ -24,7 +24,7 @@ bool SplitHostPort(const std::string& address, std::string* host, int* port) {
 absl::Status ServerOptions::Validate() const {
   std::string host;
   int port = 0;
-  if (!SplitHostPort(listen_address, &host, &port)) {
+  if (!listen_address.empty() && !SplitHostPort(listen_address, &host, &port)) {
     return absl::InvalidArgumentError(absl::StrCat("listen address '", listen_address,
                                                    "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
   }
@@ -51,9 +51,12 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   std::unique_ptr<RunningServer> running(new RunningServer());
   running->services_ = std::move(services);
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen_address,
-                           wire::ServerCredentialsFor(options.tls ? &*options.tls : nullptr),
-                           &running->port_);
+  const bool listens = !options.listen_address.empty();
+  if (listens) {
+    builder.AddListeningPort(options.listen_address,
+                             wire::ServerCredentialsFor(options.tls ? &*options.tls : nullptr),
+                             &running->port_);
+  }
   // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port already in use and
   // silently share its traffic; a designate server must own its port or fail to start.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
@@ -74,14 +77,16 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   builder.SetMaxSendMessageSize(max_bytes);
   for (NamedService& named : running->services_) builder.RegisterService(named.service.get());
   running->server_ = builder.BuildAndStart();
-  if (!running->server_ || running->port_ == 0) {
+  if (!running->server_ || (listens && running->port_ == 0)) {
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen_address,
                                                " (port in use, or not an address of this host)"));
   }
-  std::string host;
-  int requested_port = 0;
-  SplitHostPort(options.listen_address, &host, &requested_port);
-  running->address_ = absl::StrCat(host, ":", running->port_);
+  if (listens) {
+    std::string host;
+    int requested_port = 0;
+    SplitHostPort(options.listen_address, &host, &requested_port);
+    running->address_ = absl::StrCat(host, ":", running->port_);
+  }
 
   grpc::HealthCheckServiceInterface* health = running->server_->GetHealthCheckService();
   health->SetServingStatus(true);

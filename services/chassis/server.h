@@ -24,8 +24,9 @@
 namespace designate::chassis {
 
 struct ServerOptions {
-  std::string listen_address = "127.0.0.1:0";  // HOST:PORT; port 0 picks a free port.
-  int max_message_mb = 64;                     // receive and send limit per message, MiB.
+  // HOST:PORT; port 0 picks a free port. Empty: no port at all, the in-process channel only.
+  std::string listen_address = "127.0.0.1:0";
+  int max_message_mb = 64;          // receive and send limit per message, MiB.
   std::optional<wire::TlsPem> tls;  // mutual TLS when set (chassis/tls.h); plaintext otherwise.
   // The dead-man (docs/deploy.md): while a client has calls in flight, the server pings it every
   // quarter of this; a client that has not answered a ping within the rest (a frozen process, a cut
@@ -57,7 +58,8 @@ class RunningServer {
   RunningServer& operator=(const RunningServer&) = delete;
 
   int port() const { return port_; }
-  /// host:port actually bound (the port filled in when the options asked for port 0).
+  /// host:port actually bound (the port filled in when the options asked for port 0); empty for
+  /// a server without a port.
   const std::string& address() const { return address_; }
   /// A channel to this server that does not touch the network.
   std::shared_ptr<grpc::Channel> InProcessChannel();

@@ -119,15 +119,37 @@ int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
     return FailLine(spec.program, bundle.status().ToString(), config_error ? 2 : 1);
   }
   std::function<void(RunningServer&)> on_started = std::move(bundle->on_started);
+  if (bundle->internal_services.empty() && !config->internal_listen.empty()) {
+    // One config file may serve every executable (the all-in-one's and the separate ones').
+    spdlog::warn("server.internal_listen ignored: {} has no internal services of its own",
+                 spec.program);
+  }
+  std::unique_ptr<RunningServer> internal;
+  if (!bundle->internal_services.empty()) {
+    ServerOptions options = config->server;
+    options.listen_address = config->internal_listen;
+    options.tls = config->internal_tls;
+    absl::StatusOr<std::unique_ptr<RunningServer>> started =
+        RunningServer::Start(options, std::move(bundle->internal_services));
+    if (!started.ok()) return FailLine(spec.program, started.status().message(), 1);
+    internal = *std::move(started);
+    if (on_started) on_started(*internal);
+    if (internal->address().empty()) {
+      spdlog::info("internal services in process only (server.internal_listen not set)");
+    } else {
+      spdlog::info("internal services on {}", internal->address());
+    }
+  }
   absl::StatusOr<std::unique_ptr<RunningServer>> server =
       RunningServer::Start(config->server, std::move(bundle->services));
   if (!server.ok()) return FailLine(spec.program, server.status().message(), 1);
-  if (on_started) on_started(**server);
+  if (on_started && !internal) on_started(**server);
   spdlog::info("serving on {} (health and reflection enabled)", (*server)->address());
 
   const int signal_number = WaitForShutdownSignal(signals);
   spdlog::info("received {}, shutting down", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
-  (*server)->Shutdown();
+  (*server)->Shutdown();  // first: its services call the internal ones while they stop.
+  if (internal) internal->Shutdown();
   spdlog::info("stopped");
   return 0;
 }

@@ -18,8 +18,12 @@
 namespace designate::chassis {
 
 struct ServiceBundle {
-  std::vector<NamedService> services;
-  /// Called once the server listens (e.g. to point an in-process peer channel at it).
+  std::vector<NamedService> services;  // on server.listen: what clients may call.
+  /// Served apart, on server.internal_listen or in process only (the all-in-one's gateway,
+  /// perception and kinematics); started first and stopped last.
+  std::vector<NamedService> internal_services;
+  /// Called once the internal server runs, or (without internal services) once the server
+  /// listens: to point in-process peer channels at it.
   std::function<void(RunningServer&)> on_started;
 };
 

@@ -31,10 +31,11 @@ for _ in $(seq 50); do [[ -s $work/display ]] && break; sleep 0.1; done
 [[ -s $work/display ]] || { echo "FAIL: Xvfb did not start: $(cat "$work/xvfb.log")"; exit 1; }
 export DISPLAY=:$(cat "$work/display")
 
-printf 'hardware_gateway: {time_scale: 0}\norchestrator: {audit_db: %s/audit.db}\n' "$work" > "$work/all.yaml"
+printf 'server: {internal_listen: "127.0.0.1:0"}\nhardware_gateway: {time_scale: 0}\norchestrator: {audit_db: %s/audit.db}\n' "$work" > "$work/all.yaml"
 source "$(dirname "$0")/../support/start_server.sh"
 start designate-allinone --config "$work/all.yaml" || exit 1
 cli=("$bin/designate-cli" --server "$addr" --timeout-s 60)  # sanitizer builds render slowly
+gateway=("$bin/designate-cli" --server "$internal" --timeout-s 60)  # the internal port: robot-state
 
 # Bad flags are refused before any window opens.
 "$bin/designate-ocu" --server "$addr" --camera nose > /dev/null 2> "$work/err.txt"; rc=$?
@@ -58,7 +59,7 @@ wait_for "ocu: planned " 120 || exit 1
 "${cli[@]}" history --limit 1 > "$work/history.txt"
 grep -q "ocu-test *plan *OK *pixel (440, 560) on mast_camera" "$work/history.txt" \
   || fail "the audit log does not hold the OCU's plan at the clicked pixel: $(cat "$work/history.txt")"
-"${cli[@]}" robot-state > "$work/before.txt" || fail "robot-state"
+"${gateway[@]}" robot-state > "$work/before.txt" || fail "robot-state"
 
 xdotool windowfocus --sync "$window"
 xdotool key p
@@ -74,7 +75,7 @@ wait_for "ocu: executed " 120
 "${cli[@]}" history --limit 1 > "$work/history.txt"
 grep -q "ocu-test *execute *OK *pixel (440, 560) on mast_camera (moved)" "$work/history.txt" \
   || fail "the audit log does not hold the OCU's execution: $(cat "$work/history.txt")"
-"${cli[@]}" robot-state > "$work/after.txt" || fail "robot-state"
+"${gateway[@]}" robot-state > "$work/after.txt" || fail "robot-state"
 cmp -s "$work/before.txt" "$work/after.txt" && fail "the arm's joints did not change after execute"
 
 # Space stops all motion (the gateway then refuses to move); r allows it again.

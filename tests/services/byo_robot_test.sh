@@ -37,6 +37,7 @@ for robot in ur5:ur5.urdf panda:franka_panda_franka_description.urdf; do
   cp "$examples/$name.yaml" "$examples/${name}_replay.yaml" "$dir/"
   cp "$shared/robots/${robot#*:}" "$dir/$name.urdf"
   sed -i 's/time_scale: 1\b/time_scale: 0/' "$dir/$name.yaml" "$dir/${name}_replay.yaml"
+  sed -i 's/internal_listen: "127.0.0.1:50054"/internal_listen: "127.0.0.1:0"/' "$dir/$name.yaml"
   export DESIGNATE_STATE_DIR=$dir
 
   # Step 1: the simulated scene.
@@ -48,7 +49,7 @@ for robot in ur5:ur5.urdf panda:franka_panda_franka_description.urdf; do
     || fail "$name: the box's top is at z 0.12, the refined POI at $z + $base_z"
   designate "$sim" $far_pixel "$name-far" && fail "$name: a click beyond reach designated"
   grep -q "OUT_OF_RANGE" "$work/$name-far.txt" || fail "$name: beyond reach: $(cat "$work/$name-far.txt")"
-  "$bin/designate-cli" --server "$sim" record --camera camera --sensor depth_camera -o "$dir/scene.pcd" \
+  "$bin/designate-cli" --server "$internal" record --camera camera --sensor depth_camera -o "$dir/scene.pcd" \
     > "$work/$name-record.txt" 2>&1 || fail "$name: record: $(cat "$work/$name-record.txt")"
   kill -TERM $pid; wait $pid 2>/dev/null
 

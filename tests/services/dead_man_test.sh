@@ -13,13 +13,13 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 source "$(dirname "$0")/../support/start_server.sh"  # start EXE FLAGS...: sets pid, addr
 
 now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
-arm_moving() { "$bin/designate-cli" --server "$addr" robot-state 2>/dev/null | head -1 | grep -q "arm moving"; }
+arm_moving() { "$bin/designate-cli" --server "$internal" robot-state 2>/dev/null | head -1 | grep -q "arm moving"; }
 
 # Starts an executing designation on the red box, waits for the arm to move, freezes the client
 # and prints how many ms the arm kept moving (up to 3000).
 frozen_client_run() {
   local timeout_s=$1
-  printf 'server: {client_timeout_s: %s}\nhardware_gateway: {time_scale: 1.0}\norchestrator: {audit_db: %s/audit_%s.db}\n' \
+  printf 'server: {client_timeout_s: %s, internal_listen: "127.0.0.1:0"}\nhardware_gateway: {time_scale: 1.0}\norchestrator: {audit_db: %s/audit_%s.db}\n' \
     "$timeout_s" "$work" "$timeout_s" > "$work/dm.yaml"
   start designate-allinone --config "$work/dm.yaml" || return 1
   local server_pid=$pid

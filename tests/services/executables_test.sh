@@ -51,8 +51,32 @@ check_server designate-hardware-gateway TERM designate.v1.HardwareGateway
 check_server designate-perception INT designate.v1.Perception
 check_server designate-kinematics TERM designate.v1.Kinematics
 check_server designate-orchestrator TERM designate.v1.Orchestrator
-check_server designate-allinone INT designate.v1.HardwareGateway designate.v1.Perception \
-  designate.v1.Kinematics designate.v1.Orchestrator
+check_server designate-allinone INT designate.v1.Orchestrator
+
+# Roles: the all-in-one's OCU port serves the orchestrator alone; the internal services are
+# reached in process, or on server.internal_listen when a maintenance tool needs them.
+printf 'server: {internal_listen: "127.0.0.1:0"}\nhardware_gateway: {time_scale: 0}\norchestrator: {audit_db: "%s/roles.db"}\n' \
+  "$work" > "$work/roles.yaml"
+if start designate-allinone --config "$work/roles.yaml"; then
+  "$bin/designate-cli" --server "$addr" services > "$work/services.txt" 2>&1
+  for internal_service in HardwareGateway Perception Kinematics; do
+    grep -q "designate.v1.$internal_service" "$work/services.txt" \
+      && fail "the all-in-one's OCU port offers designate.v1.$internal_service"
+  done
+  "$bin/designate-cli" --server "$addr" robot-state > "$work/out.txt" 2>&1 \
+    && fail "the OCU port moved or read the gateway: $(cat "$work/out.txt")"
+  grep -q UNIMPLEMENTED "$work/out.txt" || fail "the gateway on the OCU port: $(cat "$work/out.txt")"
+  "$bin/designate-cli" --server "$addr" load-robot --urdf /dev/null --tip x > "$work/out.txt" 2>&1
+  grep -q UNIMPLEMENTED "$work/out.txt" || fail "LoadRobot on the OCU port: $(cat "$work/out.txt")"
+  "$bin/designate-cli" --server "$addr" cameras > "$work/out.txt" 2>&1 || fail "cameras: $(cat "$work/out.txt")"
+  [[ -n $internal ]] || fail "no 'internal services on' line: $(cat "$work/designate-allinone.log")"
+  "$bin/designate-cli" --server "$internal" robot-state > "$work/out.txt" 2>&1 \
+    || fail "robot-state on the internal port: $(cat "$work/out.txt")"
+  "$bin/designate-cli" --server "$internal" services > "$work/services.txt" 2>&1
+  grep -q "designate.v1.Orchestrator" "$work/services.txt" && fail "the internal port offers the orchestrator"
+  expect_clean_exit designate-allinone TERM
+  echo "ok: the all-in-one serves the orchestrator on its port and the rest apart"
+fi
 
 # Bad flags and config files: exit 2, exactly one line on stderr that names the problem.
 expect_one_line_error() {

@@ -1,8 +1,9 @@
 #pragma once
 
-// The four services in one in-process server on a loopback port, as designate-allinone runs
-// them: perception and the orchestrator reach the others through `peers`, pointed at the
-// server's in-process channel once it listens. For the tests that run whole designations.
+// The four services in one in-process server on a loopback port: perception and the
+// orchestrator reach the others through `peers`, pointed at the server's in-process channel once
+// it listens. For the tests that run whole designations and call every service directly
+// (designate-allinone itself serves the internal services apart from the orchestrator's port).
 
 #include <memory>
 #include <vector>

@@ -2,6 +2,7 @@
 # beside this file) with a fixed RGB-D camera, in the simulated default scene. One file for every
 # executable: the gateway reads its section, perception and kinematics take the robot from the
 # gateway. Run: designate-allinone --config panda.yaml
+server: {internal_listen: "127.0.0.1:50054"}  # the gateway, for designate-cli record
 hardware_gateway:
   time_scale: 1                   # real time; 0 runs the simulated devices instantly.
   scene: objects_on_ground        # the built-in scene, in the frame `world` below.
