@@ -229,8 +229,9 @@ absl::Status Recording::OpenTum(const RecordingOptions& options) {
       ReadTumList(folder, "rgb.txt");
   if (!colour.ok()) return colour.status();
   for (const auto& [stamp, file] : *depth) {
-    const auto nearest = std::min_element(colour->begin(), colour->end(), [&](auto& a, auto& b) {
-      return std::abs(a.first - stamp) < std::abs(b.first - stamp);
+    const double t = stamp;  // a structured binding cannot be captured before C++20 in clang 14.
+    const auto nearest = std::min_element(colour->begin(), colour->end(), [t](auto& a, auto& b) {
+      return std::abs(a.first - t) < std::abs(b.first - t);
     });
     if (std::abs(nearest->first - stamp) > kMaxColourDepthGapS) continue;
     frames_.push_back({stamp - depth->front().first, nearest->second, file});

@@ -162,6 +162,8 @@ grpc::Status OrchestratorService::Designate(grpc::ServerContext* context,
                                             const v1::DesignateRequest* request,
                                             grpc::ServerWriter<v1::DesignateEvent>* writer) {
   if (absl::Status s = CheckRequestText(*request); !s.ok()) return wire::ToGrpcStatus(s);
+  auto slot = streams_.Acquire(*context, "Designate");
+  if (!slot.ok()) return wire::ToGrpcStatus(slot.status());
   const std::string client = ClientOf(*context, request->client_id());
   v1::DesignateResult result;
   result.set_designation_id(absl::StrCat("d", WallNowNs(), "-", counter_++));

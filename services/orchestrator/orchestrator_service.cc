@@ -228,6 +228,8 @@ grpc::Status OrchestratorService::GetFrame(grpc::ServerContext*, const v1::GetFr
 grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_context,
                                                const v1::StreamFramesRequest* request,
                                                grpc::ServerWriter<v1::Frame>* writer) {
+  auto slot = streams_.Acquire(*server_context, "StreamFrames");
+  if (!slot.ok()) return wire::ToGrpcStatus(slot.status());
   auto gateway = Gateway();
   if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;

@@ -23,6 +23,7 @@
 #include "libs/robot_model/transform_buffer.h"
 #include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
+#include "services/chassis/stream_limiter.h"
 #include "services/orchestrator/audit_log.h"
 
 namespace designate::orchestrator_service {
@@ -56,6 +57,9 @@ std::string ClientOf(const grpc::ServerContext& context, const std::string& clai
 
 /// A Designate request's client_id and camera_id: short printable text (proto/wire/limits.h).
 absl::Status CheckRequestText(const v1::DesignateRequest& request);
+
+/// Streams (StreamFrames and Designate) open at once, per client and in all.
+inline constexpr size_t kMaxStreamsPerClient = 8, kMaxStreams = 32;
 
 /// ListDesignations answers at most this many records (each holds its request and result).
 inline constexpr uint32_t kMaxListedDesignations = 1000;
@@ -126,6 +130,9 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   std::mutex arm_mutex_;
   std::string arm_holder_;
   std::atomic<uint64_t> counter_{0};
+  // Frame streams and designations held open at once (docs/limits.md): a client that opens many
+  // is refused before it starves the others.
+  chassis::StreamLimiter streams_{kMaxStreamsPerClient, kMaxStreams};
 };
 
 /// The service from the config's `orchestrator` section. UNAVAILABLE when the audit log cannot

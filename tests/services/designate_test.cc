@@ -394,6 +394,43 @@ TEST_F(DesignateTest, ClicksAtTheEdgesOfTheViewAreNeverRefusedAsArguments) {
   }
 }
 
+// A client that opens stream after stream is refused once it holds the limit, and the others'
+// streams go on.
+TEST_F(DesignateTest, StreamsOverTheLimitPerClientAreResourceExhausted) {
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::Frame>>> streams;
+  v1::StreamFramesRequest request;
+  request.set_camera_id("mast_camera");
+  request.set_max_rate_hz(1);
+  for (size_t i = 0; i < orchestrator_service::kMaxStreamsPerClient; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    streams.push_back(stub_->StreamFrames(contexts.back().get(), request));
+    v1::Frame frame;
+    ASSERT_TRUE(streams.back()->Read(&frame)) << "stream " << i;  // open and flowing.
+  }
+  grpc::ClientContext one_more;
+  auto refused = stub_->StreamFrames(&one_more, request);
+  v1::Frame frame;
+  EXPECT_FALSE(refused->Read(&frame));
+  const grpc::Status status = refused->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("per client"));
+  for (auto& context : contexts) context->TryCancel();
+  for (auto& stream : streams) (void)stream->Finish();
+  // The streams ended: their slots are free again once the server's handlers return (each
+  // notices its cancelled client at its next frame, within a second at 1 Hz).
+  bool reopened = false;
+  for (int attempt = 0; attempt < 50 && !reopened; ++attempt) {
+    grpc::ClientContext after;
+    auto again = stub_->StreamFrames(&after, request);
+    reopened = again->Read(&frame);
+    after.TryCancel();
+    (void)again->Finish();
+    if (!reopened) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(reopened);
+}
+
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   const v1::RobotState before = State();
   v1::DesignateRequest unknown;
