@@ -27,6 +27,10 @@ absl::StatusOr<long long> Integer(const std::string& text, const std::string& ke
   }
 }
 
+constexpr long long kMaxPointBytes = 1 << 20;  // one point's bytes.
+constexpr long long kMaxSide = 1LL << 31;      // WIDTH, HEIGHT.
+constexpr long long kMaxPoints = 1LL << 34;    // POINTS.
+
 absl::Status CheckHeader(std::map<std::string, std::vector<std::string>>& header,
                          long long* point_bytes, long long* points, std::string* data) {
   for (const char* key : kKeys) {
@@ -53,13 +57,27 @@ absl::Status CheckHeader(std::map<std::string, std::vector<std::string>>& header
       return absl::InvalidArgumentError(
           absl::StrCat("TYPE '", type, "' of field '", header["FIELDS"][i], "'"));
     }
+    if (*count < 1 || *count > kMaxPointBytes) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "COUNT ", *count, " of field '", header["FIELDS"][i], "' is not 1..", kMaxPointBytes));
+    }
     *point_bytes += *size * *count;
+    if (*point_bytes > kMaxPointBytes) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("a point of ", *point_bytes, " bytes or more is over ", kMaxPointBytes));
+    }
   }
   absl::StatusOr<long long> width = Integer(header["WIDTH"][0], "WIDTH");
   absl::StatusOr<long long> height = Integer(header["HEIGHT"][0], "HEIGHT");
   absl::StatusOr<long long> n = Integer(header["POINTS"][0], "POINTS");
   for (const auto* v : {&width, &height, &n}) {
     if (!v->ok()) return v->status();
+  }
+  // Bounded so that no product below overflows (a fuzzed header held 4306466688538014150).
+  if (*width < 0 || *width > kMaxSide || *height < 0 || *height > kMaxSide || *n < 0 ||
+      *n > kMaxPoints) {
+    return absl::InvalidArgumentError(absl::StrCat("WIDTH ", *width, ", HEIGHT ", *height,
+                                                   " or POINTS ", *n, " is out of range"));
   }
   if (*width * *height != *n) {
     return absl::InvalidArgumentError(

@@ -24,7 +24,7 @@ for t in "${targets[@]}"; do
   cp -n "$root/tests/fuzz/corpus/$t/"* "$work/" 2>/dev/null || true
   log="$dir/$t.log"
   result=ok
-  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "$dir/bin/${t}_fuzz" -runs="$runs" -max_len=65536 -rss_limit_mb=4096 \
       -artifact_prefix="$findings/" "$work" > "$log" 2>&1 || { result="FOUND: see $findings"; status=1; }
   done_runs=$(grep -o 'Done [0-9]* runs' "$log" | awk '{print $2}' | tail -1)

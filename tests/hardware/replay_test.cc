@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "hardware_gateway/replay/pcd_header.h"
 #include "hardware_gateway/sim/renderer.h"
 #include "libs/camera/camera_info_yaml.h"
 #include "libs/camera/image_codec.h"
@@ -92,6 +93,24 @@ camera::NamedCalibration SmallCamera() {
   camera.calibration.K = {300.5, 0, 160.25, 0, 301.75, 119.5, 0, 0, 1};
   camera.calibration.D = {-0.1, 0.01, 0.001, -0.002, 0.0};
   return camera;
+}
+
+// Found by the PCD header fuzzer: a COUNT or WIDTH so large that the byte count overflowed
+// (undefined behaviour) instead of being refused.
+TEST(ReplayTest, HugeCountsInAPcdHeaderAreRefusedNotOverflowed) {
+  const std::string path = ::testing::TempDir() + "/huge_count.pcd";
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 4306466688538014150\n"
+      "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n";
+  std::ofstream(path) << header;
+  absl::Status status = CheckPcdFile(path);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("COUNT 4306466688538014150"));
+  std::ofstream(path) << "VERSION 0.7\nFIELDS x\nSIZE 4\nTYPE F\nCOUNT 1\nWIDTH 4294967296000\n"
+                         "HEIGHT 4294967296000\nPOINTS 0\nDATA binary\n";
+  status = CheckPcdFile(path);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("out of range"));
 }
 
 TEST(ReplayTest, CameraInfoYamlRoundTrips) {
