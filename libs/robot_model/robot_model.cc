@@ -24,7 +24,8 @@ absl::Status CheckShapeValues(const Link& link, const CollisionShape& shape) {
     return absl::InvalidArgumentError(
         absl::StrCat("link '", link.name, "': a collision shape has a value that is not finite"));
   }
-  auto in_range = [](double v) { return v > 0 && v <= kMaxMagnitude; };
+  // Zero is a placeholder some URDFs carry (a shape of no extent collides with nothing).
+  auto in_range = [](double v) { return v >= 0 && v <= kMaxMagnitude; };
   bool sizes_ok = true;
   switch (shape.kind) {
     case CollisionShape::Kind::kBox:
@@ -45,7 +46,7 @@ absl::Status CheckShapeValues(const Link& link, const CollisionShape& shape) {
     return absl::InvalidArgumentError(absl::StrCat(
         "link '", link.name, "': a collision shape's size (box ", shape.box_size.x(), " ",
         shape.box_size.y(), " ", shape.box_size.z(), ", radius ", shape.radius, ", length ",
-        shape.length, ") or origin is not within (0, ", kMaxMagnitude, "] m"));
+        shape.length, ") or origin is not within [0, ", kMaxMagnitude, "] m"));
   }
   return absl::OkStatus();
 }
