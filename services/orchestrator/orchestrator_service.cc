@@ -122,6 +122,18 @@ absl::StatusOr<std::string> OrchestratorService::GatewayDescriptionHash() const 
   return description.content_hash();
 }
 
+absl::StatusOr<bool> OrchestratorService::KinematicsHoldsTheArm(const Session& session) const {
+  auto kinematics = Kinematics();
+  if (!kinematics.ok()) return kinematics.status();
+  grpc::ClientContext context;
+  SetDeadline(&context, settings_.call_timeout_s);
+  v1::Workspace workspace;
+  const grpc::Status s = (*kinematics)->GetWorkspace(&context, {}, &workspace);
+  if (s.error_code() == grpc::StatusCode::FAILED_PRECONDITION) return false;  // no robot loaded.
+  if (!s.ok()) return wire::FromGrpcStatus(s, "kinematics");
+  return workspace.SerializeAsString() == session.workspace.SerializeAsString();
+}
+
 absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
   std::lock_guard lock(session_mutex_);
   if (shutting_down_) return absl::UnavailableError("the orchestrator is shutting down");
@@ -130,7 +142,14 @@ absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
     // config) starts a new session, which loads the new arm into kinematics.
     absl::StatusOr<std::string> hash = GatewayDescriptionHash();
     if (!hash.ok()) return hash.status();
-    if (*hash == session_->description.content_hash()) return session_;
+    if (*hash == session_->description.content_hash()) {
+      // A kinematics service restarted between designations has no arm (or another client's):
+      // load the session's again rather than fail every GOAL after it.
+      absl::StatusOr<bool> kept = KinematicsHoldsTheArm(*session_);
+      if (!kept.ok()) return kept.status();
+      if (*kept) return session_;
+      spdlog::warn("kinematics lost the robot's arm (restarted?): loading it again");
+    }
   }
   auto session = std::make_shared<Session>();
   if (absl::Status s = StartSession(session.get()); !s.ok()) return s;

@@ -94,6 +94,8 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   absl::StatusOr<std::unique_ptr<v1::HardwareGateway::Stub>> Gateway() const;
   absl::StatusOr<std::unique_ptr<v1::Perception::Stub>> Perception() const;
   absl::StatusOr<std::unique_ptr<v1::Kinematics::Stub>> Kinematics() const;
+  /// Whether kinematics still has the session's arm loaded (false after it restarted).
+  absl::StatusOr<bool> KinematicsHoldsTheArm(const Session& session) const;
   const OrchestratorSettings& settings() const { return settings_; }
 
   /// Gives peers that are not connected (one just restarted, say) up to `patience` to connect,

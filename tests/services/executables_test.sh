@@ -214,12 +214,20 @@ if ((stack_ok)) && start_orchestrator; then
   grep -q "^\[SCAN.*into the map" "$work/d2.txt" || fail "no sweep after perception restarted: $(cat "$work/d2.txt")"
   grep -Eq "executed|FAILED_PRECONDITION: REFINE: cannot tell the clicked surface" "$work/d2.txt" \
     || fail "designation after perception restarted: $(cat "$work/d2.txt")"
+  # Kinematics restarted between two designations (no call saw it down): the orchestrator loads
+  # the arm into the new one instead of failing every GOAL with "no robot loaded" (the soak found it).
+  kill -9 $ki_pid; wait $ki_pid 2>/dev/null
+  LISTEN=$ki start designate-kinematics && ki_pid=$pid
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 -o "" > "$work/d3.txt" 2>&1
+  grep -q "no robot loaded" "$work/d3.txt" && fail "after kinematics restarted: $(cat "$work/d3.txt")"
+  "$bin/designate-cli" --server "$ki" workspace > "$work/ws3.txt" 2>&1 \
+    || fail "the restarted kinematics holds no arm after a designation: $(cat "$work/ws3.txt")"
   # kill -9 the orchestrator: the audit log keeps every designation above.
   "${cli[@]}" history --limit 100 > "$work/history_before.txt" 2>&1 || fail "history: $(cat "$work/history_before.txt")"
   kill -9 $or_pid; wait $or_pid 2>/dev/null
   if start_orchestrator; then
     "$bin/designate-cli" --server "$or" history --limit 100 > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
-    [[ $(wc -l < "$work/history.txt") -eq 9 ]] || fail "audit log after kill -9 (5 system_test + 4 here): $(cat "$work/history.txt")"
+    [[ $(wc -l < "$work/history.txt") -eq 10 ]] || fail "audit log after kill -9 (5 system_test + 5 here): $(cat "$work/history.txt")"
     cmp -s "$work/history_before.txt" "$work/history.txt" || fail "the audit log changed across kill -9"
     grep -q "UNAVAILABLE" "$work/history.txt" || fail "audit log lacks the failed designation: $(cat "$work/history.txt")"
     kill -TERM $or_pid; wait $or_pid 2>/dev/null
