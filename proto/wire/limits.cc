@@ -3,6 +3,15 @@
 #include "absl/strings/str_cat.h"
 
 namespace designate::wire {
+namespace {
+
+/// A byte that would break or forge a log line (newline, escape, DEL ...).
+bool IsControl(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return u < 0x20 || u == 0x7f;
+}
+
+}  // namespace
 
 absl::Status CheckText(absl::string_view value, absl::string_view field, size_t max_bytes) {
   if (value.size() > max_bytes) {
@@ -10,10 +19,10 @@ absl::Status CheckText(absl::string_view value, absl::string_view field, size_t 
         absl::StrCat(field, " is ", value.size(), " bytes long, over the limit of ", max_bytes));
   }
   for (size_t i = 0; i < value.size(); ++i) {
-    const auto c = static_cast<unsigned char>(value[i]);
-    if (c < 0x20 || c == 0x7f) {
-      return absl::InvalidArgumentError(absl::StrCat(field, " holds a control character (byte ",
-                                                     static_cast<int>(c), " at offset ", i, ")"));
+    if (IsControl(value[i])) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, " holds a control character (byte ",
+          static_cast<int>(static_cast<unsigned char>(value[i])), " at offset ", i, ")"));
     }
   }
   return absl::OkStatus();
@@ -22,8 +31,7 @@ absl::Status CheckText(absl::string_view value, absl::string_view field, size_t 
 std::string Printable(absl::string_view value, size_t max_bytes) {
   std::string out(value.substr(0, max_bytes));
   for (char& c : out) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) c = '?';
+    if (IsControl(c)) c = '?';
   }
   if (value.size() > max_bytes) out += "...";
   return out;
