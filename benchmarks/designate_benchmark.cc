@@ -1,8 +1,11 @@
 // The orchestrator issue's benchmark: plan-only designations on the default simulated scene,
 // per-stage device time (the sim models time_scale 1: what the devices would take) and compute
-// time, median and p95, over the four services in one in-process server. Prints a markdown
-// table; asserts nothing. Usage: designate_benchmark [designations] [rig variant]
-// (variants: lidar_ptu, the default; rgbd_mast; rgbd_ptu; lidar3d_mast: docs/hardware_gateway.md).
+// time, median and p95, over the four services in one in-process server. Then the same clicks
+// again, executed with the base allowed to drive (APPROACH), each from the start pose on a fresh
+// stack: the share that ends DONE with and without an approach, and the drives' device time.
+// Prints markdown tables; asserts nothing. Usage: designate_benchmark [designations] [rig
+// variant] (variants: lidar_ptu, the default; rgbd_mast; rgbd_ptu; lidar3d_mast:
+// docs/hardware_gateway.md).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -29,12 +32,16 @@ namespace {
 
 using namespace designate;
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const int count = argc > 1 ? std::atoi(argv[1]) : 100;
-  const std::string variant = argc > 2 ? argv[2] : "lidar_ptu";
+// The four services in one process, on the simulated rig from its start pose.
+struct Stack {
   chassis::PeerChannels peers;
+  std::unique_ptr<chassis::RunningServer> server;
+  std::unique_ptr<v1::Orchestrator::Stub> stub;
+  std::unique_ptr<v1::HardwareGateway::Stub> gateway;
+};
+
+std::unique_ptr<Stack> MakeStack(const std::string& variant) {
+  auto stack = std::make_unique<Stack>();
   // time_scale 0: devices report the time they would take, the run does not wait for it; every
   // designation scans (no reuse), so each one pays for a sweep.
   const YAML::Node document =
@@ -44,14 +51,52 @@ int main(int argc, char** argv) {
   config.document = document;
   std::vector<chassis::NamedService> services;
   services.push_back(*gateway_service::BuildHardwareGatewayService(config));
-  services.push_back(*perception_service::BuildPerceptionService(document, "", &peers));
+  services.push_back(*perception_service::BuildPerceptionService(document, "", &stack->peers));
   services.push_back(*kinematics_service::BuildKinematicsService(YAML::Node()));
-  services.push_back(*orchestrator_service::BuildOrchestratorService(document, "", &peers));
-  auto server =
+  services.push_back(*orchestrator_service::BuildOrchestratorService(document, "", &stack->peers));
+  stack->server =
       *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
-  peers.SetAll(server->InProcessChannel());
-  auto stub = v1::Orchestrator::NewStub(server->InProcessChannel());
-  auto gateway = v1::HardwareGateway::NewStub(server->InProcessChannel());
+  stack->peers.SetAll(stack->server->InProcessChannel());
+  stack->stub = v1::Orchestrator::NewStub(stack->server->InProcessChannel());
+  stack->gateway = v1::HardwareGateway::NewStub(stack->server->InProcessChannel());
+  return stack;
+}
+
+// One designation: its status and, when it ended DONE, its result.
+grpc::Status Designate(v1::Orchestrator::Stub& stub, const Eigen::Vector2d& px, bool drive,
+                       v1::DesignateResult* result) {
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  request.mutable_pixel()->set_u(px.x());
+  request.mutable_pixel()->set_v(px.y());
+  request.set_client_id("benchmark");
+  request.set_execute(drive);
+  request.set_allow_base_motion(drive);
+  grpc::ClientContext context;
+  auto reader = stub.Designate(&context, request);
+  v1::DesignateEvent event;
+  while (reader->Read(&event)) {
+    if (event.stage() == v1::DONE) *result = event.result();
+  }
+  return reader->Finish();
+}
+
+std::string OutcomeOf(const grpc::Status& status) {
+  const std::string stage = status.error_message().substr(0, status.error_message().find(':'));
+  return status.ok() ? "OK"
+                     : absl::StrCat(absl::StatusCodeToString(
+                                        static_cast<absl::StatusCode>(status.error_code())),
+                                    " at ", stage);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int count = argc > 1 ? std::atoi(argv[1]) : 100;
+  const std::string variant = argc > 2 ? argv[2] : "lidar_ptu";
+  std::unique_ptr<Stack> stack = MakeStack(variant);
+  v1::Orchestrator::Stub* stub = stack->stub.get();
+  v1::HardwareGateway::Stub* gateway = stack->gateway.get();
 
   // Pixels on the scene's objects, from the mast camera at the rig's start pose.
   grpc::ClientContext info_context;
@@ -60,8 +105,10 @@ int main(int argc, char** argv) {
   v1::CameraInfo info;
   if (!gateway->GetCameraInfo(&info_context, info_request, &info).ok()) return 1;
   const camera::CameraModel camera = *wire::CameraModelFromProto(info);
-  const robot_model::RobotModel model =
-      *robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
+  grpc::ClientContext description_context;
+  v1::RobotDescription description;
+  if (!gateway->GetRobotDescription(&description_context, {}, &description).ok()) return 1;
+  const robot_model::RobotModel model = *robot_model::ParseUrdf(description.urdf());
   grpc::ClientContext state_context;
   v1::RobotState state;
   if (!gateway->GetRobotState(&state_context, {}, &state).ok()) return 1;
@@ -80,30 +127,18 @@ int main(int argc, char** argv) {
       times;  // device, compute (s)
   std::vector<double> device_total, compute_total;
   std::map<std::string, int> outcomes;
-  for (int done = 0, attempts = 0; done < count && attempts < 100 * count; ++attempts) {
+  std::vector<Eigen::Vector2d> clicked;
+  for (int attempts = 0; static_cast<int>(clicked.size()) < count && attempts < 100 * count;
+       ++attempts) {
     const Eigen::Vector2d px(u(rng), v(rng));
     const auto hit =
         shapes.Cast(X_WC.translation(), X_WC.linear() * *camera.PixelToRay(px), 1e-4, 50);
-    if (!hit || hit->shape < 0) continue;
-    ++done;
-    v1::DesignateRequest request;
-    request.set_camera_id("mast_camera");
-    request.mutable_pixel()->set_u(px.x());
-    request.mutable_pixel()->set_v(px.y());
-    request.set_client_id("benchmark");
-    grpc::ClientContext context;
-    auto reader = stub->Designate(&context, request);
-    v1::DesignateEvent event;
+    if (hit && hit->shape >= 0) clicked.push_back(px);
+  }
+  for (const Eigen::Vector2d& px : clicked) {
     v1::DesignateResult result;
-    while (reader->Read(&event)) {
-      if (event.stage() == v1::DONE) result = event.result();
-    }
-    const grpc::Status status = reader->Finish();
-    const std::string stage = status.error_message().substr(0, status.error_message().find(':'));
-    ++outcomes[status.ok() ? "OK"
-                           : absl::StrCat(absl::StatusCodeToString(
-                                              static_cast<absl::StatusCode>(status.error_code())),
-                                          " at ", stage)];
+    const grpc::Status status = Designate(*stub, px, false, &result);
+    ++outcomes[OutcomeOf(status)];
     if (!status.ok()) continue;
     double device = 0, compute = 0;
     for (const v1::StageTime& t : result.stage_times()) {
@@ -139,6 +174,64 @@ int main(int argc, char** argv) {
   std::printf(
       "\ncompute / device time per designation: median %.1f%%, p95 %.1f%% (target: 5%% or less)\n",
       100 * bench::Quantile(ratio, 0.5), 100 * bench::Quantile(ratio, 0.95));
-  server->Shutdown();
+  stack.reset();
+
+  // The same clicks, executed with the base allowed to drive, each from the start pose.
+  std::map<std::string, int> driven_outcomes;
+  std::vector<double> drive_device, drive_distance, approach_compute;
+  int done_here = 0, done_after_drive = 0;
+  for (const Eigen::Vector2d& px : clicked) {
+    std::unique_ptr<Stack> fresh = MakeStack(variant);
+    v1::DesignateResult result;
+    const grpc::Status status = Designate(*fresh->stub, px, true, &result);
+    ++driven_outcomes[OutcomeOf(status)];
+    if (!status.ok()) continue;
+    if (!result.approach().driven()) {
+      ++done_here;
+      continue;
+    }
+    ++done_after_drive;
+    drive_distance.push_back(result.approach().distance_m());
+    for (const v1::StageTime& t : result.stage_times()) {
+      if (t.stage() != v1::APPROACH) continue;
+      drive_device.push_back(t.device_time_ns() * 1e-9);
+      approach_compute.push_back(t.compute_time_ns() * 1e-9);
+    }
+  }
+  const double n = std::max<size_t>(clicked.size(), 1);
+  std::printf(
+      "
+The same %zu clicks executed with allow_base_motion, each from the start pose.
+"
+      "Outcomes:",
+      clicked.size());
+  for (const auto& [what, k] : driven_outcomes) std::printf(" %s %d;", what.c_str(), k);
+  std::printf(
+      "
+
+| ends DONE | share |
+|---|---|
+| without an approach (the plan-only run) | %.0f%% |
+"
+      "| from where it stands (execute) | %.0f%% |
+| after an approach | %.0f%% |
+"
+      "| with or without one | %.0f%% |
+",
+      100.0 * outcomes["OK"] / n, 100.0 * done_here / n, 100.0 * done_after_drive / n,
+      100.0 * (done_here + done_after_drive) / n);
+  std::printf(
+      "
+| approach (%zu driven) | median | p95 |
+|---|---|---|
+| drive device time s | %.2f | "
+      "%.2f |
+| drive distance m | %.2f | %.2f |
+| APPROACH compute s | %.3f | %.3f |
+",
+      drive_device.size(), bench::Quantile(drive_device, 0.5),
+      bench::Quantile(drive_device, 0.95), bench::Quantile(drive_distance, 0.5),
+      bench::Quantile(drive_distance, 0.95), bench::Quantile(approach_compute, 0.5),
+      bench::Quantile(approach_compute, 0.95));
   return 0;
 }

@@ -30,7 +30,7 @@ target_include_directories(designate_hardware PRIVATE ${PCL_INCLUDE_DIRS})
 
 # Drivers register themselves by name; an object library keeps every registration linked.
 add_library(designate_hardware_drivers OBJECT
-  sim/sim_pan_tilt.cc sim/sim_arm.cc sim/sim_camera.cc sim/sim_tilting_lidar.cc sim/sim_frame_sensor.cc
+  sim/sim_pan_tilt.cc sim/sim_arm.cc sim/sim_base.cc sim/sim_camera.cc sim/sim_tilting_lidar.cc sim/sim_frame_sensor.cc
   replay/replay_camera.cc replay/replay_range_sensor.cc replay/recording_devices.cc
   real/flir_ptu.cc real/hokuyo_scip2.cc real/opencv_camera.cc)
 target_link_libraries(designate_hardware_drivers PUBLIC designate_hardware opencv_core opencv_imgcodecs

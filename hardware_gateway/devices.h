@@ -30,6 +30,7 @@
 #include "hardware_gateway/device_health.h"
 #include "hardware_gateway/joint_state_store.h"
 #include "libs/camera/camera_model.h"
+#include "libs/geometry/planar_drive.h"
 #include "libs/geometry/sensor_view.h"
 #include "libs/robot_model/robot_model.h"
 
@@ -167,6 +168,53 @@ class Manipulator {
   virtual bool moving() const = 0;
   /// Connection state, measured rate, error counters (GetDiagnostics). A device without a
   /// connection (simulated, replayed) is always ok.
+  virtual DeviceHealth Health() const { return {.detail = "no connection to watch"}; }
+};
+
+/// A planar pose of the base link in the odometry frame O (m, rad), and the base's limits.
+using geometry::BaseLimits;
+using geometry::Pose2d;
+
+/// The base's odometry: where it stands, how fast it goes, and how sure that is.
+struct BaseState {
+  int64_t stamp_ns = 0;
+  Pose2d pose;
+  double forward_mps = 0.0, yaw_rate_rps = 0.0;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // over (x, y, yaw).
+  bool moving = false;
+};
+
+/// Called every control period of a drive with the fraction done and the state then; false stops
+/// the base at once (the call returns CANCELLED).
+using BaseTick = std::function<bool(double fraction, const BaseState&)>;
+
+/// A planar mobile base carrying the whole robot. The URDF holds it as the joints x, y, yaw from
+/// the odometry frame to base_link (joint_names()); the driver writes them to the joint store, so
+/// every frame on the robot follows the base. One drive at a time; State() any time.
+class MobileBase {
+ public:
+  virtual ~MobileBase() = default;
+  virtual const std::string& id() const = 0;
+  virtual const std::string& odom_frame() const = 0;
+  virtual const std::string& base_link() const = 0;
+  virtual const std::vector<std::string>& joint_names() const = 0;  // x, y, yaw.
+  /// The outline on the ground in base_link (m), counter-clockwise.
+  virtual const std::vector<Eigen::Vector2d>& footprint() const = 0;
+  virtual const BaseLimits& limits() const = 0;
+  virtual double control_period_s() const = 0;
+  /// A velocity command lasts at most this long unless sent again.
+  virtual double watchdog_s() const = 0;
+  /// The farthest one DriveTo may go, m.
+  virtual double max_drive_m() const = 0;
+  virtual BaseState State() const = 0;
+  /// Turns toward `goal`, drives straight to it and turns to its heading within the limits,
+  /// calling `tick` every control period. INVALID_ARGUMENT for a goal not finite or farther than
+  /// max_drive_m(); ABORTED on Stop or while another drive runs. Returns the device time, s.
+  virtual absl::StatusOr<double> DriveTo(const Pose2d& goal, const BaseTick& tick) = 0;
+  /// Drives at (forward, yaw rate) for `duration_s` (at most watchdog_s()), then stops.
+  /// INVALID_ARGUMENT beyond the limits. Returns the device time, s.
+  virtual absl::StatusOr<double> DriveVelocity(double forward_mps, double yaw_rate_rps,
+                                               double duration_s, const BaseTick& tick) = 0;
   virtual DeviceHealth Health() const { return {.detail = "no connection to watch"}; }
 };
 

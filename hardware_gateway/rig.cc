@@ -23,10 +23,10 @@ namespace {
 
 using robot_model::RobotModel;
 
-const std::vector<std::string> kDeviceKeys = {"pan_tilt", "range_sensor", "arm", "cameras"};
+const std::vector<std::string> kDeviceKeys = {"pan_tilt", "range_sensor", "arm", "cameras", "base"};
 const std::vector<std::string> kTopKeys = {"time_scale", "seed",         "scene",    "variant",
                                            "robot",      "end_effector", "pan_tilt", "range_sensor",
-                                           "arm",        "cameras"};
+                                           "arm",        "cameras",      "base"};
 const std::vector<std::string> kVariants = {"lidar_ptu", "rgbd_mast", "rgbd_ptu", "lidar3d_mast"};
 
 /// The built-in rig, then the chosen variant's keys, then the user's laid over it (see BuildRig).
@@ -141,6 +141,54 @@ absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* des
   return absl::OkStatus();
 }
 
+/// A `base` section puts the robot on a planar base: an odometry frame becomes the URDF's root,
+/// with the joints base_x, base_y (prismatic) and base_yaw (continuous) down to the robot's own
+/// root link, which the base drives. The scene and the ground are then given in the odometry
+/// frame, which coincides with the robot's root at start.
+absl::Status AddBaseJoints(const config::ConfigNode& base, RigDescription* description) {
+  absl::StatusOr<std::string> odom = base.String("odom_frame", "odom");
+  if (!odom.ok()) return odom.status();
+  absl::StatusOr<RobotModel> stock = robot_model::ParseUrdf(description->urdf);
+  if (!stock.ok()) return absl::OkStatus();  // the parse after this names the file and the fault.
+  const std::string root = stock->link(stock->root_link()).name;
+  const std::vector<std::string> joints = {"base_x", "base_y", "base_yaw"};
+  const std::vector<std::string> links = {*odom, "base_x_link", "base_y_link"};
+  for (const std::string& name : links) {
+    if (stock->HasLink(name))
+      return base.Error("odom_frame", absl::StrCat("'", name, "' is already a link of the URDF"));
+  }
+  for (const std::string& name : joints) {
+    if (stock->FindJoint(name).ok())
+      return base.Error("", absl::StrCat("the URDF already has a joint '", name,
+                                         "' (the base's planar joints are base_x, base_y, "
+                                         "base_yaw)"));
+  }
+  if (odom->find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                              "0123456789_-./") != std::string::npos) {
+    return base.Error("odom_frame",
+                      absl::StrCat("'", *odom, "' may hold only letters, digits and _ - . /"));
+  }
+  constexpr double kTravelM = 1000;  // how far odometry may run from where it started.
+  std::string xml;
+  for (const std::string& name : links)
+    absl::StrAppendFormat(&xml, "  <link name=\"%s\"/>\n", name);
+  const char* axes[] = {"1 0 0", "0 1 0", "0 0 1"};
+  const std::string children[] = {links[1], links[2], root};
+  for (int i = 0; i < 3; ++i) {
+    absl::StrAppendFormat(
+        &xml,
+        "  <joint name=\"%s\" type=\"%s\"><parent link=\"%s\"/><child link=\"%s\"/>"
+        "<axis xyz=\"%s\"/><limit %s velocity=\"100\" effort=\"0\"/></joint>\n",
+        joints[i], i < 2 ? "prismatic" : "continuous", links[i], children[i], axes[i],
+        i < 2 ? absl::StrFormat("lower=\"%g\" upper=\"%g\"", -kTravelM, kTravelM) : "");
+  }
+  const size_t end = description->urdf.rfind("</robot>");
+  if (end == std::string::npos) return base.Error("", "the URDF has no </robot> end tag");
+  description->urdf.insert(end, xml);
+  description->base = {*odom, root, joints};
+  return absl::OkStatus();
+}
+
 absl::StatusOr<Eigen::VectorXd> ReadInitialState(const config::ConfigNode& robot,
                                                  const RobotModel& model) {
   Eigen::VectorXd q = model.DefaultPositions();
@@ -198,8 +246,9 @@ absl::Status ReadEndEffector(const config::ConfigNode& node, RigDescription* des
   return absl::OkStatus();
 }
 
-absl::Status ReadRobot(const config::ConfigNode& robot, RigContext* context,
-                       RigDescription* description, std::unique_ptr<RobotModel>* model) {
+absl::Status ReadRobot(const config::ConfigNode& robot, const config::ConfigNode& base_node,
+                       RigContext* context, RigDescription* description,
+                       std::unique_ptr<RobotModel>* model) {
   if (absl::Status s = robot.CheckKeys({"urdf_file", "arm_base_link", "arm_tip_link", "ground",
                                         "initial_joint_state", "static_transforms"});
       !s.ok()) {
@@ -217,6 +266,9 @@ absl::Status ReadRobot(const config::ConfigNode& robot, RigContext* context,
   }
   if (absl::Status s = ReadStaticTransforms(robot, description); !s.ok()) return s;
   if (absl::Status s = AddStaticLinks(robot, description); !s.ok()) return s;
+  if (base_node.node() && !base_node.node().IsNull()) {
+    if (absl::Status s = AddBaseJoints(base_node, description); !s.ok()) return s;
+  }
   absl::StatusOr<RobotModel> parsed = robot_model::ParseUrdf(description->urdf);
   if (!parsed.ok()) {
     return absl::Status(
@@ -331,6 +383,7 @@ absl::StatusOr<RangeSensor*> Rig::FindRangeSensor(const std::string& id) const {
 DeviceHealth Rig::HealthOf(const DeviceEntry& entry) const {
   if (entry.kind == "pan_tilt" && pan_tilt_) return pan_tilt_->Health();
   if (entry.kind == "arm" && arm_) return arm_->Health();
+  if (entry.kind == "base" && base_) return base_->Health();
   if (entry.kind == "range_sensor") {
     if (absl::StatusOr<RangeSensor*> s = FindRangeSensor(entry.id); s.ok()) return (*s)->Health();
   }
@@ -370,7 +423,8 @@ absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section,
     context.clock = rig->clock_.get();
     context.gate = &rig->gate_;
     context.description = &rig->description_;
-    if (absl::Status s = ReadRobot(top.Child("robot"), &context, &rig->description_, &rig->model_);
+    if (absl::Status s = ReadRobot(top.Child("robot"), top.Child("base"), &context,
+                                   &rig->description_, &rig->model_);
         !s.ok()) {
       return s;
     }
@@ -404,6 +458,12 @@ absl::StatusOr<std::unique_ptr<Rig>> BuildRig(const YAML::Node& section,
                                          rig->description_.arm_base_link);
       if (!arm.ok()) return arm.status();
       rig->arm_ = *std::move(arm);
+    }
+    if (top.Has("base") && !(*merged)["base"].IsNull()) {  // base: null, a robot without one.
+      auto base = MakeDevice<MobileBase>("base", top.Child("base"), context, &rig->devices_,
+                                         rig->description_.base.base_link);
+      if (!base.ok()) return base.status();
+      rig->base_ = *std::move(base);
     }
     if (top.Has("range_sensor")) {  // one sensor (a mapping) or several (a list).
       const YAML::Node sensors = (*merged)["range_sensor"];

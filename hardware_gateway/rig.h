@@ -37,6 +37,14 @@ struct StaticTransform {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();  // as given.
 };
 
+/// The mobile base as the URDF holds it: planar joints (x, y, yaw) from the odometry frame to
+/// the robot's own root link, added by the rig when the config has a `base` section.
+struct BaseDescription {
+  std::string odom_frame;  // empty: no base.
+  std::string base_link;
+  std::vector<std::string> joint_names;  // x, y, yaw.
+};
+
 struct RigDescription {
   std::string urdf;
   std::string arm_base_link, arm_tip_link;
@@ -46,6 +54,7 @@ struct RigDescription {
   std::vector<StaticTransform> static_transforms;
   Eigen::Vector3d p_WGround_W = Eigen::Vector3d::Zero();  // a point on the ground, W.
   Eigen::Vector3d n_Ground_W = Eigen::Vector3d::UnitZ();  // its unit normal, W.
+  BaseDescription base;
 };
 
 struct DeviceEntry {
@@ -110,6 +119,8 @@ class Rig {
   /// when every sensor is fixed.
   RangeSensor* PointedSensor() const;
   Manipulator* arm() const { return arm_.get(); }
+  /// The mobile base; nullptr when the robot has none.
+  MobileBase* base() const { return base_.get(); }
   /// The health of the device `entry` lists (GetDiagnostics).
   DeviceHealth HealthOf(const DeviceEntry& entry) const;
 
@@ -127,6 +138,7 @@ class Rig {
   std::unique_ptr<PanTilt> pan_tilt_;
   std::vector<std::unique_ptr<RangeSensor>> range_sensors_;
   std::unique_ptr<Manipulator> arm_;
+  std::unique_ptr<MobileBase> base_;
   std::vector<std::unique_ptr<Camera>> cameras_;
 };
 

@@ -1,7 +1,9 @@
 #include "client/cli/orchestrator_commands.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -70,9 +72,15 @@ int RunDevices(const Common& common) {
 
 struct DesignateFlags {
   std::string camera, pixel, client = "designate-cli", output = "designation.png";
-  bool execute = false;
+  bool execute = false, drive = false;
   double standoff_m = 0.0;
 };
+
+void PrintApproach(const v1::Approach& a) {
+  std::printf("  %-13s %.2f m forward, %.2f m left, turn %.0f deg: %.2f m, %.1f s%s\n", "approach",
+              a.forward_m(), a.left_m(), a.heading_rad() * 180 / M_PI, a.distance_m(),
+              a.drive_time_s(), a.driven() ? " (driven)" : "");
+}
 
 void PrintPoint(const char* label, const v1::PointStamped& p) {
   std::printf("  %-13s (%.4f, %.4f, %.4f) m in %s\n", label, p.point().x(), p.point().y(),
@@ -90,6 +98,7 @@ void PrintResult(const v1::DesignateResult& r) {
     std::printf(" %.3f", r.joint_solution().position(i));
   std::printf("\n  %-13s %d waypoints, %s\n", "path", r.path().points_size(),
               r.executed() ? "executed" : "not executed");
+  if (r.has_approach()) PrintApproach(r.approach());
   int64_t device = 0, compute = 0;
   for (const auto& t : r.stage_times()) {
     std::printf("    %-9s device %8.3f s  compute %8.4f s\n", v1::Stage_Name(t.stage()).c_str(),
@@ -125,6 +134,7 @@ int RunDesignate(const Common& common, const DesignateFlags& flags) {
   request.mutable_pixel()->set_v(v);
   request.set_frame_stamp_ns(frame.stamp_ns());
   request.set_execute(flags.execute);
+  request.set_allow_base_motion(flags.drive);
   request.set_standoff_m(flags.standoff_m);
   request.set_client_id(flags.client);
   grpc::ClientContext context;
@@ -132,12 +142,21 @@ int RunDesignate(const Common& common, const DesignateFlags& flags) {
   auto reader = stub->Designate(&context, request);
   v1::DesignateEvent event;
   v1::DesignateResult result;
+  std::optional<v1::Approach> suggested;
   while (reader->Read(&event)) {
     std::printf("[%-8s] %s\n", v1::Stage_Name(event.stage()).c_str(), event.message().c_str());
     std::fflush(stdout);
     if (event.stage() == v1::DONE) result = event.result();
+    if (event.has_approach()) suggested = event.approach();
   }
-  if (grpc::Status s = reader->Finish(); !s.ok()) return Fail(s, "Designate");
+  if (grpc::Status s = reader->Finish(); !s.ok()) {
+    if (suggested && !suggested->driven()) {
+      std::printf("the arm reaches the object from elsewhere:\n");
+      PrintApproach(*suggested);
+      std::printf("  designate again with --execute --drive to drive there and reach it\n");
+    }
+    return Fail(s, "Designate");
+  }
   PrintResult(result);
   if (!flags.output.empty()) {
     absl::StatusOr<std::string> image =
@@ -211,6 +230,9 @@ void AddOrchestratorCommands(CLI::App& app, const Common& common, int* result) {
       ->required();
   d->add_flag("--execute", designate.execute,
               "move the arm along the planned path (default: plan only)");
+  d->add_flag("--drive", designate.drive,
+              "with --execute: let the base drive to where the arm reaches the object (APPROACH); "
+              "without it, an object out of reach only gets a suggestion");
   d->add_option("--standoff", designate.standoff_m,
                 absl::StrCat("metres between the end effector and the object (default ",
                              kDefaultStandoffM, ")"));

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "libs/orchestration/stage_timer.h"
 
 namespace designate::orchestration {
@@ -53,8 +54,11 @@ class Run {
       if (absl::Status s = (this->*stage)(); !s.ok()) return s;
     }
     if (absl::Status s = Goal(standoff_m); !s.ok()) return s;
-    if (absl::Status s = Ik(); !s.ok()) return s;
-    if (absl::Status s = Plan(standoff_m); !s.ok()) return s;
+    if (absl::Status reach = Reach(standoff_m); !reach.ok()) {
+      if (!robot_.base || !NeedsApproach(reach)) return reach;
+      if (absl::Status s = Approach(standoff_m, reach); !s.ok()) return s;
+      if (absl::Status s = AgainFromHere(standoff_m); !s.ok()) return s;
+    }
     if (request_.execute) {
       if (absl::Status s = Move(); !s.ok()) return s;
     }
@@ -86,9 +90,11 @@ class Run {
   absl::Status Ray();
   absl::Status Estimate();
   absl::Status Acquire();
+  bool ExtendToTheGround();
   absl::Status ChooseSensor(ScanWindow* window);
   int64_t ClickStamp() const {
-    return request_.frame_stamp_ns == 0 ? now_.stamp_ns : request_.frame_stamp_ns;
+    return std::max(data_after_ns_,
+                    request_.frame_stamp_ns == 0 ? now_.stamp_ns : request_.frame_stamp_ns);
   }
   absl::StatusOr<bool> CanReuse(const ScanWindow& window);
   absl::Status Aim(const ScanWindow& window, StageTimer* timer);
@@ -101,6 +107,49 @@ class Run {
   absl::StatusOr<bool> PlanTo(size_t k, double standoff_m, const VoxelSet& voxels,
                               std::string* failures);
   absl::Status Move();
+  // IK and PLAN from where the robot stands.
+  absl::Status Reach(double standoff_m) {
+    if (absl::Status s = Ik(); !s.ok()) return s;
+    return Plan(standoff_m);
+  }
+  // No IK solution, or no path to any: a base pose elsewhere may have one.
+  static bool NeedsApproach(const absl::Status& status) {
+    return status.code() == absl::StatusCode::kOutOfRange ||
+           status.code() == absl::StatusCode::kAborted;
+  }
+  absl::Status Approach(double standoff_m, const absl::Status& from_here);
+  struct Search {
+    std::optional<ApproachRoute> chosen;
+    std::optional<GroundMap::Verdict> refusal;  // the first candidate the map refused,
+    ApproachCandidate refused;                  // which the arm could work from.
+    int ik_checks = 0;
+  };
+  absl::StatusOr<Search> SearchApproach(const GroundMap& ground, const geometry::Pose2d& now,
+                                        const std::vector<ApproachCandidate>& candidates,
+                                        const Eigen::Isometry3d& X_BaseB, double standoff_m);
+  absl::Status LookAtUnseen(const std::vector<Eigen::Vector3d>& unseen_O,
+                            const Eigen::Isometry3d& X_OB, StageTimer* timer);
+  absl::Status DriveOrSuggest(const geometry::Pose2d& now, const ApproachRoute& route,
+                              const std::string& here, StageTimer* timer);
+  absl::StatusOr<bool> ReachableFrom(const geometry::Pose2d& pose, const Eigen::Isometry3d& X_BaseB,
+                                     double standoff_m);
+  absl::Status Drive(const ApproachPlan& plan, StageTimer* timer);
+  std::optional<GroundMap::Verdict> BlockedAhead(const std::vector<geometry::Pose2d>& legs,
+                                                 size_t leg);
+  absl::StatusOr<GroundMap> GroundNow(const geometry::Pose2d& standing);
+  absl::Status AgainFromHere(double standoff_m);
+  // The base's pose in the odometry frame, from its joints in `joints`.
+  absl::StatusOr<geometry::Pose2d> BasePose(const JointState& joints) const;
+  absl::StatusOr<Eigen::Isometry3d> Lookup(Stage stage, const std::string& to,
+                                           const std::string& from, int64_t stamp_ns) const;
+  // The map frame M (perception's), and B's pose in it now (identity when the map is in B).
+  const std::string& MapFrame() const {
+    return robot_.map_frame.empty() ? robot_.base_frame : robot_.map_frame;
+  }
+  absl::Status UpdateMapPose(Stage stage);
+  orchestration::Ray InMap(const orchestration::Ray& ray_B) const;
+  Hit FromMap(Hit hit_M) const;
+  std::vector<Eigen::Vector2d> Footprint() const { return robot_.base->footprint; }
 
   const DesignationRequest& request_;
   const RobotContext& robot_;
@@ -116,6 +165,8 @@ class Run {
   PoiEstimate estimate_;
   JointState current_;  // the arm's joints, at IK.
   std::vector<JointState> solutions_;
+  Eigen::Isometry3d X_MB_ = Eigen::Isometry3d::Identity();  // B in the map frame, now.
+  int64_t data_after_ns_ = 0;  // after a drive: the map's data must be newer than this.
 };
 
 absl::Status Run::Ray() {
@@ -144,6 +195,7 @@ absl::Status Run::Ray() {
       ports_.perception->PixelToRay(*camera, request_.pixel, *X_BC, robot_.base_frame);
   if (!ray.ok()) return AtStage(Stage::kRay, ray.status());
   ray_ = *std::move(ray);
+  if (absl::Status s = UpdateMapPose(Stage::kRay); !s.ok()) return s;
   result_->camera = *camera;
   result_->X_BC = *X_BC;
   result_->camera_stamp_ns = stamp;
@@ -161,11 +213,31 @@ absl::Status Run::Estimate() {
   if (!estimate.ok()) return AtStage(Stage::kEstimate, estimate.status());
   estimate_ = *estimate;
   result_->p_BoEstimate_B = estimate_.p_BoPoi_B;
+  const bool extended = robot_.base && ExtendToTheGround();
   emit_(Event{.stage = Stage::kEstimate,
               .message = absl::StrCat("estimate ", estimate_.distance_m, " m along the ray (",
-                                      EstimateSourceName(estimate_.source), ")"),
+                                      EstimateSourceName(estimate_.source), ")",
+                                      extended ? absl::StrCat("; the base may drive, so the "
+                                                              "sensor covers the ray to ",
+                                                              estimate_.segment_far_m, " m")
+                                               : ""),
               .point = estimate_.p_BoPoi_B});
   return Cancelled(Stage::kEstimate);
+}
+
+// With a base, an object beyond the arm's reach is worth finding: the part of the ray the sensor
+// covers runs on past the workspace sphere to where the ray meets the ground, as far as one
+// drive could bring it into reach. True when it was extended.
+bool Run::ExtendToTheGround() {
+  const Eigen::Vector3d& n = robot_.bounds.ground_normal_B;
+  const double down = n.dot(ray_.direction);
+  if (!estimate_.segment_valid || down >= -1e-6) return false;
+  const double t_ground = n.dot(robot_.bounds.ground_point_B - ray_.origin) / down;
+  const double farthest = estimate_.segment_far_m + robot_.base->max_drive_m;
+  const double far = std::min(t_ground + options_.approach.margin_m, farthest);
+  if (far <= estimate_.segment_far_m) return false;
+  estimate_.segment_far_m = far;
+  return true;
 }
 
 // AIM and SCAN, one sweep at a time: a designation waits for another's sweep, then may reuse it.
@@ -217,8 +289,10 @@ absl::Status Run::ChooseSensor(ScanWindow* window) {
   std::string reasons;
   int best = -1;
   for (size_t k = 0; k < sensors.size(); ++k) {
-    absl::StatusOr<ScanWindow> planned =
-        ports_.perception->PlanScan(ray_, estimate_, now_, sensors[k], robot_.ptu_joint_names);
+    PoiEstimate estimate_M = estimate_;
+    estimate_M.p_BoPoi_B = X_MB_ * estimate_.p_BoPoi_B;
+    absl::StatusOr<ScanWindow> planned = ports_.perception->PlanScan(
+        InMap(ray_), estimate_M, now_, sensors[k], robot_.ptu_joint_names);
     if (!planned.ok()) {
       if (refused.ok()) refused = planned.status();
       absl::StrAppend(&reasons, reasons.empty() ? "" : "; ", planned.status().message());
@@ -256,7 +330,7 @@ absl::StatusOr<bool> Run::CanReuse(const ScanWindow& window) {
   const bool after_click = !frame_sensor || (request_.frame_stamp_ns != 0 &&
                                              sweeps_->stamp_ns >= request_.frame_stamp_ns);
   if (age_s > options_.reuse_age_s || !covered || !after_click) return false;
-  absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(ray_, CastMode::kPaper);
+  absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(InMap(ray_), CastMode::kPaper);
   if (!cast.ok()) return AtStage(Stage::kScan, cast.status());
   if (!cast->hit) return false;  // nothing along the ray, or an empty map: sweep.
   Emit(Stage::kScan,
@@ -326,7 +400,7 @@ absl::Status Run::Scan(const ScanWindow& window) {
                      : window.clamped ? window.tilt_range
                                       : std::max(window.tilt_range, options_.min_sweep_range_rad);
   // A frame sensor's frame starts at the click or later (a recording: the clicked frame's cloud).
-  swept.not_before_ns = frame_sensor ? request_.frame_stamp_ns : 0;
+  swept.not_before_ns = frame_sensor ? std::max(request_.frame_stamp_ns, data_after_ns_) : 0;
   absl::StatusOr<std::unique_ptr<MapWriter>> map = ports_.perception->BeginInsert();
   if (!map.ok()) return AtStage(Stage::kScan, map.status());
   const auto t0 = StageTimer::Clock::now();
@@ -352,8 +426,9 @@ absl::Status Run::Scan(const ScanWindow& window) {
 
 absl::Status Run::Refine() {
   StageTimer timer(Stage::kRefine, result_);
-  absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(ray_, CastMode::kRefined);
+  absl::StatusOr<CastOutcome> cast = ports_.perception->CastRay(InMap(ray_), CastMode::kRefined);
   if (!cast.ok()) return AtStage(Stage::kRefine, cast.status());
+  if (cast->hit) cast->hit = FromMap(*cast->hit);
   if (!cast->hit) {
     // The sweep covered the ray inside the arm's reach only; when the ray leaves that reach
     // before it meets the ground, finding nothing means the object is beyond reach.
@@ -459,6 +534,11 @@ absl::Status Run::Plan(double standoff_m) {
   StageTimer timer(Stage::kPlan, result_);
   absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels();
   if (!voxels.ok()) return AtStage(Stage::kPlan, voxels.status());
+  if (MapFrame() != robot_.base_frame) {  // into B, where the planner works.
+    const Eigen::Isometry3d X_BM = X_MB_.inverse();
+    for (Eigen::Vector3d& center : voxels->centers) center = X_BM * center;
+    voxels->frame_id = robot_.base_frame;
+  }
   std::string failures;
   const size_t tries =
       std::min(solutions_.size(), static_cast<size_t>(options_.max_solutions_tried));
@@ -501,6 +581,350 @@ absl::StatusOr<bool> Run::PlanTo(size_t k, double standoff_m, const VoxelSet& vo
   Emit(Stage::kPlan,
        absl::StrCat("no path to IK solution ", k + 1, " (", PlanOutcomeName(plan->outcome), ")"));
   return false;
+}
+
+absl::StatusOr<Eigen::Isometry3d> Run::Lookup(Stage stage, const std::string& to,
+                                              const std::string& from, int64_t stamp_ns) const {
+  absl::StatusOr<Eigen::Isometry3d> X = robot_.history->LookupTransform(to, from, stamp_ns);
+  if (!X.ok()) {
+    return AtStage(stage, absl::Status(X.status().code(),
+                                       absl::StrCat("pose of '", from, "' in '", to, "' at ",
+                                                    stamp_ns, ": ", X.status().message())));
+  }
+  return X;
+}
+
+absl::Status Run::UpdateMapPose(Stage stage) {
+  if (MapFrame() == robot_.base_frame) return absl::OkStatus();
+  absl::StatusOr<Eigen::Isometry3d> X_MB =
+      Lookup(stage, MapFrame(), robot_.base_frame, now_.stamp_ns);
+  if (!X_MB.ok()) return X_MB.status();
+  X_MB_ = *X_MB;
+  return absl::OkStatus();
+}
+
+orchestration::Ray Run::InMap(const orchestration::Ray& ray_B) const {
+  if (MapFrame() == robot_.base_frame) return ray_B;
+  return {.frame_id = MapFrame(),
+          .origin = X_MB_ * ray_B.origin,
+          .direction = X_MB_.linear() * ray_B.direction};
+}
+
+Hit Run::FromMap(Hit hit_M) const {
+  if (MapFrame() == robot_.base_frame) return hit_M;
+  hit_M.p_BoPoi_B = X_MB_.inverse() * hit_M.p_BoPoi_B;
+  hit_M.frame_id = robot_.base_frame;
+  return hit_M;
+}
+
+absl::StatusOr<geometry::Pose2d> Run::BasePose(const JointState& joints) const {
+  double q[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const std::string& name = robot_.base->joint_names[k];
+    const auto it = std::find(joints.names.begin(), joints.names.end(), name);
+    if (it == joints.names.end() ||
+        static_cast<size_t>(it - joints.names.begin()) >= joints.positions.size()) {
+      return AtStage(Stage::kApproach,
+                     absl::FailedPreconditionError(absl::StrCat(
+                         "the joint state has no base joint '", name, "': where is the base?")));
+    }
+    q[k] = joints.positions[it - joints.names.begin()];
+  }
+  return geometry::Pose2d{q[0], q[1], q[2]};
+}
+
+// The base poses ApproachCandidates proposes, nearest by drive time first: the first whose
+// drive the map shows free and from which the arm has an IK solution is the approach. When the
+// nearest drive the arm could work from crosses ground no sensor has seen, the 3D sensor looks
+// at that ground once and the search runs again.
+absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
+  StageTimer timer(Stage::kApproach, result_);
+  const MobileBaseInfo& base = *robot_.base;
+  absl::StatusOr<geometry::Pose2d> now = BasePose(now_);
+  absl::StatusOr<Eigen::Isometry3d> X_OB =
+      Lookup(Stage::kApproach, base.odom_frame, robot_.base_frame, now_.stamp_ns);
+  absl::StatusOr<Eigen::Isometry3d> X_BaseB =
+      Lookup(Stage::kApproach, base.base_link, robot_.base_frame, now_.stamp_ns);
+  for (const absl::Status& s : {now.status(), X_OB.status(), X_BaseB.status()}) {
+    if (!s.ok()) return s;
+  }
+  const Eigen::Vector3d p_OPoi = *X_OB * result_->refined->p_BoPoi_B;
+  const ReachModel reach{.p_BaseC_Base = *X_BaseB * robot_.bounds.workspace_center_B,
+                         .radius_m = robot_.bounds.workspace_radius_m,
+                         .X_BaseB = *X_BaseB};
+  const std::vector<ApproachCandidate> candidates =
+      ApproachCandidates(*now, p_OPoi, reach, base.limits, base.max_drive_m, options_.approach);
+  const std::string here = absl::StrCat(from_here.message(), "; APPROACH: ");
+  if (candidates.empty()) {
+    return absl::OutOfRangeError(absl::StrCat(
+        here, "no base pose within ", base.max_drive_m,
+        " m brings the POI into the arm's workspace sphere (it is too high or too low)"));
+  }
+  Search search;
+  for (int look = 0; look < 2; ++look) {
+    absl::StatusOr<GroundMap> ground = GroundNow(*now);
+    if (!ground.ok()) return ground.status();
+    absl::StatusOr<Search> found = SearchApproach(*ground, *now, candidates, *X_BaseB, standoff_m);
+    if (!found.ok()) return found.status();
+    search = *std::move(found);
+    if (search.chosen || !search.refusal ||
+        search.refusal->kind != GroundMap::Verdict::Kind::kUnknown || look > 0) {
+      break;
+    }
+    absl::Status looked =
+        LookAtUnseen(ground->Unseen(*now, search.refused.pose, Footprint()), *X_OB, &timer);
+    if (!looked.ok()) return looked;
+  }
+  if (search.chosen) return DriveOrSuggest(*now, *search.chosen, here, &timer);
+  if (search.refusal) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        here, "no free approach: the nearest drive to a pose the arm could work from crosses ",
+        search.refusal->Describe(base.odom_frame),
+        search.refusal->kind == GroundMap::Verdict::Kind::kUnknown
+            ? " (the sensors cannot see it from here: drive by hand, or designate again from "
+              "another camera)"
+            : ""));
+  }
+  return absl::OutOfRangeError(absl::StrCat(here, "the arm has no IK solution from any of ",
+                                            search.ik_checks, " base poses tried"));
+}
+
+// Candidates in drive-time order, each whose IK the arm has: the straight drive when the map
+// shows it free, else a route round through one via point. The fastest route found wins; the
+// search stops once no later candidate could beat it. The first candidate the map refused (with
+// no route round) is kept for the refusal.
+absl::StatusOr<Run::Search> Run::SearchApproach(const GroundMap& ground,
+                                                const geometry::Pose2d& now,
+                                                const std::vector<ApproachCandidate>& candidates,
+                                                const Eigen::Isometry3d& X_BaseB,
+                                                double standoff_m) {
+  constexpr int kMaxRoutedCandidates = 4;  // via searches cost a few hundred drive checks each.
+  Search search;
+  int routed = 0;
+  for (const ApproachCandidate& candidate : candidates) {
+    if (search.ik_checks >= options_.approach.max_ik_checks) break;
+    if (search.chosen && candidate.drive_time_s >= search.chosen->drive_time_s) break;
+    const GroundMap::Verdict verdict = ground.CheckDrive(now, candidate.pose, Footprint());
+    const bool free = verdict.kind == GroundMap::Verdict::Kind::kFree;
+    // A route round is sought only to a pose that is free itself, for a few candidates.
+    const bool may_route = !free && routed < kMaxRoutedCandidates &&
+                           ground.CheckDrive(candidate.pose, candidate.pose, Footprint()).kind ==
+                               GroundMap::Verdict::Kind::kFree;
+    if (!free && !may_route && search.refusal) continue;
+    ++search.ik_checks;
+    absl::StatusOr<bool> reachable = ReachableFrom(candidate.pose, X_BaseB, standoff_m);
+    if (!reachable.ok()) return reachable.status();
+    if (!*reachable) continue;
+    std::optional<ApproachRoute> route;
+    if (free) {
+      route = ApproachRoute{{}, candidate.pose, candidate.drive_time_s, candidate.distance_m};
+    } else if (may_route) {
+      ++routed;
+      route = ground.FreeRoute(now, candidate.pose, Footprint(), robot_.base->limits);
+    }
+    if (!route && !search.refusal) {
+      search.refusal = verdict;
+      search.refused = candidate;
+    }
+    if (route && (!search.chosen || route->drive_time_s < search.chosen->drive_time_s))
+      search.chosen = route;
+  }
+  return search;
+}
+
+// One look of the 3D sensor at the unseen ground along a drive, into the map.
+absl::Status Run::LookAtUnseen(const std::vector<Eigen::Vector3d>& unseen_O,
+                               const Eigen::Isometry3d& X_OB, StageTimer* timer) {
+  if (unseen_O.empty() || !sensor_) return absl::OkStatus();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : unseen_O) centre += p;
+  centre /= static_cast<double>(unseen_O.size());
+  double extent = options_.approach.cell_m;
+  for (const Eigen::Vector3d& p : unseen_O) extent = std::max(extent, 2 * (p - centre).norm());
+  ScanWindow window{.look_at_B = X_OB.inverse() * centre, .extent_m = extent};
+  absl::StatusOr<std::unique_ptr<MapWriter>> map = ports_.perception->BeginInsert();
+  if (!map.ok()) return AtStage(Stage::kApproach, map.status());
+  const auto t0 = StageTimer::Clock::now();
+  absl::StatusOr<int64_t> device_ns = ports_.devices->Scan(sensor_->id, window, **map, cancelled_);
+  absl::StatusOr<InsertSummary> inserted = (*map)->Finish();
+  timer->AddDevice(device_ns.ok() ? *device_ns : 0, StageTimer::Since(t0));
+  if (absl::Status s = Cancelled(Stage::kApproach); !s.ok()) return s;
+  if (!device_ns.ok()) return AtStage(Stage::kApproach, device_ns.status());
+  if (!inserted.ok()) return AtStage(Stage::kApproach, inserted.status());
+  {
+    std::lock_guard sensor(sweeps_->mutex);
+    sweeps_->valid = false;  // the sensor now points elsewhere.
+  }
+  Emit(Stage::kApproach,
+       absl::StrCat("looked at the unseen ground along the way with ", sensor_->id, ": ",
+                    inserted->points_inserted, " points into the map"));
+  return absl::OkStatus();
+}
+
+absl::Status Run::DriveOrSuggest(const geometry::Pose2d& now, const ApproachRoute& route,
+                                 const std::string& here, StageTimer* timer) {
+  ApproachPlan plan{.goal = route.goal,
+                    .via = route.via,
+                    .displacement = geometry::DisplacementInBase(now, route.goal),
+                    .distance_m = route.distance_m,
+                    .drive_time_s = route.drive_time_s};
+  result_->approach = plan;
+  const std::string drive = absl::StrFormat(
+      "drive %.2f m forward, %.2f m left, turn %.0f deg (%.2f m, %.1f s%s)", plan.displacement.x(),
+      plan.displacement.y(), plan.displacement.z() * 180 / M_PI, plan.distance_m, plan.drive_time_s,
+      plan.via.empty()
+          ? ""
+          : absl::StrFormat(", round through (%.2f, %.2f)", plan.via[0].x, plan.via[0].y));
+  emit_(Event{.stage = Stage::kApproach,
+              .message = absl::StrCat("the arm reaches the POI after an approach: ", drive),
+              .approach = plan});
+  if (!request_.execute || !request_.allow_base_motion) {
+    return absl::OutOfRangeError(
+        absl::StrCat(here, "out of the arm's reach from here; suggested: ", drive,
+                     request_.execute ? " (designate with allow_base_motion to drive there)"
+                                      : " (plan-only: nothing moved)"));
+  }
+  if (absl::Status s = Drive(plan, timer); !s.ok()) return s;
+  result_->approach->driven = true;
+  return Cancelled(Stage::kApproach);
+}
+
+absl::StatusOr<bool> Run::ReachableFrom(const geometry::Pose2d& pose,
+                                        const Eigen::Isometry3d& X_BaseB, double standoff_m) {
+  const Eigen::Isometry3d X_OB_there = ArmBaseInOdom(pose, X_BaseB);
+  absl::StatusOr<Eigen::Isometry3d> X_OB =
+      Lookup(Stage::kApproach, robot_.base->odom_frame, robot_.base_frame, now_.stamp_ns);
+  if (!X_OB.ok()) return X_OB.status();
+  const Eigen::Vector3d p_BtPoi = X_OB_there.inverse() * (*X_OB * result_->refined->p_BoPoi_B);
+  absl::StatusOr<Eigen::Isometry3d> X_BG = ports_.kinematics->ComputeGoalPose(p_BtPoi, standoff_m);
+  if (!X_BG.ok())
+    return X_BG.status().code() == absl::StatusCode::kInvalidArgument
+               ? absl::StatusOr<bool>(false)
+               : AtStage(Stage::kApproach, X_BG.status());
+  absl::StatusOr<IkSolutions> solved = ports_.kinematics->SolveIk(*X_BG, current_);
+  if (!solved.ok()) {
+    if (solved.status().code() == absl::StatusCode::kOutOfRange) return false;
+    return AtStage(Stage::kApproach, solved.status());
+  }
+  return !solved->solutions.empty();
+}
+
+// What the map says of the ground now, in the odometry frame, with the robot standing at
+// `standing`.
+absl::StatusOr<GroundMap> Run::GroundNow(const geometry::Pose2d& standing) {
+  const std::string& odom = robot_.base->odom_frame;
+  absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels();
+  if (!voxels.ok()) return AtStage(Stage::kApproach, voxels.status());
+  absl::StatusOr<Eigen::Isometry3d> X_OM =
+      Lookup(Stage::kApproach, odom, MapFrame(), now_.stamp_ns);
+  absl::StatusOr<Eigen::Isometry3d> X_OB =
+      Lookup(Stage::kApproach, odom, robot_.base_frame, now_.stamp_ns);
+  if (!X_OM.ok()) return X_OM.status();
+  if (!X_OB.ok()) return X_OB.status();
+  for (Eigen::Vector3d& center : voxels->centers) center = *X_OM * center;
+  GroundMap ground(voxels->centers, *X_OB * robot_.bounds.ground_point_B,
+                   X_OB->linear() * robot_.bounds.ground_normal_B, options_.approach);
+  ground.MarkStanding(standing, Footprint());
+  return ground;
+}
+
+// Drives there leg by leg, watching the map: when newer data reaches it (a streaming sensor), the
+// rest of the way is checked again and the base stops short of an obstacle.
+absl::Status Run::Drive(const ApproachPlan& plan, StageTimer* timer) {
+  absl::StatusOr<int64_t> seen_stamp = ports_.perception->NewestScanStamp();
+  if (!seen_stamp.ok()) return AtStage(Stage::kApproach, seen_stamp.status());
+  std::vector<geometry::Pose2d> legs = plan.via;
+  legs.push_back(plan.goal);
+  std::optional<GroundMap::Verdict> blocked;
+  for (size_t leg = 0; leg < legs.size(); ++leg) {
+    int reported = -1;
+    const auto progress = [&](double fraction) {
+      const int tenth = static_cast<int>(10 * fraction);
+      if (tenth > reported) {
+        reported = tenth;
+        Emit(Stage::kApproach,
+             absl::StrCat("driving",
+                          legs.size() > 1 ? absl::StrCat(" leg ", leg + 1, " of ", legs.size())
+                                          : std::string(),
+                          ": ", 10 * tenth, "%"));
+      }
+      absl::StatusOr<int64_t> newest = ports_.perception->NewestScanStamp();
+      if (!newest.ok() || *newest <= *seen_stamp) return true;
+      *seen_stamp = *newest;
+      blocked = BlockedAhead(legs, leg);
+      return !blocked;
+    };
+    const auto t0 = StageTimer::Clock::now();
+    absl::StatusOr<int64_t> device_ns = ports_.devices->DriveBase(legs[leg], progress, cancelled_);
+    timer->AddDevice(device_ns.ok() ? *device_ns : 0, StageTimer::Since(t0));
+    if (cancelled_()) {
+      return AtStage(Stage::kApproach,
+                     absl::CancelledError("the designation was cancelled; the base stopped"));
+    }
+    if (blocked) {
+      return AtStage(Stage::kApproach,
+                     absl::FailedPreconditionError(
+                         absl::StrCat("the base stopped: the map now shows ",
+                                      blocked->Describe(robot_.base->odom_frame), " in the way")));
+    }
+    if (!device_ns.ok()) return AtStage(Stage::kApproach, device_ns.status());
+  }
+  return absl::OkStatus();
+}
+
+// An obstacle the map now shows on the rest of the way (from where the base is, through the
+// remaining legs), or none.
+std::optional<GroundMap::Verdict> Run::BlockedAhead(const std::vector<geometry::Pose2d>& legs,
+                                                    size_t leg) {
+  absl::StatusOr<JointState> joints = JointsNow(Stage::kApproach);
+  if (!joints.ok()) return std::nullopt;
+  now_ = *std::move(joints);
+  absl::StatusOr<geometry::Pose2d> here = BasePose(now_);
+  if (!here.ok()) return std::nullopt;
+  absl::StatusOr<GroundMap> ground = GroundNow(*here);
+  if (!ground.ok()) return std::nullopt;
+  geometry::Pose2d from = *here;
+  for (size_t k = leg; k < legs.size(); ++k) {
+    const GroundMap::Verdict verdict = ground->CheckDrive(from, legs[k], Footprint());
+    if (verdict.kind == GroundMap::Verdict::Kind::kBlocked) return verdict;
+    from = legs[k];
+  }
+  return std::nullopt;
+}
+
+// After the drive: a ray from the clicked camera's new pose through the POI found before, then
+// ESTIMATE to PLAN again, so the sensor looks at the object from here and the POI is refined
+// from what it sees now.
+absl::Status Run::AgainFromHere(double standoff_m) {
+  absl::StatusOr<JointState> now = JointsNow(Stage::kApproach);
+  if (!now.ok()) return now.status();
+  const Eigen::Vector3d p_MPoi = X_MB_ * result_->refined->p_BoPoi_B;
+  now_ = *std::move(now);
+  data_after_ns_ = now_.stamp_ns;
+  {
+    std::lock_guard sensor(sweeps_->mutex);
+    sweeps_->valid = false;  // what it covered was seen from elsewhere.
+  }
+  if (absl::Status s = UpdateMapPose(Stage::kRay); !s.ok()) return s;
+  const Eigen::Vector3d p_BPoi = X_MB_.inverse() * p_MPoi;
+  absl::StatusOr<Eigen::Isometry3d> X_BC =
+      Lookup(Stage::kRay, robot_.base_frame, result_->camera->frame_id, now_.stamp_ns);
+  if (!X_BC.ok()) return X_BC.status();
+  const Eigen::Vector3d towards = p_BPoi - X_BC->translation();
+  if (towards.norm() < 1e-6) {
+    return AtStage(Stage::kRay, absl::InternalError("the camera is at the POI after the drive"));
+  }
+  ray_ = {.frame_id = robot_.base_frame,
+          .origin = X_BC->translation(),
+          .direction = towards.normalized()};
+  emit_(Event{.stage = Stage::kRay,
+              .message = "after the approach: a ray from the camera's new pose through the POI",
+              .ray = ray_});
+  for (absl::Status (Run::*stage)() : {&Run::Estimate, &Run::Acquire, &Run::Refine}) {
+    if (absl::Status s = (this->*stage)(); !s.ok()) return s;
+  }
+  if (absl::Status s = Goal(standoff_m); !s.ok()) return s;
+  return Reach(standoff_m);
 }
 
 absl::Status Run::Move() {
@@ -552,6 +976,8 @@ const char* StageName(Stage stage) {
       return "MOVE";
     case Stage::kDone:
       return "DONE";
+    case Stage::kApproach:
+      return "APPROACH";
   }
   return "STAGE_UNSPECIFIED";
 }
@@ -592,7 +1018,7 @@ absl::Status DesignationOptions::Validate() const {
           absl::StrCat("designation option ", c.name, " is out of range: ", c.value));
     }
   }
-  return absl::OkStatus();
+  return approach.Validate();
 }
 
 absl::Status ValidateRequest(const DesignationRequest& request, const DesignationOptions& options) {

@@ -18,6 +18,13 @@
 //   PLAN     a collision-checked path to the nearest solution; when its goal is in collision or
 //            no path is found in time, the next solutions, up to max_solutions_tried; an invalid
 //            start ends the search (no goal helps then)
+//   APPROACH with a mobile base, when IK finds no solution or PLAN no path from where the robot
+//            stands: the nearest base pose by drive time from which the arm has an IK solution
+//            and whose drive is free in the map (approach.h). Without execute and
+//            allow_base_motion it ends OUT_OF_RANGE with the suggestion; with both, the base
+//            drives there (stopping when cancelled, or when newer data in the map blocks the
+//            rest of the way), then ESTIMATE to PLAN run again along a ray from the camera's new
+//            pose through the POI: the sensor looks again and the POI is refined again
 //   MOVE     only with execute: the checked path, stopping when cancelled
 // Every stage's failure is returned with its code and a message that starts with the stage
 // ("PLAN: kinematics: ..."); cancellation is checked after each stage and during SCAN and MOVE.
@@ -32,12 +39,25 @@
 
 #include "absl/status/status.h"
 #include "libs/geometry/spec_defaults.h"
+#include "libs/orchestration/approach.h"
 #include "libs/orchestration/ports.h"
 #include "libs/robot_model/transform_buffer.h"
 
 namespace designate::orchestration {
 
-enum class Stage { kRay, kEstimate, kAim, kScan, kRefine, kGoal, kIk, kPlan, kMove, kDone };
+enum class Stage {
+  kRay,
+  kEstimate,
+  kAim,
+  kScan,
+  kRefine,
+  kGoal,
+  kIk,
+  kPlan,
+  kMove,
+  kDone,
+  kApproach
+};
 /// "RAY", "ESTIMATE", ... as the API names them.
 const char* StageName(Stage stage);
 
@@ -52,7 +72,8 @@ struct DesignationOptions {
   double max_incidence_deg = 75;       // and one on a surface the ray grazes more (0..90),
   double max_passed_m = 0.3;           // or found this far past the first points on the ray.
   double stream_wait_s =
-      3.0;  // how long SCAN waits for a continuous sensor's frame after the click.
+      3.0;                   // how long SCAN waits for a continuous sensor's frame after the click.
+  ApproachOptions approach;  // where a mobile base may stand (approach.h).
   /// INVALID_ARGUMENT naming the first option out of range.
   absl::Status Validate() const;
 };
@@ -66,6 +87,7 @@ struct DesignationRequest {
   int64_t frame_stamp_ns = 0;  // the clicked frame's; 0: now.
   double standoff_m = 0;       // 0: the options' default.
   bool execute = false;
+  bool allow_base_motion = false;  // with execute: the base may drive (APPROACH).
 };
 
 /// What the pipeline knows of the robot; the history is fed by the caller (and by the pipeline
@@ -78,6 +100,18 @@ struct RobotContext {
   std::vector<RangeSensorInfo> sensors;
   RobotBounds bounds;
   robot_model::TransformBuffer* history = nullptr;  // not owned.
+  /// The frame perception's map is in (empty: B). With a base, its odometry frame.
+  std::string map_frame;
+  std::optional<MobileBaseInfo> base;  // empty: the arm base never moves.
+};
+
+/// Where the base is to stand for the arm to reach the POI, and the drive there.
+struct ApproachPlan {
+  geometry::Pose2d goal;              // base_link in the odometry frame.
+  std::vector<geometry::Pose2d> via;  // driven through first (empty: straight to the goal).
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // forward, left (m), heading (rad).
+  double distance_m = 0, drive_time_s = 0;
+  bool driven = false;
 };
 
 /// The last sweep or frame that went into the map, shared by the designations of one robot: one
@@ -109,10 +143,12 @@ struct DesignationResult {
   bool executed = false;
   bool swept = false;                     // false when the last sweep was reused.
   std::optional<RangeSensorInfo> sensor;  // the one whose data the refined POI came from.
+  std::optional<ApproachPlan> approach;   // APPROACH's choice.
   std::vector<StageTime> stage_times;
 };
 
-/// A stage's progress. `ray` (RAY), `point` (ESTIMATE, REFINE, in B), `pose` (GOAL) and
+/// A stage's progress. `ray` (RAY), `point` (ESTIMATE, REFINE, in B), `pose` (GOAL), `approach`
+/// (APPROACH) and
 /// `result` (DONE; valid during the call) are set when the stage has one.
 struct Event {
   Stage stage = Stage::kRay;
@@ -120,6 +156,7 @@ struct Event {
   std::optional<Ray> ray;
   std::optional<Eigen::Vector3d> point;
   std::optional<Eigen::Isometry3d> pose;
+  std::optional<ApproachPlan> approach;  // APPROACH.
   const DesignationResult* result = nullptr;
 };
 

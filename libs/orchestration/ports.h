@@ -26,6 +26,7 @@
 
 #include "absl/status/statusor.h"
 #include "libs/camera/camera_model.h"
+#include "libs/geometry/planar_drive.h"
 #include "libs/geometry/sensor_view.h"
 #include "libs/kinematics/plan_outcome.h"
 
@@ -107,6 +108,18 @@ struct ScanWindow {
   bool aim = true;            // false: the sensor sees the segment where it is.
   std::string message;        // what was decided ("depth_camera already sees the segment").
   int64_t not_before_ns = 0;  // a frame sensor's frame starts no earlier (the click); 0: now.
+  // Instead of the angles: point at this point (in B) and cover extent_m around it.
+  std::optional<Eigen::Vector3d> look_at_B;
+  double extent_m = 0;
+};
+
+/// A planar mobile base as the devices describe it (designate.v1.MobileBaseInfo).
+struct MobileBaseInfo {
+  std::string id, odom_frame, base_link;
+  std::vector<std::string> joint_names;    // x, y, yaw.
+  std::vector<Eigen::Vector2d> footprint;  // in base_link, m.
+  geometry::BaseLimits limits;
+  double max_drive_m = 0;
 };
 
 /// The point a ray cast found.
@@ -197,6 +210,16 @@ class Devices {
   virtual absl::StatusOr<bool> Execute(const Trajectory& trajectory,
                                        const std::function<void(double)>& progress,
                                        const CancelFn& cancelled) = 0;
+  /// Drives the mobile base to `goal` (base_link in the odometry frame), calling `progress` with
+  /// the fraction done; the base stops once `progress` returns false (the call then answers
+  /// CANCELLED) or `cancelled` is true. The device time it took (ns). Devices without a base
+  /// answer UNIMPLEMENTED.
+  virtual absl::StatusOr<int64_t> DriveBase(const geometry::Pose2d& goal,
+                                            const std::function<bool(double)>& progress,
+                                            const CancelFn& cancelled) {
+    (void)goal, (void)progress, (void)cancelled;
+    return absl::UnimplementedError("these devices have no mobile base");
+  }
 };
 
 /// The perception service: rays, estimates, the map.

@@ -1,5 +1,5 @@
 designate_library(designate_gateway_service
-  SOURCES gateway_service.cc motion_rpcs.cc proto_convert.cc
+  SOURCES gateway_service.cc motion_rpcs.cc base_rpcs.cc proto_convert.cc
   PUBLIC_DEPS designate_chassis designate_proto designate_hardware
   DEPS designate_wire)
 # Executables link the drivers' object library themselves: objects reached only through a static

@@ -19,6 +19,7 @@ v1::DeviceInfo::Kind KindOf(const std::string& kind) {
   if (kind == "range_sensor") return v1::DeviceInfo::RANGE_SENSOR;
   if (kind == "pan_tilt") return v1::DeviceInfo::PAN_TILT;
   if (kind == "arm") return v1::DeviceInfo::ARM;
+  if (kind == "base") return v1::DeviceInfo::BASE;
   return v1::DeviceInfo::KIND_UNSPECIFIED;
 }
 
@@ -73,13 +74,15 @@ grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*,
     out->set_child_frame_id(t.child);
     wire::ToProto(t.X_PC, out->mutable_transform());
   }
-  // The ground in the arm base frame B at the current joint state.
+  // The ground in the arm base frame B at the current joint state, with the base where it started
+  // (a planar base drives along the ground: the plane stays where it is in B).
   const robot_model::RobotModel& model = rig_->model();
-  const Eigen::Isometry3d X_BW =
-      model.CalcLinkPose(*model.FindLink(d.arm_base_link), rig_->joints().Get().positions)
-          .inverse();
+  Eigen::VectorXd q = rig_->joints().Get().positions;
+  for (const std::string& joint : d.base.joint_names) q[*rig_->joints().Index(joint)] = 0.0;
+  const Eigen::Isometry3d X_BW = model.CalcLinkPose(*model.FindLink(d.arm_base_link), q).inverse();
   wire::ToProto(Eigen::Vector3d(X_BW * d.p_WGround_W), response->mutable_ground_point());
   wire::ToProto(Eigen::Vector3d(X_BW.linear() * d.n_Ground_W), response->mutable_ground_normal());
+  FillBaseInfo(response);
   response->set_content_hash(wire::ContentHash(*response));
   return grpc::Status::OK;
 }
@@ -189,6 +192,7 @@ void HardwareGatewayService::FillRobotState(v1::RobotState* state) const {
   state->set_stopped(rig_->gate().stopped());
   state->set_arm_moving(rig_->arm() != nullptr && rig_->arm()->moving());
   state->set_ptu_moving(rig_->pan_tilt() != nullptr && rig_->pan_tilt()->State().moving);
+  state->set_base_moving(rig_->base() != nullptr && rig_->base()->State().moving);
 }
 
 grpc::Status HardwareGatewayService::GetRobotState(grpc::ServerContext*,

@@ -37,6 +37,12 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
                           grpc::ServerWriter<v1::ScanChunk>*) override;
   grpc::Status ExecuteTrajectory(grpc::ServerContext*, const v1::ExecuteTrajectoryRequest*,
                                  grpc::ServerWriter<v1::TrajectoryProgress>*) override;
+  grpc::Status GetBaseState(grpc::ServerContext*, const v1::GetBaseStateRequest*,
+                            v1::BaseState*) override;
+  grpc::Status DriveBase(grpc::ServerContext*, const v1::DriveBaseRequest*,
+                         grpc::ServerWriter<v1::BaseProgress>*) override;
+  grpc::Status DriveBaseVelocity(grpc::ServerContext*, const v1::DriveBaseVelocityRequest*,
+                                 v1::BaseState*) override;
   grpc::Status Stop(grpc::ServerContext*, const v1::GatewayStopRequest*,
                     v1::GatewayStopResponse*) override;
   grpc::Status Resume(grpc::ServerContext*, const v1::ResumeRequest*, v1::ResumeResponse*) override;
@@ -47,6 +53,7 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
 
  private:
   void FillRobotState(v1::RobotState* state) const;
+  void FillBaseInfo(v1::RobotDescription* description) const;
   absl::StatusOr<Eigen::Vector3d> PointInWorld(const v1::PointStamped& point,
                                                const char* field) const;
   absl::StatusOr<hardware::ScanWindow> WindowFor(const v1::ScanRequest& request,

@@ -32,6 +32,24 @@ void ToProto(const Eigen::Vector3d& p_BoP_B, const std::string& frame, v1::Point
   wire::ToProto(p_BoP_B, out->mutable_point());
 }
 
+void ToProto(const orchestration::ApproachPlan& plan, v1::Approach* out) {
+  out->set_forward_m(plan.displacement.x());
+  out->set_left_m(plan.displacement.y());
+  out->set_heading_rad(plan.displacement.z());
+  out->set_distance_m(plan.distance_m);
+  out->set_drive_time_s(plan.drive_time_s);
+  out->mutable_goal()->set_x(plan.goal.x);
+  out->mutable_goal()->set_y(plan.goal.y);
+  out->mutable_goal()->set_yaw(plan.goal.yaw);
+  out->set_driven(plan.driven);
+  for (const geometry::Pose2d& via : plan.via) {
+    v1::Pose2D* pose = out->add_via();
+    pose->set_x(via.x);
+    pose->set_y(via.y);
+    pose->set_yaw(via.yaw);
+  }
+}
+
 void ToProto(const orchestration::DesignationResult& r, const std::string& base_frame,
              v1::DesignateResult* out) {
   // Filled afresh each time (at DONE and at the end): repeated fields must not accumulate.
@@ -64,6 +82,7 @@ void ToProto(const orchestration::DesignationResult& r, const std::string& base_
   if (!r.path.points.empty()) ToProto(r.path, out->mutable_path());
   out->set_executed(r.executed);
   out->set_swept(r.swept);
+  if (r.approach) ToProto(*r.approach, out->mutable_approach());
   if (r.sensor) {
     out->set_sensor_id(r.sensor->id);
     out->set_sensor_kind(wire::ToProto(r.sensor->kind));
@@ -84,6 +103,7 @@ v1::DesignateEvent ToProto(const orchestration::Event& e, const std::string& bas
   if (e.ray) ToProto(*e.ray, event.mutable_ray());
   if (e.point) ToProto(*e.point, base_frame, event.mutable_point());
   if (e.pose) wire::ToProto(*e.pose, event.mutable_pose());
+  if (e.approach) ToProto(*e.approach, event.mutable_approach());
   if (e.result != nullptr) {
     ToProto(*e.result, base_frame, result);
     *event.mutable_result() = *result;
@@ -105,7 +125,8 @@ orchestration::RobotContext RobotOf(const Session& session) {
                                         d.ground_point().z()},
                      .ground_normal_B = {d.ground_normal().x(), d.ground_normal().y(),
                                          d.ground_normal().z()}},
-          .history = session.history.get()};
+          .history = session.history.get(),
+          .base = session.base};
 }
 
 orchestration::DesignationRequest RequestOf(const v1::DesignateRequest& r) {
@@ -113,7 +134,8 @@ orchestration::DesignationRequest RequestOf(const v1::DesignateRequest& r) {
           .pixel = {r.pixel().u(), r.pixel().v()},
           .frame_stamp_ns = r.frame_stamp_ns(),
           .standoff_m = r.standoff_m(),
-          .execute = r.execute()};
+          .execute = r.execute(),
+          .allow_base_motion = r.allow_base_motion()};
 }
 
 }  // namespace
@@ -146,7 +168,12 @@ absl::Status OrchestratorService::RunPipeline(grpc::ServerContext* context,
       MakeGrpcPerception(perception->get(), timeouts);
   const std::unique_ptr<orchestration::Kinematics> solver =
       MakeGrpcKinematics(kinematics->get(), timeouts);
-  const orchestration::RobotContext robot = RobotOf(**session);
+  orchestration::RobotContext robot = RobotOf(**session);
+  absl::StatusOr<std::string> map_frame = MapFrameOf(perception->get(), timeouts);
+  if (!map_frame.ok())
+    return absl::Status(map_frame.status().code(),
+                        absl::StrCat("RAY: ", map_frame.status().message()));
+  robot.map_frame = *map_frame;
   orchestration::DesignationResult found;
   const absl::Status status = orchestration::RunDesignation(
       pipeline_request, robot, settings_.pipeline,

@@ -1,6 +1,8 @@
 #include "services/orchestrator/grpc_ports.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "proto/wire/camera_info.h"
@@ -93,6 +95,11 @@ class GrpcDevices final : public orchestration::Devices {
     request.set_tilt_center(window.tilt_center);
     request.set_tilt_range(window.tilt_range);
     request.set_not_before_ns(window.not_before_ns);
+    if (window.look_at_B) {
+      request.set_use_look_at(true);
+      wire::ToProto(*window.look_at_B, request.mutable_look_at()->mutable_point());
+      request.set_extent_m(window.extent_m);
+    }
     auto reader = gateway_->Scan(&c, request);
     v1::ScanChunk chunk;
     int64_t device_ns = 0;
@@ -126,6 +133,32 @@ class GrpcDevices final : public orchestration::Devices {
     }
     if (grpc::Status s = reader->Finish(); !s.ok()) return Answer(s, "gateway");
     return done;
+  }
+
+  absl::StatusOr<int64_t> DriveBase(const geometry::Pose2d& goal,
+                                    const std::function<bool(double)>& progress,
+                                    const CancelFn& cancelled) override {
+    grpc::ClientContext c;
+    v1::DriveBaseRequest request;
+    request.mutable_goal()->set_x(goal.x);
+    request.mutable_goal()->set_y(goal.y);
+    request.mutable_goal()->set_yaw(goal.yaw);
+    SetDeadline(&c, timeouts_.scan_s);
+    auto reader = gateway_->DriveBase(&c, request);
+    v1::BaseProgress update;
+    int64_t start_ns = 0, last_ns = 0;
+    bool stopping = false;
+    while (reader->Read(&update)) {
+      if (start_ns == 0) start_ns = update.state().stamp_ns();
+      last_ns = update.state().stamp_ns();
+      // The OCU went away, or the map shows the way blocked: the base stops.
+      if (!stopping && (cancelled() || !progress(update.fraction()))) {
+        stopping = true;
+        c.TryCancel();
+      }
+    }
+    if (grpc::Status s = reader->Finish(); !s.ok()) return Answer(s, "gateway");
+    return last_ns - start_ns;
   }
 
  private:
@@ -380,6 +413,45 @@ class GrpcKinematics final : public orchestration::Kinematics {
 void SetDeadline(grpc::ClientContext* context, double seconds) {
   context->set_deadline(std::chrono::system_clock::now() +
                         std::chrono::milliseconds(static_cast<int64_t>(1000 * seconds)));
+}
+
+absl::StatusOr<orchestration::MobileBaseInfo> BaseFromProto(const v1::MobileBaseInfo& base) {
+  orchestration::MobileBaseInfo out{
+      .id = base.id(),
+      .odom_frame = base.odom_frame(),
+      .base_link = base.base_link(),
+      .joint_names = {base.joint_names().begin(), base.joint_names().end()},
+      .limits = {.max_speed_mps = base.max_speed_mps(),
+                 .max_yaw_rate_rps = base.max_yaw_rate_rps(),
+                 .max_acceleration_mps2 = base.max_acceleration_mps2(),
+                 .max_yaw_acceleration_rps2 = base.max_yaw_acceleration_rps2()},
+      .max_drive_m = base.max_drive_m()};
+  for (const v1::Point2D& corner : base.footprint())
+    out.footprint.emplace_back(corner.x(), corner.y());
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  const bool ok = !out.odom_frame.empty() && !out.base_link.empty() &&
+                  out.joint_names.size() == 3 && out.footprint.size() >= 3 &&
+                  std::all_of(out.footprint.begin(), out.footprint.end(),
+                              [](const Eigen::Vector2d& c) { return c.allFinite(); }) &&
+                  positive(out.limits.max_speed_mps) && positive(out.limits.max_yaw_rate_rps) &&
+                  positive(out.limits.max_acceleration_mps2) &&
+                  positive(out.limits.max_yaw_acceleration_rps2) && positive(out.max_drive_m);
+  if (!ok) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "gateway: the robot description's base '", base.id(),
+        "' needs its frames, three joints, a footprint of 3 or more finite corners and positive "
+        "limits"));
+  }
+  return out;
+}
+
+absl::StatusOr<std::string> MapFrameOf(v1::Perception::Stub* perception, CallTimeouts timeouts) {
+  grpc::ClientContext c;
+  SetDeadline(&c, timeouts.call_s);
+  v1::MapInfo info;
+  if (grpc::Status s = perception->GetMapInfo(&c, {}, &info); !s.ok())
+    return Answer(s, "perception");
+  return info.frame_id();
 }
 
 std::unique_ptr<orchestration::Devices> MakeGrpcDevices(v1::HardwareGateway::Stub* gateway,

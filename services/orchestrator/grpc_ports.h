@@ -32,6 +32,9 @@ std::unique_ptr<orchestration::Perception> MakeGrpcPerception(v1::Perception::St
 std::unique_ptr<orchestration::Kinematics> MakeGrpcKinematics(v1::Kinematics::Stub* kinematics,
                                                               CallTimeouts timeouts);
 
+/// The frame perception's map is in (GetMapInfo).
+absl::StatusOr<std::string> MapFrameOf(v1::Perception::Stub* perception, CallTimeouts timeouts);
+
 // Conversions the adapter shares with the ports.
 orchestration::JointState FromProto(const v1::JointState& joints);
 void ToProto(const orchestration::JointState& joints, v1::JointState* out);
@@ -39,6 +42,8 @@ orchestration::Trajectory FromProto(const v1::JointTrajectory& trajectory);
 void ToProto(const orchestration::Trajectory& trajectory, v1::JointTrajectory* out);
 void ToProto(const orchestration::Ray& ray, v1::Ray* out);
 void ToProto(const orchestration::RangeSensorInfo& sensor, v1::RangeSensorInfo* out);
+/// FAILED_PRECONDITION when the gateway describes a base the pipeline cannot drive.
+absl::StatusOr<orchestration::MobileBaseInfo> BaseFromProto(const v1::MobileBaseInfo& base);
 /// INVALID_ARGUMENT naming the sensor when its mount or view is malformed.
 absl::StatusOr<orchestration::RangeSensorInfo> FromProto(const v1::RangeSensorInfo& sensor);
 

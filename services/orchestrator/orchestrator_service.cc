@@ -83,6 +83,11 @@ absl::Status OrchestratorService::StartSession(Session* session) {
     }
     session->sensors.push_back(*std::move(sensor));
   }
+  if (session->description.has_base()) {
+    absl::StatusOr<orchestration::MobileBaseInfo> base = BaseFromProto(session->description.base());
+    if (!base.ok()) return base.status();
+    session->base = *std::move(base);
+  }
   {
     grpc::ClientContext context;
     SetDeadline(&context, 60.0);  // finding always-colliding link pairs takes a while.
@@ -353,15 +358,42 @@ std::string DefaultStateDir() {
 
 namespace {
 
+// orchestrator.approach: where a mobile base may stand (libs/orchestration/approach.h).
+absl::Status ReadApproach(const config::ConfigNode& node, orchestration::ApproachOptions* options) {
+  if (!node.node() || node.node().IsNull()) return absl::OkStatus();
+  if (absl::Status s =
+          node.CheckKeys({"ground_clearance_m", "robot_height_m", "margin_m", "near_field_m",
+                          "cell_m", "max_bearing_rad", "max_ik_checks"});
+      !s.ok()) {
+    return s;
+  }
+  double checks = options->max_ik_checks;
+  if (absl::Status s = node.ReadInRange({
+          {"ground_clearance_m", &options->ground_clearance_m, 0, 1},
+          {"robot_height_m", &options->robot_height_m, 0.01, 20},
+          {"margin_m", &options->margin_m, 0, 2},
+          {"near_field_m", &options->near_field_m, 0, 5},
+          {"cell_m", &options->cell_m, 0.01, 1},
+          {"max_bearing_rad", &options->max_bearing_rad, 0, M_PI},
+          {"max_ik_checks", &checks, 1, 10000},
+      });
+      !s.ok()) {
+    return s;
+  }
+  options->max_ik_checks = static_cast<int>(checks);
+  return absl::OkStatus();
+}
+
 absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* settings) {
   orchestration::DesignationOptions& pipeline = settings->pipeline;
   if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
                                        "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
                                        "max_solutions_tried", "min_confidence", "max_incidence_deg",
-                                       "max_passed_m", "stream_wait_s"});
+                                       "max_passed_m", "stream_wait_s", "approach"});
       !s.ok()) {
     return s;
   }
+  if (absl::Status s = ReadApproach(node.Child("approach"), &pipeline.approach); !s.ok()) return s;
   absl::StatusOr<std::string> db = node.String("audit_db", settings->audit_db);
   if (!db.ok()) return db.status();
   settings->audit_db = *db;

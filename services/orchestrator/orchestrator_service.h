@@ -45,6 +45,7 @@ std::string DefaultStateDir();
 struct Session {
   v1::RobotDescription description;
   std::vector<orchestration::RangeSensorInfo> sensors;  // from the description's devices.
+  std::optional<orchestration::MobileBaseInfo> base;    // from the description's base.
   v1::Workspace workspace;
   std::unique_ptr<robot_model::TransformBuffer> history;
   std::map<std::string, v1::CameraInfo> cameras;

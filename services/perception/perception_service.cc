@@ -108,7 +108,11 @@ absl::Status PerceptionService::UseRobot(const v1::RobotDescription& described,
     if (device.kind() == v1::DeviceInfo::RANGE_SENSOR && sensor_frame.empty())
       sensor_frame = device.frame_id();
   }
-  const std::string map_frame = pick(settings_.map_frame, described.arm_base_link());
+  // With a mobile base the map lives in its odometry frame, so scans taken before a drive stay
+  // where they were seen; without one, in the arm base frame.
+  const std::string map_frame =
+      pick(settings_.map_frame,
+           described.has_base() ? described.base().odom_frame() : described.arm_base_link());
   const std::string pan =
       pick(settings_.pan_joint,
            described.ptu_joint_names_size() == 2 ? described.ptu_joint_names(0) : "");

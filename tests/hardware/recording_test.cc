@@ -319,7 +319,7 @@ TEST(RecordingTest, BadRecordingsEndTheStartNamingFileAndKey) {
 
 TEST(StaticTransformsTest, AddFramesAndPlaceTheRobotInAWorldFrame) {
   std::unique_ptr<Rig> rig = testing::MakeRig(
-      "robot: {arm_tip_link: arm_end_effector, static_transforms: ["
+      "base: null\nrobot: {arm_tip_link: arm_end_effector, static_transforms: ["
       "{parent: world, child: base_link, xyz: [0.5, -0.25, 0]},"
       "{parent: world, child: tripod, xyz: [0, 0, 1.2], rpy: [0, 0.5, 0]},"
       "{parent: tripod, child: tripod_optical, rpy: [-1.5707963, 0, -1.5707963]}]}");

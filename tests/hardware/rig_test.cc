@@ -21,7 +21,10 @@ TEST(RigTest, TheBuiltInRigHasItsDevicesAndChains) {
   EXPECT_EQ(d.arm_base_link, "arm_base_link");
   EXPECT_EQ(d.arm_joint_names.size(), 6u);
   EXPECT_THAT(d.ptu_joint_names, ::testing::ElementsAre("ptu_pan", "ptu_tilt"));
-  EXPECT_EQ(rig->devices().size(), 6u);  // PTU, arm, lidar, three cameras.
+  EXPECT_EQ(rig->devices().size(), 7u);  // PTU, arm, base, lidar, three cameras.
+  ASSERT_NE(rig->base(), nullptr);
+  EXPECT_EQ(d.base.odom_frame, "odom");
+  EXPECT_EQ(rig->model().link(rig->model().root_link()).name, "odom");
   EXPECT_EQ(rig->cameras().size(), 3u);
   EXPECT_EQ((*rig->FindCamera(""))->id(), "mast_camera");
   EXPECT_EQ(rig->FindCamera("nose_camera").status().code(), absl::StatusCode::kNotFound);

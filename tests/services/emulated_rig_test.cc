@@ -33,8 +33,7 @@ class EmulatedRigTest : public ::testing::Test {
     server_ = testing::StartFourServices(config, &peers_);
     stub_ = v1::Orchestrator::NewStub(server_->InProcessChannel());
     gateway_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
-    model_ = std::make_unique<robot_model::RobotModel>(
-        *robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf")));
+    model_ = testing::DescribedModel(*gateway_);
   }
   void TearDown() override {
     server_.reset();

@@ -95,8 +95,17 @@ TEST_F(GatewayServiceTest, DescribesTheRobotItsDevicesAndTheGroundInTheArmBaseFr
   EXPECT_EQ(d.arm_base_link(), "arm_base_link");
   EXPECT_EQ(d.arm_joint_names_size(), 6);
   EXPECT_EQ(d.ptu_joint_names_size(), 2);
-  EXPECT_EQ(d.devices_size(), 6);
+  EXPECT_EQ(d.devices_size(), 7);  // PTU, arm, base, lidar, three cameras.
   EXPECT_EQ(d.end_effector().pitch_method(), v1::EndEffectorDescription::AIMING_POINT);
+  // The cart: the URDF's root is its odometry frame, with the planar joints down to base_link.
+  ASSERT_TRUE(d.has_base());
+  EXPECT_EQ(d.base().odom_frame(), "odom");
+  EXPECT_EQ(d.base().base_link(), "base_link");
+  EXPECT_THAT(
+      std::vector<std::string>(d.base().joint_names().begin(), d.base().joint_names().end()),
+      ::testing::ElementsAre("base_x", "base_y", "base_yaw"));
+  EXPECT_EQ(d.base().footprint_size(), 4);
+  EXPECT_THAT(d.urdf(), HasSubstr("<link name=\"odom\"/>"));
   EXPECT_NEAR(d.ground_point().z(), -0.35, 1e-12);  // the arm base sits on the cart's top.
   EXPECT_NEAR(d.ground_normal().z(), 1.0, 1e-12);
 }
@@ -174,7 +183,7 @@ TEST_F(GatewayServiceTest, StreamsFramesAndStatesUntilCancelled) {
   v1::RobotState state;
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(states->Read(&state));
-    EXPECT_EQ(state.joints().name_size(), 8);  // six arm joints, pan and tilt.
+    EXPECT_EQ(state.joints().name_size(), 11);  // the base's three, six arm joints, pan, tilt.
   }
   states_context.TryCancel();
   while (states->Read(&state)) {
@@ -242,11 +251,11 @@ TEST_F(GatewayServiceTest, AnEmptyScanSweepsTheDefaultWindowLineByLine) {
     const v1::ScanChunk& c = chunks[i];
     EXPECT_EQ(c.cloud().data().size() % 12, 0u);
     points += c.cloud().data().size() / 12;
-    EXPECT_EQ(c.cloud().sensor_pose().header().frame_id(), "base_link");
+    EXPECT_EQ(c.cloud().sensor_pose().header().frame_id(), "odom");
     EXPECT_EQ(c.cloud().sensor_pose().child_frame_id(), "lidar_link");
     EXPECT_GT(c.cloud().sensor_pose().header().stamp_ns(), last_stamp);
     last_stamp = c.cloud().sensor_pose().header().stamp_ns();
-    EXPECT_EQ(c.joint_state().name_size(), 8);
+    EXPECT_EQ(c.joint_state().name_size(), 11);
   }
   EXPECT_GT(points, 10000u);
   EXPECT_TRUE(chunks.back().last());

@@ -63,7 +63,11 @@ std::vector<Eigen::Vector3f> Wall() {
 
 class PerceptionMapTest : public ::testing::Test {
  protected:
-  void SetUp() override { Start("perception: {max_cloud_points: 50000}"); }
+  // The map in the arm base frame, where these tests give their points and rays (the rig's cart
+  // never drives here); MapInOdomTest below keeps the default, the odometry frame.
+  void SetUp() override {
+    Start("perception: {max_cloud_points: 50000, map_frame: arm_base_link}");
+  }
   void Start(const std::string& yaml) {
     server_.reset();  // perception first: its follower calls the gateway.
     gateway_server_.reset();
@@ -338,8 +342,10 @@ TEST_F(PerceptionMapTest, PlanScanCoversTheRaysSegmentInsideTheSphere) {
   EXPECT_FALSE(window.clamped());
   // At each end of the sweep the lidar's scan plane passes through one end of the segment,
   // pushed out by the default 0.15 m margin.
-  absl::StatusOr<robot_model::RobotModel> model =
-      robot_model::ParseUrdf(hardware::EmbeddedAsset("rigs/eod_rig.urdf"));
+  grpc::ClientContext description_context;
+  v1::RobotDescription description;
+  ASSERT_TRUE(gateway_->GetRobotDescription(&description_context, {}, &description).ok());
+  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(description.urdf());
   ASSERT_TRUE(model.ok());
   Eigen::VectorXd q = model->DefaultPositions();
   const int pan = model->joint(*model->FindJoint("ptu_pan")).position_index;

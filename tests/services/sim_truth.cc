@@ -5,9 +5,20 @@
 #include "hardware_gateway/sim/scene.h"
 #include "hardware_gateway/sim/shapes.h"
 #include "libs/camera/camera_model.h"
+#include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/camera_info.h"
 
 namespace designate::testing {
+
+std::unique_ptr<robot_model::RobotModel> DescribedModel(v1::HardwareGateway::Stub& gateway) {
+  grpc::ClientContext context;
+  v1::RobotDescription description;
+  const grpc::Status status = gateway.GetRobotDescription(&context, {}, &description);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(description.urdf());
+  EXPECT_TRUE(model.ok()) << model.status();
+  return std::make_unique<robot_model::RobotModel>(*std::move(model));
+}
 
 v1::RobotState StateOf(v1::HardwareGateway::Stub& gateway) {
   grpc::ClientContext context;

@@ -5,11 +5,16 @@
 // the in-process Designate tests and by the system test against separate processes.
 
 #include <Eigen/Geometry>
+#include <memory>
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::testing {
+
+/// The robot as the gateway describes it (its URDF with the base's planar joints, when it has a
+/// base): the model the joint states it sends belong to.
+std::unique_ptr<robot_model::RobotModel> DescribedModel(v1::HardwareGateway::Stub& gateway);
 
 /// The robot's joint positions from the gateway's state (the model's defaults elsewhere).
 Eigen::VectorXd JointsOf(const robot_model::RobotModel& model, const v1::RobotState& state);

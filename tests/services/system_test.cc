@@ -66,8 +66,7 @@ class SystemTest : public ::testing::Test {
 
 // Clicks on each object of the default scene, plan only. Within the arm's reach the refined POI
 // lies within 2 cm of the true surface point along the clicked ray; beyond it the designation
-// says OUT_OF_RANGE at IK (the POI is found, the arm cannot get there) or at REFINE (the ray leaves
-// the reach before it meets anything). The arm's joints never change.
+// suggests an approach (OUT_OF_RANGE) or names what blocks one. The arm's joints never change.
 TEST_F(SystemTest, RefinedPoiOnKnownObjectsAndPlansLeaveTheArm) {
   struct Object {
     const char* name;
@@ -97,16 +96,22 @@ TEST_F(SystemTest, RefinedPoiOnKnownObjectsAndPlansLeaveTheArm) {
       EXPECT_LT((refined - click.truth_B).norm(), 0.02)
           << "refined " << refined.transpose() << " truth " << click.truth_B.transpose();
     } else {
-      EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE)
+      // The cart could drive: an approach is suggested (plan-only moves nothing), or refused
+      // naming what blocks it (the canister lies behind the red box, which also hides part of
+      // it from the lidar: REFINE may ask for another click).
+      EXPECT_THAT(status.error_code(), ::testing::AnyOf(grpc::StatusCode::OUT_OF_RANGE,
+                                                        grpc::StatusCode::FAILED_PRECONDITION))
           << status.error_message() << trace;
-      EXPECT_THAT(status.error_message(), ::testing::AnyOf(::testing::HasSubstr("out of reach"),
-                                                           ::testing::StartsWith("IK:")));
+      EXPECT_THAT(status.error_message(),
+                  ::testing::AnyOf(::testing::HasSubstr("APPROACH: out of the arm's reach"),
+                                   ::testing::HasSubstr("an obstacle in the map"),
+                                   ::testing::StartsWith("REFINE: cannot tell")));
     }
     const v1::RobotState after = testing::StateOf(*gateway_);
     ASSERT_EQ(after.joints().name_size(), before.joints().name_size());
     for (int i = 0; i < before.joints().name_size(); ++i) {
       const std::string& joint = before.joints().name(i);
-      if (joint.starts_with("arm_")) {
+      if (joint.starts_with("arm_") || joint.starts_with("base_")) {
         EXPECT_EQ(after.joints().position(i), before.joints().position(i))
             << joint << " moved in a plan-only designation";
       }

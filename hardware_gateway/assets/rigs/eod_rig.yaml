@@ -37,3 +37,9 @@ cameras:
      fx: 700.0, fy: 700.0, cx: 640.0, cy: 360.0, distortion: [-0.15, 0.05, 0.0, 0.0, 0.0], rate_hz: 10}
   - {id: wrist_camera, driver: sim, frame_id: wrist_camera_optical_frame, width: 640, height: 480,
      fx: 500.0, fy: 500.0, cx: 320.0, cy: 240.0, distortion: [0.0, 0.0, 0.0, 0.0, 0.0], rate_hz: 10}
+# A wheeled cart (about a small EOD robot's size and speed): the URDF gains the odometry frame
+# `odom` above base_link, with the planar joints base_x, base_y, base_yaw.
+base: {id: base, driver: sim, odom_frame: odom,
+       footprint: [[0.45, -0.36], [0.45, 0.36], [-0.45, 0.36], [-0.45, -0.36]],
+       max_speed: 0.5, max_yaw_rate: 0.8, max_acceleration: 0.5, max_yaw_acceleration: 1.0,
+       control_period_s: 0.02, watchdog_s: 0.5, max_drive_m: 20}

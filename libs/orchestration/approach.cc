@@ -1,0 +1,331 @@
+#include "libs/orchestration/approach.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace designate::orchestration {
+namespace {
+
+using geometry::Pose2d;
+
+Eigen::Vector2d Rotate(double yaw, const Eigen::Vector2d& v) { return Eigen::Rotation2Dd(yaw) * v; }
+
+double YawOf(const Eigen::Isometry3d& X) {
+  const Eigen::Vector3d x = X.linear().col(0);
+  return std::atan2(x.y(), x.x());
+}
+
+// Crossing-number test: true when `p` lies inside `polygon` (any simple polygon).
+bool Inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  bool inside = false;
+  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+bool WithinMargin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p,
+                  double margin) {
+  if (Inside(polygon, p)) return true;
+  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    if (DistanceToSegment(p, polygon[j], polygon[i]) <= margin) return true;
+  }
+  return false;
+}
+
+std::vector<Eigen::Vector2d> FootprintAt(const Pose2d& pose,
+                                         const std::vector<Eigen::Vector2d>& footprint) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(footprint.size());
+  for (const Eigen::Vector2d& corner : footprint) out.push_back(geometry::ToOdom(pose, corner));
+  return out;
+}
+
+}  // namespace
+
+absl::Status ApproachOptions::Validate() const {
+  const bool ok = ground_clearance_m >= 0 && robot_height_m > ground_clearance_m && margin_m >= 0 &&
+                  near_field_m >= 0 && cell_m > 0 && !reach_fractions.empty() &&
+                  std::all_of(reach_fractions.begin(), reach_fractions.end(),
+                              [](double f) { return f > 0 && f < 1; }) &&
+                  max_bearing_rad >= 0 && max_bearing_rad <= M_PI && bearings >= 1 &&
+                  headings >= 1 && max_ik_checks >= 1 && straight_min_fraction >= 0 &&
+                  straight_max_fraction > straight_min_fraction && straight_max_fraction < 1 &&
+                  via_step_m > 0 && via_extent_m >= 0;
+  if (!ok) return absl::InvalidArgumentError("approach options are out of range");
+  return absl::OkStatus();
+}
+
+Eigen::Isometry3d ArmBaseInOdom(const Pose2d& pose, const Eigen::Isometry3d& X_BaseB) {
+  Eigen::Isometry3d X_OBase = Eigen::Isometry3d::Identity();
+  X_OBase.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_OBase.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
+  return X_OBase * X_BaseB;
+}
+
+std::vector<ApproachCandidate> ApproachCandidates(
+    const Pose2d& now, const Eigen::Vector3d& p_OPoi_O, const ReachModel& reach,
+    const geometry::BaseLimits& limits, double max_drive_m, const ApproachOptions& options) {
+  std::vector<ApproachCandidate> candidates;
+  const double dz = p_OPoi_O.z() - reach.p_BaseC_Base.z();
+  if (!(reach.radius_m > std::abs(dz))) return candidates;
+  const double horizontal_reach = std::sqrt(reach.radius_m * reach.radius_m - dz * dz);
+  const Eigen::Vector2d poi = p_OPoi_O.head<2>();
+  const Eigen::Vector2d c_Base = reach.p_BaseC_Base.head<2>();
+  const Eigen::Vector2d to_poi = poi - Eigen::Vector2d(now.x, now.y);
+  const double face = to_poi.norm() > 1e-6 ? std::atan2(to_poi.y(), to_poi.x()) : now.yaw;
+  const double mount_yaw = YawOf(reach.X_BaseB);
+  struct Ranked {
+    ApproachCandidate candidate;
+    int fraction_rank;
+  };
+  std::vector<Ranked> ranked;
+  for (int h = 0; h < options.headings; ++h) {
+    const double heading = face - mount_yaw + 2 * M_PI * h / options.headings;
+    for (int b = 0; b < options.bearings; ++b) {
+      const double bearing =
+          options.bearings == 1
+              ? 0.0
+              : -options.max_bearing_rad + 2 * options.max_bearing_rad * b / (options.bearings - 1);
+      for (size_t f = 0; f < options.reach_fractions.size(); ++f) {
+        const double d = options.reach_fractions[f] * horizontal_reach;
+        const double direction = heading + mount_yaw + bearing;
+        const Eigen::Vector2d centre =
+            poi - d * Eigen::Vector2d(std::cos(direction), std::sin(direction));
+        const Eigen::Vector2d base = centre - Rotate(heading, c_Base);
+        const Pose2d pose{base.x(), base.y(), std::remainder(heading, 2 * M_PI)};
+        const geometry::PlanarDrive drive(now, pose, limits);
+        if (drive.distance_m() > max_drive_m) continue;
+        ranked.push_back({{pose, drive.duration_s(), drive.distance_m()}, static_cast<int>(f)});
+      }
+    }
+  }
+  // Straight ahead or back with no turn at all: the cheapest drive, and one that sweeps only the
+  // ground ahead (what the sensors see), never the unseen ground around the cart's sides.
+  const Eigen::Vector2d forward(std::cos(now.yaw), std::sin(now.yaw));
+  const double step = 0.05;
+  for (double s = -max_drive_m; s <= max_drive_m; s += step) {
+    const Pose2d pose{now.x + s * forward.x(), now.y + s * forward.y(), now.yaw};
+    const Eigen::Vector2d centre = Eigen::Vector2d(pose.x, pose.y) + Rotate(pose.yaw, c_Base);
+    const double d = (poi - centre).norm();
+    if (d > options.straight_max_fraction * horizontal_reach ||
+        d < options.straight_min_fraction * horizontal_reach) {
+      continue;
+    }
+    const geometry::PlanarDrive drive(now, pose, limits);
+    ranked.push_back({{pose, drive.duration_s(), drive.distance_m()}, 0});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
+    if (a.candidate.drive_time_s != b.candidate.drive_time_s)
+      return a.candidate.drive_time_s < b.candidate.drive_time_s;
+    return a.fraction_rank < b.fraction_rank;
+  });
+  for (const Ranked& r : ranked) candidates.push_back(r.candidate);
+  return candidates;
+}
+
+GroundMap::GroundMap(const std::vector<Eigen::Vector3d>& centers_O,
+                     const Eigen::Vector3d& ground_point_O, const Eigen::Vector3d& ground_normal_O,
+                     const ApproachOptions& options)
+    : options_(options),
+      ground_point_O_(ground_point_O),
+      ground_normal_O_(ground_normal_O.normalized()) {
+  const Eigen::Vector3d& n = ground_normal_O_;
+  for (const Eigen::Vector3d& p : centers_O) {
+    const Cell cell = CellOf(p.head<2>());
+    seen_.insert(cell);
+    const double height = n.dot(p - ground_point_O);
+    if (height > options_.ground_clearance_m && height < options_.robot_height_m)
+      obstacles_[cell].push_back(p);
+  }
+}
+
+GroundMap::Cell GroundMap::CellOf(const Eigen::Vector2d& p) const {
+  return {static_cast<int>(std::floor(p.x() / options_.cell_m)),
+          static_cast<int>(std::floor(p.y() / options_.cell_m))};
+}
+
+Eigen::Vector3d GroundMap::OnGround(const Eigen::Vector2d& p) const {
+  const Eigen::Vector3d& n = ground_normal_O_;
+  const double z = std::abs(n.z()) < 1e-6
+                       ? ground_point_O_.z()
+                       : ground_point_O_.z() - (n.x() * (p.x() - ground_point_O_.x()) +
+                                                n.y() * (p.y() - ground_point_O_.y())) /
+                                                   n.z();
+  return {p.x(), p.y(), z};
+}
+
+Eigen::Vector2d GroundMap::CenterOf(const Cell& cell) const {
+  return {(cell.first + 0.5) * options_.cell_m, (cell.second + 0.5) * options_.cell_m};
+}
+
+std::vector<GroundMap::Cell> GroundMap::Covered(
+    const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const {
+  std::vector<Cell> cells;
+  std::unordered_set<Cell, CellHash> added;
+  // A cell is covered when its centre lies within the margin plus half a cell's diagonal of a
+  // polygon: every point of it the footprint could touch.
+  const double reach = margin_m + options_.cell_m * M_SQRT1_2;
+  for (const std::vector<Eigen::Vector2d>& polygon : polygons) {
+    Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
+    for (const Eigen::Vector2d& p : polygon) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Cell a = CellOf(lo - Eigen::Vector2d::Constant(reach));
+    const Cell b = CellOf(hi + Eigen::Vector2d::Constant(reach));
+    for (int i = a.first; i <= b.first; ++i) {
+      for (int j = a.second; j <= b.second; ++j) {
+        const Cell cell{i, j};
+        if (added.contains(cell) || !WithinMargin(polygon, CenterOf(cell), reach)) continue;
+        added.insert(cell);
+        cells.push_back(cell);
+      }
+    }
+  }
+  return cells;
+}
+
+void GroundMap::MarkStanding(const Pose2d& pose, const std::vector<Eigen::Vector2d>& footprint) {
+  for (const Cell& cell :
+       Covered({FootprintAt(pose, footprint)}, options_.margin_m + options_.near_field_m)) {
+    seen_.insert(cell);
+  }
+}
+
+std::string GroundMap::Verdict::Describe(const std::string& frame) const {
+  switch (kind) {
+    case Kind::kFree:
+      return "free";
+    case Kind::kBlocked:
+      return absl::StrFormat("an obstacle in the map at (%.2f, %.2f, %.2f) m in %s", where_O.x(),
+                             where_O.y(), where_O.z(), frame);
+    case Kind::kUnknown:
+      return absl::StrFormat("ground no sensor has seen at (%.2f, %.2f) m in %s", where_O.x(),
+                             where_O.y(), frame);
+  }
+  return "";
+}
+
+std::vector<std::vector<Eigen::Vector2d>> GroundMap::Swept(
+    const Pose2d& from, const Pose2d& to, const std::vector<Eigen::Vector2d>& footprint) const {
+  const geometry::BaseLimits unit;  // any limits: only the path matters here.
+  const geometry::PlanarDrive drive(from, to, unit);
+  double radius = 0;
+  for (const Eigen::Vector2d& corner : footprint) radius = std::max(radius, corner.norm());
+  const double dx = to.x - from.x, dy = to.y - from.y;
+  const double heading = std::hypot(dx, dy) < 1e-3 ? from.yaw : std::atan2(dy, dx);
+  const double turned = std::abs(std::remainder(heading - from.yaw, 2 * M_PI)) +
+                        std::abs(std::remainder(to.yaw - heading, 2 * M_PI));
+  // Poses half the margin (or a cell) apart, so the margin also covers between them.
+  const double step = std::max(1e-3, std::min(options_.cell_m, options_.margin_m + 1e-3) / 2);
+  // Uniform in time: a trapezoid's peak speed is at most twice its mean, hence the 2.
+  const int samples =
+      2 +
+      static_cast<int>(std::ceil(2 * (drive.distance_m() + turned * std::max(radius, 0.1)) / step));
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
+  polygons.reserve(samples);
+  for (int k = 0; k < samples; ++k) {
+    const double t = drive.duration_s() * k / (samples - 1);
+    polygons.push_back(FootprintAt(drive.At(t).pose, footprint));
+  }
+  return polygons;
+}
+
+std::optional<Eigen::Vector3d> GroundMap::FirstObstacle(
+    const std::vector<std::vector<Eigen::Vector2d>>& polygons) const {
+  for (const std::vector<Eigen::Vector2d>& polygon : polygons) {
+    Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
+    for (const Eigen::Vector2d& p : polygon) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Cell a = CellOf(lo - Eigen::Vector2d::Constant(options_.margin_m));
+    const Cell b = CellOf(hi + Eigen::Vector2d::Constant(options_.margin_m));
+    for (int i = a.first; i <= b.first; ++i) {
+      for (int j = a.second; j <= b.second; ++j) {
+        const auto it = obstacles_.find({i, j});
+        if (it == obstacles_.end()) continue;
+        for (const Eigen::Vector3d& p : it->second) {
+          if (WithinMargin(polygon, p.head<2>(), options_.margin_m)) return p;
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+GroundMap::Verdict GroundMap::CheckDrive(const Pose2d& from, const Pose2d& to,
+                                         const std::vector<Eigen::Vector2d>& footprint) const {
+  const std::vector<std::vector<Eigen::Vector2d>> polygons = Swept(from, to, footprint);
+  if (std::optional<Eigen::Vector3d> obstacle = FirstObstacle(polygons))
+    return {.kind = Verdict::Kind::kBlocked, .where_O = *obstacle};
+  for (const Cell& cell : Covered(polygons, options_.margin_m)) {
+    if (!seen_.contains(cell))
+      return {.kind = Verdict::Kind::kUnknown, .where_O = OnGround(CenterOf(cell))};
+  }
+  return {.kind = Verdict::Kind::kFree};
+}
+
+std::optional<ApproachRoute> GroundMap::FreeRoute(const Pose2d& from, const Pose2d& goal,
+                                                  const std::vector<Eigen::Vector2d>& footprint,
+                                                  const geometry::BaseLimits& limits) const {
+  const geometry::PlanarDrive direct(from, goal, limits);
+  if (CheckDrive(from, goal, footprint).kind == Verdict::Kind::kFree)
+    return ApproachRoute{{}, goal, direct.duration_s(), direct.distance_m()};
+  struct Via {
+    Pose2d pose;
+    double time_s, distance_m;
+  };
+  std::vector<Via> vias;
+  const double step = options_.via_step_m, extent = options_.via_extent_m;
+  const Eigen::Vector2d lo = Eigen::Vector2d(std::min(from.x, goal.x), std::min(from.y, goal.y)) -
+                             Eigen::Vector2d::Constant(extent);
+  const Eigen::Vector2d hi = Eigen::Vector2d(std::max(from.x, goal.x), std::max(from.y, goal.y)) +
+                             Eigen::Vector2d::Constant(extent);
+  for (double x = lo.x(); x <= hi.x(); x += step) {
+    for (double y = lo.y(); y <= hi.y(); y += step) {
+      const double on = std::atan2(goal.y - y, goal.x - x);
+      const Pose2d via{x, y, on};
+      const geometry::PlanarDrive first(from, via, limits), second(via, goal, limits);
+      vias.push_back({via, first.duration_s() + second.duration_s(),
+                      first.distance_m() + second.distance_m()});
+    }
+  }
+  std::sort(vias.begin(), vias.end(),
+            [](const Via& a, const Via& b) { return a.time_s < b.time_s; });
+  for (const Via& via : vias) {
+    if (CheckDrive(from, via.pose, footprint).kind != Verdict::Kind::kFree) continue;
+    if (CheckDrive(via.pose, goal, footprint).kind != Verdict::Kind::kFree) continue;
+    return ApproachRoute{{via.pose}, goal, via.time_s, via.distance_m};
+  }
+  return std::nullopt;
+}
+
+std::vector<Eigen::Vector3d> GroundMap::Unseen(
+    const Pose2d& from, const Pose2d& to, const std::vector<Eigen::Vector2d>& footprint) const {
+  std::vector<Eigen::Vector3d> unseen;
+  for (const Cell& cell : Covered(Swept(from, to, footprint), options_.margin_m)) {
+    if (seen_.contains(cell)) continue;
+    unseen.push_back(OnGround(CenterOf(cell)));
+  }
+  return unseen;
+}
+
+}  // namespace designate::orchestration

@@ -1,0 +1,301 @@
+// APPROACH end to end over the four services in one in-process server, on the built-in rig's
+// cart at time_scale 0: objects beyond the arm's reach are suggested an approach, reached after
+// one, refused when the way is blocked; Stop and a lost client stop the base; the map keeps its
+// scans through a drive; a rig without a base behaves as before.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "designate/v1/orchestrator.grpc.pb.h"
+#include "designate/v1/perception.grpc.pb.h"
+#include "proto/wire/convert.h"
+#include "tests/services/in_process_stack.h"
+#include "tests/services/sim_truth.h"
+
+namespace designate {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Said(const std::vector<v1::DesignateEvent>& events) {
+  std::string said;
+  for (const v1::DesignateEvent& e : events)
+    said += v1::Stage_Name(e.stage()) + ": " + e.message() + "\n";
+  return said;
+}
+
+class ApproachTest : public ::testing::Test {
+ protected:
+  void SetUp() override { Start(""); }
+  void Start(const std::string& gateway_keys, double time_scale = 0.0) {
+    server_.reset();
+    peers_.SetAll(nullptr);
+    chassis::ChassisConfig config;
+    config.document = YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
+                                 (gateway_keys.empty() ? "" : ", " + gateway_keys) +
+                                 "}, orchestrator: {audit_db: ':memory:'}}");
+    server_ = testing::StartFourServices(config, &peers_);
+    stub_ = v1::Orchestrator::NewStub(server_->InProcessChannel());
+    gateway_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
+    perception_ = v1::Perception::NewStub(server_->InProcessChannel());
+    model_ = testing::DescribedModel(*gateway_);
+  }
+
+  v1::DesignateRequest Request(const Eigen::Vector3d& p_W, bool execute, bool drive) {
+    const testing::Click click = testing::ClickOn(*gateway_, *model_, p_W);
+    v1::DesignateRequest request;
+    request.set_camera_id("mast_camera");
+    *request.mutable_pixel() = click.pixel;
+    request.set_execute(execute);
+    request.set_allow_base_motion(drive);
+    request.set_client_id("ocu-1");
+    return request;
+  }
+  grpc::Status Designate(const v1::DesignateRequest& request,
+                         std::vector<v1::DesignateEvent>* events) {
+    grpc::ClientContext context;
+    auto reader = stub_->Designate(&context, request);
+    v1::DesignateEvent event;
+    while (reader->Read(&event)) events->push_back(event);
+    return reader->Finish();
+  }
+  v1::BaseState Base() {
+    grpc::ClientContext context;
+    v1::BaseState state;
+    EXPECT_TRUE(gateway_->GetBaseState(&context, {}, &state).ok());
+    return state;
+  }
+  static const v1::DesignateEvent* Find(const std::vector<v1::DesignateEvent>& events,
+                                        v1::Stage stage) {
+    for (const auto& e : events) {
+      if (e.stage() == stage && e.has_approach()) return &e;
+    }
+    return nullptr;
+  }
+
+  chassis::PeerChannels peers_;
+  std::unique_ptr<chassis::RunningServer> server_;
+  std::unique_ptr<v1::Orchestrator::Stub> stub_;
+  std::unique_ptr<v1::HardwareGateway::Stub> gateway_;
+  std::unique_ptr<v1::Perception::Stub> perception_;
+  std::unique_ptr<robot_model::RobotModel> model_;
+};
+
+// The ball lies beyond the arm's reach from where the cart stands. Plan-only and execute without
+// the flag end OUT_OF_RANGE with the suggestion and move nothing; with both, the cart drives,
+// the sensor looks again, and the tool point ends within 1 cm of the goal (FK).
+TEST_F(ApproachTest, TheBallIsReachedAfterAnApproach) {
+  const Eigen::Vector3d p_W(1.45, 0.0, 0.18);  // the ball's top.
+  for (const bool execute : {false, true}) {
+    std::vector<v1::DesignateEvent> events;
+    const grpc::Status status = Designate(Request(p_W, execute, false), &events);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << Said(events);
+    EXPECT_THAT(status.error_message(), HasSubstr("APPROACH: out of the arm's reach from here"));
+    EXPECT_THAT(status.error_message(), HasSubstr("m forward"));
+    const v1::DesignateEvent* approach = Find(events, v1::APPROACH);
+    ASSERT_NE(approach, nullptr) << Said(events);
+    EXPECT_GT(approach->approach().distance_m(), 0.05);
+    EXPECT_FALSE(approach->approach().driven());
+    const v1::BaseState still = Base();
+    EXPECT_EQ(still.pose().x(), 0.0);
+    EXPECT_EQ(still.pose().y(), 0.0);
+    EXPECT_FALSE(still.moving());
+  }
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(Request(p_W, true, true), &events);
+  ASSERT_TRUE(status.ok()) << status.error_message() << "\n" << Said(events);
+  const v1::DesignateResult& result = events.back().result();
+  ASSERT_TRUE(result.has_approach());
+  EXPECT_TRUE(result.approach().driven());
+  EXPECT_TRUE(result.executed());
+  const v1::BaseState moved = Base();
+  EXPECT_NEAR(moved.pose().x(), result.approach().goal().x(), 1e-6);
+  EXPECT_NEAR(moved.pose().y(), result.approach().goal().y(), 1e-6);
+  EXPECT_GT(moved.covariance(0), 0.0);  // odometry grows less sure as it drives.
+  const Eigen::Vector3d goal(result.goal_pose().position().x(), result.goal_pose().position().y(),
+                             result.goal_pose().position().z());
+  EXPECT_LT((testing::ToolPosition(*gateway_, *model_) - goal).norm(), 0.01);
+  // The POI refined after the drive, in the arm base frame there, lies on the ball.
+  const Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
+                                result.refined_poi().point().z());
+  const Eigen::VectorXd q = testing::JointsOf(*model_, testing::StateOf(*gateway_));
+  const Eigen::Vector3d p_WPoi =
+      model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q) * refined;
+  EXPECT_NEAR((p_WPoi - Eigen::Vector3d(1.45, 0.0, 0.09)).norm(), 0.09, 0.02) << p_WPoi.transpose();
+}
+
+// The canister lies behind the red box: an approach must not drive through the box. Either a
+// route round it is found and the arm reaches the canister, or the refusal names the box.
+TEST_F(ApproachTest, TheCanisterBehindTheRedBoxIsReachedOrTheBoxIsNamed) {
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(Request({1.6, 0.55, 0.12}, true, true), &events);
+  if (status.ok()) {
+    const v1::DesignateResult& result = events.back().result();
+    EXPECT_TRUE(result.approach().driven());
+    const Eigen::Vector3d goal(result.goal_pose().position().x(), result.goal_pose().position().y(),
+                               result.goal_pose().position().z());
+    EXPECT_LT((testing::ToolPosition(*gateway_, *model_) - goal).norm(), 0.01);
+    return;
+  }
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION)
+      << status.error_message() << "\n"
+      << Said(events);
+  double x = 0, y = 0, z = 0;
+  const std::string message = status.error_message();
+  const size_t at = message.find("an obstacle in the map at (");
+  ASSERT_NE(at, std::string::npos) << message;
+  ASSERT_EQ(
+      std::sscanf(message.c_str() + at, "an obstacle in the map at (%lf, %lf, %lf)", &x, &y, &z), 3)
+      << message;
+  // Within the red box's footprint (centre (1.05, 0.35), 0.22 x 0.16 m, turned 0.4 rad).
+  EXPECT_LT(std::hypot(x - 1.05, y - 0.35), 0.16) << message;
+  EXPECT_EQ(Base().pose().x(), 0.0);
+}
+
+// Stop from any client during the drive halts the base within one control period (20 ms at
+// 0.5 m/s: 1 cm); cancelling the designating call does too (the watchdog of a lost client).
+TEST_F(ApproachTest, StopAndALostClientStopTheBaseDuringTheDrive) {
+  for (const bool by_stop : {true, false}) {
+    SCOPED_TRACE(by_stop ? "Stop" : "cancelled call");
+    Start("", 1.0);  // real time: the drive lasts seconds.
+    const v1::DesignateRequest request = Request({1.45, 0.0, 0.18}, true, true);
+    grpc::ClientContext context;
+    grpc::Status status;
+    std::thread designation([&] {
+      auto reader = stub_->Designate(&context, request);
+      v1::DesignateEvent event;
+      while (reader->Read(&event)) {
+      }
+      status = reader->Finish();
+    });
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!Base().moving() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(Base().moving()) << "the base never started";
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (by_stop) {
+      grpc::ClientContext stop_context;
+      v1::StopRequest stop;
+      stop.set_client_id("ocu-2");
+      v1::StopResponse stopped;
+      ASSERT_TRUE(stub_->Stop(&stop_context, stop, &stopped).ok());
+    } else {
+      context.TryCancel();
+    }
+    const v1::BaseState at_stop = Base();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const v1::BaseState later = Base();
+    EXPECT_FALSE(later.moving());
+    EXPECT_LT(
+        std::hypot(later.pose().x() - at_stop.pose().x(), later.pose().y() - at_stop.pose().y()),
+        0.011);
+    EXPECT_GT(later.pose().x(), 0.0);  // it had started.
+    designation.join();
+    EXPECT_EQ(status.error_code(),
+              by_stop ? grpc::StatusCode::ABORTED : grpc::StatusCode::CANCELLED)
+        << status.error_message();
+  }
+}
+
+// The map lives in the odometry frame: what was scanned before a drive is where it was after it.
+TEST_F(ApproachTest, TheMapKeepsItsScansInPlaceThroughADrive) {
+  std::vector<v1::DesignateEvent> events;
+  ASSERT_TRUE(Designate(Request({1.05, 0.35, 0.12}, false, false), &events).ok()) << Said(events);
+  grpc::ClientContext description_context;
+  v1::RobotDescription before;
+  ASSERT_TRUE(gateway_->GetRobotDescription(&description_context, {}, &before).ok());
+  {
+    grpc::ClientContext context;
+    v1::DriveBaseRequest drive;
+    drive.mutable_goal()->set_x(0.25);
+    drive.mutable_goal()->set_y(-0.1);
+    drive.mutable_goal()->set_yaw(-0.3);
+    auto reader = gateway_->DriveBase(&context, drive);
+    v1::BaseProgress progress;
+    bool done = false;
+    while (reader->Read(&progress)) done = progress.done();
+    ASSERT_TRUE(reader->Finish().ok());
+    EXPECT_TRUE(done);
+  }
+  grpc::ClientContext after_context;
+  v1::RobotDescription after;
+  ASSERT_TRUE(gateway_->GetRobotDescription(&after_context, {}, &after).ok());
+  EXPECT_EQ(after.content_hash(), before.content_hash());  // else perception would start anew.
+  // Straight down onto the red box's top from above it, in the odometry frame.
+  grpc::ClientContext cast_context;
+  v1::CastRayRequest cast;
+  cast.mutable_ray()->mutable_header()->set_frame_id("odom");
+  wire::ToProto(Eigen::Vector3d(1.05, 0.35, 1.0), cast.mutable_ray()->mutable_origin());
+  wire::ToProto(Eigen::Vector3d(0, 0, -1), cast.mutable_ray()->mutable_direction());
+  cast.set_mode(v1::CastRayRequest::PAPER);
+  v1::CastRayResponse hit;
+  ASSERT_TRUE(perception_->CastRay(&cast_context, cast, &hit).ok());
+  ASSERT_TRUE(hit.found()) << hit.message();
+  EXPECT_EQ(hit.frame_id(), "odom");
+  EXPECT_NEAR(hit.poi().z(), 0.12, 0.03);
+  // And a designation of the box from the new pose finds it where it truly is.
+  model_ = testing::DescribedModel(*gateway_);
+  const testing::Click click = testing::ClickOn(*gateway_, *model_, {1.05, 0.35, 0.12});
+  v1::DesignateRequest request = Request({1.05, 0.35, 0.12}, false, false);
+  events.clear();
+  ASSERT_TRUE(Designate(request, &events).ok()) << Said(events);
+  const v1::DesignateResult& result = events.back().result();
+  const Eigen::Vector3d refined(result.refined_poi().point().x(), result.refined_poi().point().y(),
+                                result.refined_poi().point().z());
+  EXPECT_LT((refined - click.truth_B).norm(), 0.02) << refined.transpose();
+}
+
+// A wall across the way: the approach is refused FAILED_PRECONDITION naming where the obstacle
+// is, and nothing moves.
+TEST_F(ApproachTest, AnApproachBlockedInTheMapIsRefusedNamingThePlace) {
+  // A low wall across the cart's way (the camera and the lidar look over it), the ball behind.
+  const std::string scene = ::testing::TempDir() + "ball_behind_a_wall.yaml";
+  std::ofstream(scene)
+      << "name: ball_behind_a_wall\n"
+         "ground: {height: 0.0, color: [118, 112, 98], checker_m: 0.5}\n"
+         "light: {direction: [0.3, 0.2, -1.0], ambient: 0.4}\n"
+         "objects:\n"
+         "  - {name: wall, shape: box, size: [0.1, 3.0, 0.3], position: [1.05, 0, 0.15],"
+         " color: [150, 100, 60]}\n"
+         "  - {name: ball, shape: sphere, radius: 0.09, position: [1.6, 0.0, 0.09],"
+         " color: [40, 170, 60]}\n";
+  Start("scene: " + scene);
+  std::vector<v1::DesignateEvent> events;
+  const v1::RobotState before = testing::StateOf(*gateway_);
+  const grpc::Status status = Designate(Request({1.6, 0.0, 0.18}, true, true), &events);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION)
+      << status.error_message() << "\n"
+      << Said(events);
+  EXPECT_THAT(status.error_message(), HasSubstr("an obstacle in the map at ("));
+  EXPECT_THAT(status.error_message(), HasSubstr(") m in odom"));
+  const v1::RobotState after = testing::StateOf(*gateway_);
+  for (int i = 0; i < before.joints().name_size(); ++i) {
+    const std::string& joint = before.joints().name(i);
+    if (joint.starts_with("arm_") || joint.starts_with("base_")) {
+      EXPECT_EQ(after.joints().position(i), before.joints().position(i)) << joint;
+    }
+  }
+}
+
+// No base in the rig description: an object out of reach ends OUT_OF_RANGE as before, with no
+// APPROACH and no suggestion.
+TEST_F(ApproachTest, WithoutABaseAnObjectOutOfReachIsOutOfRangeWithNoSuggestion) {
+  Start("base: null");
+  grpc::ClientContext context;
+  v1::RobotDescription description;
+  ASSERT_TRUE(gateway_->GetRobotDescription(&context, {}, &description).ok());
+  EXPECT_FALSE(description.has_base());
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(Request({1.45, 0.0, 0.18}, true, true), &events);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message();
+  EXPECT_THAT(status.error_message(), ::testing::Not(HasSubstr("APPROACH")));
+  for (const auto& e : events) EXPECT_NE(e.stage(), v1::APPROACH) << e.message();
+}
+
+}  // namespace
+}  // namespace designate
