@@ -200,35 +200,19 @@ int main(int argc, char** argv) {
   }
   const double n = std::max<size_t>(clicked.size(), 1);
   std::printf(
-      "
-The same %zu clicks executed with allow_base_motion, each from the start pose.
-"
+      "\nThe same %zu clicks executed with allow_base_motion, each from the start pose.\n"
       "Outcomes:",
       clicked.size());
   for (const auto& [what, k] : driven_outcomes) std::printf(" %s %d;", what.c_str(), k);
   std::printf(
-      "
-
-| ends DONE | share |
-|---|---|
-| without an approach (the plan-only run) | %.0f%% |
-"
-      "| from where it stands (execute) | %.0f%% |
-| after an approach | %.0f%% |
-"
-      "| with or without one | %.0f%% |
-",
+      "\n\n| ends DONE | share |\n|---|---|\n| without an approach (the plan-only run) | %.0f%% |\n"
+      "| from where it stands (execute) | %.0f%% |\n| after an approach | %.0f%% |\n"
+      "| with or without one | %.0f%% |\n",
       100.0 * outcomes["OK"] / n, 100.0 * done_here / n, 100.0 * done_after_drive / n,
       100.0 * (done_here + done_after_drive) / n);
   std::printf(
-      "
-| approach (%zu driven) | median | p95 |
-|---|---|---|
-| drive device time s | %.2f | "
-      "%.2f |
-| drive distance m | %.2f | %.2f |
-| APPROACH compute s | %.3f | %.3f |
-",
+      "\n| approach (%zu driven) | median | p95 |\n|---|---|---|\n| drive device time s | %.2f | "
+      "%.2f |\n| drive distance m | %.2f | %.2f |\n| APPROACH compute s | %.3f | %.3f |\n",
       drive_device.size(), bench::Quantile(drive_device, 0.5),
       bench::Quantile(drive_device, 0.95), bench::Quantile(drive_distance, 0.5),
       bench::Quantile(drive_distance, 0.95), bench::Quantile(approach_compute, 0.5),

@@ -1,5 +1,6 @@
 #include "client/ocu/session.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -39,17 +40,22 @@ Command OcuSession::OnClick(const v1::Frame& shown, double u, double v) {
   return Designate(false);
 }
 
-Command OcuSession::Designate(bool execute) {
+Command OcuSession::Designate(bool execute, bool allow_base_motion) {
+  suggested_.reset();
   request_.Clear();
   request_.set_camera_id(clicked_->frame.camera_id());
   *request_.mutable_pixel() = clicked_->pixel;
   request_.set_frame_stamp_ns(clicked_->frame.stamp_ns());
   request_.set_execute(execute);
+  request_.set_allow_base_motion(allow_base_motion);
   request_.set_standoff_m(standoff_m_);
   request_.set_client_id(client_id_);
   mode_ = execute ? Mode::kExecuting : Mode::kPlanning;
   StartStages();
-  Log(absl::StrFormat("%s pixel (%.0f, %.0f) of %s", execute ? "execute" : "plan",
+  Log(absl::StrFormat("%s pixel (%.0f, %.0f) of %s",
+                      allow_base_motion ? "drive and execute"
+                      : execute         ? "execute"
+                                        : "plan",
                       clicked_->pixel.u(), clicked_->pixel.v(), clicked_->frame.camera_id()));
   return Command::kDesignate;
 }
@@ -71,9 +77,15 @@ Command OcuSession::OnKey(int key) {
       Log(mode_ == Mode::kPlanned ? "nothing to execute"
                                   : "execute needs a plan on screen: click an object first");
       return Command::kNone;
+    case 'a':
+      if (!running() && suggested_.has_value() && clicked_.has_value())
+        return Designate(true, true);
+      Log("no approach to accept: an object out of reach gets one suggested");
+      return Command::kNone;
     case 'c':
     case 27:  // Esc
       if (running()) return Command::kCancel;
+      suggested_.reset();
       mode_ = Mode::kLive;
       clicked_.reset();
       result_.reset();
@@ -103,6 +115,19 @@ void OcuSession::StartStages() {
 
 void OcuSession::OnEvent(const v1::DesignateEvent& event) {
   Log(absl::StrCat(v1::Stage_Name(event.stage()), ": ", event.message()));
+  if (event.has_approach() && !event.approach().driven()) suggested_ = event.approach();
+  // APPROACH runs only when the arm cannot reach from here: its box appears after PLAN then.
+  const auto known = [&](v1::Stage stage) {
+    return std::any_of(stages_.begin(), stages_.end(),
+                       [&](const StageProgress& p) { return p.stage == stage; });
+  };
+  if (event.stage() == v1::APPROACH && !known(v1::APPROACH)) {
+    auto at = std::find_if(stages_.begin(), stages_.end(),
+                           [](const StageProgress& p) { return p.stage == v1::PLAN; });
+    for (auto it = stages_.begin(); it != stages_.end() && it <= at; ++it)
+      it->state = StageProgress::State::kDone;
+    stages_.insert(at == stages_.end() ? at : at + 1, {v1::APPROACH});
+  }
   // Stages up to the event's are done (a skipped sweep still reports SCAN); the next one runs.
   bool reached = false;
   for (StageProgress& s : stages_) {
@@ -185,7 +210,13 @@ std::string OcuSession::Headline() const {
       what = "arm moving (space STOPS, c cancels)";
       break;
     case Mode::kFailed:
-      what = "failed (see below): click to try again, c clears";
+      what = suggested_.has_value()
+                 ? absl::StrFormat(
+                       "out of reach: a drives %.2f m forward, %.2f m left, turns %.0f deg "
+                       "(%.1f s) and reaches it; c clears",
+                       suggested_->forward_m(), suggested_->left_m(),
+                       suggested_->heading_rad() * 180 / M_PI, suggested_->drive_time_s())
+                 : "failed (see below): click to try again, c clears";
       break;
   }
   return absl::StrCat(stopped_ ? "[STOPPED] " : "", ModeName(mode_), ": ", what);

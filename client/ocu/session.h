@@ -9,7 +9,9 @@
 //                      +--error--> FAILED +--c--> LIVE   +--error--> FAILED --click/c--> ...
 //
 // A plan is always made first; `e` executes the plan on screen (the same camera, pixel and frame
-// stamp, now with execute = true). Space is STOP in every state and is never refused.
+// stamp, now with execute = true). An object out of the arm's reach gets a suggested approach
+// (FAILED with the suggestion on screen); `a` accepts it: the same click, executed with the base
+// allowed to drive there. Space is STOP in every state and is never refused.
 
 #include <cstdint>
 #include <optional>
@@ -57,6 +59,8 @@ class OcuSession {
   Mode mode() const { return mode_; }
   bool running() const { return mode_ == Mode::kPlanning || mode_ == Mode::kExecuting; }
   const std::optional<ClickedFrame>& clicked() const { return clicked_; }
+  /// The approach the last designation suggested and did not drive (`a` accepts it).
+  const std::optional<v1::Approach>& suggested_approach() const { return suggested_; }
   /// The last DONE result (plan or execution), if the clicked frame's designation got that far.
   const std::optional<v1::DesignateResult>& result() const { return result_; }
   const std::vector<StageProgress>& stages() const { return stages_; }
@@ -80,11 +84,12 @@ class OcuSession {
  private:
   void StartStages();
   void Log(std::string line);
-  Command Designate(bool execute);
+  Command Designate(bool execute, bool allow_base_motion = false);
 
   Mode mode_ = Mode::kLive;
   std::optional<ClickedFrame> clicked_;
   std::optional<v1::DesignateResult> result_;
+  std::optional<v1::Approach> suggested_;
   v1::DesignateRequest request_;
   std::vector<StageProgress> stages_;
   std::vector<std::string> log_;

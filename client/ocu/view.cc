@@ -3,6 +3,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <string>
+#include <vector>
+
 #include "absl/strings/str_cat.h"
 #include "client/overlay.h"
 #include "libs/camera/image_codec_cv.h"
@@ -16,6 +19,34 @@ const cv::Scalar kWhite(255, 255, 255), kGrey(110, 110, 110), kGreen(60, 200, 60
 void Text(cv::Mat& image, const std::string& text, cv::Point at, const cv::Scalar& color,
           double scale = 0.55) {
   cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
+}
+
+// `text` broken at spaces into lines no wider than `width` pixels at `scale` (a word longer than
+// that is cut).
+std::vector<std::string> Wrapped(const std::string& text, int width, double scale) {
+  std::vector<std::string> lines;
+  std::string line;
+  const auto fits = [&](const std::string& candidate) {
+    int baseline = 0;
+    return cv::getTextSize(candidate, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width <=
+           width;
+  };
+  size_t at = 0;
+  while (at < text.size()) {
+    size_t end = text.find(' ', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(at, end - at);
+    const std::string candidate = line.empty() ? word : line + " " + word;
+    if (fits(candidate) || line.empty()) {
+      line = candidate;
+    } else {
+      lines.push_back(line);
+      line = word;
+    }
+    at = end + 1;
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
 }
 
 // The live video in a corner while the clicked frame is frozen on screen.
@@ -46,17 +77,24 @@ void Panel(cv::Mat& panel, const OcuSession& session) {
          s.state == StageProgress::State::kPending ? kGrey : cv::Scalar(0, 0, 0), 0.5);
     x += size.width + 20;
   }
-  int y = 52;
+  // The latest log lines, wrapped to the panel's width (a long message is never cut at the
+  // window's edge): as many rows as fit, the newest last.
+  constexpr size_t kRows = 4;
+  std::vector<std::string> rows;
   const auto& log = session.log();
-  constexpr size_t kShown = 4;
-  for (size_t i = log.size() > kShown ? log.size() - kShown : 0; i < log.size(); ++i) {
-    Text(panel, log[i].substr(0, 150), {10, y}, kWhite, 0.5);
+  for (size_t i = log.size(); i-- > 0 && rows.size() < kRows;) {
+    std::vector<std::string> lines = Wrapped(log[i], panel.cols - 20, 0.5);
+    rows.insert(rows.begin(), lines.begin(), lines.end());
+  }
+  if (rows.size() > kRows) rows.erase(rows.begin(), rows.end() - kRows);
+  int y = 52;
+  for (const std::string& row : rows) {
+    Text(panel, row, {10, y}, kWhite, 0.5);
     y += 18;
   }
   Text(panel,
-       "click: plan   e/Enter: execute   SPACE: STOP   r: resume   c/Esc: cancel/clear   n: next "
-       "camera"
-       "   p: save view   q: quit",
+       "click: plan   e/Enter: execute   a: accept approach   SPACE: STOP   r: resume   c/Esc: "
+       "cancel/clear   n: next camera   p: save view   q: quit",
        {10, panel.rows - 8}, kGrey, 0.45);
 }
 

@@ -203,9 +203,16 @@ std::vector<GroundMap::Cell> GroundMap::Covered(
 }
 
 void GroundMap::MarkStanding(const Pose2d& pose, const std::vector<Eigen::Vector2d>& footprint) {
-  for (const Cell& cell :
-       Covered({FootprintAt(pose, footprint)}, options_.margin_m + options_.near_field_m)) {
+  const std::vector<Eigen::Vector2d> standing = FootprintAt(pose, footprint);
+  for (const Cell& cell : Covered({standing}, options_.margin_m + options_.near_field_m)) {
     seen_.insert(cell);
+  }
+  // Points where the robot stands are the robot itself (what the self-filter left of it: its
+  // mast, seen by a sensor on it), never an obstacle to it.
+  for (auto& [cell, points] : obstacles_) {
+    std::erase_if(points, [&](const Eigen::Vector3d& p) {
+      return WithinMargin(standing, p.head<2>(), options_.margin_m);
+    });
   }
 }
 

@@ -91,7 +91,8 @@ class GroundMap {
   GroundMap(const std::vector<Eigen::Vector3d>& centers_O, const Eigen::Vector3d& ground_point_O,
             const Eigen::Vector3d& ground_normal_O, const ApproachOptions& options);
 
-  /// The cells of the footprint at `pose`, and the near field around it, count as seen.
+  /// The cells of the footprint at `pose`, and the near field around it, count as seen; points
+  /// within it are the robot's own and are dropped.
   void MarkStanding(const geometry::Pose2d& pose, const std::vector<Eigen::Vector2d>& footprint);
 
   struct Verdict {

@@ -75,6 +75,33 @@ TEST(OcuSessionTest, ClickPlansOnTheClickedFrame) {
     EXPECT_NE(p.stage, v1::MOVE) << "a plan has no MOVE stage";
 }
 
+// An object out of reach: the APPROACH event's suggestion is kept with the failure, the headline
+// says what `a` does, and `a` sends the same click executed with the base allowed to drive.
+TEST(OcuSessionTest, ASuggestedApproachIsAcceptedWithA) {
+  OcuSession s;
+  const v1::Frame shown = FrameOf(cv::Scalar(10, 20, 30));
+  ASSERT_EQ(s.OnClick(shown, 100, 120), Command::kDesignate);
+  EXPECT_EQ(s.OnKey('a'), Command::kNone);  // nothing suggested yet.
+  for (v1::Stage stage : {v1::RAY, v1::ESTIMATE, v1::AIM, v1::SCAN, v1::REFINE, v1::GOAL, v1::IK})
+    s.OnEvent(Event(stage));
+  v1::DesignateEvent approach = Event(v1::APPROACH);
+  approach.mutable_approach()->set_forward_m(0.3);
+  approach.mutable_approach()->set_drive_time_s(1.5);
+  s.OnEvent(approach);
+  EXPECT_EQ(StateOf(s, v1::APPROACH), StageProgress::State::kDone);
+  s.OnFinished(absl::OutOfRangeError("IK: no solution; APPROACH: out of the arm's reach"));
+  EXPECT_EQ(s.mode(), Mode::kFailed);
+  ASSERT_TRUE(s.suggested_approach().has_value());
+  EXPECT_NE(s.Headline().find("a drives 0.30 m forward"), std::string::npos) << s.Headline();
+  ASSERT_EQ(s.OnKey('a'), Command::kDesignate);
+  EXPECT_TRUE(s.request().execute());
+  EXPECT_TRUE(s.request().allow_base_motion());
+  EXPECT_EQ(s.request().pixel().u(), 100);
+  EXPECT_EQ(s.request().frame_stamp_ns(), shown.stamp_ns());
+  EXPECT_EQ(s.mode(), Mode::kExecuting);
+  EXPECT_FALSE(s.suggested_approach().has_value());
+}
+
 TEST(OcuSessionTest, ClicksOutsideTheFrameAreIgnored) {
   OcuSession s;
   const v1::Frame frame = FrameOf({0, 0, 255});
