@@ -83,10 +83,11 @@ grpc::Status Designate(v1::Orchestrator::Stub& stub, const Eigen::Vector2d& px, 
 
 std::string OutcomeOf(const grpc::Status& status) {
   const std::string stage = status.error_message().substr(0, status.error_message().find(':'));
-  return status.ok() ? "OK"
-                     : absl::StrCat(absl::StatusCodeToString(
-                                        static_cast<absl::StatusCode>(status.error_code())),
-                                    " at ", stage);
+  return status.ok()
+             ? "OK"
+             : absl::StrCat(
+                   absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code())),
+                   " at ", stage);
 }
 
 }  // namespace
@@ -213,9 +214,8 @@ int main(int argc, char** argv) {
   std::printf(
       "\n| approach (%zu driven) | median | p95 |\n|---|---|---|\n| drive device time s | %.2f | "
       "%.2f |\n| drive distance m | %.2f | %.2f |\n| APPROACH compute s | %.3f | %.3f |\n",
-      drive_device.size(), bench::Quantile(drive_device, 0.5),
-      bench::Quantile(drive_device, 0.95), bench::Quantile(drive_distance, 0.5),
-      bench::Quantile(drive_distance, 0.95), bench::Quantile(approach_compute, 0.5),
-      bench::Quantile(approach_compute, 0.95));
+      drive_device.size(), bench::Quantile(drive_device, 0.5), bench::Quantile(drive_device, 0.95),
+      bench::Quantile(drive_distance, 0.5), bench::Quantile(drive_distance, 0.95),
+      bench::Quantile(approach_compute, 0.5), bench::Quantile(approach_compute, 0.95));
   return 0;
 }

@@ -2,7 +2,6 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
 #include <string>
 #include <vector>
 
@@ -28,8 +27,7 @@ std::vector<std::string> Wrapped(const std::string& text, int width, double scal
   std::string line;
   const auto fits = [&](const std::string& candidate) {
     int baseline = 0;
-    return cv::getTextSize(candidate, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width <=
-           width;
+    return cv::getTextSize(candidate, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline).width <= width;
   };
   size_t at = 0;
   while (at < text.size()) {

@@ -111,7 +111,9 @@ TEST(RigTest, TrajectoriesOutsideLimitsOrTooFastAreRefusedAndNothingMoves) {
     const char* message;
   } cases[] = {
       {MoveJoint("arm_joint_2", j2, 3.0, 10.0), "is outside its limits [-2.35, 2.35]"},
-      {MoveJoint("arm_joint_2", j2, j2 - 1.0, 0.5), "joint 'arm_joint_2' moves at 2"},
+      // A radian toward the middle of the joint's range in half a second: 2 rad/s.
+      {MoveJoint("arm_joint_2", j2, j2 + (j2 < 0 ? 1.0 : -1.0), 0.5),
+       "joint 'arm_joint_2' moves at 2"},
       {MoveJoint("ptu_pan", 0, 0.1, 1.0), "'ptu_pan' is not a joint of arm"},
       {ArmTrajectory{{"arm_joint_3"}, {0.0}, {Eigen::VectorXd::Constant(1, 0.0)}},
        "away from where the arm is"},

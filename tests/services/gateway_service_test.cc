@@ -286,10 +286,12 @@ TEST_F(GatewayServiceTest, TrajectoriesRunToTheGoalAndBadOnesMoveNothing) {
   EXPECT_NEAR(Joint("arm_joint_2"), start - 0.3, 1e-12);
 
   const v1::RobotState before = State();
-  grpc::Status status = Execute(Move(+1.6, 8.0));  // past the 2.35 rad limit.
+  // Toward the nearer limit, 4 rad: past it; toward the farther, 1 rad in 0.5 s: 2 rad/s.
+  const double toward_limit = Joint("arm_joint_2") < 0 ? -1.0 : 1.0;
+  grpc::Status status = Execute(Move(4.0 * toward_limit, 8.0));  // past the 2.35 rad limit.
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("joint 'arm_joint_2' position"));
-  status = Execute(Move(-1.0, 0.5));  // 2 rad/s.
+  status = Execute(Move(-toward_limit, 0.5));  // 2 rad/s.
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("over its velocity limit 0.628"));
   v1::ExecuteTrajectoryRequest unknown = Move(-0.1, 1.0);

@@ -10,11 +10,12 @@ robot:
   arm_tip_link: arm_end_effector
   ground: {point: [0, 0, 0], normal: [0, 0, 1]}   # in the URDF root frame
   initial_joint_state:
-    # Stowed low to the back right, clear of the mast camera's view and of the cart
-    # (tests/kinematics/rig_pose_test.cc checks it is collision-free).
-    arm_joint_1: -2.4
-    arm_joint_2: 1.2
-    arm_joint_3: 2.3
+    # Stowed folded back toward the mast, below the mast and chassis cameras' views: past the
+    # shoulder no link hides the ground ahead (tests/kinematics/rig_pose_test.cc checks that and
+    # that it is collision-free).
+    arm_joint_1: -0.1
+    arm_joint_2: -1.4
+    arm_joint_3: -2.0
     arm_joint_4: 0.0
     arm_joint_5: -1.5
     arm_joint_6: 0.0
