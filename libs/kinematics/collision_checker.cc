@@ -374,6 +374,40 @@ std::optional<Contact> CollisionChecker::FindContact(const Eigen::VectorXd& q) c
   return std::nullopt;
 }
 
+Environment CollisionChecker::WithoutVoxelsOnTheArm(const Eigen::VectorXd& q,
+                                                    const Environment& environment,
+                                                    size_t* dropped) const {
+  const Impl::Poses placed = impl_->Place(q);
+  const double size = environment.resolution_m;
+  const auto box = std::make_shared<fcl::Boxd>(size, size, size);
+  const double voxel_radius = size * std::sqrt(3.0) / 2;
+  Environment kept = environment;
+  kept.voxel_centers_B.clear();
+  const auto on_the_arm = [&](const Eigen::Vector3d& p_BoV_B) {
+    Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
+    X_BV.translation() = p_BoV_B;
+    for (size_t l = 0; l < placed.size(); ++l) {
+      if (!impl_->moves_with_arm[l]) continue;
+      for (size_t i = 0; i < impl_->shapes[l].size(); ++i) {
+        const Shape& shape = impl_->shapes[l][i];
+        if ((placed[l][i].translation() - p_BoV_B).norm() > shape.bounding_radius + voxel_radius)
+          continue;
+        if (Impl::ExactlyCollide(shape.geometry, placed[l][i], box, X_BV)) return true;
+      }
+    }
+    return false;
+  };
+  geometry::Guarded("FCL", [&]() -> absl::Status {
+    for (const Eigen::Vector3d& center : environment.voxel_centers_B) {
+      if (!on_the_arm(center)) kept.voxel_centers_B.push_back(center);
+    }
+    return absl::OkStatus();
+  }).IgnoreError();
+  if (dropped != nullptr)
+    *dropped = environment.voxel_centers_B.size() - kept.voxel_centers_B.size();
+  return kept;
+}
+
 double CollisionChecker::MotionBound(const Eigen::VectorXd& dq) const {
   double bound = 0.0;
   for (int i = 0; i < dq.size(); ++i) {

@@ -86,6 +86,13 @@ class CollisionChecker {
   absl::StatusOr<std::unique_ptr<CollisionChecker>> WithScene(const Eigen::VectorXd& q_model,
                                                               const Environment& environment) const;
 
+  /// `environment` without the voxels the arm's links touch at `q` (arm joints). Where the arm is
+  /// the map can only hold the arm itself: points the self-filter left (a lidar's mixed pixels
+  /// at its edges, accumulated over sweeps). Planning from the arm's start drops them, so the
+  /// arm is never stuck by its own shadow; `dropped`, when given, counts them.
+  Environment WithoutVoxelsOnTheArm(const Eigen::VectorXd& q, const Environment& environment,
+                                    size_t* dropped = nullptr) const;
+
   /// nullopt when q (arm joints) is within limits and collision-free.
   std::optional<Contact> FindContact(const Eigen::VectorXd& q) const;
   bool IsValid(const Eigen::VectorXd& q) const { return !FindContact(q).has_value(); }

@@ -124,7 +124,11 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   if (!zone.ok()) return ToGrpcStatus(zone.status());
   environment->allowed_center_B = *zone;
   environment->allowed_radius_m = request->allowed_zone_radius_m();
-  auto checker = Checker(arm, request->start(), *std::move(environment));
+  if (absl::Status s = environment->Validate(); !s.ok()) return ToGrpcStatus(s);
+  size_t on_the_arm = 0;
+  auto checker = Checker(
+      arm, request->start(),
+      arm.self_collision->WithoutVoxelsOnTheArm(*start, *std::move(environment), &on_the_arm));
   if (!checker.ok()) return ToGrpcStatus(checker.status());
   kinematics::PlannerOptions options;
   if (!request->planner().empty()) options.planner = request->planner();
@@ -144,7 +148,12 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
     return ToGrpcStatus(absl::DeadlineExceededError(
         absl::StrCat("the call's deadline passed before a path was found: ", result->message)));
   }
-  response->set_message(result->message);
+  response->set_message(on_the_arm == 0
+                            ? result->message
+                            : absl::StrCat(result->message, result->message.empty() ? "" : "; ",
+                                           on_the_arm,
+                                           " map voxels on the arm at its start were "
+                                           "taken for the arm itself"));
   // Every other planner outcome is an answer the caller branches on (the orchestrator tries the
   // next IK solution on INVALID_GOAL or TIMEOUT): a trajectory comes only with EXACT, and an
   // approximate path is never returned.

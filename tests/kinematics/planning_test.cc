@@ -72,6 +72,33 @@ TEST(CollisionCheckerTest, WithScenePlacesTheSameRobotInAnotherEnvironment) {
             absl::StatusCode::kInvalidArgument);
 }
 
+// Voxels where the arm stands are the arm's own (self-filter leftovers): dropped, the others kept,
+// so a start that touched only those is valid again.
+TEST(CollisionCheckerTest, VoxelsOnTheArmAtItsStartAreDropped) {
+  const Planar planar;
+  const auto checker = planar.Checker(Environment{});
+  const Eigen::VectorXd q = Q(0, 0, 0);
+  Environment scene = testing::Wall();
+  const size_t wall = scene.voxel_centers_B.size();
+  // Points along the straight arm, from its base to its tool (1.1 m out along x).
+  for (double x = 0.05; x < 1.05; x += 0.05) scene.voxel_centers_B.emplace_back(x, 0, 0);
+  const auto touched = checker->WithScene(planar.model.DefaultPositions(), scene);
+  ASSERT_TRUE(touched.ok());
+  EXPECT_FALSE((*touched)->IsValid(q));
+  size_t dropped = 0;
+  const Environment kept = checker->WithoutVoxelsOnTheArm(q, scene, &dropped);
+  EXPECT_GE(dropped, 10u);  // most of the 20 points: those on the moving links.
+  EXPECT_EQ(kept.voxel_centers_B.size() + dropped, scene.voxel_centers_B.size());
+  EXPECT_GE(kept.voxel_centers_B.size(), wall - 20);  // the wall, but where the arm crosses it.
+  const auto cleared = checker->WithScene(planar.model.DefaultPositions(), kept);
+  ASSERT_TRUE(cleared.ok());
+  EXPECT_TRUE((*cleared)->IsValid(q)) << (*cleared)->FindContact(q)->Describe();
+  // Folded away from the wall, nothing of it touches the arm: all kept.
+  EXPECT_EQ(
+      checker->WithoutVoxelsOnTheArm(Q(1.2, 2.9, 2.9), testing::Wall()).voxel_centers_B.size(),
+      wall);
+}
+
 TEST(CollisionCheckerTest, MotionBoundCoversEveryLinkPoint) {
   const Planar planar;
   const auto checker = planar.Checker(Environment{});
