@@ -3,10 +3,13 @@
 // time, median and p95, over the four services in one in-process server. Then the same clicks
 // again, executed with the base allowed to drive (APPROACH), each from the start pose on a fresh
 // stack: the share that ends DONE with and without an approach, and the drives' device time.
+// Between the two, the reach view's cost and how often its shading at the clicked pixel agreed
+// with what the click's designation did.
 // Prints markdown tables; asserts nothing. Usage: designate_benchmark [designations] [rig
 // variant] (variants: lidar_ptu, the default; rgbd_mast; rgbd_ptu; lidar3d_mast:
 // docs/hardware_gateway.md).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -81,6 +84,62 @@ grpc::Status Designate(v1::Orchestrator::Stub& stub, const Eigen::Vector2d& px, 
   return reader->Finish();
 }
 
+// A reach view of the mast camera, and the wall time it took (s).
+std::pair<v1::ReachView, double> ReachViewOf(v1::Orchestrator::Stub& stub, int columns, int rows) {
+  v1::GetReachViewRequest request;
+  request.set_camera_id("mast_camera");
+  request.set_columns(columns);
+  request.set_rows(rows);
+  grpc::ClientContext context;
+  v1::ReachView view;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status status = stub.GetReachView(&context, request, &view);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!status.ok()) std::printf("GetReachView failed: %s\n", status.error_message().c_str());
+  return {view, s};
+}
+
+// The reach view's hint at the clicked pixels against what their plan-only designations did:
+// how often the shading an operator saw before the click agreed with the outcome.
+void PrintReachAgreement(v1::Orchestrator::Stub& stub, const std::vector<Eigen::Vector2d>& clicked,
+                         const std::vector<grpc::StatusCode>& codes) {
+  for (const auto& [columns, rows] : {std::pair{32, 24}, {64, 48}}) {
+    std::vector<double> seconds, per_cell_ms;
+    v1::ReachView view;
+    for (int k = 0; k < 5; ++k) {
+      auto [answer, s] = ReachViewOf(stub, columns, rows);
+      view = answer;
+      seconds.push_back(s);
+      per_cell_ms.push_back(1e3 * s / (columns * rows));
+    }
+    std::printf(
+        "\nReach view %dx%d of the mast camera after the run (map of every scan): wall time "
+        "median %.3f s, p95 %.3f s (%.3f ms a cell); %u cells from the map, %u by IK\n",
+        columns, rows, bench::Quantile(seconds, 0.5), bench::Quantile(seconds, 0.95),
+        bench::Quantile(per_cell_ms, 0.5), view.cells_on_map(), view.ik_checks());
+    if (columns != 64) continue;
+    // view class -> designation outcome -> count.
+    std::map<std::string, std::map<std::string, int>> table;
+    for (size_t i = 0; i < clicked.size(); ++i) {
+      const int c = static_cast<int>(clicked[i].x() * columns / view.width());
+      const int r = static_cast<int>(clicked[i].y() * rows / view.height());
+      const std::string shown = v1::Reach_Name(view.cells(r * columns + c));
+      const std::string did =
+          codes[i] == grpc::StatusCode::OK                    ? "DONE"
+          : codes[i] == grpc::StatusCode::OUT_OF_RANGE        ? "OUT_OF_RANGE (suggested or none)"
+          : codes[i] == grpc::StatusCode::FAILED_PRECONDITION ? "FAILED_PRECONDITION (blocked)"
+                                                              : "other";
+      ++table[shown][did];
+    }
+    std::printf(
+        "\n| shaded at the click (64x48) | designation outcome | clicks |\n|---|---|---|\n");
+    for (const auto& [shown, row] : table) {
+      for (const auto& [did, n] : row)
+        std::printf("| %s | %s | %d |\n", shown.c_str(), did.c_str(), n);
+    }
+  }
+}
+
 std::string OutcomeOf(const grpc::Status& status) {
   const std::string stage = status.error_message().substr(0, status.error_message().find(':'));
   return status.ok()
@@ -136,10 +195,12 @@ int main(int argc, char** argv) {
         shapes.Cast(X_WC.translation(), X_WC.linear() * *camera.PixelToRay(px), 1e-4, 50);
     if (hit && hit->shape >= 0) clicked.push_back(px);
   }
+  std::vector<grpc::StatusCode> codes;
   for (const Eigen::Vector2d& px : clicked) {
     v1::DesignateResult result;
     const grpc::Status status = Designate(*stub, px, false, &result);
     ++outcomes[OutcomeOf(status)];
+    codes.push_back(status.error_code());
     if (!status.ok()) continue;
     double device = 0, compute = 0;
     for (const v1::StageTime& t : result.stage_times()) {
@@ -175,6 +236,7 @@ int main(int argc, char** argv) {
   std::printf(
       "\ncompute / device time per designation: median %.1f%%, p95 %.1f%% (target: 5%% or less)\n",
       100 * bench::Quantile(ratio, 0.5), 100 * bench::Quantile(ratio, 0.95));
+  PrintReachAgreement(*stub, clicked, codes);
   stack.reset();
 
   // The same clicks, executed with the base allowed to drive, each from the start pose.

@@ -2,9 +2,9 @@
 # API (designate_proto) and the wire conversions, it is all a client needs; clients never include
 # services/ (tests/layout_test.sh checks).
 designate_library(designate_client
-  SOURCES channel.cc probe.cc
+  SOURCES channel.cc probe.cc fleet.cc
   PUBLIC_DEPS designate_wire gRPC::grpc++ absl::status absl::statusor
-  DEPS designate_proto designate_probe_proto absl::strings)
+  DEPS designate_proto designate_probe_proto absl::strings yaml-cpp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
 # The overlay (clicked pixel, POIs, goal) both clients draw, and the CLI's annotated image.
 designate_library(designate_client_annotate
@@ -20,7 +20,7 @@ designate_library(designate_client_record
 target_include_directories(designate_client_record PUBLIC ${OpenCV_INCLUDE_DIRS})
 designate_executable(designate-cli
   SOURCES cli/main.cc cli/kinematics_commands.cc cli/gateway_commands.cc cli/orchestrator_commands.cc
-          cli/record_command.cc
+          cli/record_command.cc cli/fleet_commands.cc
   DEPS designate_client designate_client_annotate designate_client_record designate_camera
        designate_robot_model designate_wire designate_proto CLI11::CLI11)
 # designate-ocu: the session state machine is a library of its own so it is tested without a window.

@@ -16,7 +16,9 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const ChannelOptions&
                                          ? wire::LoadTlsCa(files.ca, "--ca")
                                          : wire::LoadTls(files, "--");
   if (!pem.ok()) return pem.status();
-  return grpc::CreateChannel(options.server, wire::ChannelCredentialsFor(&*pem));
+  grpc::ChannelArguments arguments;
+  if (!options.server_name.empty()) arguments.SetSslTargetNameOverride(options.server_name);
+  return grpc::CreateCustomChannel(options.server, wire::ChannelCredentialsFor(&*pem), arguments);
 }
 
 }  // namespace designate::client

@@ -16,6 +16,8 @@ namespace designate::client {
 struct ChannelOptions {
   std::string server = "127.0.0.1:50050";  // HOST:PORT.
   std::string ca, cert, key;               // PEM paths; all empty: plaintext.
+  // With TLS: the name the server's certificate must carry (empty: the host of `server`).
+  std::string server_name;
 };
 
 /// A channel to options.server: plaintext without TLS files, TLS with `ca` alone, mutual TLS with

@@ -14,6 +14,7 @@
 
 #include "absl/status/status.h"
 #include "client/channel.h"
+#include "client/fleet.h"
 
 namespace designate::cli {
 
@@ -21,16 +22,32 @@ struct Common {
   std::string server = "127.0.0.1:50050";
   double timeout_s = 10.0;
   std::string ca, cert, key;  // mutual TLS (client/channel.h); all empty: plaintext.
+  std::string fleet, robot;   // --fleet FILE --robot NAME: that robot's address and TLS files.
 
-  /// The channel to --server; a TLS file that is missing or unreadable ends the program (exit 2).
+  /// Where to connect: the fleet's robot when --robot is given, else --server and the TLS flags.
+  /// A fleet file that is bad, or a robot it lacks, ends the program (exit 2).
+  client::ChannelOptions Target() const {
+    if (robot.empty()) return {.server = server, .ca = ca, .cert = cert, .key = key};
+    if (fleet.empty()) Exit("--robot needs --fleet FILE (the fleet file naming the robots)");
+    absl::StatusOr<std::vector<client::FleetRobot>> robots = client::LoadFleet(fleet);
+    if (!robots.ok()) Exit(std::string(robots.status().message()));
+    absl::StatusOr<client::FleetRobot> found = client::FindRobot(*robots, robot);
+    if (!found.ok()) Exit(std::string(found.status().message()));
+    return found->channel;
+  }
+
+  /// The channel to Target(); a TLS file that is missing or unreadable ends the program (exit 2).
   std::shared_ptr<grpc::Channel> Channel() const {
-    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-        client::MakeChannel({.server = server, .ca = ca, .cert = cert, .key = key});
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::MakeChannel(Target());
     if (!channel.ok()) {
       std::cerr << "designate-cli: " << channel.status().message() << std::endl;
       std::exit(2);
     }
     return *channel;
+  }
+  [[noreturn]] static void Exit(const std::string& why) {
+    std::cerr << "designate-cli: " << why << std::endl;
+    std::exit(2);
   }
   std::chrono::milliseconds Timeout() const {
     return std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "client/cli/common.h"
+#include "client/cli/fleet_commands.h"
 #include "client/cli/gateway_commands.h"
 #include "client/cli/kinematics_commands.h"
 #include "client/cli/orchestrator_commands.h"
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
                  "mutual TLS: PEM of the CA that signed the server's certificate");
   app.add_option("--cert", common.cert, "mutual TLS: this client's certificate (PEM)");
   app.add_option("--key", common.key, "mutual TLS: this client's private key (PEM)");
+  app.add_option("--fleet", common.fleet,
+                 "fleet file (YAML: robots with their orchestrator address and TLS files)");
+  app.add_option("--robot", common.robot,
+                 "talk to this robot of --fleet (instead of --server and the TLS flags)");
   int result = 0;
 
   app.add_subcommand("services", "list the services the server offers (reflection)")->callback([&] {
@@ -69,6 +74,7 @@ int main(int argc, char** argv) {
   designate::cli::AddGatewayCommands(app, common, &result);
   designate::cli::AddRecordCommand(app, common, &result);
   designate::cli::AddOrchestratorCommands(app, common, &result);
+  designate::cli::AddFleetCommands(app, common, &result);
 
   try {
     app.parse(argc, argv);

@@ -209,6 +209,118 @@ int RunHistory(const Common& common, int limit) {
   return 0;
 }
 
+struct ReachViewFlags {
+  std::string camera;
+  uint32_t columns = 0, rows = 0;
+};
+
+char ReachGlyph(v1::Reach reach) {
+  switch (reach) {
+    case v1::REACH_NOW:
+      return '#';
+    case v1::REACH_AFTER_APPROACH:
+      return '+';
+    case v1::REACH_BEYOND:
+      return '.';
+    default:
+      return ' ';
+  }
+}
+
+/// The camera's reach view as a character grid, one character per cell.
+int RunReachView(const Common& common, const ReachViewFlags& flags) {
+  auto stub = Orchestrator::NewStub(common.Channel());
+  grpc::ClientContext context;
+  common.SetDeadline(&context);
+  v1::GetReachViewRequest request;
+  request.set_camera_id(flags.camera);
+  request.set_columns(flags.columns);
+  request.set_rows(flags.rows);
+  v1::ReachView view;
+  if (grpc::Status s = stub->GetReachView(&context, request, &view); !s.ok())
+    return Fail(s, "GetReachView");
+  std::printf(
+      "%s %ux%u, %ux%u cells (%u from the map, the rest from the ground): %u reachable "
+      "now (#), %u after an approach (+), beyond (.), no surface ( )\n",
+      view.camera_id().c_str(), view.width(), view.height(), view.columns(), view.rows(),
+      view.cells_on_map(), view.reachable_now(), view.after_approach());
+  for (uint32_t r = 0; r < view.rows(); ++r) {
+    std::string line(view.columns(), ' ');
+    for (uint32_t c = 0; c < view.columns(); ++c) {
+      const int at = static_cast<int>(r * view.columns() + c);
+      if (at < view.cells_size()) line[c] = ReachGlyph(view.cells(at));
+    }
+    std::printf("|%s|\n", line.c_str());
+  }
+  return 0;
+}
+
+std::string DescribeActivity(const v1::Activity& a) {
+  std::string text = absl::StrCat(
+      "controlling client: ", a.controlling_client().empty() ? "none" : a.controlling_client(),
+      a.stopped() ? "  STOPPED" : "", a.arm_moving() ? "  arm moving" : "",
+      a.ptu_moving() ? "  PTU moving" : "", a.base_moving() ? "  base moving" : "", "  observers ",
+      a.observers());
+  for (const v1::RunningDesignation& r : a.running()) {
+    absl::StrAppend(&text, "\n  running ", r.designation_id(), " by ", r.client_id(), " (",
+                    r.request().execute() ? "execute" : "plan", ") at ", v1::Stage_Name(r.stage()));
+  }
+  return text;
+}
+
+int RunActivity(const Common& common) {
+  auto stub = Orchestrator::NewStub(common.Channel());
+  grpc::ClientContext context;
+  common.SetDeadline(&context);
+  v1::Activity activity;
+  if (grpc::Status s = stub->GetActivity(&context, {}, &activity); !s.ok())
+    return Fail(s, "GetActivity");
+  std::printf("%s\n", DescribeActivity(activity).c_str());
+  return 0;
+}
+
+struct WatchFlags {
+  std::string client;
+  int designations = 0;  // stop after this many have finished; 0: until interrupted.
+};
+
+/// Every designation's events, from whichever client, one line each, as they happen.
+int RunWatch(const Common& common, const WatchFlags& flags) {
+  auto stub = Orchestrator::NewStub(common.Channel());
+  grpc::ClientContext context;  // no deadline: a watch lasts.
+  v1::WatchDesignationsRequest request;
+  request.set_client_id(flags.client);
+  auto reader = stub->WatchDesignations(&context, request);
+  v1::WatchEvent e;
+  int finished = 0;
+  while (reader->Read(&e)) {
+    const std::string who = absl::StrCat(e.designation_id(), " ", e.client_id(),
+                                         e.replay() ? " (before you joined)" : "");
+    if (e.has_activity()) {
+      std::printf("activity: %s\n", DescribeActivity(e.activity()).c_str());
+    } else if (e.has_started()) {
+      std::printf("%s: started %s pixel (%.0f, %.0f) on %s\n", who.c_str(),
+                  e.started().execute() ? "execute" : "plan", e.started().pixel().u(),
+                  e.started().pixel().v(), e.started().camera_id().c_str());
+    } else if (e.has_event()) {
+      std::printf("%s: [%s] %s\n", who.c_str(), v1::Stage_Name(e.event().stage()).c_str(),
+                  e.event().message().c_str());
+    } else if (e.has_finished()) {
+      std::printf("%s: finished %s %s\n", who.c_str(), e.finished().outcome().c_str(),
+                  e.finished().message().c_str());
+      if (flags.designations > 0 && ++finished >= flags.designations) {
+        std::fflush(stdout);
+        context.TryCancel();
+        break;
+      }
+    }
+    std::fflush(stdout);
+  }
+  const grpc::Status status = reader->Finish();
+  if (status.ok() || status.error_code() == grpc::StatusCode::CANCELLED) return 0;
+  return Fail(status, "WatchDesignations");
+}
+
 }  // namespace
 
 void AddOrchestratorCommands(CLI::App& app, const Common& common, int* result) {
@@ -240,6 +352,24 @@ void AddOrchestratorCommands(CLI::App& app, const Common& common, int* result) {
   d->add_option("-o,--output", designate.output,
                 "annotated frame to write, .png or .jpg (default designation.png; empty: none)");
   d->callback([&common, result] { *result = RunDesignate(common, designate); });
+
+  static ReachViewFlags reach_view;
+  CLI::App* rv = app.add_subcommand(
+      "reach-view", "what the arm can reach in a camera's view now, as a grid of characters");
+  rv->add_option("--camera", reach_view.camera, "camera id (default: the first)");
+  rv->add_option("--columns", reach_view.columns, "cells across (default 32)");
+  rv->add_option("--rows", reach_view.rows, "cells down (default 24)");
+  rv->callback([&common, result] { *result = RunReachView(common, reach_view); });
+
+  app.add_subcommand("activity",
+                     "who controls the arm, what moves, and the designations running now")
+      ->callback([&common, result] { *result = RunActivity(common); });
+  static WatchFlags watch;
+  CLI::App* w = app.add_subcommand(
+      "watch", "every designation's stages as they happen, from whichever client (no lease)");
+  w->add_option("--client", watch.client, "only this client's designations");
+  w->add_option("--count", watch.designations, "stop after this many designations finished");
+  w->callback([&common, result] { *result = RunWatch(common, watch); });
 
   static std::string stop_client = "designate-cli";
   app.add_subcommand("stop", "halt all motion now, whoever started it")

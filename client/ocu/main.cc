@@ -96,6 +96,7 @@ class Ocu {
       if (cameras_[i] == flags.camera) camera_index_ = i;
     }
     feed_ = std::make_unique<ocu::FrameFeed>(stub_, cameras_[camera_index_], flags.fps);
+    reach_.SetCamera(cameras_[camera_index_]);
   }
 
   int Run() {
@@ -156,7 +157,11 @@ class Ocu {
       clicked_image_ = ocu::DecodeFrame(clicked->jpeg());
     }
     if (std::optional<v1::GetDiagnosticsResponse> d = devices_.Latest()) session_.OnDiagnostics(*d);
-    view_ = ocu::ComposeView(live_, clicked_image_, feed_->camera_id(), session_);
+    // Shaded only on the live video, and not while the arm moves (the view is of one pose).
+    reach_.SetEnabled(session_.shade_reach() && session_.mode() == ocu::Mode::kLive);
+    const std::optional<v1::ReachView> reach = reach_.Latest();
+    view_ = ocu::ComposeView(live_, clicked_image_, feed_->camera_id(), session_,
+                             reach ? &*reach : nullptr);
     cv::Mat shown_view = view_;
     if (flags_.scale != 1.0)
       cv::resize(view_, shown_view, cv::Size(), flags_.scale, flags_.scale, cv::INTER_AREA);
@@ -187,6 +192,7 @@ class Ocu {
       case ocu::Command::kNextCamera:
         camera_index_ = (camera_index_ + 1) % cameras_.size();
         feed_ = std::make_unique<ocu::FrameFeed>(stub_, cameras_[camera_index_], flags_.fps);
+        reach_.SetCamera(cameras_[camera_index_]);
         live_ = cv::Mat();
         shown_.reset();
         std::printf("ocu: camera %s\n", cameras_[camera_index_].c_str());
@@ -237,6 +243,7 @@ class Ocu {
   std::unique_ptr<ocu::FrameFeed> feed_;
   ocu::DesignationRunner runner_;
   ocu::DeviceWatch devices_{stub_, 1.0};
+  ocu::ReachWatch reach_{stub_, "", 2.0};  // the camera is set once camera_index_ is.
   ocu::OcuSession session_;
   Clicks clicks_;
   std::optional<v1::Frame> shown_;

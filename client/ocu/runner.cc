@@ -39,6 +39,61 @@ std::optional<v1::GetDiagnosticsResponse> DeviceWatch::Latest() const {
   return latest_;
 }
 
+ReachWatch::ReachWatch(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id,
+                       double period_s)
+    : stub_(std::move(stub)),
+      period_s_(period_s),
+      camera_id_(std::move(camera_id)),
+      thread_([this] { Run(); }) {}
+
+ReachWatch::~ReachWatch() {
+  done_ = true;
+  thread_.join();
+}
+
+void ReachWatch::SetCamera(std::string camera_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  camera_id_ = std::move(camera_id);
+  latest_.reset();
+}
+
+void ReachWatch::SetEnabled(bool enabled) {
+  enabled_ = enabled;
+  if (enabled) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_.reset();
+}
+
+std::optional<v1::ReachView> ReachWatch::Latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_;
+}
+
+void ReachWatch::Run() {
+  while (!done_) {
+    if (enabled_) {
+      v1::GetReachViewRequest request;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        request.set_camera_id(camera_id_);
+      }
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+      v1::ReachView view;
+      const grpc::Status s = stub_->GetReachView(&context, request, &view);
+      std::lock_guard<std::mutex> lock(mutex_);
+      // A failed answer keeps no stale shading: the robot may have moved since.
+      if (s.ok() && enabled_ && view.camera_id() == camera_id_) {
+        latest_ = std::move(view);
+      } else {
+        latest_.reset();
+      }
+    }
+    for (double waited = 0; !done_ && waited < period_s_; waited += 0.05)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 void DeviceWatch::Run() {
   while (!done_) {
     grpc::ClientContext context;

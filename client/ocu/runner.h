@@ -70,6 +70,34 @@ class DeviceWatch {
   std::thread thread_;
 };
 
+/// Asks the orchestrator for the current camera's reach view (GetReachView) every `period_s`
+/// while `enabled`, and keeps the latest answer.
+class ReachWatch {
+ public:
+  ReachWatch(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string camera_id, double period_s);
+  ~ReachWatch();
+  ReachWatch(const ReachWatch&) = delete;
+  ReachWatch& operator=(const ReachWatch&) = delete;
+
+  /// The camera to watch (the answer for another camera is dropped).
+  void SetCamera(std::string camera_id);
+  /// Off: no requests, and the last answer is dropped (the robot may move meanwhile).
+  void SetEnabled(bool enabled);
+  std::optional<v1::ReachView> Latest() const;
+
+ private:
+  void Run();
+
+  std::shared_ptr<v1::Orchestrator::Stub> stub_;
+  const double period_s_;
+  mutable std::mutex mutex_;
+  std::string camera_id_;
+  std::optional<v1::ReachView> latest_;
+  std::atomic<bool> enabled_{true};
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
 /// One Designate call at a time, its events queued for the window thread.
 class DesignationRunner {
  public:

@@ -42,6 +42,7 @@ Command OcuSession::OnClick(const v1::Frame& shown, double u, double v) {
 
 Command OcuSession::Designate(bool execute, bool allow_base_motion) {
   suggested_.reset();
+  suggestion_.reset();
   request_.Clear();
   request_.set_camera_id(clicked_->frame.camera_id());
   *request_.mutable_pixel() = clicked_->pixel;
@@ -86,10 +87,16 @@ Command OcuSession::OnKey(int key) {
     case 27:  // Esc
       if (running()) return Command::kCancel;
       suggested_.reset();
+      suggestion_.reset();
       mode_ = Mode::kLive;
       clicked_.reset();
       result_.reset();
       stages_.clear();
+      return Command::kNone;
+    case 'h':
+      shade_reach_ = !shade_reach_;
+      Log(shade_reach_ ? "reach shading on: green the arm reaches now, blue after an approach"
+                       : "reach shading off (h turns it on)");
       return Command::kNone;
     case 'n':
       if (running()) {
@@ -115,7 +122,13 @@ void OcuSession::StartStages() {
 
 void OcuSession::OnEvent(const v1::DesignateEvent& event) {
   Log(absl::StrCat(v1::Stage_Name(event.stage()), ": ", event.message()));
-  if (event.has_approach() && !event.approach().driven()) suggested_ = event.approach();
+  if (event.has_approach() && !event.approach().driven()) {
+    suggested_ = event.approach();
+    if (event.has_result()) {
+      suggestion_ = event.result();
+      *suggestion_->mutable_approach() = event.approach();  // the one the event suggests.
+    }
+  }
   // APPROACH runs only when the arm cannot reach from here: its box appears after PLAN then.
   const auto known = [&](v1::Stage stage) {
     return std::any_of(stages_.begin(), stages_.end(),

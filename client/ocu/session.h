@@ -11,7 +11,9 @@
 // A plan is always made first; `e` executes the plan on screen (the same camera, pixel and frame
 // stamp, now with execute = true). An object out of the arm's reach gets a suggested approach
 // (FAILED with the suggestion on screen); `a` accepts it: the same click, executed with the base
-// allowed to drive there. Space is STOP in every state and is never refused.
+// allowed to drive there; where the robot would stand is drawn on the clicked frame. The live
+// video is shaded with what the arm can reach (`h` toggles it). Space is STOP in every state and
+// is never refused.
 
 #include <cstdint>
 #include <optional>
@@ -61,6 +63,11 @@ class OcuSession {
   const std::optional<ClickedFrame>& clicked() const { return clicked_; }
   /// The approach the last designation suggested and did not drive (`a` accepts it).
   const std::optional<v1::Approach>& suggested_approach() const { return suggested_; }
+  /// The result so far that came with the suggestion (the clicked camera's pose, the POIs):
+  /// what the window draws where the robot would stand with.
+  const std::optional<v1::DesignateResult>& suggestion() const { return suggestion_; }
+  /// Whether the live video is shaded with what the arm can reach (`h` toggles; on at start).
+  bool shade_reach() const { return shade_reach_; }
   /// The last DONE result (plan or execution), if the clicked frame's designation got that far.
   const std::optional<v1::DesignateResult>& result() const { return result_; }
   const std::vector<StageProgress>& stages() const { return stages_; }
@@ -90,6 +97,8 @@ class OcuSession {
   std::optional<ClickedFrame> clicked_;
   std::optional<v1::DesignateResult> result_;
   std::optional<v1::Approach> suggested_;
+  std::optional<v1::DesignateResult> suggestion_;
+  bool shade_reach_ = true;
   v1::DesignateRequest request_;
   std::vector<StageProgress> stages_;
   std::vector<std::string> log_;

@@ -58,6 +58,17 @@ void LiveInset(cv::Mat& video, const cv::Mat& live) {
   Text(video, "LIVE", where.tl() + cv::Point(6, 18), kWhite);
 }
 
+// What the tints mean, at the video's bottom left.
+void ReachLegend(cv::Mat& video, const v1::ReachView& reach) {
+  const std::string now = reach.reachable_now() > 0 ? "green: the arm reaches it from here"
+                                                    : "nothing in view is within the arm's reach";
+  const std::string after = reach.after_approach() > 0 ? "   blue: after an approach" : "";
+  const cv::Point at(10, video.rows - 12);
+  cv::putText(video, now + after, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
+  Text(video, now + after, at, kWhite, 0.5);
+}
+
 void Panel(cv::Mat& panel, const OcuSession& session) {
   panel.setTo(kPanel);
   int x = 10;
@@ -91,8 +102,8 @@ void Panel(cv::Mat& panel, const OcuSession& session) {
     y += 18;
   }
   Text(panel,
-       "click: plan   e/Enter: execute   a: accept approach   SPACE: STOP   r: resume   c/Esc: "
-       "cancel/clear   n: next camera   p: save view   q: quit",
+       "click: plan  e/Enter: execute  a: accept approach  SPACE: STOP  r: resume  c/Esc: "
+       "cancel/clear  n: next camera  h: reach shading  p: save view  q: quit",
        {10, panel.rows - 8}, kGrey, 0.45);
 }
 
@@ -101,7 +112,7 @@ void Panel(cv::Mat& panel, const OcuSession& session) {
 cv::Mat DecodeFrame(const std::string& jpeg) { return camera::DecodeImage(jpeg); }
 
 cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::string& camera_id,
-                    const OcuSession& session) {
+                    const OcuSession& session, const v1::ReachView* reach) {
   // Planning and the plan itself are shown on the frame that was clicked: the camera may have moved
   // since (the sensor head aims), and the POIs were computed for that frame's pose.
   const bool frozen = session.clicked().has_value() && session.mode() != Mode::kLive &&
@@ -111,7 +122,16 @@ cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::stri
   if (frozen) {
     client::DrawClick(video, session.clicked()->pixel);
     if (session.result().has_value()) client::DrawPois(video, *session.result());
+    if (session.suggestion().has_value()) {
+      client::DrawApproach(video, *session.suggestion());
+      client::DrawPois(video, *session.suggestion());
+    }
     LiveInset(video, live);
+  } else if (session.shade_reach() && reach != nullptr && reach->camera_id() == camera_id &&
+             session.mode() != Mode::kExecuting && !live.empty()) {
+    // Not while the arm moves: the shading is of the pose it had.
+    client::DrawReach(video, *reach);
+    ReachLegend(video, *reach);
   }
   const cv::Scalar banner = session.stopped()                    ? kRed
                             : session.mode() == Mode::kExecuting ? cv::Scalar(0, 120, 200)

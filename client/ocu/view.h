@@ -17,8 +17,10 @@ inline constexpr int kPanelHeight = 130;
 /// panel below it. `clicked` is session.clicked()'s frame, decoded (the caller keeps it: the
 /// window redraws every 30 ms). A click at (x, y) of this image with y < the video's height is
 /// pixel (x, y).
+/// `reach` (may be null) is the latest reach view; it shades the live video when it is of
+/// `camera_id` and session.shade_reach().
 cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::string& camera_id,
-                    const OcuSession& session);
+                    const OcuSession& session, const v1::ReachView* reach = nullptr);
 
 /// `jpeg` decoded to BGR; empty when it does not decode.
 cv::Mat DecodeFrame(const std::string& jpeg);

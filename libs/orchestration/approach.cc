@@ -79,6 +79,30 @@ Eigen::Isometry3d ArmBaseInOdom(const Pose2d& pose, const Eigen::Isometry3d& X_B
   return X_OBase * X_BaseB;
 }
 
+Eigen::Vector3d OnGroundPlane(const Eigen::Vector2d& p_O, const Eigen::Vector3d& ground_point_O,
+                              const Eigen::Vector3d& ground_normal_O) {
+  const Eigen::Vector3d& n = ground_normal_O;
+  const Eigen::Vector3d& g = ground_point_O;
+  const double z = std::abs(n.z()) < 1e-6
+                       ? g.z()
+                       : g.z() - (n.x() * (p_O.x() - g.x()) + n.y() * (p_O.y() - g.y())) / n.z();
+  return {p_O.x(), p_O.y(), z};
+}
+
+std::vector<Eigen::Vector3d> FootprintOnGround(const Pose2d& pose,
+                                               const std::vector<Eigen::Vector2d>& footprint,
+                                               const Eigen::Vector3d& ground_point_O,
+                                               const Eigen::Vector3d& ground_normal_O) {
+  const Eigen::Rotation2Dd R_OBase(pose.yaw);
+  std::vector<Eigen::Vector3d> corners;
+  corners.reserve(footprint.size());
+  for (const Eigen::Vector2d& c_Base : footprint) {
+    corners.push_back(OnGroundPlane(Eigen::Vector2d(pose.x, pose.y) + R_OBase * c_Base,
+                                    ground_point_O, ground_normal_O));
+  }
+  return corners;
+}
+
 std::vector<ApproachCandidate> ApproachCandidates(
     const Pose2d& now, const Eigen::Vector3d& p_OPoi_O, const ReachModel& reach,
     const geometry::BaseLimits& limits, double max_drive_m, const ApproachOptions& options) {
@@ -162,13 +186,7 @@ GroundMap::Cell GroundMap::CellOf(const Eigen::Vector2d& p) const {
 }
 
 Eigen::Vector3d GroundMap::OnGround(const Eigen::Vector2d& p) const {
-  const Eigen::Vector3d& n = ground_normal_O_;
-  const double z = std::abs(n.z()) < 1e-6
-                       ? ground_point_O_.z()
-                       : ground_point_O_.z() - (n.x() * (p.x() - ground_point_O_.x()) +
-                                                n.y() * (p.y() - ground_point_O_.y())) /
-                                                   n.z();
-  return {p.x(), p.y(), z};
+  return OnGroundPlane(p, ground_point_O_, ground_normal_O_);
 }
 
 Eigen::Vector2d GroundMap::CenterOf(const Cell& cell) const {

@@ -82,6 +82,17 @@ std::vector<ApproachCandidate> ApproachCandidates(
 /// The pose of B in O with the base at `pose`.
 Eigen::Isometry3d ArmBaseInOdom(const geometry::Pose2d& pose, const Eigen::Isometry3d& X_BaseB);
 
+/// The point of the ground plane (through `ground_point_O`, along `ground_normal_O`) above or
+/// below p_O's xy.
+Eigen::Vector3d OnGroundPlane(const Eigen::Vector2d& p_O, const Eigen::Vector3d& ground_point_O,
+                              const Eigen::Vector3d& ground_normal_O);
+
+/// The corners of `footprint` (in the base frame) with the base at `pose`, on the ground, in O.
+std::vector<Eigen::Vector3d> FootprintOnGround(const geometry::Pose2d& pose,
+                                               const std::vector<Eigen::Vector2d>& footprint,
+                                               const Eigen::Vector3d& ground_point_O,
+                                               const Eigen::Vector3d& ground_normal_O);
+
 /// What the map says of the ground around the robot: obstacle points (voxels between the
 /// ground's clearance and the robot's height), checked exactly against the swept footprint, and
 /// seen cells (any point at all).

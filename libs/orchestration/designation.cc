@@ -21,19 +21,6 @@ absl::Status AtStage(Stage stage, const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat(StageName(stage), ": ", status.message()));
 }
 
-/// The arm's joints out of every joint, in the arm's order.
-JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_joint_names) {
-  JointState arm{.stamp_ns = all.stamp_ns};
-  for (const std::string& name : arm_joint_names) {
-    const auto it = std::find(all.names.begin(), all.names.end(), name);
-    const size_t index = it - all.names.begin();
-    if (it == all.names.end() || index >= all.positions.size()) continue;  // kinematics names it.
-    arm.names.push_back(name);
-    arm.positions.push_back(all.positions[index]);
-  }
-  return arm;
-}
-
 class Run {
  public:
   Run(const DesignationRequest& request, const RobotContext& robot,
@@ -133,6 +120,7 @@ class Run {
                               const std::string& here, StageTimer* timer);
   absl::StatusOr<bool> ReachableFrom(const geometry::Pose2d& pose, const Eigen::Isometry3d& X_BaseB,
                                      double standoff_m);
+  absl::Status DrawingOf(const geometry::Pose2d& now, ApproachPlan* plan) const;
   absl::Status Drive(const ApproachPlan& plan, StageTimer* timer);
   std::optional<GroundMap::Verdict> BlockedAhead(const std::vector<geometry::Pose2d>& legs,
                                                  size_t leg);
@@ -768,6 +756,7 @@ absl::Status Run::DriveOrSuggest(const geometry::Pose2d& now, const ApproachRout
                     .displacement = geometry::DisplacementInBase(now, route.goal),
                     .distance_m = route.distance_m,
                     .drive_time_s = route.drive_time_s};
+  if (absl::Status s = DrawingOf(now, &plan); !s.ok()) return s;
   result_->approach = plan;
   const std::string drive = absl::StrFormat(
       "drive %.2f m forward, %.2f m left, turn %.0f deg (%.2f m, %.1f s%s)", plan.displacement.x(),
@@ -777,7 +766,8 @@ absl::Status Run::DriveOrSuggest(const geometry::Pose2d& now, const ApproachRout
           : absl::StrFormat(", round through (%.2f, %.2f)", plan.via[0].x, plan.via[0].y));
   emit_(Event{.stage = Stage::kApproach,
               .message = absl::StrCat("the arm reaches the POI after an approach: ", drive),
-              .approach = plan});
+              .approach = plan,
+              .result = result_});
   if (!request_.execute || !request_.allow_base_motion) {
     return absl::OutOfRangeError(
         absl::StrCat(here, "out of the arm's reach from here; suggested: ", drive,
@@ -787,6 +777,29 @@ absl::Status Run::DriveOrSuggest(const geometry::Pose2d& now, const ApproachRout
   if (absl::Status s = Drive(plan, timer); !s.ok()) return s;
   result_->approach->driven = true;
   return Cancelled(Stage::kApproach);
+}
+
+// Where the robot would stand and the way there, on the ground in B now, for a client to draw
+// through the clicked camera.
+absl::Status Run::DrawingOf(const geometry::Pose2d& now, ApproachPlan* plan) const {
+  absl::StatusOr<Eigen::Isometry3d> X_OB =
+      Lookup(Stage::kApproach, robot_.base->odom_frame, robot_.base_frame, now_.stamp_ns);
+  if (!X_OB.ok()) return X_OB.status();
+  const Eigen::Isometry3d X_BO = X_OB->inverse();
+  const Eigen::Vector3d ground_point_O = *X_OB * robot_.bounds.ground_point_B;
+  const Eigen::Vector3d ground_normal_O = X_OB->linear() * robot_.bounds.ground_normal_B;
+  for (const Eigen::Vector3d& corner_O :
+       FootprintOnGround(plan->goal, Footprint(), ground_point_O, ground_normal_O)) {
+    plan->outline_B.push_back(X_BO * corner_O);
+  }
+  std::vector<geometry::Pose2d> stops = {now};
+  stops.insert(stops.end(), plan->via.begin(), plan->via.end());
+  stops.push_back(plan->goal);
+  for (const geometry::Pose2d& stop : stops) {
+    plan->route_B.push_back(X_BO *
+                            OnGroundPlane({stop.x, stop.y}, ground_point_O, ground_normal_O));
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<bool> Run::ReachableFrom(const geometry::Pose2d& pose,
@@ -905,7 +918,11 @@ absl::Status Run::AgainFromHere(double standoff_m) {
     std::lock_guard sensor(sweeps_->mutex);
     sweeps_->valid = false;  // what it covered was seen from elsewhere.
   }
+  const Eigen::Isometry3d X_MB_before = X_MB_;
   if (absl::Status s = UpdateMapPose(Stage::kRay); !s.ok()) return s;
+  // The clicked camera, as it was at the click, in the arm base frame where it stands now: the
+  // result's POIs are in that frame, and a client projects them through this pose.
+  result_->X_BC = X_MB_.inverse() * X_MB_before * result_->X_BC;
   const Eigen::Vector3d p_BPoi = X_MB_.inverse() * p_MPoi;
   absl::StatusOr<Eigen::Isometry3d> X_BC =
       Lookup(Stage::kRay, robot_.base_frame, result_->camera->frame_id, now_.stamp_ns);
@@ -953,6 +970,18 @@ absl::Status Run::Move() {
 }
 
 }  // namespace
+
+JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_joint_names) {
+  JointState arm{.stamp_ns = all.stamp_ns};
+  for (const std::string& name : arm_joint_names) {
+    const auto it = std::find(all.names.begin(), all.names.end(), name);
+    const size_t index = it - all.names.begin();
+    if (it == all.names.end() || index >= all.positions.size()) continue;  // kinematics names it.
+    arm.names.push_back(name);
+    arm.positions.push_back(all.positions[index]);
+  }
+  return arm;
+}
 
 const char* StageName(Stage stage) {
   switch (stage) {

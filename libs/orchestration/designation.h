@@ -78,6 +78,10 @@ struct DesignationOptions {
   absl::Status Validate() const;
 };
 
+/// The arm's joints out of every joint (`all`), in the arm's order; names `all` lacks are left
+/// out (kinematics names them).
+JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_joint_names);
+
 /// The largest standoff a request may ask for, m: far beyond any arm's reach.
 inline constexpr double kMaxStandoffM = 10.0;
 
@@ -112,6 +116,9 @@ struct ApproachPlan {
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();  // forward, left (m), heading (rad).
   double distance_m = 0, drive_time_s = 0;
   bool driven = false;
+  // For drawing, on the ground, in B as the robot stood when the approach was chosen: the
+  // footprint's corners at the goal, and the base link's route (now, each via, the goal).
+  std::vector<Eigen::Vector3d> outline_B, route_B;
 };
 
 /// The last sweep or frame that went into the map, shared by the designations of one robot: one
@@ -148,8 +155,8 @@ struct DesignationResult {
 };
 
 /// A stage's progress. `ray` (RAY), `point` (ESTIMATE, REFINE, in B), `pose` (GOAL), `approach`
-/// (APPROACH) and
-/// `result` (DONE; valid during the call) are set when the stage has one.
+/// (APPROACH) and `result` (DONE, and APPROACH's result so far; valid during the call) are set
+/// when the stage has one.
 struct Event {
   Stage stage = Stage::kRay;
   std::string message;

@@ -48,6 +48,8 @@ void ToProto(const orchestration::ApproachPlan& plan, v1::Approach* out) {
     pose->set_y(via.y);
     pose->set_yaw(via.yaw);
   }
+  for (const Eigen::Vector3d& p_B : plan.outline_B) wire::ToProto(p_B, out->add_outline());
+  for (const Eigen::Vector3d& p_B : plan.route_B) wire::ToProto(p_B, out->add_route());
 }
 
 void ToProto(const orchestration::DesignationResult& r, const std::string& base_frame,
@@ -140,6 +142,38 @@ orchestration::DesignationRequest RequestOf(const v1::DesignateRequest& r) {
 
 }  // namespace
 
+absl::StatusOr<OrchestratorService::Connection> OrchestratorService::Connect(
+    const std::string& prefix) {
+  WaitForPeers(std::chrono::milliseconds(2000));
+  Connection c;
+  absl::StatusOr<std::shared_ptr<Session>> session = GetSession();
+  if (!session.ok())
+    return absl::Status(session.status().code(), absl::StrCat(prefix, session.status().message()));
+  c.session = *std::move(session);
+  auto gateway = Gateway();
+  auto perception = Perception();
+  auto kinematics = Kinematics();
+  for (const absl::Status& s : {gateway.status(), perception.status(), kinematics.status()}) {
+    if (!s.ok()) return s;
+  }
+  c.gateway = *std::move(gateway);
+  c.perception = *std::move(perception);
+  c.kinematics = *std::move(kinematics);
+  const CallTimeouts timeouts{.call_s = settings_.call_timeout_s,
+                              .scan_s = settings_.scan_timeout_s,
+                              .plan_slack_s = settings_.call_timeout_s};
+  c.devices = MakeGrpcDevices(c.gateway.get(), timeouts);
+  c.perceiver = MakeGrpcPerception(c.perception.get(), timeouts);
+  c.solver = MakeGrpcKinematics(c.kinematics.get(), timeouts);
+  c.robot = RobotOf(*c.session);
+  absl::StatusOr<std::string> map_frame = MapFrameOf(c.perception.get(), timeouts);
+  if (!map_frame.ok())
+    return absl::Status(map_frame.status().code(),
+                        absl::StrCat(prefix, map_frame.status().message()));
+  c.robot.map_frame = *map_frame;
+  return c;
+}
+
 absl::Status OrchestratorService::RunPipeline(grpc::ServerContext* context,
                                               const v1::DesignateRequest& request,
                                               grpc::ServerWriter<v1::DesignateEvent>* writer,
@@ -150,36 +184,17 @@ absl::Status OrchestratorService::RunPipeline(grpc::ServerContext* context,
       !s.ok()) {
     return s;
   }
-  WaitForPeers(std::chrono::milliseconds(2000));
-  absl::StatusOr<std::shared_ptr<Session>> session = GetSession();
-  if (!session.ok())
-    return absl::Status(session.status().code(), absl::StrCat("RAY: ", session.status().message()));
-  auto gateway = Gateway();
-  auto perception = Perception();
-  auto kinematics = Kinematics();
-  for (const absl::Status& s : {gateway.status(), perception.status(), kinematics.status()}) {
-    if (!s.ok()) return s;
-  }
-  const CallTimeouts timeouts{.call_s = settings_.call_timeout_s,
-                              .scan_s = settings_.scan_timeout_s,
-                              .plan_slack_s = settings_.call_timeout_s};
-  const std::unique_ptr<orchestration::Devices> devices = MakeGrpcDevices(gateway->get(), timeouts);
-  const std::unique_ptr<orchestration::Perception> perceiver =
-      MakeGrpcPerception(perception->get(), timeouts);
-  const std::unique_ptr<orchestration::Kinematics> solver =
-      MakeGrpcKinematics(kinematics->get(), timeouts);
-  orchestration::RobotContext robot = RobotOf(**session);
-  absl::StatusOr<std::string> map_frame = MapFrameOf(perception->get(), timeouts);
-  if (!map_frame.ok())
-    return absl::Status(map_frame.status().code(),
-                        absl::StrCat("RAY: ", map_frame.status().message()));
-  robot.map_frame = *map_frame;
+  absl::StatusOr<Connection> peers = Connect("RAY: ");
+  if (!peers.ok()) return peers.status();
+  const orchestration::RobotContext& robot = peers->robot;
   orchestration::DesignationResult found;
   const absl::Status status = orchestration::RunDesignation(
-      pipeline_request, robot, settings_.pipeline,
-      {.devices = devices.get(), .perception = perceiver.get(), .kinematics = solver.get()},
-      &sweeps_,
-      [&](const orchestration::Event& e) { writer->Write(ToProto(e, robot.base_frame, result)); },
+      pipeline_request, robot, settings_.pipeline, peers->ports(), &sweeps_,
+      [&](const orchestration::Event& e) {
+        const v1::DesignateEvent event = ToProto(e, robot.base_frame, result);
+        watchers_.Publish(result->designation_id(), event);
+        writer->Write(event);
+      },
       [context] { return context->IsCancelled(); }, &found);
   ToProto(found, robot.base_frame, result);
   return status;
@@ -202,6 +217,7 @@ grpc::Status OrchestratorService::Designate(grpc::ServerContext* context,
                      .request = logged.SerializeAsString(),
                      .outcome = "RUNNING"};
   (void)audit_->Start(record);
+  watchers_.Begin(record.designation_id, client, logged, record.started_ns);
   absl::Status status = absl::OkStatus();
   if (request->execute()) status = TakeArm(client);
   if (status.ok()) {
@@ -215,6 +231,7 @@ grpc::Status OrchestratorService::Designate(grpc::ServerContext* context,
   record.message = std::string(status.message());
   record.result = result.SerializeAsString();
   (void)audit_->Finish(record);
+  watchers_.End(record.designation_id, status);
   return wire::ToGrpcStatus(status);
 }
 

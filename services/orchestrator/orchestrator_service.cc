@@ -194,6 +194,8 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
     const auto& j = state.joints();
     (void)session->history->AddJointState(j.header().stamp_ns(), {j.name().begin(), j.name().end()},
                                           {j.position().begin(), j.position().end()});
+    watchers_.SetMotion(state.stopped(), state.arm_moving(), state.ptu_moving(),
+                        state.base_moving());
   }
   context.TryCancel();
   reader->Finish();
@@ -209,12 +211,15 @@ absl::Status OrchestratorService::TakeArm(const std::string& client) {
                      "' until its designation ends; plan-only requests still run"));
   }
   arm_holder_ = client;
+  watchers_.SetController(client);
   return absl::OkStatus();
 }
 
 void OrchestratorService::ReleaseArm(const std::string& client) {
   std::lock_guard lock(arm_mutex_);
-  if (arm_holder_ == client) arm_holder_.clear();
+  if (arm_holder_ != client) return;
+  arm_holder_.clear();
+  watchers_.SetController("");
 }
 
 grpc::Status OrchestratorService::ListCameras(grpc::ServerContext*,

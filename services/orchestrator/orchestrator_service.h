@@ -25,6 +25,7 @@
 #include "services/chassis/server.h"
 #include "services/chassis/stream_limiter.h"
 #include "services/orchestrator/audit_log.h"
+#include "services/orchestrator/watch_hub.h"
 
 namespace designate::orchestrator_service {
 
@@ -90,6 +91,12 @@ class OrchestratorService final : public v1::Orchestrator::Service {
                               v1::GetDiagnosticsResponse*) override;
   grpc::Status ListDesignations(grpc::ServerContext*, const v1::ListDesignationsRequest*,
                                 v1::ListDesignationsResponse*) override;
+  grpc::Status GetReachView(grpc::ServerContext*, const v1::GetReachViewRequest*,
+                            v1::ReachView*) override;
+  grpc::Status WatchDesignations(grpc::ServerContext*, const v1::WatchDesignationsRequest*,
+                                 grpc::ServerWriter<v1::WatchEvent>*) override;
+  grpc::Status GetActivity(grpc::ServerContext*, const v1::GetActivityRequest*,
+                           v1::Activity*) override;
 
   // Peer stubs (UNAVAILABLE naming the peer when it has no channel).
   absl::StatusOr<std::unique_ptr<v1::HardwareGateway::Stub>> Gateway() const;
@@ -111,6 +118,23 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   absl::Status StartSession(Session* session);
   /// The content hash of the gateway's robot description now.
   absl::StatusOr<std::string> GatewayDescriptionHash() const;
+  /// The session's robot and the peers as the pipeline's ports, for one call.
+  struct Connection {
+    std::shared_ptr<Session> session;
+    std::unique_ptr<v1::HardwareGateway::Stub> gateway;
+    std::unique_ptr<v1::Perception::Stub> perception;
+    std::unique_ptr<v1::Kinematics::Stub> kinematics;
+    std::unique_ptr<orchestration::Devices> devices;
+    std::unique_ptr<orchestration::Perception> perceiver;
+    std::unique_ptr<orchestration::Kinematics> solver;
+    orchestration::RobotContext robot;
+    orchestration::DesignationPorts ports() const {
+      return {.devices = devices.get(), .perception = perceiver.get(), .kinematics = solver.get()};
+    }
+  };
+  /// Waits briefly for peers, sets up the session if need be, and connects. The session's and
+  /// the map's errors carry `prefix` (the stage, for a designation).
+  absl::StatusOr<Connection> Connect(const std::string& prefix);
   /// One designation through the pipeline; fills `result` as far as it gets.
   absl::Status RunPipeline(grpc::ServerContext* context, const v1::DesignateRequest& request,
                            grpc::ServerWriter<v1::DesignateEvent>* writer,
@@ -136,6 +160,7 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   // Frame streams and designations held open at once (docs/limits.md): a client that opens many
   // is refused before it starves the others.
   chassis::StreamLimiter streams_{kMaxStreamsPerClient, kMaxStreams};
+  WatchHub watchers_;  // observers of every designation (WatchDesignations).
 };
 
 /// The service from the config's `orchestrator` section. UNAVAILABLE when the audit log cannot

@@ -7,3 +7,8 @@ add_test(NAME ocu_window_test
 set_tests_properties(ocu_window_test PROPERTIES TIMEOUT 300)
 designate_test(record_test SOURCES record_test.cc
   DEPS designate_client_record designate_hardware opencv_core)
+# A fleet file with two robots on loopback (one over mutual TLS) and one down.
+add_test(NAME fleet_test
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh" "${CMAKE_BINARY_DIR}/bin" "${PROJECT_SOURCE_DIR}/deploy")
+set_tests_properties(fleet_test PROPERTIES TIMEOUT 300)
+designate_test(fleet_file_test SOURCES fleet_file_test.cc DEPS designate_client)

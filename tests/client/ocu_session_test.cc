@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
+#include <tuple>
 
 #include "client/ocu/session.h"
 #include "client/ocu/view.h"
@@ -291,6 +292,87 @@ TEST(OcuViewTest, ADeviceThatIsDownGetsARedBandNamingIt) {
   EXPECT_NE(s.device_warning().find("lidar degraded"), std::string::npos) << s.device_warning();
   s.OnDiagnostics(Devices(v1::DeviceDiagnostics::OK));
   EXPECT_EQ(s.device_warning(), "") << "the band goes when the device is back";
+}
+
+v1::ReachView FourCells(const std::string& camera_id) {
+  v1::ReachView view;
+  view.set_camera_id(camera_id);
+  view.set_width(320);
+  view.set_height(240);
+  view.set_columns(2);
+  view.set_rows(2);
+  for (v1::Reach r :
+       {v1::REACH_NOW, v1::REACH_AFTER_APPROACH, v1::REACH_BEYOND, v1::REACH_NO_SURFACE}) {
+    view.add_cells(r);
+  }
+  view.set_reachable_now(1);
+  view.set_after_approach(1);
+  return view;
+}
+
+// Live video is tinted green where the arm reaches now and blue where it would after an
+// approach; other cells, another camera's view, and `h` leave the video as it is.
+TEST(OcuViewTest, TheLiveVideoIsShadedWithTheArmsReach) {
+  OcuSession s;
+  const cv::Mat live(240, 320, CV_8UC3, cv::Scalar(100, 100, 100));
+  const v1::ReachView reach = FourCells("mast_camera");
+  const cv::Mat shaded = ComposeView(live, Clicked(s), "mast_camera", s, &reach);
+  const cv::Vec3b now = At(shaded, 60, 80), after = At(shaded, 260, 80),
+                  beyond = At(shaded, 60, 160);
+  EXPECT_GT(now[1], now[0] + 20) << "green where the arm reaches now";
+  EXPECT_GT(now[1], now[2] + 20);
+  EXPECT_GT(after[0], after[2] + 10) << "a faint blue after an approach";
+  EXPECT_EQ(beyond, cv::Vec3b(100, 100, 100)) << "beyond: untouched";
+  EXPECT_EQ(At(ComposeView(live, Clicked(s), "wrist_camera", s, &reach), 60, 80),
+            cv::Vec3b(100, 100, 100))
+      << "another camera's reach is not drawn";
+  EXPECT_EQ(s.OnKey('h'), Command::kNone);
+  EXPECT_FALSE(s.shade_reach());
+  EXPECT_EQ(At(ComposeView(live, Clicked(s), "mast_camera", s, &reach), 60, 80),
+            cv::Vec3b(100, 100, 100))
+      << "h turns the shading off";
+}
+
+// A suggestion comes with the result so far: where the robot would stand is drawn on the clicked
+// frame, through the clicked camera's model and pose.
+TEST(OcuViewTest, WhereTheRobotWouldStandIsDrawnOnTheClickedFrame) {
+  OcuSession s;
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 10, 10), Command::kDesignate);
+  v1::DesignateEvent approach = Event(v1::APPROACH);
+  v1::DesignateResult* result = approach.mutable_result();
+  v1::CameraInfo* info = result->mutable_camera_info();
+  info->set_width(320);
+  info->set_height(240);
+  info->set_distortion_model("plumb_bob");
+  for (double k : {200.0, 0.0, 160.0, 0.0, 200.0, 120.0, 0.0, 0.0, 1.0}) info->add_k(k);
+  result->mutable_camera_pose()->mutable_transform()->mutable_rotation()->set_w(1);  // B = C.
+  // A 1 x 0.6 m footprint 2 m ahead: corners at pixels (110, 90) to (210, 150). One corner lies
+  // behind the camera's near plane (cut there, not wrapped round).
+  v1::Approach* suggested = approach.mutable_approach();
+  for (auto [x, y, z] :
+       {std::tuple{-0.5, -0.3, 2.0}, {0.5, -0.3, 2.0}, {0.5, 0.3, 2.0}, {-0.5, 0.3, 2.0}}) {
+    v1::Point* p = suggested->add_outline();
+    p->set_x(x);
+    p->set_y(y);
+    p->set_z(z);
+  }
+  s.OnEvent(approach);
+  s.OnFinished(absl::OutOfRangeError("APPROACH: out of the arm's reach from here"));
+  ASSERT_TRUE(s.suggestion().has_value());
+  const cv::Mat view = ComposeView(cv::Mat(), Clicked(s), "mast_camera", s);
+  const cv::Vec3b edge = At(view, 180, 90), inside = At(view, 130, 110);
+  EXPECT_GT(edge[0], 200) << "the outline's top edge, in cyan";
+  EXPECT_GT(edge[1], 200);
+  EXPECT_LT(edge[2], 80);
+  EXPECT_GT(inside[2], 200) << "the clicked frame inside it";
+  // A corner behind the camera: the drawing is cut, and still draws the part in front.
+  suggested->mutable_outline(0)->set_z(-1.0);
+  s.OnEvent(approach);
+  const cv::Mat cut_view = ComposeView(cv::Mat(), Clicked(s), "mast_camera", s);
+  const cv::Vec3b cut = At(cut_view, 210, 120);
+  EXPECT_GT(cut[0], 200) << "the right edge, whole";
+  EXPECT_EQ(s.OnKey('c'), Command::kNone);
+  EXPECT_FALSE(s.suggestion().has_value());
 }
 
 TEST(OcuViewTest, NoVideoStillDrawsAWindow) {

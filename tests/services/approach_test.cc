@@ -129,6 +129,69 @@ TEST_F(ApproachTest, TheBallIsReachedAfterAnApproach) {
   EXPECT_NEAR((p_WPoi - Eigen::Vector3d(1.45, 0.0, 0.09)).norm(), 0.09, 0.02) << p_WPoi.transpose();
 }
 
+// The suggestion carries what an OCU draws: the result so far (the clicked camera's pose) and
+// where the cart would stand, on the ground, in the arm base frame as it stands now.
+TEST_F(ApproachTest, TheSuggestionSaysWhereTheRobotWouldStand) {
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(Request({1.45, 0.0, 0.18}, false, false), &events);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << Said(events);
+  const v1::DesignateEvent* event = Find(events, v1::APPROACH);
+  ASSERT_NE(event, nullptr) << Said(events);
+  ASSERT_TRUE(event->has_result());
+  EXPECT_TRUE(event->result().has_camera_pose());
+  EXPECT_TRUE(event->result().has_refined_poi());
+  const v1::Approach& approach = event->approach();
+  ASSERT_EQ(approach.outline_size(), 4);  // the rig's footprint is a rectangle.
+  ASSERT_EQ(approach.route_size(), 2 + approach.via_size());
+  const Eigen::VectorXd q = testing::JointsOf(*model_, testing::StateOf(*gateway_));
+  const Eigen::Isometry3d X_WB = model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q);
+  const auto world = [&](const v1::Point& p) {
+    return X_WB * Eigen::Vector3d(p.x(), p.y(), p.z());
+  };
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  for (const v1::Point& corner : approach.outline()) {
+    const Eigen::Vector3d p_W = world(corner);
+    EXPECT_NEAR(p_W.z(), 0.0, 1e-6) << "a corner off the ground";
+    centre_W += p_W / 4;
+  }
+  // The footprint is centred on the base link: the outline's centre is the goal; the route runs
+  // from where the cart stands (the world's origin: it has not moved) to the goal.
+  EXPECT_NEAR(centre_W.x(), approach.goal().x(), 1e-6);
+  EXPECT_NEAR(centre_W.y(), approach.goal().y(), 1e-6);
+  EXPECT_NEAR(world(approach.route(0)).head<2>().norm(), 0.0, 1e-6);
+  const Eigen::Vector3d end_W = world(approach.route(approach.route_size() - 1));
+  EXPECT_NEAR(end_W.x(), approach.goal().x(), 1e-6);
+  EXPECT_NEAR(end_W.y(), approach.goal().y(), 1e-6);
+}
+
+// The reach view of the mast camera: after a look at the red box, its cell is reachable now; the
+// ball's lies beyond the arm but within a drive, as does the far ground.
+TEST_F(ApproachTest, TheReachViewShadesWhatTheArmReachesNowAndAfterAnApproach) {
+  const v1::DesignateRequest box = Request({1.05, 0.35, 0.12}, false, false);
+  std::vector<v1::DesignateEvent> events;
+  ASSERT_TRUE(Designate(box, &events).ok()) << Said(events);
+  grpc::ClientContext context;
+  v1::GetReachViewRequest request;
+  request.set_camera_id("mast_camera");
+  request.set_columns(64);
+  request.set_rows(48);
+  v1::ReachView view;
+  ASSERT_TRUE(stub_->GetReachView(&context, request, &view).ok());
+  ASSERT_EQ(view.cells_size(), 64 * 48);
+  const auto cell = [&](const v1::Pixel& px) {
+    const int c = static_cast<int>(px.u() * view.columns() / view.width());
+    const int r = static_cast<int>(px.v() * view.rows() / view.height());
+    return view.cells(r * view.columns() + c);
+  };
+  EXPECT_GT(view.cells_on_map(), 0u);
+  EXPECT_GT(view.reachable_now(), 0u);
+  EXPECT_GT(view.after_approach(), 0u);
+  EXPECT_EQ(v1::Reach_Name(cell(box.pixel())), "REACH_NOW");
+  const v1::DesignateRequest ball = Request({1.45, 0.0, 0.18}, false, false);
+  EXPECT_EQ(v1::Reach_Name(cell(ball.pixel())), "REACH_AFTER_APPROACH");
+  EXPECT_EQ(view.cells(0), v1::REACH_AFTER_APPROACH) << "the far ground, a drive away";
+}
+
 // The canister lies behind the red box: an approach must not drive through the box. Either a
 // route round it is found and the arm reaches the canister, or the refusal names the box.
 TEST_F(ApproachTest, TheCanisterBehindTheRedBoxIsReachedOrTheBoxIsNamed) {
@@ -295,6 +358,12 @@ TEST_F(ApproachTest, WithoutABaseAnObjectOutOfReachIsOutOfRangeWithNoSuggestion)
   EXPECT_EQ(status.error_code(), grpc::StatusCode::OUT_OF_RANGE) << status.error_message();
   EXPECT_THAT(status.error_message(), ::testing::Not(HasSubstr("APPROACH")));
   for (const auto& e : events) EXPECT_NE(e.stage(), v1::APPROACH) << e.message();
+  // Nothing is shaded as reachable after an approach.
+  grpc::ClientContext view_context;
+  v1::ReachView view;
+  ASSERT_TRUE(stub_->GetReachView(&view_context, {}, &view).ok());
+  EXPECT_EQ(view.after_approach(), 0u);
+  EXPECT_GT(view.reachable_now(), 0u);
 }
 
 }  // namespace
