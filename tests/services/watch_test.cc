@@ -126,13 +126,14 @@ TEST(WatchHubTest, ObserversAreLimited) {
   EXPECT_THAT(c.status().message(), ::testing::HasSubstr("the limit of 2"));
 }
 
-// Over the four services, the devices at real speed so the sweep leaves time to join.
+// Over the four services, the devices taking 0.3 of their real time: the sweep still leaves time to
+// join.
 class WatchServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
     chassis::ChassisConfig config;
     config.document =
-        YAML::Load("{hardware_gateway: {time_scale: 1.0}, orchestrator: {audit_db: ':memory:'}}");
+        YAML::Load("{hardware_gateway: {time_scale: 0.3}, orchestrator: {audit_db: ':memory:'}}");
     server_ = testing::StartFourServices(config, &peers_);
     stub_ = v1::Orchestrator::NewStub(server_->InProcessChannel());
     gateway_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
