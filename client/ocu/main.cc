@@ -91,6 +91,7 @@ class Ocu {
       : flags_(flags), stub_(std::move(stub)), cameras_(std::move(cameras)), runner_(stub_, 300.0) {
     session_.set_client_id(flags.client_id);
     session_.set_standoff_m(flags.standoff_m);
+    session_.set_default_camera(cameras_.front());
     camera_index_ = 0;
     for (size_t i = 0; i < cameras_.size(); ++i) {
       if (cameras_[i] == flags.camera) camera_index_ = i;
@@ -133,6 +134,8 @@ class Ocu {
 
   // Applies queued designation progress and draws the window.
   void Refresh() {
+    // Watched events first: this session's own designation is recognised while it still runs.
+    for (const v1::WatchEvent& event : watch_.Drain()) session_.OnWatched(event);
     for (auto& update : runner_.Drain()) {
       if (auto* event = std::get_if<v1::DesignateEvent>(&update)) {
         session_.OnEvent(*event);
@@ -158,7 +161,8 @@ class Ocu {
     }
     if (std::optional<v1::GetDiagnosticsResponse> d = devices_.Latest()) session_.OnDiagnostics(*d);
     // Shaded only on the live video, and not while the arm moves (the view is of one pose).
-    reach_.SetEnabled(session_.shade_reach() && session_.mode() == ocu::Mode::kLive);
+    reach_.SetEnabled(session_.shade_reach() && session_.mode() == ocu::Mode::kLive &&
+                      !session_.robot_moving());
     const std::optional<v1::ReachView> reach = reach_.Latest();
     view_ = ocu::ComposeView(live_, clicked_image_, feed_->camera_id(), session_,
                              reach ? &*reach : nullptr);
@@ -243,6 +247,7 @@ class Ocu {
   std::unique_ptr<ocu::FrameFeed> feed_;
   ocu::DesignationRunner runner_;
   ocu::DeviceWatch devices_{stub_, 1.0};
+  ocu::WatchFeed watch_{stub_};
   ocu::ReachWatch reach_{stub_, "", 2.0};  // the camera is set once camera_index_ is.
   ocu::OcuSession session_;
   Clicks clicks_;

@@ -150,6 +150,51 @@ void FrameFeed::Run() {
   }
 }
 
+WatchFeed::WatchFeed(std::shared_ptr<v1::Orchestrator::Stub> stub)
+    : stub_(std::move(stub)), thread_([this] { Run(); }) {}
+
+WatchFeed::~WatchFeed() {
+  done_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (context_ != nullptr) context_->TryCancel();
+  }
+  thread_.join();
+}
+
+std::deque<v1::WatchEvent> WatchFeed::Drain() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::deque<v1::WatchEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void WatchFeed::Run() {
+  constexpr size_t kKept = 1000;  // a window that stalls keeps the newest.
+  while (!done_) {
+    grpc::ClientContext context;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (done_) break;
+      context_ = &context;
+    }
+    auto reader = stub_->WatchDesignations(&context, {});
+    v1::WatchEvent event;
+    while (reader->Read(&event)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      events_.push_back(event);
+      if (events_.size() > kKept) events_.pop_front();
+    }
+    reader->Finish();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      context_ = nullptr;
+    }
+    for (int i = 0; i < 20 && !done_; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 DesignationRunner::DesignationRunner(std::shared_ptr<v1::Orchestrator::Stub> stub,
                                      double deadline_s)
     : stub_(std::move(stub)), deadline_s_(deadline_s) {}

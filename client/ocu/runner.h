@@ -98,6 +98,30 @@ class ReachWatch {
   std::thread thread_;
 };
 
+/// Every designation on the robot, from whichever client, and its activity
+/// (WatchDesignations), queued for the window thread; reconnects after a failure. A reconnect
+/// replays what is running.
+class WatchFeed {
+ public:
+  explicit WatchFeed(std::shared_ptr<v1::Orchestrator::Stub> stub);
+  ~WatchFeed();
+  WatchFeed(const WatchFeed&) = delete;
+  WatchFeed& operator=(const WatchFeed&) = delete;
+
+  /// The events since the last call, oldest first (at most the last 1000).
+  std::deque<v1::WatchEvent> Drain();
+
+ private:
+  void Run();
+
+  std::shared_ptr<v1::Orchestrator::Stub> stub_;
+  std::mutex mutex_;
+  std::deque<v1::WatchEvent> events_;
+  grpc::ClientContext* context_ = nullptr;  // the running stream's, under mutex_.
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
 /// One Designate call at a time, its events queued for the window thread.
 class DesignationRunner {
  public:

@@ -195,6 +195,67 @@ void OcuSession::OnResumed(const absl::Status& status) {
   }
 }
 
+bool OcuSession::Mine(const v1::DesignateRequest& request) const {
+  return request.camera_id() == request_.camera_id() &&
+         request.frame_stamp_ns() == request_.frame_stamp_ns() &&
+         request.pixel().u() == request_.pixel().u() &&
+         request.pixel().v() == request_.pixel().v() && request.execute() == request_.execute();
+}
+
+void OcuSession::OnWatched(const v1::WatchEvent& event) {
+  if (event.has_activity()) {
+    activity_ = event.activity();
+    return;
+  }
+  const std::string& id = event.designation_id();
+  if (event.has_started()) {
+    // Ours while it runs (the orchestrator logs it under the client it knows us by).
+    if (running() && Mine(event.started())) {
+      mine_.insert(id);
+      return;
+    }
+    if (mine_.count(id) != 0) return;
+    observed_id_ = id;
+    observed_client_ = event.client_id();
+    observed_stage_ = v1::STAGE_UNSPECIFIED;
+    observed_running_ = true;
+    observed_result_.reset();
+    observed_camera_ =
+        event.started().camera_id().empty() ? default_camera_ : event.started().camera_id();
+    Log(absl::StrCat("[", event.client_id(), "] started ",
+                     event.started().execute() ? "execute" : "plan", " on ", observed_camera_));
+    return;
+  }
+  if (mine_.count(id) != 0 || id != observed_id_) return;
+  if (event.has_event()) {
+    observed_stage_ = event.event().stage();
+    if (event.event().stage() != v1::MOVE || event.event().message().ends_with(" 0%")) {
+      Log(absl::StrCat("[", observed_client_, "] ", v1::Stage_Name(observed_stage_), ": ",
+                       event.event().message()));
+    }
+    if (event.event().stage() == v1::DONE) observed_result_ = event.event().result();
+  } else if (event.has_finished()) {
+    observed_running_ = false;
+    Log(absl::StrCat("[", observed_client_, "] finished ", event.finished().outcome(),
+                     event.finished().message().empty() ? "" : ": ", event.finished().message()));
+  }
+}
+
+std::string OcuSession::WatchLine() const {
+  std::string line;
+  if (activity_.has_value()) {
+    const std::string& holder = activity_->controlling_client();
+    if (!holder.empty()) line = absl::StrCat("arm held by ", holder);
+    if (activity_->arm_moving() || activity_->base_moving())
+      absl::StrAppend(&line, line.empty() ? "" : ", ", "robot moving");
+  }
+  if (observed_running_) {
+    absl::StrAppend(&line, line.empty() ? "" : "; ", "watching ", observed_client_,
+                    "'s designation at ", v1::Stage_Name(observed_stage_));
+  }
+  return line;
+}
+
 void OcuSession::OnDiagnostics(const v1::GetDiagnosticsResponse& diagnostics) {
   std::string down;
   for (const v1::DeviceDiagnostics& d : diagnostics.devices()) {

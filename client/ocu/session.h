@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,22 @@ class OcuSession {
   /// "DEVICE lidar down (hokuyo_scip2: why); ...", shown under the banner; "" when all are ok.
   const std::string& device_warning() const { return device_warning_; }
 
+  /// What WatchDesignations says: the robot's activity, and other clients' designations (logged
+  /// as "[client] STAGE: message"; the latest one's result drawn on the live video). The
+  /// designation this session started itself is recognised by its request and left out.
+  void OnWatched(const v1::WatchEvent& event);
+  /// "arm held by ocu-2, moving; watching ocu-2's designation at PLAN", or "" with nothing to say.
+  std::string WatchLine() const;
+  /// Another client's latest designation that ended DONE, and the camera it was made on.
+  const std::optional<v1::DesignateResult>& observed_result() const { return observed_result_; }
+  const std::string& observed_camera() const { return observed_camera_; }
+
+  /// True while the watch says the arm or the base moves (a reach view is then stale).
+  bool robot_moving() const {
+    return activity_.has_value() && (activity_->arm_moving() || activity_->base_moving());
+  }
+  /// The camera a request without camera_id designates from (the robot's first).
+  void set_default_camera(std::string id) { default_camera_ = std::move(id); }
   void set_client_id(std::string id) { client_id_ = std::move(id); }
   void set_standoff_m(double standoff_m) { standoff_m_ = standoff_m; }
 
@@ -98,6 +115,16 @@ class OcuSession {
   std::optional<v1::DesignateResult> result_;
   std::optional<v1::Approach> suggested_;
   std::optional<v1::DesignateResult> suggestion_;
+  // Observed (WatchDesignations): the activity, and other clients' designations.
+  bool Mine(const v1::DesignateRequest& request) const;
+  std::optional<v1::Activity> activity_;
+  std::set<std::string> mine_;  // designation ids of this session's own requests.
+  std::string observed_id_, observed_client_;
+  v1::Stage observed_stage_ = v1::STAGE_UNSPECIFIED;
+  bool observed_running_ = false;
+  std::optional<v1::DesignateResult> observed_result_;
+  std::string observed_camera_;
+  std::string default_camera_;
   bool shade_reach_ = true;
   v1::DesignateRequest request_;
   std::vector<StageProgress> stages_;

@@ -127,11 +127,16 @@ cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::stri
       client::DrawPois(video, *session.suggestion());
     }
     LiveInset(video, live);
-  } else if (session.shade_reach() && reach != nullptr && reach->camera_id() == camera_id &&
-             session.mode() != Mode::kExecuting && !live.empty()) {
-    // Not while the arm moves: the shading is of the pose it had.
-    client::DrawReach(video, *reach);
-    ReachLegend(video, *reach);
+  } else {
+    if (session.shade_reach() && reach != nullptr && reach->camera_id() == camera_id &&
+        session.mode() != Mode::kExecuting && !session.robot_moving() && !live.empty()) {
+      // Not while the robot moves: the shading is of the pose it had.
+      client::DrawReach(video, *reach);
+      ReachLegend(video, *reach);
+    }
+    // Another client's plan, on the camera it was made on.
+    if (session.observed_result().has_value() && session.observed_camera() == camera_id)
+      client::DrawPois(video, *session.observed_result());
   }
   const cv::Scalar banner = session.stopped()                    ? kRed
                             : session.mode() == Mode::kExecuting ? cv::Scalar(0, 120, 200)
@@ -141,8 +146,12 @@ cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::stri
   if (live.empty()) headline += "  (no video)";
   client::DrawBanner(video, headline, banner);
   // A device down or degraded gets a red band of its own under the mode's.
+  int row = 1;
   if (!session.device_warning().empty())
-    client::DrawBanner(video, session.device_warning(), kRed, 1);
+    client::DrawBanner(video, session.device_warning(), kRed, row++);
+  // What other clients do with the robot (WatchDesignations).
+  if (const std::string watch = session.WatchLine(); !watch.empty())
+    client::DrawBanner(video, watch, cv::Scalar(90, 50, 0), row);
   cv::Mat view(video.rows + kPanelHeight, video.cols, CV_8UC3);
   video.copyTo(view(cv::Rect(0, 0, video.cols, video.rows)));
   cv::Mat panel = view(cv::Rect(0, video.rows, video.cols, kPanelHeight));

@@ -103,6 +103,56 @@ TEST(OcuSessionTest, ASuggestedApproachIsAcceptedWithA) {
   EXPECT_FALSE(s.suggested_approach().has_value());
 }
 
+v1::WatchEvent Watched(const std::string& id, const std::string& client) {
+  v1::WatchEvent w;
+  w.set_designation_id(id);
+  w.set_client_id(client);
+  return w;
+}
+
+// A second OCU sees the first one's designation: its stages in the log, the arm's holder in the
+// banner line, its plan drawn once DONE; its own designation (the same request) is not echoed.
+TEST(OcuSessionTest, AnotherClientsDesignationIsWatchedAndOwnOnesAreNotEchoed) {
+  OcuSession s;
+  v1::WatchEvent activity;
+  activity.mutable_activity()->set_controlling_client("ocu-2");
+  activity.mutable_activity()->set_arm_moving(true);
+  s.OnWatched(activity);
+  EXPECT_EQ(s.WatchLine(), "arm held by ocu-2, robot moving");
+  EXPECT_TRUE(s.robot_moving());
+  s.set_default_camera("mast_camera");
+  v1::WatchEvent started = Watched("d7", "ocu-2");
+  started.mutable_started()->set_execute(true);  // no camera_id: the robot's first.
+  s.OnWatched(started);
+  v1::WatchEvent plan = Watched("d7", "ocu-2");
+  *plan.mutable_event() = Event(v1::PLAN);
+  s.OnWatched(plan);
+  EXPECT_EQ(s.WatchLine(), "arm held by ocu-2, robot moving; watching ocu-2's designation at PLAN");
+  EXPECT_EQ(s.log().back(), "[ocu-2] PLAN: progress");
+  v1::WatchEvent done = Watched("d7", "ocu-2");
+  *done.mutable_event() = Event(v1::DONE, true);
+  s.OnWatched(done);
+  ASSERT_TRUE(s.observed_result().has_value());
+  EXPECT_EQ(s.observed_camera(), "mast_camera");
+  v1::WatchEvent finished = Watched("d7", "ocu-2");
+  finished.mutable_finished()->set_outcome("OK");
+  s.OnWatched(finished);
+  EXPECT_EQ(s.log().back(), "[ocu-2] finished OK");
+  EXPECT_EQ(s.mode(), Mode::kLive) << "watching changes nothing of this session's own";
+
+  // This session's own designation comes back through the watch too: left out.
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}, 99), 50, 60), Command::kDesignate);
+  const size_t logged = s.log_total();
+  v1::WatchEvent own = Watched("d8", "designate-ocu");
+  *own.mutable_started() = s.request();
+  s.OnWatched(own);
+  v1::WatchEvent own_ray = Watched("d8", "designate-ocu");
+  *own_ray.mutable_event() = Event(v1::RAY);
+  s.OnWatched(own_ray);
+  EXPECT_EQ(s.log_total(), logged) << s.log().back();
+  EXPECT_EQ(s.observed_camera(), "mast_camera");
+}
+
 TEST(OcuSessionTest, ClicksOutsideTheFrameAreIgnored) {
   OcuSession s;
   const v1::Frame frame = FrameOf({0, 0, 255});
