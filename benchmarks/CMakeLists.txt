@@ -19,8 +19,16 @@ find_package(PCL REQUIRED COMPONENTS common octree)
 designate_executable(perception_speed SOURCES perception_speed.cc
   DEPS designate_perception designate_assets ${PCL_OCTREE_LIBRARIES})
 target_include_directories(perception_speed PRIVATE ${PCL_INCLUDE_DIRS})
-designate_executable(designate_benchmark SOURCES designate_benchmark.cc
+designate_library(designate_bench_stack
+  SOURCES stack.cc
+  PUBLIC_DEPS designate_proto designate_chassis
   DEPS designate_gateway_service designate_perception_service designate_kinematics_service
-       designate_orchestrator_service designate_hardware_drivers designate_perception designate_wire)
+       designate_orchestrator_service designate_hardware_drivers)
+designate_executable(designate_benchmark SOURCES designate_benchmark.cc
+  DEPS designate_bench_stack designate_hardware designate_hardware_drivers designate_robot_model
+       designate_camera designate_perception designate_wire)
+# What crosses the radio link: the OCU's traffic through a counting TCP relay.
+designate_executable(radio_benchmark SOURCES radio_benchmark.cc byte_relay.cc
+  DEPS designate_bench_stack designate_hardware designate_hardware_drivers designate_wire)
 designate_executable(device_benchmark SOURCES device_benchmark.cc
   DEPS designate_emulators designate_hardware designate_hardware_drivers designate_test_support)

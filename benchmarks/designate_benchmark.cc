@@ -16,6 +16,7 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "benchmarks/stack.h"
 #include "benchmarks/stats.h"
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
@@ -25,45 +26,12 @@
 #include "libs/camera/camera_model.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/camera_info.h"
-#include "services/chassis/server.h"
-#include "services/hardware_gateway/gateway_service.h"
-#include "services/kinematics/build.h"
-#include "services/orchestrator/orchestrator_service.h"
-#include "services/perception/perception_service.h"
 
 namespace {
 
 using namespace designate;
-
-// The four services in one process, on the simulated rig from its start pose.
-struct Stack {
-  chassis::PeerChannels peers;
-  std::unique_ptr<chassis::RunningServer> server;
-  std::unique_ptr<v1::Orchestrator::Stub> stub;
-  std::unique_ptr<v1::HardwareGateway::Stub> gateway;
-};
-
-std::unique_ptr<Stack> MakeStack(const std::string& variant) {
-  auto stack = std::make_unique<Stack>();
-  // time_scale 0: devices report the time they would take, the run does not wait for it; every
-  // designation scans (no reuse), so each one pays for a sweep.
-  const YAML::Node document =
-      YAML::Load("{hardware_gateway: {time_scale: 0, variant: " + variant +
-                 "}, orchestrator: {audit_db: ':memory:', reuse_age_s: 0}}");
-  chassis::ChassisConfig config;
-  config.document = document;
-  std::vector<chassis::NamedService> services;
-  services.push_back(*gateway_service::BuildHardwareGatewayService(config));
-  services.push_back(*perception_service::BuildPerceptionService(document, "", &stack->peers));
-  services.push_back(*kinematics_service::BuildKinematicsService(YAML::Node()));
-  services.push_back(*orchestrator_service::BuildOrchestratorService(document, "", &stack->peers));
-  stack->server =
-      *chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
-  stack->peers.SetAll(stack->server->InProcessChannel());
-  stack->stub = v1::Orchestrator::NewStub(stack->server->InProcessChannel());
-  stack->gateway = v1::HardwareGateway::NewStub(stack->server->InProcessChannel());
-  return stack;
-}
+using bench::MakeStack;
+using bench::Stack;
 
 // One designation: its status and, when it ended DONE, its result.
 grpc::Status Designate(v1::Orchestrator::Stub& stub, const Eigen::Vector2d& px, bool drive,
