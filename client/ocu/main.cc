@@ -20,6 +20,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/channel.h"
+#include "client/fleet.h"
 #include "client/ocu/runner.h"
 #include "client/ocu/session.h"
 #include "client/ocu/view.h"
@@ -38,7 +39,17 @@ struct Flags {
   double standoff_m = 0.0;
   double timeout_s = 10.0;
   std::string ca, cert, key;
+  std::string fleet, robot;  // a fleet file, and the robot to start on (default: its first).
 };
+
+// One robot the window can control: its name in the fleet ("" without one) and its channel.
+struct RobotLink {
+  std::string name, server;
+  std::shared_ptr<grpc::Channel> channel;
+};
+
+// What the window's loop ended with.
+enum class Ended { kQuit, kNextRobot };
 
 constexpr char kWindow[] = "designate-ocu";
 
@@ -84,11 +95,36 @@ void Echo(const ocu::OcuSession& session, size_t* echoed) {
   *echoed = session.log_total();
 }
 
+// The robots the window can switch between: the fleet file's, or --server alone.
+absl::StatusOr<std::vector<RobotLink>> Robots(const Flags& flags) {
+  std::vector<client::FleetRobot> listed;
+  if (flags.fleet.empty()) {
+    listed.push_back(
+        {"", {.server = flags.server, .ca = flags.ca, .cert = flags.cert, .key = flags.key}});
+  } else {
+    absl::StatusOr<std::vector<client::FleetRobot>> fleet = client::LoadFleet(flags.fleet);
+    if (!fleet.ok()) return fleet.status();
+    listed = *std::move(fleet);
+  }
+  std::vector<RobotLink> robots;
+  for (const client::FleetRobot& r : listed) {
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::MakeChannel(r.channel);
+    if (!channel.ok()) return channel.status();
+    robots.push_back({r.name, r.channel.server, *channel});
+  }
+  return robots;
+}
+
 class Ocu {
  public:
-  Ocu(const Flags& flags, std::shared_ptr<v1::Orchestrator::Stub> stub,
-      std::vector<std::string> cameras)
-      : flags_(flags), stub_(std::move(stub)), cameras_(std::move(cameras)), runner_(stub_, 300.0) {
+  Ocu(const Flags& flags, const RobotLink& robot, std::vector<std::string> cameras,
+      const ocu::FleetWatch* fleet)
+      : flags_(flags),
+        robot_(robot),
+        fleet_(fleet),
+        stub_(v1::Orchestrator::NewStub(robot.channel)),
+        cameras_(std::move(cameras)),
+        runner_(stub_, 300.0) {
     session_.set_client_id(flags.client_id);
     session_.set_standoff_m(flags.standoff_m);
     session_.set_default_camera(cameras_.front());
@@ -100,13 +136,14 @@ class Ocu {
     reach_.SetCamera(cameras_[camera_index_]);
   }
 
-  int Run() {
-    cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+  // Until the operator quits, closes the window, or switches robots (m).
+  Ended Run() {
     cv::setMouseCallback(kWindow, OnMouse, &clicks_);
-    std::printf("ocu: connected to %s, camera %s (%zu cameras); click an object in the window\n",
-                flags_.server.c_str(), feed_->camera_id().c_str(), cameras_.size());
+    std::printf("ocu: connected to %s%s, camera %s (%zu cameras); click an object in the window\n",
+                robot_.name.empty() ? "" : (robot_.name + " at ").c_str(), robot_.server.c_str(),
+                feed_->camera_id().c_str(), cameras_.size());
     std::fflush(stdout);
-    while (true) {
+    while (!next_robot_) {
       Refresh();
       for (const cv::Point2d& p : TakeClicks()) {
         if (shown_.has_value())
@@ -120,8 +157,7 @@ class Ocu {
         break;  // closed by the operator.
     }
     runner_.Cancel();
-    cv::destroyAllWindows();
-    return 0;
+    return next_robot_ ? Ended::kNextRobot : Ended::kQuit;
   }
 
  private:
@@ -161,6 +197,7 @@ class Ocu {
     }
     if (std::optional<v1::GetDiagnosticsResponse> d = devices_.Latest()) session_.OnDiagnostics(*d);
     // Shaded only on the live video, and not while the arm moves (the view is of one pose).
+    if (fleet_ != nullptr) session_.set_fleet_line(fleet_->Line(robot_.name));
     reach_.SetEnabled(session_.shade_reach() && session_.mode() == ocu::Mode::kLive &&
                       !session_.robot_moving());
     const std::optional<v1::ReachView> reach = reach_.Latest();
@@ -200,6 +237,13 @@ class Ocu {
         live_ = cv::Mat();
         shown_.reset();
         std::printf("ocu: camera %s\n", cameras_[camera_index_].c_str());
+        break;
+      case ocu::Command::kNextRobot:
+        if (fleet_ == nullptr) {
+          std::printf("ocu: no fleet: start with --fleet FILE to switch robots\n");
+          break;
+        }
+        next_robot_ = true;
         break;
       case ocu::Command::kQuit:
         return true;
@@ -241,6 +285,9 @@ class Ocu {
   }
 
   const Flags flags_;
+  const RobotLink robot_;
+  const ocu::FleetWatch* fleet_;  // null without a fleet file.
+  bool next_robot_ = false;
   std::shared_ptr<v1::Orchestrator::Stub> stub_;
   const std::vector<std::string> cameras_;
   size_t camera_index_;
@@ -257,7 +304,7 @@ class Ocu {
   cv::Mat clicked_image_;       // session_.clicked()'s frame, decoded,
   int64_t clicked_stamp_ = -1;  // whose stamp this is.
   size_t echoed_ = 0;
-  int snapshots_ = 0;
+  static inline int snapshots_ = 0;  // numbered across robots: one window, one series.
 };
 
 }  // namespace
@@ -289,30 +336,61 @@ int main(int argc, char** argv) {
                  "mutual TLS: PEM of the CA that signed the server's certificate");
   app.add_option("--cert", flags.cert, "mutual TLS: this OCU's certificate (PEM)");
   app.add_option("--key", flags.key, "mutual TLS: this OCU's private key (PEM)");
+  app.add_option("--fleet", flags.fleet,
+                 "fleet file (robots with their addresses and TLS files): m switches robots, a "
+                 "band shows every robot's state");
+  app.add_option("--robot", flags.robot,
+                 "with --fleet: the robot to start on (default: the first)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (flags.client_id.empty()) flags.client_id = DefaultClientId();
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::MakeChannel(
-      {.server = flags.server, .ca = flags.ca, .cert = flags.cert, .key = flags.key});
-  if (!channel.ok()) {
-    std::fprintf(stderr, "designate-ocu: %s\n", std::string(channel.status().message()).c_str());
+  absl::StatusOr<std::vector<RobotLink>> robots = Robots(flags);
+  if (!robots.ok()) {
+    std::fprintf(stderr, "designate-ocu: %s\n", std::string(robots.status().message()).c_str());
     return 2;
   }
-  auto stub = std::shared_ptr<v1::Orchestrator::Stub>(v1::Orchestrator::NewStub(*channel));
-  absl::StatusOr<std::vector<std::string>> cameras = Cameras(*stub, flags.timeout_s);
-  if (!cameras.ok()) {
-    std::fprintf(stderr, "designate-ocu: ListCameras on %s: %s\n", flags.server.c_str(),
-                 cameras.status().ToString().c_str());
-    return 1;
+  size_t index = 0;
+  for (size_t i = 0; i < robots->size(); ++i) {
+    if ((*robots)[i].name == flags.robot) index = i;
   }
-  if (!flags.camera.empty() &&
-      std::find(cameras->begin(), cameras->end(), flags.camera) == cameras->end()) {
-    std::fprintf(stderr, "designate-ocu: no camera '%s' (the robot has %s)\n", flags.camera.c_str(),
-                 absl::StrJoin(*cameras, ", ").c_str());
+  if (!flags.robot.empty() && (*robots)[index].name != flags.robot) {
+    std::fprintf(stderr, "designate-ocu: the fleet has no robot '%s'\n", flags.robot.c_str());
     return 2;
   }
-  return Ocu(flags, std::move(stub), *std::move(cameras)).Run();
+  std::unique_ptr<ocu::FleetWatch> fleet;
+  if (!flags.fleet.empty()) {
+    std::vector<ocu::FleetWatch::Robot> watched;
+    for (const RobotLink& r : *robots) watched.push_back({r.name, r.channel});
+    fleet = std::make_unique<ocu::FleetWatch>(std::move(watched), 2.0);
+  }
+  cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+  // One robot at a time in the window; m moves on to the next one that answers.
+  for (size_t tried = 0; tried < robots->size();) {
+    const RobotLink& robot = (*robots)[index];
+    auto stub = v1::Orchestrator::NewStub(robot.channel);
+    absl::StatusOr<std::vector<std::string>> cameras = Cameras(*stub, flags.timeout_s);
+    if (cameras.ok() && !flags.camera.empty() &&
+        std::find(cameras->begin(), cameras->end(), flags.camera) == cameras->end()) {
+      std::fprintf(stderr, "designate-ocu: no camera '%s' (the robot has %s)\n",
+                   flags.camera.c_str(), absl::StrJoin(*cameras, ", ").c_str());
+      return 2;
+    }
+    if (!cameras.ok()) {
+      std::fprintf(stderr, "designate-ocu: ListCameras on %s: %s\n", robot.server.c_str(),
+                   cameras.status().ToString().c_str());
+      if (robots->size() == 1) return 1;
+      ++tried;  // down: try the next robot.
+      index = (index + 1) % robots->size();
+      continue;
+    }
+    tried = 0;
+    if (Ocu(flags, robot, *std::move(cameras), fleet.get()).Run() == Ended::kQuit) break;
+    flags.camera.clear();  // --camera names the first robot's.
+    index = (index + 1) % robots->size();
+  }
+  cv::destroyAllWindows();
+  return 0;
 }

@@ -150,6 +150,54 @@ void FrameFeed::Run() {
   }
 }
 
+FleetWatch::FleetWatch(std::vector<Robot> robots, double period_s)
+    : robots_(std::move(robots)),
+      period_s_(period_s),
+      states_(robots_.size()),
+      thread_([this] { Run(); }) {}
+
+FleetWatch::~FleetWatch() {
+  done_ = true;
+  thread_.join();
+}
+
+std::string FleetWatch::Line(const std::string& current) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string line;
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    if (states_[i].empty()) return "";
+    absl::StrAppend(&line, i == 0 ? "" : "  |  ", robots_[i].name == current ? "*" : "",
+                    robots_[i].name, ": ", states_[i]);
+  }
+  return line;
+}
+
+void FleetWatch::Run() {
+  while (!done_) {
+    for (size_t i = 0; i < robots_.size() && !done_; ++i) {
+      auto stub = v1::Orchestrator::NewStub(robots_[i].channel);
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+      v1::Activity activity;
+      const grpc::Status s = stub->GetActivity(&context, {}, &activity);
+      std::string state;
+      if (!s.ok()) {
+        state = absl::StrCat("DOWN (", s.error_message().substr(0, 40), ")");
+      } else {
+        state = activity.controlling_client().empty()
+                    ? "arm free"
+                    : absl::StrCat("arm held by ", activity.controlling_client());
+        if (activity.stopped()) absl::StrAppend(&state, ", STOPPED");
+        if (activity.arm_moving() || activity.base_moving()) absl::StrAppend(&state, ", moving");
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      states_[i] = std::move(state);
+    }
+    for (double waited = 0; !done_ && waited < period_s_; waited += 0.05)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 WatchFeed::WatchFeed(std::shared_ptr<v1::Orchestrator::Stub> stub)
     : stub_(std::move(stub)), thread_([this] { Run(); }) {}
 

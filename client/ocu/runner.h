@@ -4,6 +4,7 @@
 // designation stream at a time. Each runs on its own thread and hands its results to the window
 // thread through a lock, so the window never waits on the network.
 
+#include <grpcpp/channel.h>
 #include <grpcpp/client_context.h>
 
 #include <atomic>
@@ -14,6 +15,7 @@
 #include <string>
 #include <thread>
 #include <variant>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
@@ -118,6 +120,34 @@ class WatchFeed {
   std::mutex mutex_;
   std::deque<v1::WatchEvent> events_;
   grpc::ClientContext* context_ = nullptr;  // the running stream's, under mutex_.
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+/// Every robot of a fleet, asked every `period_s` for its health and activity (GetActivity) on
+/// a thread of its own, for the window's fleet band.
+class FleetWatch {
+ public:
+  struct Robot {
+    std::string name;
+    std::shared_ptr<grpc::Channel> channel;
+  };
+  FleetWatch(std::vector<Robot> robots, double period_s);
+  ~FleetWatch();
+  FleetWatch(const FleetWatch&) = delete;
+  FleetWatch& operator=(const FleetWatch&) = delete;
+
+  /// "*alpha: arm free | bravo: arm held by ocu-2, moving | gone: DOWN (why)", `current` starred;
+  /// "" until the first round is in.
+  std::string Line(const std::string& current) const;
+
+ private:
+  void Run();
+
+  const std::vector<Robot> robots_;
+  const double period_s_;
+  mutable std::mutex mutex_;
+  std::vector<std::string> states_;  // one per robot, "" until asked.
   std::atomic<bool> done_{false};
   std::thread thread_;
 };

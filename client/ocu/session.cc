@@ -98,6 +98,12 @@ Command OcuSession::OnKey(int key) {
       Log(shade_reach_ ? "reach shading on: green the arm reaches now, blue after an approach"
                        : "reach shading off (h turns it on)");
       return Command::kNone;
+    case 'm':
+      if (running()) {
+        Log("busy: finish or cancel the designation before switching robots");
+        return Command::kNone;
+      }
+      return Command::kNextRobot;
     case 'n':
       if (running()) {
         Log("busy: finish or cancel the designation before switching cameras");

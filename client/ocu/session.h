@@ -29,7 +29,17 @@ namespace designate::ocu {
 enum class Mode { kLive, kPlanning, kPlanned, kExecuting, kFailed };
 const char* ModeName(Mode mode);
 
-enum class Command { kNone, kDesignate, kCancel, kStop, kResume, kSnapshot, kNextCamera, kQuit };
+enum class Command {
+  kNone,
+  kDesignate,
+  kCancel,
+  kStop,
+  kResume,
+  kSnapshot,
+  kNextCamera,
+  kNextRobot,
+  kQuit
+};
 
 /// The frame the operator clicked on, kept while its designation is on screen.
 struct ClickedFrame {
@@ -98,6 +108,10 @@ class OcuSession {
   bool robot_moving() const {
     return activity_.has_value() && (activity_->arm_moving() || activity_->base_moving());
   }
+  /// Every robot of the fleet in one line ("alpha: arm free | bravo: DOWN ..."), drawn as a band;
+  /// "" without a fleet.
+  void set_fleet_line(std::string line) { fleet_line_ = std::move(line); }
+  const std::string& fleet_line() const { return fleet_line_; }
   /// The camera a request without camera_id designates from (the robot's first).
   void set_default_camera(std::string id) { default_camera_ = std::move(id); }
   void set_client_id(std::string id) { client_id_ = std::move(id); }
@@ -125,6 +139,7 @@ class OcuSession {
   std::optional<v1::DesignateResult> observed_result_;
   std::string observed_camera_;
   std::string default_camera_;
+  std::string fleet_line_;
   bool shade_reach_ = true;
   v1::DesignateRequest request_;
   std::vector<StageProgress> stages_;

@@ -103,7 +103,7 @@ void Panel(cv::Mat& panel, const OcuSession& session) {
   }
   Text(panel,
        "click: plan  e/Enter: execute  a: accept approach  SPACE: STOP  r: resume  c/Esc: "
-       "cancel/clear  n: next camera  h: reach shading  p: save view  q: quit",
+       "cancel/clear  n: next camera  m: next robot  h: reach shading  p: save view  q: quit",
        {10, panel.rows - 8}, kGrey, 0.45);
 }
 
@@ -151,7 +151,9 @@ cv::Mat ComposeView(const cv::Mat& live, const cv::Mat& clicked, const std::stri
     client::DrawBanner(video, session.device_warning(), kRed, row++);
   // What other clients do with the robot (WatchDesignations).
   if (const std::string watch = session.WatchLine(); !watch.empty())
-    client::DrawBanner(video, watch, cv::Scalar(90, 50, 0), row);
+    client::DrawBanner(video, watch, cv::Scalar(90, 50, 0), row++);
+  if (!session.fleet_line().empty())
+    client::DrawBanner(video, session.fleet_line(), cv::Scalar(60, 60, 60), row);
   cv::Mat view(video.rows + kPanelHeight, video.cols, CV_8UC3);
   video.copyTo(view(cv::Rect(0, 0, video.cols, video.rows)));
   cv::Mat panel = view(cv::Rect(0, video.rows, video.cols, kPanelHeight));

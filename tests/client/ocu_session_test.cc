@@ -425,6 +425,22 @@ TEST(OcuViewTest, WhereTheRobotWouldStandIsDrawnOnTheClickedFrame) {
   EXPECT_FALSE(s.suggestion().has_value());
 }
 
+// m moves to the next robot of the fleet, never while a designation runs; the fleet's band is
+// drawn under the banner.
+TEST(OcuViewTest, MSwitchesRobotsWhenIdleAndTheFleetBandIsDrawn) {
+  OcuSession s;
+  EXPECT_EQ(s.OnKey('m'), Command::kNextRobot);
+  ASSERT_EQ(s.OnClick(FrameOf({0, 0, 255}), 50, 60), Command::kDesignate);
+  EXPECT_EQ(s.OnKey('m'), Command::kNone) << "not while planning";
+  s.OnFinished(absl::CancelledError("cancelled"));
+  EXPECT_EQ(s.OnKey('c'), Command::kNone);
+  const cv::Mat live(240, 320, CV_8UC3, cv::Scalar(255, 0, 0));  // blue.
+  EXPECT_GT(At(ComposeView(live, Clicked(s), "mast_camera", s), 300, 58)[0], 200) << "no band";
+  s.set_fleet_line("*alpha: arm free  |  bravo: DOWN (unreachable)");
+  const cv::Vec3b band = At(ComposeView(live, Clicked(s), "mast_camera", s), 300, 58);
+  EXPECT_LT(band[0], 100) << "the fleet's grey band over the video";
+}
+
 TEST(OcuViewTest, NoVideoStillDrawsAWindow) {
   OcuSession s;
   const cv::Mat view = ComposeView(cv::Mat(), Clicked(s), "mast_camera", s);
