@@ -17,22 +17,11 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-// A two-joint arm with a camera above its shoulder axis (so its pose depends on the joint history).
-constexpr char kUrdf[] = R"(<robot name="two_link">
-  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
-    <origin xyz="0 0 0.5"/></joint>
-</robot>)";
-
 class DesignationTest : public ::testing::Test {
  protected:
   DesignationTest()
-      : history_(*robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kUrdf),
-                                                       {.history_s = 60})),
+      : history_(*robot_model::TransformBuffer::Create(
+            *robot_model::ParseUrdf(testing::kTwoLinkUrdf), {.history_s = 60})),
         devices_(&log_, &failures_),
         perception_(&log_, &failures_),
         kinematics_(&log_, &failures_) {

@@ -12,6 +12,18 @@
 
 namespace designate::orchestration::testing {
 
+/// The arm the fakes describe: joints shoulder and elbow, and a camera 0.5 m above the shoulder
+/// axis (so its pose depends on the joint history), its optical +z along the base's +z.
+inline constexpr char kTwoLinkUrdf[] = R"(<robot name="two_link">
+  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
+    <origin xyz="0 0 0.5"/></joint>
+</robot>)";
+
 /// A per-call failure: set a call's name ("GetCamera", "Scan", ...) to the status it returns.
 class Failures {
  public:

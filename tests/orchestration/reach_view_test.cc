@@ -16,22 +16,13 @@ namespace {
 using ::testing::Each;
 using ::testing::HasSubstr;
 
-// A camera 0.5 m above the arm base, looking up along the base's +z (its optical frame's +z).
-constexpr char kUrdf[] = R"(<robot name="two_link">
-  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
-    <origin xyz="0 0 0.5"/></joint>
-</robot>)";
-
+// The fakes' two-link arm: its camera 0.5 m above the arm base, looking up along the base's +z
+// (its optical frame's +z).
 class ReachViewTest : public ::testing::Test {
  protected:
   ReachViewTest()
-      : history_(*robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kUrdf),
-                                                       {.history_s = 60})),
+      : history_(*robot_model::TransformBuffer::Create(
+            *robot_model::ParseUrdf(testing::kTwoLinkUrdf), {.history_s = 60})),
         devices_(&log_, &failures_),
         perception_(&log_, &failures_),
         kinematics_(&log_, &failures_) {
