@@ -366,8 +366,9 @@ int main(int argc, char** argv) {
     for (const RobotLink& r : *robots) watched.push_back({r.name, r.channel});
     fleet = std::make_unique<ocu::FleetWatch>(std::move(watched), 2.0);
   }
-  cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
-  // One robot at a time in the window; m moves on to the next one that answers.
+  // One robot at a time in the window; m moves on to the next one that answers. The window opens
+  // once the first robot answered (a robot or camera that is not there needs no display).
+  bool window = false;
   for (size_t tried = 0; tried < robots->size();) {
     const RobotLink& robot = (*robots)[index];
     auto stub = v1::Orchestrator::NewStub(robot.channel);
@@ -387,10 +388,13 @@ int main(int argc, char** argv) {
       continue;
     }
     tried = 0;
+    if (!window) cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+    window = true;
     if (Ocu(flags, robot, *std::move(cameras), fleet.get()).Run() == Ended::kQuit) break;
     flags.camera.clear();  // --camera names the first robot's.
     index = (index + 1) % robots->size();
   }
+  if (!window) return 1;  // no robot answered (each said why).
   cv::destroyAllWindows();
   return 0;
 }
