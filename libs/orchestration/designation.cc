@@ -922,7 +922,12 @@ absl::Status Run::AgainFromHere(double standoff_m) {
   if (absl::Status s = UpdateMapPose(Stage::kRay); !s.ok()) return s;
   // The clicked camera, as it was at the click, in the arm base frame where it stands now: the
   // result's POIs are in that frame, and a client projects them through this pose.
-  result_->X_BC = X_MB_.inverse() * X_MB_before * result_->X_BC;
+  const Eigen::Isometry3d X_BnowBbefore = X_MB_.inverse() * X_MB_before;
+  result_->X_BC = X_BnowBbefore * result_->X_BC;
+  if (result_->approach) {  // its drawing too, so every point of the result shares that frame.
+    for (Eigen::Vector3d& p_B : result_->approach->outline_B) p_B = X_BnowBbefore * p_B;
+    for (Eigen::Vector3d& p_B : result_->approach->route_B) p_B = X_BnowBbefore * p_B;
+  }
   const Eigen::Vector3d p_BPoi = X_MB_.inverse() * p_MPoi;
   absl::StatusOr<Eigen::Isometry3d> X_BC =
       Lookup(Stage::kRay, robot_.base_frame, result_->camera->frame_id, now_.stamp_ns);

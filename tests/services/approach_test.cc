@@ -127,6 +127,16 @@ TEST_F(ApproachTest, TheBallIsReachedAfterAnApproach) {
   const Eigen::Vector3d p_WPoi =
       model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q) * refined;
   EXPECT_NEAR((p_WPoi - Eigen::Vector3d(1.45, 0.0, 0.09)).norm(), 0.09, 0.02) << p_WPoi.transpose();
+  // The drawing shares the camera pose's frame, the arm base where it stands now: the outline
+  // lies around where the cart stopped.
+  const Eigen::Isometry3d X_WB = model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q);
+  ASSERT_EQ(result.approach().outline_size(), 4);
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  for (const v1::Point& p : result.approach().outline())
+    centre_W += X_WB * Eigen::Vector3d(p.x(), p.y(), p.z()) / 4;
+  EXPECT_NEAR(centre_W.x(), moved.pose().x(), 1e-3);
+  EXPECT_NEAR(centre_W.y(), moved.pose().y(), 1e-3);
+  EXPECT_NEAR(centre_W.z(), 0.0, 1e-3);
 }
 
 // The suggestion carries what an OCU draws: the result so far (the clicked camera's pose) and
