@@ -17,27 +17,15 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-class DesignationTest : public ::testing::Test {
+class DesignationTest : public testing::FakePortsTest {
  protected:
-  DesignationTest()
-      : history_(*robot_model::TransformBuffer::Create(
-            *robot_model::ParseUrdf(testing::kTwoLinkUrdf), {.history_s = 60})),
-        devices_(&log_, &failures_),
-        perception_(&log_, &failures_),
-        kinematics_(&log_, &failures_) {
-    robot_ = {.base_frame = "base",
-              .arm_joint_names = {"shoulder", "elbow"},
-              .bounds = {.workspace_radius_m = 1.0},
-              .history = history_.get()};
-    request_ = {.camera_id = "mast", .pixel = {320, 240}};
-  }
+  DesignationTest() { request_ = {.camera_id = "mast", .pixel = {320, 240}}; }
 
   absl::Status Run() {
     events_.clear();
     result_ = DesignationResult();
     return RunDesignation(
-        request_, robot_, options_,
-        {.devices = &devices_, .perception = &perception_, .kinematics = &kinematics_}, &sweeps_,
+        request_, robot_, options_, Ports(), &sweeps_,
         [this](const Event& e) {
           events_.push_back(e);
           if (cancel_at_ && e.stage == *cancel_at_) cancelled_ = true;
@@ -53,13 +41,6 @@ class DesignationTest : public ::testing::Test {
     return stages;
   }
 
-  std::unique_ptr<robot_model::TransformBuffer> history_;
-  testing::CallLog log_;
-  testing::Failures failures_;
-  testing::FakeDevices devices_;
-  testing::FakePerception perception_;
-  testing::FakeKinematics kinematics_;
-  RobotContext robot_;
   DesignationOptions options_;
   DesignationRequest request_;
   SweepMemory sweeps_;

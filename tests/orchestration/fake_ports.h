@@ -3,12 +3,17 @@
 // Fakes of the orchestration library's three ports: each answers what the test sets, records the
 // calls it receives, and can fail any call with a given status.
 
+#include <gtest/gtest.h>
+
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "libs/orchestration/designation.h"
 #include "libs/orchestration/ports.h"
+#include "libs/robot_model/transform_buffer.h"
+#include "libs/robot_model/urdf_parser.h"
 
 namespace designate::orchestration::testing {
 
@@ -249,6 +254,34 @@ class FakeKinematics final : public Kinematics, FakeCalls {
   PathRequest last_request;
   JointState ik_current;
   double goal_standoff_m = 0;
+};
+
+/// A test over the fakes: the two-link arm's joint history, the three fakes sharing one call log
+/// and one set of failures, and the robot as the pipeline sees it.
+class FakePortsTest : public ::testing::Test {
+ protected:
+  FakePortsTest()
+      : history_(*robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kTwoLinkUrdf),
+                                                       {.history_s = 60})),
+        devices_(&log_, &failures_),
+        perception_(&log_, &failures_),
+        kinematics_(&log_, &failures_) {
+    robot_ = {.base_frame = "base",
+              .arm_joint_names = {"shoulder", "elbow"},
+              .bounds = {.workspace_radius_m = 1.0},
+              .history = history_.get()};
+  }
+  DesignationPorts Ports() {
+    return {.devices = &devices_, .perception = &perception_, .kinematics = &kinematics_};
+  }
+
+  std::unique_ptr<robot_model::TransformBuffer> history_;
+  CallLog log_;
+  Failures failures_;
+  FakeDevices devices_;
+  FakePerception perception_;
+  FakeKinematics kinematics_;
+  RobotContext robot_;
 };
 
 }  // namespace designate::orchestration::testing

@@ -18,36 +18,18 @@ using ::testing::HasSubstr;
 
 // The fakes' two-link arm: its camera 0.5 m above the arm base, looking up along the base's +z
 // (its optical frame's +z).
-class ReachViewTest : public ::testing::Test {
+class ReachViewTest : public testing::FakePortsTest {
  protected:
-  ReachViewTest()
-      : history_(*robot_model::TransformBuffer::Create(
-            *robot_model::ParseUrdf(testing::kTwoLinkUrdf), {.history_s = 60})),
-        devices_(&log_, &failures_),
-        perception_(&log_, &failures_),
-        kinematics_(&log_, &failures_) {
-    robot_ = {.base_frame = "base",
-              .arm_joint_names = {"shoulder", "elbow"},
-              .bounds = {.workspace_radius_m = 1.0},
-              .history = history_.get()};
+  ReachViewTest() {
     options_ = {.columns = 8, .rows = 6};
     perception_.refined_distance_m = 0.3;  // every ray meets the map at z = 0.5 + 0.3ish.
   }
 
   absl::StatusOr<ReachView> View() {
-    return ComputeReachView(
-        "mast", robot_, options_, designation_,
-        {.devices = &devices_, .perception = &perception_, .kinematics = &kinematics_},
-        [this] { return cancelled_; });
+    return ComputeReachView("mast", robot_, options_, designation_, Ports(),
+                            [this] { return cancelled_; });
   }
 
-  std::unique_ptr<robot_model::TransformBuffer> history_;
-  testing::CallLog log_;
-  testing::Failures failures_;
-  testing::FakeDevices devices_;
-  testing::FakePerception perception_;
-  testing::FakeKinematics kinematics_;
-  RobotContext robot_;
   ReachViewOptions options_;
   DesignationOptions designation_;
   bool cancelled_ = false;
