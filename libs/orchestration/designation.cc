@@ -573,12 +573,8 @@ absl::StatusOr<bool> Run::PlanTo(size_t k, double standoff_m, const VoxelSet& vo
 
 absl::StatusOr<Eigen::Isometry3d> Run::Lookup(Stage stage, const std::string& to,
                                               const std::string& from, int64_t stamp_ns) const {
-  absl::StatusOr<Eigen::Isometry3d> X = robot_.history->LookupTransform(to, from, stamp_ns);
-  if (!X.ok()) {
-    return AtStage(stage, absl::Status(X.status().code(),
-                                       absl::StrCat("pose of '", from, "' in '", to, "' at ",
-                                                    stamp_ns, ": ", X.status().message())));
-  }
+  absl::StatusOr<Eigen::Isometry3d> X = LookupPose(robot_, to, from, stamp_ns);
+  if (!X.ok()) return AtStage(stage, X.status());
   return X;
 }
 
@@ -809,17 +805,9 @@ absl::StatusOr<bool> Run::ReachableFrom(const geometry::Pose2d& pose,
       Lookup(Stage::kApproach, robot_.base->odom_frame, robot_.base_frame, now_.stamp_ns);
   if (!X_OB.ok()) return X_OB.status();
   const Eigen::Vector3d p_BtPoi = X_OB_there.inverse() * (*X_OB * result_->refined->p_BoPoi_B);
-  absl::StatusOr<Eigen::Isometry3d> X_BG = ports_.kinematics->ComputeGoalPose(p_BtPoi, standoff_m);
-  if (!X_BG.ok())
-    return X_BG.status().code() == absl::StatusCode::kInvalidArgument
-               ? absl::StatusOr<bool>(false)
-               : AtStage(Stage::kApproach, X_BG.status());
-  absl::StatusOr<IkSolutions> solved = ports_.kinematics->SolveIk(*X_BG, current_);
-  if (!solved.ok()) {
-    if (solved.status().code() == absl::StatusCode::kOutOfRange) return false;
-    return AtStage(Stage::kApproach, solved.status());
-  }
-  return !solved->solutions.empty();
+  absl::StatusOr<bool> reachable = HasIkSolution(*ports_.kinematics, p_BtPoi, standoff_m, current_);
+  if (!reachable.ok()) return AtStage(Stage::kApproach, reachable.status());
+  return reachable;
 }
 
 // What the map says of the ground now, in the odometry frame, with the robot standing at
@@ -986,6 +974,31 @@ JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_
     arm.positions.push_back(all.positions[index]);
   }
   return arm;
+}
+
+absl::StatusOr<bool> HasIkSolution(Kinematics& kinematics, const Eigen::Vector3d& p_BoPoi_B,
+                                   double standoff_m, const JointState& current) {
+  absl::StatusOr<Eigen::Isometry3d> X_BG = kinematics.ComputeGoalPose(p_BoPoi_B, standoff_m);
+  if (!X_BG.ok()) {
+    if (X_BG.status().code() == absl::StatusCode::kInvalidArgument) return false;
+    return X_BG.status();
+  }
+  absl::StatusOr<IkSolutions> solved = kinematics.SolveIk(*X_BG, current);
+  if (!solved.ok()) {
+    if (solved.status().code() == absl::StatusCode::kOutOfRange) return false;
+    return solved.status();
+  }
+  return !solved->solutions.empty();
+}
+
+absl::StatusOr<Eigen::Isometry3d> LookupPose(const RobotContext& robot, const std::string& to,
+                                             const std::string& from, int64_t stamp_ns) {
+  absl::StatusOr<Eigen::Isometry3d> X = robot.history->LookupTransform(to, from, stamp_ns);
+  if (!X.ok()) {
+    return absl::Status(X.status().code(), absl::StrCat("pose of '", from, "' in '", to, "' at ",
+                                                        stamp_ns, ": ", X.status().message()));
+  }
+  return X;
 }
 
 const char* StageName(Stage stage) {

@@ -109,6 +109,17 @@ struct RobotContext {
   std::optional<MobileBaseInfo> base;  // empty: the arm base never moves.
 };
 
+/// Whether the arm has an IK solution, from `current`, for the goal pose `standoff_m` off
+/// p_BoPoi_B (GOAL and IK's calls): false when no goal pose can be made there (INVALID_ARGUMENT)
+/// or it has no solution (OUT_OF_RANGE); the port's other errors as they came.
+absl::StatusOr<bool> HasIkSolution(Kinematics& kinematics, const Eigen::Vector3d& p_BoPoi_B,
+                                   double standoff_m, const JointState& current);
+
+/// X_to_from at `stamp_ns` from the robot's joint history; an error names both frames and the
+/// stamp.
+absl::StatusOr<Eigen::Isometry3d> LookupPose(const RobotContext& robot, const std::string& to,
+                                             const std::string& from, int64_t stamp_ns);
+
 /// Where the base is to stand for the arm to reach the POI, and the drive there.
 struct ApproachPlan {
   geometry::Pose2d goal;              // base_link in the odometry frame.

@@ -48,32 +48,6 @@ absl::StatusOr<std::optional<Eigen::Vector3d>> Surface(const Ray& ray_B, const R
   return std::optional<Eigen::Vector3d>(ray_B.origin + t * ray_B.direction);
 }
 
-// Whether the arm has an IK solution for the goal `standoff_m` off p_BoP_B, from `current`.
-absl::StatusOr<bool> ReachableNow(const Eigen::Vector3d& p_BoP_B, double standoff_m,
-                                  const JointState& current, Kinematics& kinematics) {
-  absl::StatusOr<Eigen::Isometry3d> X_BG = kinematics.ComputeGoalPose(p_BoP_B, standoff_m);
-  if (!X_BG.ok()) {
-    if (X_BG.status().code() == absl::StatusCode::kInvalidArgument) return false;
-    return X_BG.status();
-  }
-  absl::StatusOr<IkSolutions> solved = kinematics.SolveIk(*X_BG, current);
-  if (!solved.ok()) {
-    if (solved.status().code() == absl::StatusCode::kOutOfRange) return false;
-    return solved.status();
-  }
-  return !solved->solutions.empty();
-}
-
-absl::StatusOr<Eigen::Isometry3d> Lookup(const RobotContext& robot, const std::string& to,
-                                         const std::string& from, int64_t stamp_ns) {
-  absl::StatusOr<Eigen::Isometry3d> X = robot.history->LookupTransform(to, from, stamp_ns);
-  if (!X.ok()) {
-    return absl::Status(X.status().code(), absl::StrCat("pose of '", from, "' in '", to, "' at ",
-                                                        stamp_ns, ": ", X.status().message()));
-  }
-  return X;
-}
-
 }  // namespace
 
 const char* ReachName(Reach reach) {
@@ -126,9 +100,9 @@ absl::StatusOr<ReachView> ComputeReachView(const std::string& camera_id, const R
   (void)robot.history->AddJointState(now->stamp_ns, now->names, now->positions);
   const std::string& map_frame = robot.map_frame.empty() ? robot.base_frame : robot.map_frame;
   absl::StatusOr<Eigen::Isometry3d> X_BC =
-      Lookup(robot, robot.base_frame, camera->frame_id, now->stamp_ns);
+      LookupPose(robot, robot.base_frame, camera->frame_id, now->stamp_ns);
   absl::StatusOr<Eigen::Isometry3d> X_BM =
-      Lookup(robot, robot.base_frame, map_frame, now->stamp_ns);
+      LookupPose(robot, robot.base_frame, map_frame, now->stamp_ns);
   if (!X_BC.ok()) return X_BC.status();
   if (!X_BM.ok()) return X_BM.status();
 
@@ -167,7 +141,7 @@ absl::StatusOr<ReachView> ComputeReachView(const std::string& camera_id, const R
         if ((p_B - robot.bounds.workspace_center_B).norm() <=
             robot.bounds.workspace_radius_m + standoff_m) {
           ++view.ik_checks;
-          absl::StatusOr<bool> ik = ReachableNow(p_B, standoff_m, current, *ports.kinematics);
+          absl::StatusOr<bool> ik = HasIkSolution(*ports.kinematics, p_B, standoff_m, current);
           if (!ik.ok()) return ik.status();
           now_reachable = *ik;
         }
