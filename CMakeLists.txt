@@ -14,12 +14,17 @@ endif()
 option(DESIGNATE_WERROR "Treat warnings in our own targets as errors" OFF)
 option(DESIGNATE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DESIGNATE_BUILD_TESTS "Build the tests" ON)
+option(DESIGNATE_BUILD_BENCHMARKS "Build benchmarks/ (no test runs them)" ON)
 option(DESIGNATE_FUZZ "Build tests/fuzz as libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  # Paths relative to the checkout and the working directory left out of the hash, so that two
+  # clones of the project (a developer's and CI's) share the cache.
+  set(ccache_launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${ccache_launcher})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ccache_launcher})
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
@@ -68,4 +73,6 @@ if(DESIGNATE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(benchmarks)
+if(DESIGNATE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

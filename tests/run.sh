@@ -12,16 +12,20 @@ cd "$root"
 jobs=$(nproc 2>/dev/null || echo 2)
 build_and_test() {
   local dir=$1; shift
+  local start=$SECONDS
   ./deploy/configure.sh "$dir" "$@"
   cmake --build "$dir" -j"$jobs"
+  local built=$SECONDS
   ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600
+  echo "== $dir: built in $((built - start)) s, tested in $((SECONDS - built)) s =="
 }
 
 if [[ ${DESIGNATE_SANITIZE:-0} == 1 ]]; then
   echo "== tests under address and undefined-behaviour sanitizers (build-asan) =="
   mkdir -p build-asan
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    build_and_test build-asan -DDESIGNATE_SANITIZE=ON
+    build_and_test build-asan -DDESIGNATE_SANITIZE=ON -DDESIGNATE_BUILD_BENCHMARKS=OFF \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
   echo "== tests in the release build =="
 fi
 
