@@ -11,7 +11,14 @@ RUN /src/deploy/install-deps.sh \
 
 FROM scratch
 COPY --from=build /rootfs/ /
+# The state directory the service user's (COPY makes every file root's), so that a named volume
+# mounted there starts writable by it.
+COPY --from=build --chown=10001:10001 /rootfs/var/lib/ /var/lib/
 USER 10001:10001
+# Peers' names through the C library (/etc/hosts, then DNS: etc/nsswitch.conf), as every other
+# program resolves them: gRPC's own resolver asks DNS only, so a name given in /etc/hosts (a pod's
+# --add-host, Kubernetes' hostAliases) would not resolve.
+ENV GRPC_DNS_RESOLVER=native
 WORKDIR /var/lib/designate
 EXPOSE 50051
 HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \

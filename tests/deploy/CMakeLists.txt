@@ -5,4 +5,9 @@ if(NOT DESIGNATE_SANITIZE)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/containers_test.sh" "${CMAKE_BINARY_DIR}/bin"
             "${PROJECT_SOURCE_DIR}/deploy")
   set_tests_properties(containers_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  # deploy/compose.yaml with podman-compose, in a loopback-only pod.
+  add_test(NAME compose_test
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh" "${CMAKE_BINARY_DIR}/bin"
+            "${PROJECT_SOURCE_DIR}/deploy")
+  set_tests_properties(compose_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
