@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Makes podman usable for designate's images on this kind of machine (Debian bookworm, root,
-# cgroup v1 hybrid): installs podman, runc and podman-compose when missing, and writes the engine
+# cgroup v1 hybrid): installs podman, runc, podman-compose, kubectl and socat when missing, and writes the engine
 # settings the defaults get wrong here (crun fails: use runc; the systemd cgroup manager is not
 # there: use cgroupfs; the default ulimits are refused: none). Idempotent; needs root.
 set -euo pipefail
@@ -9,6 +9,8 @@ need=()
 command -v podman > /dev/null || need+=(podman)
 command -v runc > /dev/null || need+=(runc)
 command -v podman-compose > /dev/null || need+=(podman-compose)  # tests/deploy/compose_test.sh
+command -v kubectl > /dev/null || need+=(kubernetes-client)      # kustomize, tests/deploy/kube_test.sh
+command -v socat > /dev/null || need+=(socat)                    # kube_test.sh's loopback relay
 command -v catatonit > /dev/null || [[ -x /usr/libexec/podman/catatonit ]] || need+=(catatonit)  # pods' pause image
 if ((${#need[@]} > 0)); then
   [[ $(id -u) -eq 0 ]] || { echo "setup-podman: need root to install ${need[*]}" >&2; exit 1; }

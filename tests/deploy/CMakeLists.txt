@@ -10,4 +10,9 @@ if(NOT DESIGNATE_SANITIZE)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh" "${CMAKE_BINARY_DIR}/bin"
             "${PROJECT_SOURCE_DIR}/deploy")
   set_tests_properties(compose_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  # deploy/k8s's fleet overlays: kustomize, podman kube play, one fleet file over both robots.
+  add_test(NAME kube_test
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/kube_test.sh" "${CMAKE_BINARY_DIR}/bin"
+            "${PROJECT_SOURCE_DIR}/deploy")
+  set_tests_properties(kube_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()

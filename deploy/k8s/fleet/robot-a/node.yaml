@@ -1,0 +1,1 @@
+- {op: replace, path: /spec/template/spec/nodeSelector/designate.io~1robot, value: robot-a}
