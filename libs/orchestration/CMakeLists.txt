@@ -1,7 +1,7 @@
 # The Designate pipeline as a pure library over three ports (devices, perception, kinematics);
 # services/orchestrator implements the ports over gRPC.
 designate_library(designate_orchestration
-  SOURCES designation.cc approach.cc reach_view.cc
+  SOURCES designation.cc approach.cc lattice_route.cc reach_view.cc
   PUBLIC_DEPS designate_camera designate_robot_model designate_geometry Eigen3::Eigen absl::status
               absl::statusor
   DEPS absl::strings absl::str_format)

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "libs/orchestration/lattice_route.h"
 
 namespace designate::orchestration {
 namespace {
@@ -67,7 +68,8 @@ absl::Status ApproachOptions::Validate() const {
                   max_bearing_rad >= 0 && max_bearing_rad <= M_PI && bearings >= 1 &&
                   headings >= 1 && max_ik_checks >= 1 && straight_min_fraction >= 0 &&
                   straight_max_fraction > straight_min_fraction && straight_max_fraction < 1 &&
-                  via_step_m > 0 && via_extent_m >= 0;
+                  via_step_m > 0 && via_extent_m >= 0 && lattice_step_m > 0 &&
+                  lattice_max_expansions >= 0;
   if (!ok) return absl::InvalidArgumentError("approach options are out of range");
   return absl::OkStatus();
 }
@@ -274,21 +276,21 @@ std::vector<std::vector<Eigen::Vector2d>> GroundMap::Swept(
 }
 
 std::optional<Eigen::Vector3d> GroundMap::FirstObstacle(
-    const std::vector<std::vector<Eigen::Vector2d>>& polygons) const {
+    const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const {
   for (const std::vector<Eigen::Vector2d>& polygon : polygons) {
     Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
     for (const Eigen::Vector2d& p : polygon) {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-    const Cell a = CellOf(lo - Eigen::Vector2d::Constant(options_.margin_m));
-    const Cell b = CellOf(hi + Eigen::Vector2d::Constant(options_.margin_m));
+    const Cell a = CellOf(lo - Eigen::Vector2d::Constant(margin_m));
+    const Cell b = CellOf(hi + Eigen::Vector2d::Constant(margin_m));
     for (int i = a.first; i <= b.first; ++i) {
       for (int j = a.second; j <= b.second; ++j) {
         const auto it = obstacles_.find({i, j});
         if (it == obstacles_.end()) continue;
         for (const Eigen::Vector3d& p : it->second) {
-          if (WithinMargin(polygon, p.head<2>(), options_.margin_m)) return p;
+          if (WithinMargin(polygon, p.head<2>(), margin_m)) return p;
         }
       }
     }
@@ -299,13 +301,21 @@ std::optional<Eigen::Vector3d> GroundMap::FirstObstacle(
 GroundMap::Verdict GroundMap::CheckDrive(const Pose2d& from, const Pose2d& to,
                                          const std::vector<Eigen::Vector2d>& footprint) const {
   const std::vector<std::vector<Eigen::Vector2d>> polygons = Swept(from, to, footprint);
-  if (std::optional<Eigen::Vector3d> obstacle = FirstObstacle(polygons))
+  if (std::optional<Eigen::Vector3d> obstacle = FirstObstacle(polygons, options_.margin_m))
     return {.kind = Verdict::Kind::kBlocked, .where_O = *obstacle};
   for (const Cell& cell : Covered(polygons, options_.margin_m)) {
     if (!seen_.contains(cell))
       return {.kind = Verdict::Kind::kUnknown, .where_O = OnGround(CenterOf(cell))};
   }
   return {.kind = Verdict::Kind::kFree};
+}
+
+bool GroundMap::RegionFree(const std::vector<Eigen::Vector2d>& polygon_O, double margin_m) const {
+  if (FirstObstacle({polygon_O}, margin_m)) return false;
+  for (const Cell& cell : Covered({polygon_O}, margin_m)) {
+    if (!seen_.contains(cell)) return false;
+  }
+  return true;
 }
 
 std::optional<ApproachRoute> GroundMap::FreeRoute(const Pose2d& from, const Pose2d& goal,
@@ -340,7 +350,7 @@ std::optional<ApproachRoute> GroundMap::FreeRoute(const Pose2d& from, const Pose
     if (CheckDrive(via.pose, goal, footprint).kind != Verdict::Kind::kFree) continue;
     return ApproachRoute{{via.pose}, goal, via.time_s, via.distance_m};
   }
-  return std::nullopt;
+  return LatticeRoute(*this, from, goal, footprint, limits, options_);
 }
 
 std::vector<Eigen::Vector3d> GroundMap::Unseen(

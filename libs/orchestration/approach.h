@@ -48,6 +48,10 @@ struct ApproachOptions {
   // A drive the map blocks may go round through one via point on a grid this fine, this far
   // around the start and the goal.
   double via_step_m = 0.25, via_extent_m = 1.5;
+  // Failing that, a search over base poses this far apart (lattice_route.h), in the same region,
+  // for at most this many poses.
+  double lattice_step_m = 0.1;
+  int lattice_max_expansions = 20000;
   // Drives straight ahead (or back) that bring the POI within these shares of the reach.
   double straight_min_fraction = 0.2, straight_max_fraction = 0.9;
   absl::Status Validate() const;
@@ -116,10 +120,14 @@ class GroundMap {
   Verdict CheckDrive(const geometry::Pose2d& from, const geometry::Pose2d& to,
                      const std::vector<Eigen::Vector2d>& footprint) const;
   /// The fastest free route to `goal`: straight when that is free, else through one via point
-  /// (whose heading points on to the goal). None when neither is.
+  /// (whose heading points on to the goal), else through as many as the lattice search
+  /// (lattice_route.h) needs. None when none is.
   std::optional<ApproachRoute> FreeRoute(const geometry::Pose2d& from, const geometry::Pose2d& goal,
                                          const std::vector<Eigen::Vector2d>& footprint,
                                          const geometry::BaseLimits& limits) const;
+  /// True when no obstacle lies within `margin_m` of `polygon_O` (in O) and every cell it covers,
+  /// so inflated, has been seen: the map's verdict on one place rather than a drive.
+  bool RegionFree(const std::vector<Eigen::Vector2d>& polygon_O, double margin_m) const;
   /// The centres (on the ground) of the drive's cells no sensor has seen.
   std::vector<Eigen::Vector3d> Unseen(const geometry::Pose2d& from, const geometry::Pose2d& to,
                                       const std::vector<Eigen::Vector2d>& footprint) const;
@@ -142,9 +150,9 @@ class GroundMap {
   std::vector<std::vector<Eigen::Vector2d>> Swept(
       const geometry::Pose2d& from, const geometry::Pose2d& to,
       const std::vector<Eigen::Vector2d>& footprint) const;
-  /// The first obstacle point within the margin of one of `polygons`, in their order.
+  /// The first obstacle point within `margin_m` of one of `polygons`, in their order.
   std::optional<Eigen::Vector3d> FirstObstacle(
-      const std::vector<std::vector<Eigen::Vector2d>>& polygons) const;
+      const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const;
 
   ApproachOptions options_;
   Eigen::Vector3d ground_point_O_, ground_normal_O_;

@@ -757,9 +757,11 @@ absl::Status Run::DriveOrSuggest(const geometry::Pose2d& now, const ApproachRout
   const std::string drive = absl::StrFormat(
       "drive %.2f m forward, %.2f m left, turn %.0f deg (%.2f m, %.1f s%s)", plan.displacement.x(),
       plan.displacement.y(), plan.displacement.z() * 180 / M_PI, plan.distance_m, plan.drive_time_s,
-      plan.via.empty()
-          ? ""
-          : absl::StrFormat(", round through (%.2f, %.2f)", plan.via[0].x, plan.via[0].y));
+      plan.via.empty() ? ""
+      : plan.via.size() == 1
+          ? absl::StrFormat(", round through (%.2f, %.2f)", plan.via[0].x, plan.via[0].y)
+          : absl::StrFormat(", round through %d points, the first (%.2f, %.2f)", plan.via.size(),
+                            plan.via[0].x, plan.via[0].y));
   emit_(Event{.stage = Stage::kApproach,
               .message = absl::StrCat("the arm reaches the POI after an approach: ", drive),
               .approach = plan,

@@ -126,6 +126,75 @@ TEST(GroundMapTest, ObstaclesBlockUnseenGroundIsNotFree) {
   EXPECT_GT(route->drive_time_s, PlanarDrive({}, {3, 0, 0}, {}).duration_s());
 }
 
+// A seen floor with two walls, the first open at its left end, the second at its right: no
+// single via point gets round both (each leg straight), the lattice search does, every leg free.
+// With the goal walled in on every side, there is no route.
+std::vector<Eigen::Vector3d> TwoWalls(bool enclose_goal) {
+  std::vector<Eigen::Vector3d> points;
+  for (double x = -2; x <= 7; x += 0.05) {
+    for (double y = -3; y <= 3; y += 0.05) points.emplace_back(x, y, 0.0);
+  }
+  const auto wall = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    const int n = static_cast<int>((b - a).norm() / 0.05);
+    for (int k = 0; k <= n; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * k / std::max(n, 1);
+      for (double z = 0.1; z < 0.5; z += 0.1) points.emplace_back(p.x(), p.y(), z);
+    }
+  };
+  wall({1.5, -3}, {1.5, 0.3});
+  wall({3.5, -0.3}, {3.5, 3});
+  if (enclose_goal) {
+    wall({4.2, -1.0}, {6.0, -1.0});
+    wall({4.2, 1.0}, {6.0, 1.0});
+    wall({4.2, -1.0}, {4.2, 1.0});
+    wall({6.0, -1.0}, {6.0, 1.0});
+  }
+  return points;
+}
+
+TEST(GroundMapTest, ALatticeSearchFindsTheWayRoundTwoWallsThroughSeveralVias) {
+  GroundMap ground(TwoWalls(false), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                   ApproachOptions{});
+  ground.MarkStanding({}, kCart);
+  const Pose2d goal{5, 0, 0};
+  ASSERT_EQ(ground.CheckDrive({}, goal, kCart).kind, GroundMap::Verdict::Kind::kBlocked);
+  const std::optional<ApproachRoute> route = ground.FreeRoute({}, goal, kCart, {});
+  ASSERT_TRUE(route.has_value());
+  EXPECT_GE(route->via.size(), 2u);
+  Pose2d at{};
+  double time_s = 0;
+  for (const Pose2d& next : route->via) {
+    EXPECT_EQ(ground.CheckDrive(at, next, kCart).kind, GroundMap::Verdict::Kind::kFree)
+        << "(" << at.x << ", " << at.y << ") to (" << next.x << ", " << next.y << ")";
+    time_s += PlanarDrive(at, next, {}).duration_s();
+    at = next;
+  }
+  EXPECT_EQ(ground.CheckDrive(at, goal, kCart).kind, GroundMap::Verdict::Kind::kFree);
+  time_s += PlanarDrive(at, goal, {}).duration_s();
+  EXPECT_NEAR(route->drive_time_s, time_s, 1e-9);
+  EXPECT_GT(route->drive_time_s, PlanarDrive({}, goal, {}).duration_s());
+  // Through the first wall's opening (y > 0.3) and the second's (y < -0.3): where the legs
+  // (straight between the via points) cross each wall's line.
+  std::vector<Pose2d> corners = {Pose2d{}};
+  corners.insert(corners.end(), route->via.begin(), route->via.end());
+  corners.push_back(goal);
+  const auto crossing_y = [&](double x) {
+    for (size_t k = 0; k + 1 < corners.size(); ++k) {
+      const Pose2d &p = corners[k], &q = corners[k + 1];
+      if ((p.x - x) * (q.x - x) <= 0 && p.x != q.x)
+        return p.y + (q.y - p.y) * (x - p.x) / (q.x - p.x);
+    }
+    return std::nan("");
+  };
+  EXPECT_GT(crossing_y(1.5), 0.3);
+  EXPECT_LT(crossing_y(3.5), -0.3);
+
+  GroundMap walled(TwoWalls(true), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                   ApproachOptions{});
+  walled.MarkStanding({}, kCart);
+  EXPECT_FALSE(walled.FreeRoute({}, goal, kCart, {}).has_value());
+}
+
 // Points the cart stands on, or under the clearance (the ground), never block it.
 TEST(GroundMapTest, TheGroundAndTheRobotsOwnPlaceDoNotBlock) {
   std::vector<Eigen::Vector3d> points = {{0.5, 0, 0.03}, {1.0, 0.1, 0.05}};
