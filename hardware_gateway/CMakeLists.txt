@@ -27,6 +27,13 @@ designate_library(designate_hardware
   DEPS absl::str_format opencv_core opencv_imgproc opencv_imgcodecs ${PCL_COMMON_LIBRARIES}
        ${PCL_IO_LIBRARIES})
 target_include_directories(designate_hardware PRIVATE ${PCL_INCLUDE_DIRS})
+if(DESIGNATE_SANITIZE)
+  # The sanitizer build compiles at -O1 (tests/run.sh); the ray caster behind every simulated
+  # camera frame and lidar line keeps -O2 there, or a 1280x720 frame takes 4-7 s under ASan and
+  # clients' deadlines (10 s) expire on a busy machine. Still instrumented: -O2 changes speed only.
+  set_source_files_properties(sim/shapes.cc sim/renderer.cc TARGET_DIRECTORY designate_hardware
+                              PROPERTIES COMPILE_OPTIONS -O2)
+endif()
 
 # Drivers register themselves by name; an object library keeps every registration linked.
 add_library(designate_hardware_drivers OBJECT

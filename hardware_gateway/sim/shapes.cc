@@ -141,7 +141,12 @@ double BoundingRadius(const Shape& shape) {
 std::optional<RayHit> IntersectShape(const Shape& shape, const Eigen::Vector3d& o_W,
                                      const Eigen::Vector3d& d_W, double min_distance,
                                      double max_distance) {
-  const Eigen::Isometry3d X_SW = shape.X_WS.inverse();
+  return IntersectShape(shape, shape.X_WS.inverse(), o_W, d_W, min_distance, max_distance);
+}
+
+std::optional<RayHit> IntersectShape(const Shape& shape, const Eigen::Isometry3d& X_SW,
+                                     const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W,
+                                     double min_distance, double max_distance) {
   const Eigen::Vector3d o = X_SW * o_W;
   const Eigen::Vector3d d = X_SW.linear() * d_W;
   LocalHit hit;
@@ -175,6 +180,7 @@ ShapeSet::ShapeSet(Ground ground, std::vector<Shape> shapes)
   for (const Shape& shape : shapes_) {
     centers_W_.push_back(shape.X_WS.translation());
     radii_.push_back(BoundingRadius(shape));
+    X_SW_.push_back(shape.X_WS.inverse());
   }
 }
 
@@ -202,7 +208,7 @@ std::optional<RayHit> ShapeSet::Cast(const Eigen::Vector3d& o_W, const Eigen::Ve
     const double r = radii_[i];
     if (v.squaredNorm() - along * along > r * r) continue;
     if (along + r < min_distance || along - r > limit) continue;
-    std::optional<RayHit> hit = IntersectShape(shapes_[i], o_W, d_W, min_distance, limit);
+    std::optional<RayHit> hit = IntersectShape(shapes_[i], X_SW_[i], o_W, d_W, min_distance, limit);
     if (hit) {
       hit->shape = static_cast<int>(i);
       limit = hit->distance;

@@ -56,6 +56,11 @@ struct RayHit {
 std::optional<RayHit> IntersectShape(const Shape& shape, const Eigen::Vector3d& o_W,
                                      const Eigen::Vector3d& d_W, double min_distance,
                                      double max_distance);
+/// The same, with the shape's inverse pose X_SW given: ShapeSet computes it once per shape, not
+/// once per ray.
+std::optional<RayHit> IntersectShape(const Shape& shape, const Eigen::Isometry3d& X_SW,
+                                     const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W,
+                                     double min_distance, double max_distance);
 
 /// A horizontal ground plane z = height in W, optionally chequered for depth cues.
 struct Ground {
@@ -83,6 +88,7 @@ class ShapeSet {
   std::vector<Shape> shapes_;
   std::vector<Eigen::Vector3d> centers_W_;
   std::vector<double> radii_;
+  std::vector<Eigen::Isometry3d> X_SW_;  // each shape's inverse pose.
 };
 
 }  // namespace designate::hardware

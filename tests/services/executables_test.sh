@@ -5,6 +5,10 @@
 # Usage: executables_test.sh BIN_DIR SHARED_DIR
 set -u
 bin=$1
+# The CLI with a long deadline: this test checks what the executables do, not how fast (under the
+# sanitizers a simulated 1280x720 frame takes seconds to render, and the CLI's default deadline is
+# 10 s); speed is the benchmarks' business.
+cli_cmd=("$bin/designate-cli" --timeout-s 60)
 shared=${DESIGNATE_SHARED_DIR:-$2}
 # The checks that read ../shared (a real URDF and a recorded cloud) are skipped, saying so, when
 # it is absent: a user who clones the project alone has none.
@@ -36,8 +40,8 @@ expect_clean_exit() {
 check_server() {
   local exe=$1 signal=$2; shift 2
   start "$exe" || return
-  "$bin/designate-cli" --server "$addr" health > "$work/health.txt" 2>&1 || fail "$exe health: $(cat "$work/health.txt")"
-  "$bin/designate-cli" --server "$addr" services > "$work/services.txt" 2>&1 || fail "$exe reflection: $(cat "$work/services.txt")"
+  "${cli_cmd[@]}" --server "$addr" health > "$work/health.txt" 2>&1 || fail "$exe health: $(cat "$work/health.txt")"
+  "${cli_cmd[@]}" --server "$addr" services > "$work/services.txt" 2>&1 || fail "$exe reflection: $(cat "$work/services.txt")"
   for service in "$@" grpc.health.v1.Health grpc.reflection.v1alpha.ServerReflection; do
     grep -qx "$service" "$work/services.txt" || fail "$exe does not list $service"
     [[ $service == grpc.* ]] && continue
@@ -58,21 +62,21 @@ check_server designate-allinone INT designate.v1.Orchestrator
 printf 'server: {internal_listen: "127.0.0.1:0"}\nhardware_gateway: {time_scale: 0}\norchestrator: {audit_db: "%s/roles.db"}\n' \
   "$work" > "$work/roles.yaml"
 if start designate-allinone --config "$work/roles.yaml"; then
-  "$bin/designate-cli" --server "$addr" services > "$work/services.txt" 2>&1
+  "${cli_cmd[@]}" --server "$addr" services > "$work/services.txt" 2>&1
   for internal_service in HardwareGateway Perception Kinematics; do
     grep -q "designate.v1.$internal_service" "$work/services.txt" \
       && fail "the all-in-one's OCU port offers designate.v1.$internal_service"
   done
-  "$bin/designate-cli" --server "$addr" robot-state > "$work/out.txt" 2>&1 \
+  "${cli_cmd[@]}" --server "$addr" robot-state > "$work/out.txt" 2>&1 \
     && fail "the OCU port moved or read the gateway: $(cat "$work/out.txt")"
   grep -q UNIMPLEMENTED "$work/out.txt" || fail "the gateway on the OCU port: $(cat "$work/out.txt")"
-  "$bin/designate-cli" --server "$addr" load-robot --urdf /dev/null --tip x > "$work/out.txt" 2>&1
+  "${cli_cmd[@]}" --server "$addr" load-robot --urdf /dev/null --tip x > "$work/out.txt" 2>&1
   grep -q UNIMPLEMENTED "$work/out.txt" || fail "LoadRobot on the OCU port: $(cat "$work/out.txt")"
-  "$bin/designate-cli" --server "$addr" cameras > "$work/out.txt" 2>&1 || fail "cameras: $(cat "$work/out.txt")"
+  "${cli_cmd[@]}" --server "$addr" cameras > "$work/out.txt" 2>&1 || fail "cameras: $(cat "$work/out.txt")"
   [[ -n $internal ]] || fail "no 'internal services on' line: $(cat "$work/designate-allinone.log")"
-  "$bin/designate-cli" --server "$internal" robot-state > "$work/out.txt" 2>&1 \
+  "${cli_cmd[@]}" --server "$internal" robot-state > "$work/out.txt" 2>&1 \
     || fail "robot-state on the internal port: $(cat "$work/out.txt")"
-  "$bin/designate-cli" --server "$internal" services > "$work/services.txt" 2>&1
+  "${cli_cmd[@]}" --server "$internal" services > "$work/services.txt" 2>&1
   grep -q "designate.v1.Orchestrator" "$work/services.txt" && fail "the internal port offers the orchestrator"
   expect_clean_exit designate-allinone TERM
   echo "ok: the all-in-one serves the orchestrator on its port and the rest apart"
@@ -111,10 +115,10 @@ kinematics:
   pitch_value: 0.5
 YAML
 if start designate-kinematics --config "$work/kinematics.yaml"; then
-  "$bin/designate-cli" --server "$addr" workspace > "$work/ws.txt" 2>&1 || fail "workspace: $(cat "$work/ws.txt")"
+  "${cli_cmd[@]}" --server "$addr" workspace > "$work/ws.txt" 2>&1 || fail "workspace: $(cat "$work/ws.txt")"
   grep -q "radius 1.0445 m" "$work/ws.txt" || fail "preloaded Jaco workspace: $(cat "$work/ws.txt")"
   # Step 9 end to end through the CLI: goal pose, IK, a collision-checked path.
-  "$bin/designate-cli" --server "$addr" reach --poi 0.5,0.2,0.1 --current 0,2.9,1.3,4.2,1.4,0 \
+  "${cli_cmd[@]}" --server "$addr" reach --poi 0.5,0.2,0.1 --current 0,2.9,1.3,4.2,1.4,0 \
     > "$work/reach.txt" 2>&1 || fail "reach: $(cat "$work/reach.txt")"
   grep -q "^path: [0-9]* waypoints" "$work/reach.txt" || fail "reach printed no path: $(cat "$work/reach.txt")"
   expect_clean_exit designate-kinematics TERM
@@ -125,11 +129,11 @@ fi
 # The gateway: the default sim rig with no config file serves frames; a replay config serves a
 # recorded cloud; a missing or malformed scene or replay file is one line naming it.
 if start designate-hardware-gateway; then
-  "$bin/designate-cli" --server "$addr" snapshot --camera mast_camera -o "$work/frame.jpg" > "$work/snap.txt" 2>&1 \
+  "${cli_cmd[@]}" --server "$addr" snapshot --camera mast_camera -o "$work/frame.jpg" > "$work/snap.txt" 2>&1 \
     || fail "snapshot: $(cat "$work/snap.txt")"
   grep -q "1280x720 frame of camera mast_camera" "$work/snap.txt" || fail "snapshot: $(cat "$work/snap.txt")"
   [[ $(head -c 2 "$work/frame.jpg" | od -An -tx1 | tr -d ' ') == ffd8 ]] || fail "snapshot is not a JPEG"
-  "$bin/designate-cli" --server "$addr" snapshot --camera nose -o "$work/x.jpg" 2> "$work/err.txt" && fail "unknown camera"
+  "${cli_cmd[@]}" --server "$addr" snapshot --camera nose -o "$work/x.jpg" 2> "$work/err.txt" && fail "unknown camera"
   grep -q "NOT_FOUND: unknown camera 'nose'" "$work/err.txt" || fail "unknown camera: $(cat "$work/err.txt")"
   expect_clean_exit designate-hardware-gateway TERM
   echo "ok: gateway on the built-in sim rig, snapshot"
@@ -144,7 +148,7 @@ hardware_gateway:
                  pose_frame: j2n6s300_link_base, xyz: [0.5, 0, 0.5]}
 YAML
 if start designate-hardware-gateway --config "$work/replay.yaml"; then
-  "$bin/designate-cli" --server "$addr" robot-state > "$work/state.txt" 2>&1 || fail "replay state: $(cat "$work/state.txt")"
+  "${cli_cmd[@]}" --server "$addr" robot-state > "$work/state.txt" 2>&1 || fail "replay state: $(cat "$work/state.txt")"
   grep -q "j2n6s300_joint_1" "$work/state.txt" || fail "replay state: $(cat "$work/state.txt")"
   expect_clean_exit designate-hardware-gateway TERM
   echo "ok: gateway on a replay config"
@@ -180,7 +184,7 @@ start_orchestrator() {
     && or_pid=$pid or=$addr
 }
 if ((stack_ok)) && start_orchestrator; then
-  cli=("$bin/designate-cli" --server "$or")
+  cli=("${cli_cmd[@]}" --server "$or")
   "${cli[@]}" designate --camera mast_camera --pixel 440,560 --client sys-1 -o "$work/plan.png" > "$work/d1.txt" 2>&1 \
     || fail "plan-only designation: $(cat "$work/d1.txt")"
   for stage in RAY ESTIMATE AIM SCAN REFINE GOAL IK PLAN DONE; do
@@ -199,12 +203,12 @@ if ((stack_ok)) && start_orchestrator; then
   DESIGNATE_ORCHESTRATOR=$or DESIGNATE_GATEWAY=$gw "$bin/system_test" > "$work/system.txt" 2>&1 \
     || fail "system_test against the four processes: $(cat "$work/system.txt")"
   # Perception goes down: UNAVAILABLE naming it, nothing moves; after a restart the next one works.
-  "$bin/designate-cli" --server "$gw" robot-state > "$work/before.txt"
+  "${cli_cmd[@]}" --server "$gw" robot-state > "$work/before.txt"
   kill -9 $pe_pid; wait $pe_pid 2>/dev/null
   "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute -o "" > /dev/null 2> "$work/err.txt" \
     && fail "designation without perception succeeded"
   grep -q "UNAVAILABLE: RAY: perception" "$work/err.txt" || fail "perception down: $(cat "$work/err.txt")"
-  "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
+  "${cli_cmd[@]}" --server "$gw" robot-state > "$work/after.txt"
   diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null || fail "the arm moved without perception"
   LISTEN=$pe start designate-perception --gateway "$gw" && pe_pid=$pid
   # The restarted perception serves the whole pipeline again: the sweep goes into its new map and
@@ -220,13 +224,13 @@ if ((stack_ok)) && start_orchestrator; then
   LISTEN=$ki start designate-kinematics && ki_pid=$pid
   "${cli[@]}" designate --camera mast_camera --pixel 440,560 -o "" > "$work/d3.txt" 2>&1
   grep -q "no robot loaded" "$work/d3.txt" && fail "after kinematics restarted: $(cat "$work/d3.txt")"
-  "$bin/designate-cli" --server "$ki" workspace > "$work/ws3.txt" 2>&1 \
+  "${cli_cmd[@]}" --server "$ki" workspace > "$work/ws3.txt" 2>&1 \
     || fail "the restarted kinematics holds no arm after a designation: $(cat "$work/ws3.txt")"
   # kill -9 the orchestrator: the audit log keeps every designation above.
   "${cli[@]}" history --limit 100 > "$work/history_before.txt" 2>&1 || fail "history: $(cat "$work/history_before.txt")"
   kill -9 $or_pid; wait $or_pid 2>/dev/null
   if start_orchestrator; then
-    "$bin/designate-cli" --server "$or" history --limit 100 > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
+    "${cli_cmd[@]}" --server "$or" history --limit 100 > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
     [[ $(wc -l < "$work/history.txt") -eq 10 ]] || fail "audit log after kill -9 (5 system_test + 5 here): $(cat "$work/history.txt")"
     cmp -s "$work/history_before.txt" "$work/history.txt" || fail "the audit log changed across kill -9"
     grep -q "UNAVAILABLE" "$work/history.txt" || fail "audit log lacks the failed designation: $(cat "$work/history.txt")"
@@ -253,10 +257,10 @@ start designate-perception --gateway "$gw" && pe_pid=$pid pe=$addr || rt_ok=0
 if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yaml" --gateway "$gw" --perception "$pe" \
      --kinematics "$ki"; then
   or_pid=$pid or=$addr
-  cli=("$bin/designate-cli" --server "$or")
+  cli=("${cli_cmd[@]}" --server "$or")
   # Perception killed while the sensor sweeps: UNAVAILABLE naming perception, the arm never moves.
   # (A depth camera's frame takes 17 ms here: the kill may land at SCAN or at the next call.)
-  "$bin/designate-cli" --server "$gw" robot-state > "$work/before.txt"
+  "${cli_cmd[@]}" --server "$gw" robot-state > "$work/before.txt"
   "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client sys-k -o "" > "$work/k.txt" 2> "$work/k.err" &
   k_pid=$!
   if wait_line "$work/k.txt" "\[AIM"; then
@@ -264,7 +268,7 @@ if ((rt_ok)) && start designate-orchestrator --config "$work/rt_orchestrator.yam
     wait $k_pid && fail "a designation went through with perception killed mid-sweep: $(cat "$work/k.txt")"
     grep -Eq "UNAVAILABLE: (SCAN|REFINE|PLAN): perception" "$work/k.err" \
       || fail "$variant: perception killed mid-designation: $(cat "$work/k.err")"
-    "$bin/designate-cli" --server "$gw" robot-state > "$work/after.txt"
+    "${cli_cmd[@]}" --server "$gw" robot-state > "$work/after.txt"
     diff <(grep arm_ "$work/before.txt") <(grep arm_ "$work/after.txt") > /dev/null \
       || fail "$variant: the arm moved after perception was killed mid-designation"
   else
