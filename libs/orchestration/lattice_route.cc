@@ -15,7 +15,8 @@ using geometry::Pose2d;
 constexpr int kHeadings = 8;  // 45 degrees apart; heading h points along (kDx[h], kDy[h]).
 constexpr int kDx[kHeadings] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int kDy[kHeadings] = {0, 1, 1, 1, 0, -1, -1, -1};
-constexpr int kFrom = -2;  // the parent of a pose linked straight from the start.
+constexpr int kFrom = -2;          // the parent of a pose linked straight from the start.
+constexpr double kMaxPoses = 8e6;  // about 110 MB of search state.
 
 // Lattice pose (i, j, h) is at origin + step * (i, j) with yaw h * 45 degrees.
 class Lattice {
@@ -50,8 +51,11 @@ std::optional<ApproachRoute> LatticeRoute(const GroundMap& ground, const Pose2d&
   const Eigen::Vector2d a(from.x, from.y), b(goal.x, goal.y);
   const Eigen::Vector2d lo = a.cwiseMin(b) - Eigen::Vector2d::Constant(options.via_extent_m);
   const Eigen::Vector2d hi = a.cwiseMax(b) + Eigen::Vector2d::Constant(options.via_extent_m);
-  const Lattice lattice(lo, step, static_cast<int>(std::ceil((hi.x() - lo.x()) / step)) + 1,
-                        static_cast<int>(std::ceil((hi.y() - lo.y()) / step)) + 1);
+  const double nx = std::ceil((hi.x() - lo.x()) / step) + 1;
+  const double ny = std::ceil((hi.y() - lo.y()) / step) + 1;
+  // A region too large to hold (a drive of hundreds of metres at 0.1 m): no lattice route.
+  if (!(nx * ny * kHeadings <= kMaxPoses)) return std::nullopt;
+  const Lattice lattice(lo, step, static_cast<int>(nx), static_cast<int>(ny));
   const auto free = [&](const Pose2d& p, const Pose2d& q) {
     return ground.CheckDrive(p, q, footprint).kind == GroundMap::Verdict::Kind::kFree;
   };
