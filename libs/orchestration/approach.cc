@@ -298,24 +298,25 @@ std::optional<Eigen::Vector3d> GroundMap::FirstObstacle(
   return std::nullopt;
 }
 
-GroundMap::Verdict GroundMap::CheckDrive(const Pose2d& from, const Pose2d& to,
-                                         const std::vector<Eigen::Vector2d>& footprint) const {
-  const std::vector<std::vector<Eigen::Vector2d>> polygons = Swept(from, to, footprint);
-  if (std::optional<Eigen::Vector3d> obstacle = FirstObstacle(polygons, options_.margin_m))
+GroundMap::Verdict GroundMap::Judge(const std::vector<std::vector<Eigen::Vector2d>>& polygons,
+                                    double margin_m) const {
+  if (std::optional<Eigen::Vector3d> obstacle = FirstObstacle(polygons, margin_m))
     return {.kind = Verdict::Kind::kBlocked, .where_O = *obstacle};
-  for (const Cell& cell : Covered(polygons, options_.margin_m)) {
+  for (const Cell& cell : Covered(polygons, margin_m)) {
     if (!seen_.contains(cell))
       return {.kind = Verdict::Kind::kUnknown, .where_O = OnGround(CenterOf(cell))};
   }
   return {.kind = Verdict::Kind::kFree};
 }
 
-bool GroundMap::RegionFree(const std::vector<Eigen::Vector2d>& polygon_O, double margin_m) const {
-  if (FirstObstacle({polygon_O}, margin_m)) return false;
-  for (const Cell& cell : Covered({polygon_O}, margin_m)) {
-    if (!seen_.contains(cell)) return false;
-  }
-  return true;
+GroundMap::Verdict GroundMap::CheckDrive(const Pose2d& from, const Pose2d& to,
+                                         const std::vector<Eigen::Vector2d>& footprint) const {
+  return Judge(Swept(from, to, footprint), options_.margin_m);
+}
+
+bool GroundMap::PlaceFree(const Pose2d& pose, const std::vector<Eigen::Vector2d>& shape,
+                          double margin_m) const {
+  return Judge({FootprintAt(pose, shape)}, margin_m).kind == Verdict::Kind::kFree;
 }
 
 std::optional<ApproachRoute> GroundMap::FreeRoute(const Pose2d& from, const Pose2d& goal,

@@ -125,9 +125,11 @@ class GroundMap {
   std::optional<ApproachRoute> FreeRoute(const geometry::Pose2d& from, const geometry::Pose2d& goal,
                                          const std::vector<Eigen::Vector2d>& footprint,
                                          const geometry::BaseLimits& limits) const;
-  /// True when no obstacle lies within `margin_m` of `polygon_O` (in O) and every cell it covers,
-  /// so inflated, has been seen: the map's verdict on one place rather than a drive.
-  bool RegionFree(const std::vector<Eigen::Vector2d>& polygon_O, double margin_m) const;
+  /// True when no obstacle lies within `margin_m` of `shape` (in the base frame) with the base at
+  /// `pose`, and every cell it covers, so inflated, has been seen: the map's verdict on one place
+  /// rather than a drive.
+  bool PlaceFree(const geometry::Pose2d& pose, const std::vector<Eigen::Vector2d>& shape,
+                 double margin_m) const;
   /// The centres (on the ground) of the drive's cells no sensor has seen.
   std::vector<Eigen::Vector3d> Unseen(const geometry::Pose2d& from, const geometry::Pose2d& to,
                                       const std::vector<Eigen::Vector2d>& footprint) const;
@@ -150,6 +152,9 @@ class GroundMap {
   std::vector<std::vector<Eigen::Vector2d>> Swept(
       const geometry::Pose2d& from, const geometry::Pose2d& to,
       const std::vector<Eigen::Vector2d>& footprint) const;
+  /// The verdict on `polygons` (in O), each inflated by `margin_m`: the first obstacle in their
+  /// order, else the first unseen cell, else free.
+  Verdict Judge(const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const;
   /// The first obstacle point within `margin_m` of one of `polygons`, in their order.
   std::optional<Eigen::Vector3d> FirstObstacle(
       const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const;

@@ -72,20 +72,14 @@ std::optional<ApproachRoute> LatticeRoute(const GroundMap& ground, const Pose2d&
                    Eigen::Vector2d(std::cos(k * M_PI / 8), std::sin(k * M_PI / 8)));
   }
   std::vector<int8_t> pose_free(lattice.size(), -1), turn_free(lattice.size() / kHeadings, -1);
-  const auto place_free = [&](const std::vector<Eigen::Vector2d>& shape, const Pose2d& at,
-                              double margin) {
-    std::vector<Eigen::Vector2d> polygon;
-    for (const Eigen::Vector2d& corner : shape) polygon.push_back(geometry::ToOdom(at, corner));
-    return ground.RegionFree(polygon, margin);
-  };
   const auto may_stand = [&](int index) {
     if (pose_free[index] < 0)
-      pose_free[index] = place_free(footprint, lattice.PoseOf(index), grown_margin);
+      pose_free[index] = ground.PlaceFree(lattice.PoseOf(index), footprint, grown_margin);
     return pose_free[index] == 1;
   };
   const auto may_turn = [&](int index) {
     int8_t& known = turn_free[index / kHeadings];
-    if (known < 0) known = place_free(disc, lattice.PoseOf(index), options.margin_m);
+    if (known < 0) known = ground.PlaceFree(lattice.PoseOf(index), disc, options.margin_m);
     return known == 1;
   };
   const double speed = limits.max_speed_mps, yaw_rate = limits.max_yaw_rate_rps;
