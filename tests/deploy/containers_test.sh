@@ -14,8 +14,7 @@ deploy=$(cd "$2" && pwd)
 tag=ctest-$$
 pod=designate-ctest-$$
 work=$(mktemp -d)
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/pod_lib.sh"
 cleanup() {
   podman pod rm -f "$pod" > /dev/null 2>&1
   for s in hardware-gateway perception kinematics orchestrator; do podman rmi -f "designate-$s:$tag" > /dev/null 2>&1; done
@@ -49,14 +48,7 @@ start() {
     "designate-$service:$tag" "$@" > "$work/run.log" 2>&1 \
     || { fail "container $name does not start: $(cat "$work/run.log")"; return 1; }
 }
-healthy() {  # healthy NAME: waits up to 30 s for the container's health check to pass.
-  for _ in $(seq 60); do
-    podman healthcheck run "$pod-$1" > /dev/null 2>&1 && return 0
-    sleep 0.5
-  done
-  fail "$1 never became healthy: $(podman logs --tail 5 "$pod-$1" 2>&1)"
-  return 1
-}
+healthy() { wait_healthy "$pod-$1"; }  # healthy NAME: the pod's container NAME.
 start gw hardware-gateway -- --listen 127.0.0.1:50051 --config /etc/designate/gateway.yaml
 start pe perception -- --listen 127.0.0.1:50052
 start ki kinematics -- --listen 127.0.0.1:50053
@@ -67,8 +59,7 @@ user=$(podman top "$pod-or" user | tail -1 | awk '{print $1}')
 [[ $user == designate ]] || fail "the orchestrator's process runs as '$user'"
 
 # The host's own executables, inside the pod's network namespace: the pod's loopback only.
-infra=$(podman pod inspect "$pod" --format '{{.InfraContainerID}}')
-netns=/proc/$(podman inspect --format '{{.State.Pid}}' "$infra")/ns/net
+netns=$(pod_netns "$pod")
 in_pod() { nsenter --net="$netns" "$@"; }
 cli=(in_pod "$bin/designate-cli" --server 127.0.0.1:50050)
 
@@ -113,8 +104,4 @@ cmp -s "$work/history_before.txt" "$work/history_after.txt" \
 [[ $(wc -l < "$work/history_after.txt") -ge 7 ]] || fail "the audit log lacks designations: $(cat "$work/history_after.txt")"
 grep -q UNAVAILABLE "$work/history_after.txt" || fail "the audit log lacks the failed designation"
 
-if ((failures > 0)); then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "ok: four containers in a pod: healthy, non-root, designations checked, perception killed and back, audit log across a restart"
+finish "four containers in a pod: healthy, non-root, designations checked, perception killed and back, audit log across a restart"
