@@ -65,15 +65,14 @@ for doc in yaml.safe_load_all(open(sys.argv[1])):
     if not doc or doc.get("kind") != "Deployment":
         continue
     for c in doc["spec"]["template"]["spec"]["containers"]:
-        probe = c.get("readinessProbe")
-        if not probe:
-            print(f"{doc['metadata']['name']}-pod-0-{c['name']}\tNONE")
-        elif "exec" in probe:
-            print(f"{doc['metadata']['name']}-pod-0-{c['name']}\t" + " ".join(probe["exec"]["command"]))
+        probe = c.get("readinessProbe") or {}
+        if "exec" in probe:
+            command = " ".join(probe["exec"]["command"])
         elif "grpc" in probe:
-            print(f"{doc['metadata']['name']}-pod-0-{c['name']}\t/usr/local/bin/designate-health --server 127.0.0.1:{probe['grpc']['port']}")
+            command = f"/usr/local/bin/designate-health --server 127.0.0.1:{probe['grpc']['port']}"
         else:
-            print(f"{doc['metadata']['name']}-pod-0-{c['name']}\tUNKNOWN {list(probe)}")
+            command = f"UNKNOWN {list(probe)}" if probe else "NONE"
+        print(f"{doc['metadata']['name']}-pod-0-{c['name']}\t{command}")
 PY
 }
 for r in "${robots[@]}"; do
