@@ -2,6 +2,7 @@
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -152,6 +154,12 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm,
   si->setMotionValidator(
       std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
   setup->setPlanner(Planners().at(options.planner)(si));
+  if (!options.refine_until_budget) {
+    // Every finite cost satisfies an infinite threshold: an anytime planner ends at its first path.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+    setup->setOptimizationObjective(objective);
+  }
   ob::ScopedState<> start(space), goal(space);
   for (int i = 0; i < n; ++i) {
     start[i] = q_start[i];

@@ -49,6 +49,10 @@ struct PlannerOptions {
   double max_step_m = 0.01;         // largest motion of any link point between checks.
   double acceleration_limit = 1.0;  // rad/s^2 or m/s^2, every joint.
   bool simplify = true;
+  /// Anytime planners (RRTstar, PRM) go on improving a path until the budget ends. By default they
+  /// stop at the first exact path, as the others do (the simplifier shortens it); true lets them
+  /// spend the whole of max_planning_time_s.
+  bool refine_until_budget = false;
 
   absl::Status Validate() const;
 };

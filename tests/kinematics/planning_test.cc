@@ -235,15 +235,28 @@ TEST(PathPlannerTest, EveryPlannerFindsTheWayAroundTheWall) {
        {"RRTConnect", "RRT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "EST", "SBL", "PRM", "RRTstar"}) {
     PlannerOptions options;
     options.planner = name;
-    // RRTstar and PRM refine until their time runs out; the others stop at the first path, and
-    // get time to spare for slow (sanitizer) builds.
-    const bool anytime = std::string(name) == "RRTstar" || std::string(name) == "PRM";
-    options.max_planning_time_s = anytime ? 2 : 30;
+    // Every planner stops at its first exact path (the anytime ones too, by default), so a long
+    // budget costs a fast build nothing and gives slow (sanitizer) builds time to spare.
+    options.max_planning_time_s = 30;
     absl::StatusOr<PlanResult> result =
         PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), options);
     ASSERT_TRUE(result.ok()) << name << ": " << result.status();
     EXPECT_EQ(result->outcome, PlanOutcome::kExact) << name << ": " << result->message;
   }
+}
+
+TEST(PathPlannerTest, AnAnytimePlannerRefinesForItsWholeBudgetOnlyWhenAsked) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  PlannerOptions options;
+  options.planner = "RRTstar";
+  options.max_planning_time_s = 0.5;
+  options.refine_until_budget = true;
+  absl::StatusOr<PlanResult> result =
+      PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), options);
+  ASSERT_TRUE(result.ok()) << result.status();
+  // A lower bound only: the timed termination cannot end the search before the budget.
+  EXPECT_GE(result->planning_time_s, options.max_planning_time_s);
 }
 
 TEST(CollisionCheckerTest, JacoIsFreeOfSelfCollisionAtAComfortablePose) {
