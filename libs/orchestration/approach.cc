@@ -69,7 +69,7 @@ absl::Status ApproachOptions::Validate() const {
                   headings >= 1 && max_ik_checks >= 1 && straight_min_fraction >= 0 &&
                   straight_max_fraction > straight_min_fraction && straight_max_fraction < 1 &&
                   via_step_m > 0 && via_extent_m >= 0 && lattice_step_m > 0 &&
-                  lattice_max_expansions >= 0;
+                  lattice_max_expansions >= 0 && max_looks >= 0 && blind_zone_m >= 0;
   if (!ok) return absl::InvalidArgumentError("approach options are out of range");
   return absl::OkStatus();
 }
@@ -236,6 +236,21 @@ void GroundMap::MarkStanding(const Pose2d& pose, const std::vector<Eigen::Vector
   }
 }
 
+int GroundMap::AcceptBlind(const std::vector<Eigen::Vector3d>& looked_at_O, const Pose2d& pose,
+                           const std::vector<Eigen::Vector2d>& footprint) {
+  if (options_.blind_zone_m <= 0 || looked_at_O.empty()) return 0;
+  const std::vector<Eigen::Vector2d> standing = FootprintAt(pose, footprint);
+  const double reach = options_.margin_m + options_.blind_zone_m;
+  int accepted = 0;
+  for (const Eigen::Vector3d& p : looked_at_O) {
+    const Cell cell = CellOf(p.head<2>());
+    if (seen_.contains(cell) || !WithinMargin(standing, CenterOf(cell), reach)) continue;
+    seen_.insert(cell);
+    ++accepted;
+  }
+  return accepted;
+}
+
 std::string GroundMap::Verdict::Describe(const std::string& frame) const {
   switch (kind) {
     case Kind::kFree:
@@ -303,7 +318,7 @@ GroundMap::Verdict GroundMap::Judge(const std::vector<std::vector<Eigen::Vector2
   if (std::optional<Eigen::Vector3d> obstacle = FirstObstacle(polygons, margin_m))
     return {.kind = Verdict::Kind::kBlocked, .where_O = *obstacle};
   for (const Cell& cell : Covered(polygons, margin_m)) {
-    if (!seen_.contains(cell))
+    if (!seen_.contains(cell) && (!unseen_is_free_ || unseeable_.contains(cell)))
       return {.kind = Verdict::Kind::kUnknown, .where_O = OnGround(CenterOf(cell))};
   }
   return {.kind = Verdict::Kind::kFree};
@@ -355,13 +370,28 @@ std::optional<ApproachRoute> GroundMap::FreeRoute(const Pose2d& from, const Pose
 }
 
 std::vector<Eigen::Vector3d> GroundMap::Unseen(
-    const Pose2d& from, const Pose2d& to, const std::vector<Eigen::Vector2d>& footprint) const {
+    const Pose2d& from, const ApproachRoute& route,
+    const std::vector<Eigen::Vector2d>& footprint) const {
+  std::vector<std::vector<Eigen::Vector2d>> swept;
+  Pose2d leg_start = from;
+  for (const Pose2d& leg_end : route.via) {
+    for (auto& polygon : Swept(leg_start, leg_end, footprint)) swept.push_back(std::move(polygon));
+    leg_start = leg_end;
+  }
+  for (auto& polygon : Swept(leg_start, route.goal, footprint)) swept.push_back(std::move(polygon));
   std::vector<Eigen::Vector3d> unseen;
-  for (const Cell& cell : Covered(Swept(from, to, footprint), options_.margin_m)) {
+  for (const Cell& cell : Covered(swept, options_.margin_m)) {
     if (seen_.contains(cell)) continue;
     unseen.push_back(OnGround(CenterOf(cell)));
   }
   return unseen;
+}
+
+GroundMap GroundMap::Optimistic(const std::vector<Eigen::Vector3d>& looked_at_O) const {
+  GroundMap optimistic = *this;
+  optimistic.unseen_is_free_ = true;
+  for (const Eigen::Vector3d& p : looked_at_O) optimistic.unseeable_.insert(CellOf(p.head<2>()));
+  return optimistic;
 }
 
 }  // namespace designate::orchestration

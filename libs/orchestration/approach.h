@@ -38,6 +38,11 @@ struct ApproachOptions {
   // cart's front (a PTU tilted to its limit still looks past it), which an operator sees on the
   // chassis camera. 0: only what the robot stands on.
   double near_field_m = 0.5;
+  // Ground this close around the footprint that a look was aimed at and still holds no point
+  // counts as seen too: the 3D sensor cannot see it from where the robot stands (the default
+  // rig's PTU, at its 47 deg tilt limit, sees no ground within 1.24 m of the mast). 0: it stays
+  // unknown, and a drive over it is refused.
+  double blind_zone_m = 1.0;
   double cell_m = 0.1;  // the seen-ground grid's cell.
   // Shares of the horizontal reach to place the POI at, tried in this order at equal cost.
   std::vector<double> reach_fractions = {0.45, 0.6, 0.75};
@@ -54,6 +59,9 @@ struct ApproachOptions {
   int lattice_max_expansions = 20000;
   // Drives straight ahead (or back) that bring the POI within these shares of the reach.
   double straight_min_fraction = 0.2, straight_max_fraction = 0.9;
+  // When no drive is free, the 3D sensor may look at the unseen ground along the best route that
+  // unseen ground alone blocks, at most this many times per designation.
+  int max_looks = 3;
   absl::Status Validate() const;
 };
 
@@ -110,6 +118,12 @@ class GroundMap {
   /// within it are the robot's own and are dropped.
   void MarkStanding(const geometry::Pose2d& pose, const std::vector<Eigen::Vector2d>& footprint);
 
+  /// The cells of `looked_at_O` (ground a look was aimed at) that still hold no point and lie
+  /// within blind_zone_m of the footprint at `pose` count as seen: the sensor cannot see them from
+  /// here. Returns how many.
+  int AcceptBlind(const std::vector<Eigen::Vector3d>& looked_at_O, const geometry::Pose2d& pose,
+                  const std::vector<Eigen::Vector2d>& footprint);
+
   struct Verdict {
     enum class Kind { kFree, kBlocked, kUnknown };
     Kind kind = Kind::kFree;
@@ -130,9 +144,15 @@ class GroundMap {
   /// rather than a drive.
   bool PlaceFree(const geometry::Pose2d& pose, const std::vector<Eigen::Vector2d>& shape,
                  double margin_m) const;
-  /// The centres (on the ground) of the drive's cells no sensor has seen.
-  std::vector<Eigen::Vector3d> Unseen(const geometry::Pose2d& from, const geometry::Pose2d& to,
+  /// The centres (on the ground) of the cells no sensor has seen along the route from `from`
+  /// (every leg: through each via to the goal).
+  std::vector<Eigen::Vector3d> Unseen(const geometry::Pose2d& from, const ApproachRoute& route,
                                       const std::vector<Eigen::Vector2d>& footprint) const;
+  /// The same map with unseen ground taken as free, except the cells of `looked_at_O` (ground a
+  /// look was aimed at: still unseen, the sensors cannot see it from here): what a route would be
+  /// if the sensors looked and found only ground. Its routes say where to look, never where to
+  /// drive.
+  GroundMap Optimistic(const std::vector<Eigen::Vector3d>& looked_at_O) const;
 
  private:
   using Cell = std::pair<int, int>;
@@ -163,6 +183,8 @@ class GroundMap {
   Eigen::Vector3d ground_point_O_, ground_normal_O_;
   std::unordered_map<Cell, std::vector<Eigen::Vector3d>, CellHash> obstacles_;  // by cell.
   std::unordered_set<Cell, CellHash> seen_;
+  bool unseen_is_free_ = false;                   // Optimistic(): unseen cells are free,
+  std::unordered_set<Cell, CellHash> unseeable_;  // but for these.
 };
 
 }  // namespace designate::orchestration

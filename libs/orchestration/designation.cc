@@ -618,9 +618,11 @@ absl::StatusOr<geometry::Pose2d> Run::BasePose(const JointState& joints) const {
 }
 
 // The base poses ApproachCandidates proposes, nearest by drive time first: the first whose
-// drive the map shows free and from which the arm has an IK solution is the approach. When the
-// nearest drive the arm could work from crosses ground no sensor has seen, the 3D sensor looks
-// at that ground once and the search runs again.
+// drive the map shows free and from which the arm has an IK solution is the approach. When none
+// is, the search runs again on the map with unseen ground taken as free; if that finds a route,
+// the 3D sensor looks at the route's unseen ground and the search runs again on what it saw, up
+// to options.max_looks times. (Plan optimistically, then look: a way round behind an object is
+// found once a sensor has seen it.)
 absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
   StageTimer timer(Stage::kApproach, result_);
   const MobileBaseInfo& base = *robot_.base;
@@ -645,19 +647,30 @@ absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
         " m brings the POI into the arm's workspace sphere (it is too high or too low)"));
   }
   Search search;
-  for (int look = 0; look < 2; ++look) {
+  std::vector<Eigen::Vector3d> looked_at_O;  // unseen ground the sensor was aimed at.
+  for (int look = 0;; ++look) {
     absl::StatusOr<GroundMap> ground = GroundNow(*now);
     if (!ground.ok()) return ground.status();
+    if (const int blind = ground->AcceptBlind(looked_at_O, *now, Footprint()); blind > 0) {
+      Emit(Stage::kApproach,
+           absl::StrFormat("%d cells of %.2f m of ground beside the robot count as seen: %s cannot "
+                           "see them from here (approach.blind_zone_m %.2f m)",
+                           blind, options_.approach.cell_m, sensor_ ? sensor_->id : "the sensor",
+                           options_.approach.blind_zone_m));
+    }
     absl::StatusOr<Search> found = SearchApproach(*ground, *now, candidates, *X_BaseB, standoff_m);
     if (!found.ok()) return found.status();
     search = *std::move(found);
-    if (search.chosen || !search.refusal ||
-        search.refusal->kind != GroundMap::Verdict::Kind::kUnknown || look > 0) {
-      break;
-    }
-    absl::Status looked =
-        LookAtUnseen(ground->Unseen(*now, search.refused.pose, Footprint()), *X_OB, &timer);
-    if (!looked.ok()) return looked;
+    if (search.chosen || !search.refusal || look >= options_.approach.max_looks) break;
+    // Where would a look open a way? The best route if the unseen ground were only ground.
+    absl::StatusOr<Search> hoped =
+        SearchApproach(ground->Optimistic(looked_at_O), *now, candidates, *X_BaseB, standoff_m);
+    if (!hoped.ok()) return hoped.status();
+    if (!hoped->chosen) break;  // obstacles alone block every way: no look can help.
+    const std::vector<Eigen::Vector3d> unseen = ground->Unseen(*now, *hoped->chosen, Footprint());
+    if (unseen.empty()) break;
+    if (absl::Status looked = LookAtUnseen(unseen, *X_OB, &timer); !looked.ok()) return looked;
+    looked_at_O.insert(looked_at_O.end(), unseen.begin(), unseen.end());
   }
   if (search.chosen) return DriveOrSuggest(*now, *search.chosen, here, &timer);
   if (search.refusal) {

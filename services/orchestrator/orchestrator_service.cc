@@ -366,26 +366,29 @@ namespace {
 // orchestrator.approach: where a mobile base may stand (libs/orchestration/approach.h).
 absl::Status ReadApproach(const config::ConfigNode& node, orchestration::ApproachOptions* options) {
   if (!node.node() || node.node().IsNull()) return absl::OkStatus();
-  if (absl::Status s =
-          node.CheckKeys({"ground_clearance_m", "robot_height_m", "margin_m", "near_field_m",
-                          "cell_m", "max_bearing_rad", "max_ik_checks"});
+  if (absl::Status s = node.CheckKeys({"ground_clearance_m", "robot_height_m", "margin_m",
+                                       "near_field_m", "blind_zone_m", "cell_m", "max_bearing_rad",
+                                       "max_ik_checks", "max_looks"});
       !s.ok()) {
     return s;
   }
-  double checks = options->max_ik_checks;
+  double checks = options->max_ik_checks, looks = options->max_looks;
   if (absl::Status s = node.ReadInRange({
           {"ground_clearance_m", &options->ground_clearance_m, 0, 1},
           {"robot_height_m", &options->robot_height_m, 0.01, 20},
           {"margin_m", &options->margin_m, 0, 2},
           {"near_field_m", &options->near_field_m, 0, 5},
+          {"blind_zone_m", &options->blind_zone_m, 0, 5},
           {"cell_m", &options->cell_m, 0.01, 1},
           {"max_bearing_rad", &options->max_bearing_rad, 0, M_PI},
           {"max_ik_checks", &checks, 1, 10000},
+          {"max_looks", &looks, 0, 10},
       });
       !s.ok()) {
     return s;
   }
   options->max_ik_checks = static_cast<int>(checks);
+  options->max_looks = static_cast<int>(looks);
   return absl::OkStatus();
 }
 

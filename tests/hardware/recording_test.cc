@@ -260,7 +260,23 @@ TEST(RecordingTest, ATumFolderPlaysItsDepthWithTheNearestColour) {
   std::unique_ptr<Rig> rig = testing::MakeRig(
       RecordingRig(dir, ", camera_info_file: " + dir + "/camera.yaml, depth_scale: 2500"));
   ASSERT_NE(rig, nullptr);
-  EXPECT_NEAR(ScanAt(*rig, (*rig->FindCamera("rec"))->Capture()->stamp_ns).back().z(), 2.0, 1e-6);
+  // Frame k's depth reads (1 + k) m at TUM's scale of 5000 per metre, 2 (1 + k) m at 2500. The
+  // recording plays in real time: the frame is told by the colour captured with the scan's stamp
+  // (a loaded machine may move on between the two calls, hence the tries).
+  bool matched = false;
+  for (int attempt = 0; attempt < 20 && !matched; ++attempt) {
+    absl::StatusOr<CameraImage> image = (*rig->FindCamera("rec"))->Capture();
+    ASSERT_TRUE(image.ok()) << image.status();
+    int64_t stamp_ns = 0;
+    const std::vector<Eigen::Vector3f> scan = ScanAt(*rig, image->stamp_ns, &stamp_ns);
+    ASSERT_FALSE(scan.empty());
+    if (stamp_ns != image->stamp_ns) continue;
+    matched = true;
+    const int k = static_cast<int>(
+        std::lround(camera::DecodeImage(image->jpeg).at<cv::Vec3b>(10, 10)[0] / 10.0));
+    EXPECT_NEAR(scan.back().z(), 2.0 * (1 + k), 1e-6) << "frame " << k;
+  }
+  EXPECT_TRUE(matched) << "no scan carried its capture's stamp in 20 tries";
 }
 
 TEST(RecordingTest, BadRecordingsEndTheStartNamingFileAndKey) {

@@ -114,8 +114,8 @@ TEST(GroundMapTest, ObstaclesBlockUnseenGroundIsNotFree) {
   const GroundMap::Verdict off_the_map = ground.CheckDrive({0, 1.2, 0}, {6, 1.2, 0}, kCart);
   EXPECT_EQ(off_the_map.kind, GroundMap::Verdict::Kind::kUnknown);
   EXPECT_GT(off_the_map.where_O.x(), 4.0);
-  EXPECT_FALSE(ground.Unseen({0, 1.2, 0}, {6, 1.2, 0}, kCart).empty());
-  EXPECT_TRUE(ground.Unseen({}, {1.0, 0, 0}, kCart).empty());
+  EXPECT_FALSE(ground.Unseen({0, 1.2, 0}, {.goal = {6, 1.2, 0}}, kCart).empty());
+  EXPECT_TRUE(ground.Unseen({}, {.goal = {1.0, 0, 0}}, kCart).empty());
   // Round the post: through a via point, every leg free.
   const std::optional<ApproachRoute> route = ground.FreeRoute({}, {3, 0, 0}, kCart, {});
   ASSERT_TRUE(route.has_value());
@@ -201,6 +201,65 @@ TEST(GroundMapTest, TheGroundAndTheRobotsOwnPlaceDoNotBlock) {
   GroundMap ground(points, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), ApproachOptions{});
   ground.MarkStanding({}, kCart);
   EXPECT_EQ(ground.CheckDrive({}, {0.2, 0, 0}, kCart).kind, GroundMap::Verdict::Kind::kFree);
+}
+
+// The optimistic map takes unseen ground as free, but never an obstacle, nor ground a look was
+// already aimed at; a route's unseen cells are those of every leg.
+TEST(GroundMapTest, TheOptimisticMapOpensUnseenGroundButNotWhatALookMissed) {
+  std::vector<Eigen::Vector3d> points;
+  for (double x = -1; x <= 2; x += 0.05) {
+    for (double y = -2; y <= 2; y += 0.05) points.emplace_back(x, y, 0.0);  // seen to x = 2.
+  }
+  for (double z = 0.1; z < 0.5; z += 0.05) points.emplace_back(1.0, -1.2, z);  // a post.
+  GroundMap ground(points, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), ApproachOptions{});
+  ground.MarkStanding({}, kCart);
+  const Pose2d beyond{3.5, 0, 0};
+  ASSERT_EQ(ground.CheckDrive({}, beyond, kCart).kind, GroundMap::Verdict::Kind::kUnknown);
+  EXPECT_EQ(ground.Optimistic({}).CheckDrive({}, beyond, kCart).kind,
+            GroundMap::Verdict::Kind::kFree);
+  EXPECT_EQ(ground.Optimistic({}).CheckDrive({0, -1.2, 0}, {3, -1.2, 0}, kCart).kind,
+            GroundMap::Verdict::Kind::kBlocked);
+  const std::vector<Eigen::Vector3d> unseen = ground.Unseen({}, {.goal = beyond}, kCart);
+  ASSERT_FALSE(unseen.empty());
+  for (const Eigen::Vector3d& p : unseen) EXPECT_GT(p.x(), 2.0);
+  EXPECT_EQ(ground.Optimistic(unseen).CheckDrive({}, beyond, kCart).kind,
+            GroundMap::Verdict::Kind::kUnknown);
+  // Through a via: the second leg's cells count too.
+  const ApproachRoute dogleg{.via = {{1.0, 0, 0}}, .goal = {1.0, 0, M_PI / 2}};
+  EXPECT_TRUE(ground.Unseen({}, dogleg, kCart).empty());
+  const ApproachRoute out{.via = {{1.0, 0, 0}}, .goal = {3.0, 0, 0}};
+  EXPECT_EQ(ground.Unseen({}, out, kCart).size(),
+            ground.Unseen({1.0, 0, 0}, {.goal = {3.0, 0, 0}}, kCart).size());
+}
+
+// Ground a look was aimed at and still did not see counts as seen within blind_zone_m of the
+// footprint only; what a look saw, and what lies farther, is left as it is.
+TEST(GroundMapTest, OnlyTheBlindZoneBesideTheRobotIsAcceptedAfterALook) {
+  ApproachOptions options;
+  options.near_field_m = 0.2;
+  options.blind_zone_m = 1.0;
+  std::vector<Eigen::Vector3d> points;
+  for (double x = -2.5; x <= 2.5; x += 0.05) {
+    for (double y = -2.5; y <= 2.5; y += 0.05) {
+      if (std::abs(y) < 0.9 || std::abs(y) > 1.3) points.emplace_back(x, y, 0.0);
+    }
+  }
+  GroundMap ground(points, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), options);
+  ground.MarkStanding({}, kCart);
+  const Pose2d left{0, 1.4, 0};
+  const std::vector<Eigen::Vector3d> unseen = ground.Unseen({}, {.goal = left}, kCart);
+  ASSERT_FALSE(unseen.empty());
+  std::vector<Eigen::Vector3d> looked = unseen;
+  looked.emplace_back(0.0, -3.5, 0.0);  // unseen, but far beyond the blind zone.
+  looked.emplace_back(0.0, 0.0, 0.0);   // seen.
+  EXPECT_EQ(ground.AcceptBlind(looked, {}, kCart), static_cast<int>(unseen.size()));
+  EXPECT_EQ(ground.CheckDrive({}, left, kCart).kind, GroundMap::Verdict::Kind::kFree);
+  EXPECT_EQ(ground.AcceptBlind(looked, {}, kCart), 0) << "each cell is accepted once";
+  options.blind_zone_m = 0;
+  GroundMap strict(points, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), options);
+  strict.MarkStanding({}, kCart);
+  EXPECT_EQ(strict.AcceptBlind(looked, {}, kCart), 0);
+  EXPECT_EQ(strict.CheckDrive({}, left, kCart).kind, GroundMap::Verdict::Kind::kUnknown);
 }
 
 }  // namespace

@@ -32,13 +32,16 @@ std::string Said(const std::vector<v1::DesignateEvent>& events) {
 class ApproachTest : public ::testing::Test {
  protected:
   void SetUp() override { Start(""); }
-  void Start(const std::string& gateway_keys, double time_scale = 0.0) {
+  void Start(const std::string& gateway_keys, double time_scale = 0.0,
+             const std::string& orchestrator_keys = "") {
     server_.reset();
     peers_.SetAll(nullptr);
     chassis::ChassisConfig config;
-    config.document = YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
-                                 (gateway_keys.empty() ? "" : ", " + gateway_keys) +
-                                 "}, orchestrator: {audit_db: ':memory:'}}");
+    config.document =
+        YAML::Load("{hardware_gateway: {time_scale: " + std::to_string(time_scale) +
+                   (gateway_keys.empty() ? "" : ", " + gateway_keys) +
+                   "}, orchestrator: {audit_db: ':memory:'" +
+                   (orchestrator_keys.empty() ? "" : ", " + orchestrator_keys) + "}}");
     server_ = testing::StartFourServices(config, &peers_);
     stub_ = v1::Orchestrator::NewStub(server_->InProcessChannel());
     gateway_ = v1::HardwareGateway::NewStub(server_->InProcessChannel());
@@ -202,32 +205,35 @@ TEST_F(ApproachTest, TheReachViewShadesWhatTheArmReachesNowAndAfterAnApproach) {
   EXPECT_EQ(view.cells(0), v1::REACH_AFTER_APPROACH) << "the far ground, a drive away";
 }
 
-// The canister lies behind the red box: an approach must not drive through the box. Either a
-// route round it is found and the arm reaches the canister, or the refusal names the box.
-TEST_F(ApproachTest, TheCanisterBehindTheRedBoxIsReachedOrTheBoxIsNamed) {
+// The canister lies behind the red box, and the way round the box to the left passes ground
+// beside the cart that the lidar has not seen: the sensor looks there, the ground it cannot see
+// from here at all (its tilt limit's blind zone) counts as seen, and the arm reaches the canister.
+TEST_F(ApproachTest, TheCanisterBehindTheRedBoxIsReachedAfterALookAtTheWayRound) {
   std::vector<v1::DesignateEvent> events;
   const grpc::Status status = Designate(Request({1.6, 0.55, 0.12}, true, true), &events);
-  if (status.ok()) {
-    const v1::DesignateResult& result = events.back().result();
-    EXPECT_TRUE(result.approach().driven());
-    const Eigen::Vector3d goal(result.goal_pose().position().x(), result.goal_pose().position().y(),
-                               result.goal_pose().position().z());
-    EXPECT_LT((testing::ToolPosition(*gateway_, *model_) - goal).norm(), 0.01);
-    return;
-  }
+  ASSERT_TRUE(status.ok()) << status.error_message() << "\n" << Said(events);
+  EXPECT_THAT(Said(events), HasSubstr("looked at the unseen ground along the way"));
+  const v1::DesignateResult& result = events.back().result();
+  EXPECT_TRUE(result.approach().driven());
+  const Eigen::Vector3d goal(result.goal_pose().position().x(), result.goal_pose().position().y(),
+                             result.goal_pose().position().z());
+  EXPECT_LT((testing::ToolPosition(*gateway_, *model_) - goal).norm(), 0.01);
+  // The cart went round the box, not onto it: its footprint's inscribed circle clears the box.
+  EXPECT_GT(std::hypot(Base().pose().x() - 1.05, Base().pose().y() - 0.35), 0.36 + 0.1);
+}
+
+// With no blind zone allowed, the ground beside the cart the lidar cannot see stays unknown: the
+// same click is refused, and nothing moves.
+TEST_F(ApproachTest, WithoutABlindZoneTheUnseenWayRoundIsRefused) {
+  Start("", 0.0, "approach: {blind_zone_m: 0}");
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(Request({1.6, 0.55, 0.12}, true, true), &events);
   ASSERT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION)
       << status.error_message() << "\n"
       << Said(events);
-  double x = 0, y = 0, z = 0;
-  const std::string message = status.error_message();
-  const size_t at = message.find("an obstacle in the map at (");
-  ASSERT_NE(at, std::string::npos) << message;
-  ASSERT_EQ(
-      std::sscanf(message.c_str() + at, "an obstacle in the map at (%lf, %lf, %lf)", &x, &y, &z), 3)
-      << message;
-  // Within the red box's footprint (centre (1.05, 0.35), 0.22 x 0.16 m, turned 0.4 rad).
-  EXPECT_LT(std::hypot(x - 1.05, y - 0.35), 0.16) << message;
+  EXPECT_THAT(status.error_message(), HasSubstr("no free approach"));
   EXPECT_EQ(Base().pose().x(), 0.0);
+  EXPECT_EQ(Base().pose().y(), 0.0);
 }
 
 // Stop from any client during the drive halts the base within one control period (20 ms at

@@ -174,7 +174,9 @@ fi
 # The four services as separate processes on loopback, the sim rig instant: designations through
 # the orchestrator with the CLI, a peer killed mid-way, and the audit log across a kill -9.
 printf 'hardware_gateway: {time_scale: 0}\n' > "$work/gateway.yaml"
-printf 'orchestrator: {audit_db: %s/audit.db}\n' "$work" > "$work/orchestrator.yaml"
+# A long call timeout: the test checks function, not speed (a sanitizer build on a busy machine
+# renders a frame in seconds).
+printf 'orchestrator: {audit_db: %s/audit.db, call_timeout_s: 60}\n' "$work" > "$work/orchestrator.yaml"
 stack_ok=1
 start designate-hardware-gateway --config "$work/gateway.yaml" && gw_pid=$pid gw=$addr || stack_ok=0
 start designate-perception --gateway "$gw" && pe_pid=$pid pe=$addr || stack_ok=0
