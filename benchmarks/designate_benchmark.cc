@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
       times;  // device, compute (s)
   std::vector<double> device_total, compute_total;
   std::map<std::string, int> outcomes;
+  std::map<std::string, std::string> examples;  // the first message of each outcome.
   std::vector<Eigen::Vector2d> clicked;
   for (int attempts = 0; static_cast<int>(clicked.size()) < count && attempts < 100 * count;
        ++attempts) {
@@ -168,6 +169,7 @@ int main(int argc, char** argv) {
     v1::DesignateResult result;
     const grpc::Status status = Designate(*stub, px, false, &result);
     ++outcomes[OutcomeOf(status)];
+    examples.emplace(OutcomeOf(status), status.error_message());
     codes.push_back(status.error_code());
     if (!status.ok()) continue;
     double device = 0, compute = 0;
@@ -187,8 +189,11 @@ int main(int argc, char** argv) {
       "Outcomes:",
       variant.c_str(), count);
   for (const auto& [what, n] : outcomes) std::printf(" %s %d;", what.c_str(), n);
-  std::printf(
-      "\n\n| stage | device median s | device p95 s | compute median s | compute p95 s |\n");
+  std::printf("\nThe first message of each:\n");
+  for (const auto& [what, message] : examples) {
+    if (what != "OK") std::printf("- %s: %s\n", what.c_str(), message.c_str());
+  }
+  std::printf("\n| stage | device median s | device p95 s | compute median s | compute p95 s |\n");
   std::printf("|-------|-----------------|--------------|------------------|---------------|\n");
   for (const auto& [stage, t] : times) {
     std::printf("| %-8s | %15.3f | %12.3f | %16.4f | %13.4f |\n", v1::Stage_Name(stage).c_str(),
@@ -209,6 +214,7 @@ int main(int argc, char** argv) {
 
   // The same clicks, executed with the base allowed to drive, each from the start pose.
   std::map<std::string, int> driven_outcomes;
+  std::map<std::string, std::string> driven_examples;
   std::vector<double> drive_device, drive_distance, approach_compute;
   int done_here = 0, done_after_drive = 0;
   for (const Eigen::Vector2d& px : clicked) {
@@ -216,6 +222,7 @@ int main(int argc, char** argv) {
     v1::DesignateResult result;
     const grpc::Status status = Designate(*fresh->stub, px, true, &result);
     ++driven_outcomes[OutcomeOf(status)];
+    driven_examples.emplace(OutcomeOf(status), status.error_message());
     if (!status.ok()) continue;
     if (!result.approach().driven()) {
       ++done_here;
@@ -235,8 +242,12 @@ int main(int argc, char** argv) {
       "Outcomes:",
       clicked.size());
   for (const auto& [what, k] : driven_outcomes) std::printf(" %s %d;", what.c_str(), k);
+  std::printf("\nThe first message of each:\n");
+  for (const auto& [what, message] : driven_examples) {
+    if (what != "OK") std::printf("- %s: %s\n", what.c_str(), message.c_str());
+  }
   std::printf(
-      "\n\n| ends DONE | share |\n|---|---|\n| without an approach (the plan-only run) | %.0f%% |\n"
+      "\n| ends DONE | share |\n|---|---|\n| without an approach (the plan-only run) | %.0f%% |\n"
       "| from where it stands (execute) | %.0f%% |\n| after an approach | %.0f%% |\n"
       "| with or without one | %.0f%% |\n",
       100.0 * outcomes["OK"] / n, 100.0 * done_here / n, 100.0 * done_after_drive / n,

@@ -179,26 +179,30 @@ double SecondsSince(Clock::time_point start) {
 /// A round whose path fails `passes` (our dense check of the whole path) is undone: a shortcut
 /// starts at a state between two checked ones, and the pieces it leaves of the old segments are
 /// then sampled afresh, where the padded geometry may touch.
-void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double budget_s,
+/// True when the path left has passed `passes` (so it need not be checked again).
+bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double budget_s,
               const std::function<bool(const og::PathGeometric&)>& passes) {
   constexpr double kWorthwhileGain = 0.01;
   constexpr int kMaxRounds = 10;
-  if (budget_s <= 0) return;
+  if (budget_s <= 0) return false;
   const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(budget_s);
   og::PathSimplifier simplifier(si);
   double length = path->length();
+  bool checked = false;
   for (int round = 0; round < kMaxRounds && !ptc; ++round) {
     const og::PathGeometric before = *path;
     simplifier.reduceVertices(*path);
     if (!ptc) simplifier.shortcutPath(*path);
     if (!passes(*path)) {
-      *path = before;
+      *path = before;  // the previous round's path, which passed, or OMPL's.
       break;
     }
+    checked = true;
     const double shorter = path->length();
     if (length - shorter < kWorthwhileGain * length) break;
     length = shorter;
   }
+  return checked;
 }
 
 void QuietOmpl() {
@@ -298,6 +302,7 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     return result;
   }
   std::vector<Eigen::VectorXd> waypoints;
+  bool checked = false;  // the simplified path passed the whole-path check.
   if (!FindContactOnSegment(checker, q_start, q_goal, options.max_step_m)) {
     waypoints = {q_start, q_goal};  // the straight joint-space segment is free: nothing to search.
     result.direct = true;
@@ -321,8 +326,8 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
         }
         return !FindInvalidWaypoint(checker, states, options.max_step_m).has_value();
       };
-      Simplify(setup->getSpaceInformation(), &setup->getSolutionPath(),
-               budget_s - SecondsSince(started), passes);
+      checked = Simplify(setup->getSpaceInformation(), &setup->getSolutionPath(),
+                         budget_s - SecondsSince(started), passes);
     }
     for (const ob::State* state : setup->getSolutionPath().getStates()) {
       waypoints.push_back(ToEigen(state, n));
@@ -336,10 +341,11 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
                         (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
     if (!repeat) result.path.waypoints.push_back(std::move(q));
   }
-  // OMPL's path is checked again whole (the direct one was just checked, by the same function).
-  if (auto invalid =
-          result.direct ? std::nullopt
-                        : FindInvalidWaypoint(checker, result.path.waypoints, options.max_step_m)) {
+  // OMPL's path is checked again whole, unless the simplifier's last round just did (the direct
+  // one was just checked, by the same function). Dropping repeats changes no segment.
+  if (auto invalid = result.direct || checked ? std::nullopt
+                                              : FindInvalidWaypoint(checker, result.path.waypoints,
+                                                                    options.max_step_m)) {
     return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
                                             invalid->first, ": ", invalid->second.Describe()));
   }

@@ -1,4 +1,5 @@
 // The gateway's motion RPCs: Aim, Scan, StreamScan and ExecuteTrajectory.
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -122,8 +123,18 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
             .translation();
     const double half = std::atan2(extent / 2, (*p_W - p_WS).norm());
     const robot_model::JointLimits limits = ptu->tilt_limits();
-    return hardware::ScanWindow{angles->pan, std::max(limits.lower, angles->tilt - half),
-                                std::min(limits.upper, angles->tilt + half)};
+    // A point beyond a tilt limit (the ground right beside the robot, below the lowest tilt) gets
+    // the same sweep moved inside the limits: the nearest the sensor sees of it.
+    double low = angles->tilt - half, high = angles->tilt + half;
+    if (high > limits.upper) {
+      low -= high - limits.upper;
+      high = limits.upper;
+    }
+    if (low < limits.lower) {
+      high = std::min(limits.upper, high + limits.lower - low);
+      low = limits.lower;
+    }
+    return hardware::ScanWindow{angles->pan, low, high};
   }
   if (request.tilt_range() == 0) return sensor.DefaultWindow();
   for (const auto& [name, value] :

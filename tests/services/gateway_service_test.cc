@@ -267,6 +267,14 @@ TEST_F(GatewayServiceTest, AnEmptyScanSweepsTheDefaultWindowLineByLine) {
   look.mutable_look_at()->mutable_point()->set_z(-0.3);
   look.set_extent_m(0.5);
   ASSERT_TRUE(Scan(look).ok());
+  // Ground right beside the cart lies below the lowest tilt: the sweep moves inside the limits
+  // (the nearest the lidar sees of it) instead of failing.
+  v1::ScanRequest beside = look;
+  beside.mutable_look_at()->mutable_point()->set_x(-0.3);
+  beside.mutable_look_at()->mutable_point()->set_y(0.5);
+  beside.mutable_look_at()->mutable_point()->set_z(0.0);
+  const grpc::Status below = Scan(beside);
+  EXPECT_TRUE(below.ok()) << below.error_message();
 
   v1::ScanRequest outside;
   outside.set_tilt_center(0.8);
