@@ -648,10 +648,12 @@ absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
   }
   Search search;
   std::vector<Eigen::Vector3d> looked_at_O;  // unseen ground the sensor was aimed at.
+  int blind_said = 0;                        // blind cells the events have told of.
   for (int look = 0;; ++look) {
     absl::StatusOr<GroundMap> ground = GroundNow(*now);
     if (!ground.ok()) return ground.status();
-    if (const int blind = ground->AcceptBlind(looked_at_O, *now, Footprint()); blind > 0) {
+    if (const int blind = ground->AcceptBlind(looked_at_O, *now, Footprint()); blind > blind_said) {
+      blind_said = blind;
       Emit(Stage::kApproach,
            absl::StrFormat("%d cells of %.2f m of ground beside the robot count as seen: %s cannot "
                            "see them from here (approach.blind_zone_m %.2f m)",
