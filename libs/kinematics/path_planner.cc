@@ -173,6 +173,15 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+bool SameStates(const ob::SpaceInformation& si, const og::PathGeometric& a,
+                const og::PathGeometric& b) {
+  if (a.getStateCount() != b.getStateCount()) return false;
+  for (std::size_t i = 0; i < a.getStateCount(); ++i) {
+    if (!si.equalStates(a.getState(i), b.getState(i))) return false;
+  }
+  return true;
+}
+
 /// Shortens the path by rounds of vertex reduction and shortcutting while a round gains at least
 /// kWorthwhileGain of its length, within `budget_s`. (OMPL's own simplify keeps going while any
 /// round changes anything, which on a cluttered scene spends the whole budget on millimetres.)
@@ -193,6 +202,7 @@ bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double
     const og::PathGeometric before = *path;
     simplifier.reduceVertices(*path);
     if (!ptc) simplifier.shortcutPath(*path);
+    if (checked && SameStates(*si, *path, before)) break;  // nothing gained; checked already.
     if (!passes(*path)) {
       *path = before;  // the previous round's path, which passed, or OMPL's.
       break;
