@@ -256,27 +256,15 @@ TEST(RecordingTest, ATumFolderPlaysItsDepthWithTheNearestColour) {
   EXPECT_NEAR(p.y(), (0 - kCy) / kFy * 2.0, 1e-5);
   const cv::Mat colour = camera::DecodeImage((*frame)->jpeg);
   EXPECT_NEAR(colour.at<cv::Vec3b>(10, 10)[0], 10, 6);  // frame 1's colour, not frame 0's.
-  // Through the rig: camera_info_file and depth_scale keys.
+  // Through the rig: camera_info_file and depth_scale keys. The rig plays in real time, so it
+  // gets a one-frame recording: whenever the scan comes, it is frame 0, 1 m at TUM's scale of 5000
+  // per metre, so 2 m at 2500.
+  const std::string single = Dir("tum_single");
+  WriteTum(single, 1);
   std::unique_ptr<Rig> rig = testing::MakeRig(
-      RecordingRig(dir, ", camera_info_file: " + dir + "/camera.yaml, depth_scale: 2500"));
+      RecordingRig(single, ", camera_info_file: " + single + "/camera.yaml, depth_scale: 2500"));
   ASSERT_NE(rig, nullptr);
-  // Frame k's depth reads (1 + k) m at TUM's scale of 5000 per metre, 2 (1 + k) m at 2500. The
-  // recording plays in real time: the frame is told by the colour captured with the scan's stamp
-  // (a loaded machine may move on between the two calls, hence the tries).
-  bool matched = false;
-  for (int attempt = 0; attempt < 20 && !matched; ++attempt) {
-    absl::StatusOr<CameraImage> image = (*rig->FindCamera("rec"))->Capture();
-    ASSERT_TRUE(image.ok()) << image.status();
-    int64_t stamp_ns = 0;
-    const std::vector<Eigen::Vector3f> scan = ScanAt(*rig, image->stamp_ns, &stamp_ns);
-    ASSERT_FALSE(scan.empty());
-    if (stamp_ns != image->stamp_ns) continue;
-    matched = true;
-    const int k = static_cast<int>(
-        std::lround(camera::DecodeImage(image->jpeg).at<cv::Vec3b>(10, 10)[0] / 10.0));
-    EXPECT_NEAR(scan.back().z(), 2.0 * (1 + k), 1e-6) << "frame " << k;
-  }
-  EXPECT_TRUE(matched) << "no scan carried its capture's stamp in 20 tries";
+  EXPECT_NEAR(ScanAt(*rig, (*rig->FindCamera("rec"))->Capture()->stamp_ns).back().z(), 2.0, 1e-6);
 }
 
 TEST(RecordingTest, BadRecordingsEndTheStartNamingFileAndKey) {
