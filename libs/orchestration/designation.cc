@@ -673,6 +673,11 @@ absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
     if (unseen.empty()) break;
     if (absl::Status looked = LookAtUnseen(unseen, *X_OB, &timer); !looked.ok()) return looked;
     looked_at_O.insert(looked_at_O.end(), unseen.begin(), unseen.end());
+    // A look takes seconds of device time, and the joint history keeps a bounded window: the
+    // next lookups use the joints now (the base and the arm have not moved; the PTU has).
+    absl::StatusOr<JointState> joints = JointsNow(Stage::kApproach);
+    if (!joints.ok()) return joints.status();
+    now_ = *std::move(joints);
   }
   if (search.chosen) return DriveOrSuggest(*now, *search.chosen, here, &timer);
   if (search.refusal) {
