@@ -372,13 +372,14 @@ std::optional<ApproachRoute> GroundMap::FreeRoute(const Pose2d& from, const Pose
 std::vector<Eigen::Vector3d> GroundMap::Unseen(
     const Pose2d& from, const ApproachRoute& route,
     const std::vector<Eigen::Vector2d>& footprint) const {
+  std::vector<Pose2d> legs = route.via;  // each leg's end, the goal last.
+  legs.push_back(route.goal);
   std::vector<std::vector<Eigen::Vector2d>> swept;
   Pose2d leg_start = from;
-  for (const Pose2d& leg_end : route.via) {
+  for (const Pose2d& leg_end : legs) {
     for (auto& polygon : Swept(leg_start, leg_end, footprint)) swept.push_back(std::move(polygon));
     leg_start = leg_end;
   }
-  for (auto& polygon : Swept(leg_start, route.goal, footprint)) swept.push_back(std::move(polygon));
   std::vector<Eigen::Vector3d> unseen;
   for (const Cell& cell : Covered(swept, options_.margin_m)) {
     if (seen_.contains(cell)) continue;

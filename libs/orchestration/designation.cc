@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -111,9 +112,12 @@ class Run {
     ApproachCandidate refused;                  // which the arm could work from.
     int ik_checks = 0;
   };
+  /// `reachable`: one per candidate, ReachableFrom's answer once asked (-1: not yet); the
+  /// arm's IK from a pose does not change with the map, so every search of one APPROACH shares it.
   absl::StatusOr<Search> SearchApproach(const GroundMap& ground, const geometry::Pose2d& now,
                                         const std::vector<ApproachCandidate>& candidates,
-                                        const Eigen::Isometry3d& X_BaseB, double standoff_m);
+                                        const Eigen::Isometry3d& X_BaseB, double standoff_m,
+                                        std::vector<int8_t>* reachable);
   absl::Status LookAtUnseen(const std::vector<Eigen::Vector3d>& unseen_O,
                             const Eigen::Isometry3d& X_OB, StageTimer* timer);
   absl::Status DriveOrSuggest(const geometry::Pose2d& now, const ApproachRoute& route,
@@ -647,6 +651,7 @@ absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
         " m brings the POI into the arm's workspace sphere (it is too high or too low)"));
   }
   Search search;
+  std::vector<int8_t> reachable(candidates.size(), -1);
   std::vector<Eigen::Vector3d> looked_at_O;  // unseen ground the sensor was aimed at.
   int blind_said = 0;                        // blind cells the events have told of.
   for (int look = 0;; ++look) {
@@ -660,13 +665,14 @@ absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
                            blind, options_.approach.cell_m, sensor_ ? sensor_->id : "the sensor",
                            options_.approach.blind_zone_m));
     }
-    absl::StatusOr<Search> found = SearchApproach(*ground, *now, candidates, *X_BaseB, standoff_m);
+    absl::StatusOr<Search> found =
+        SearchApproach(*ground, *now, candidates, *X_BaseB, standoff_m, &reachable);
     if (!found.ok()) return found.status();
     search = *std::move(found);
     if (search.chosen || !search.refusal || look >= options_.approach.max_looks) break;
     // Where would a look open a way? The best route if the unseen ground were only ground.
-    absl::StatusOr<Search> hoped =
-        SearchApproach(ground->Optimistic(looked_at_O), *now, candidates, *X_BaseB, standoff_m);
+    absl::StatusOr<Search> hoped = SearchApproach(ground->Optimistic(looked_at_O), *now, candidates,
+                                                  *X_BaseB, standoff_m, &reachable);
     if (!hoped.ok()) return hoped.status();
     if (!hoped->chosen) break;  // obstacles alone block every way: no look can help.
     const std::vector<Eigen::Vector3d> unseen = ground->Unseen(*now, *hoped->chosen, Footprint());
@@ -700,12 +706,13 @@ absl::Status Run::Approach(double standoff_m, const absl::Status& from_here) {
 absl::StatusOr<Run::Search> Run::SearchApproach(const GroundMap& ground,
                                                 const geometry::Pose2d& now,
                                                 const std::vector<ApproachCandidate>& candidates,
-                                                const Eigen::Isometry3d& X_BaseB,
-                                                double standoff_m) {
+                                                const Eigen::Isometry3d& X_BaseB, double standoff_m,
+                                                std::vector<int8_t>* reachable) {
   constexpr int kMaxRoutedCandidates = 4;  // via searches cost a few hundred drive checks each.
   Search search;
   int routed = 0;
-  for (const ApproachCandidate& candidate : candidates) {
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const ApproachCandidate& candidate = candidates[c];
     if (search.ik_checks >= options_.approach.max_ik_checks) break;
     if (search.chosen && candidate.drive_time_s >= search.chosen->drive_time_s) break;
     const GroundMap::Verdict verdict = ground.CheckDrive(now, candidate.pose, Footprint());
@@ -716,9 +723,12 @@ absl::StatusOr<Run::Search> Run::SearchApproach(const GroundMap& ground,
                                GroundMap::Verdict::Kind::kFree;
     if (!free && !may_route && search.refusal) continue;
     ++search.ik_checks;
-    absl::StatusOr<bool> reachable = ReachableFrom(candidate.pose, X_BaseB, standoff_m);
-    if (!reachable.ok()) return reachable.status();
-    if (!*reachable) continue;
+    if ((*reachable)[c] < 0) {
+      absl::StatusOr<bool> answer = ReachableFrom(candidate.pose, X_BaseB, standoff_m);
+      if (!answer.ok()) return answer.status();
+      (*reachable)[c] = *answer;
+    }
+    if ((*reachable)[c] == 0) continue;
     std::optional<ApproachRoute> route;
     if (free) {
       route = ApproachRoute{{}, candidate.pose, candidate.drive_time_s, candidate.distance_m};
