@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/guarded.h"
 #include "libs/geometry/primitive_shape.h"
+#include "libs/geometry/rigid_transform.h"
 #include "libs/kinematics/voxel_blocks.h"
 #include "libs/robot_model/padded_shape.h"
 
@@ -135,7 +136,7 @@ std::string Contact::Describe() const {
 }
 
 struct CollisionChecker::Impl {
-  using Poses = std::vector<std::vector<Eigen::Isometry3d>>;  // X_BG per link, per shape.
+  using Poses = std::vector<Eigen::Isometry3d>;  // X_BG of every shape, link by link.
 
   RobotModel model;
   ArmKinematics arm;
@@ -148,6 +149,11 @@ struct CollisionChecker::Impl {
   std::vector<double> lever;               // per arm joint, m.
   VoxelBlocks environment;
   std::shared_ptr<fcl::Boxd> voxel_box;  // one voxel, for the exact test.
+  std::vector<int> first_shape;          // per link (and one past the last): its shapes in Poses.
+  std::vector<int> arm_moved_joints;  // joints whose child link moves with the arm, parents first.
+  std::vector<int> arm_moved_links;   // links that move with the arm and have shapes.
+  std::vector<Eigen::Isometry3d> X_BL_fixed;  // every link at q_model.
+  Poses placed_fixed;                         // every shape at q_model.
 
   // Building steps of Create(), in order.
   void AddShapes(const robot_model::KinematicChain& chain, const CollisionOptions& options);
@@ -159,27 +165,44 @@ struct CollisionChecker::Impl {
   /// For each arm joint, the farthest any downstream geometry can be from its origin.
   void CalcLeverArms(const robot_model::KinematicChain& chain);
   void AddEnvironment(const Environment& scene);
+  /// Indexes the shapes and the joints Place() moves; needs AddShapes.
+  void IndexMovingParts();
+  /// Where q_model puts every link and shape; what Place() starts from.
+  void PlaceFixedParts();
   /// Per model joint: whether it is one of the arm's.
   std::vector<bool> ArmJointFlags(const robot_model::KinematicChain& chain) const;
 
+  /// Every shape at arm joints q. Only the links that move with the arm are placed again: the
+  /// rest (a mobile robot's chassis, mast and sensors) stay where q_model put them.
   Poses Place(const Eigen::VectorXd& q) const {
     Eigen::VectorXd full = q_model;
     for (size_t i = 0; i < arm_positions.size(); ++i) full[arm_positions[i]] = q[i];
-    const std::vector<Eigen::Isometry3d> X_BL = model.CalcLinkPoses(full);
-    Poses placed(shapes.size());
-    for (size_t l = 0; l < shapes.size(); ++l) {
-      for (const Shape& shape : shapes[l]) placed[l].push_back(X_BL[l] * shape.X_LG);
+    std::vector<Eigen::Isometry3d> X_BL = X_BL_fixed;
+    for (int j : arm_moved_joints) {
+      const Joint& joint = model.joint(j);
+      X_BL[joint.child_link] =
+          geometry::Compose(X_BL[joint.parent_link], model.CalcJointTransform(j, full));
+    }
+    Poses placed = placed_fixed;
+    for (int l : arm_moved_links) {
+      for (size_t i = 0; i < shapes[l].size(); ++i) {
+        placed[first_shape[l] + i] = geometry::Compose(X_BL[l], shapes[l][i].X_LG);
+      }
     }
     return placed;
   }
 
+  const Eigen::Isometry3d& X_BG(const Poses& placed, int link, size_t shape) const {
+    return placed[first_shape[link] + shape];
+  }
+
   static bool ExactlyCollide(const Geometry& a, const Eigen::Isometry3d& X_BA, const Geometry& b,
                              const Eigen::Isometry3d& X_BB) {
-    fcl::CollisionObjectd object_a(a, X_BA.linear(), X_BA.translation());
-    fcl::CollisionObjectd object_b(b, X_BB.linear(), X_BB.translation());
+    // The geometry overload: no CollisionObject, whose construction computes a world AABB
+    // that the narrow phase does not use.
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
-    return fcl::collide(&object_a, &object_b, request, result) > 0;
+    return fcl::collide(a.get(), X_BA, b.get(), X_BB, request, result) > 0;
   }
 
   /// Links a and b at their placed poses: bounding spheres first, FCL where they overlap.
@@ -187,9 +210,10 @@ struct CollisionChecker::Impl {
     for (size_t i = 0; i < shapes[a].size(); ++i) {
       for (size_t k = 0; k < shapes[b].size(); ++k) {
         const Shape &shape_a = shapes[a][i], &shape_b = shapes[b][k];
-        const double apart = (placed[a][i].translation() - placed[b][k].translation()).norm();
-        if (apart > shape_a.bounding_radius + shape_b.bounding_radius) continue;
-        if (ExactlyCollide(shape_a.geometry, placed[a][i], shape_b.geometry, placed[b][k])) {
+        const Eigen::Isometry3d &X_BA = X_BG(placed, a, i), &X_BB = X_BG(placed, b, k);
+        const double reach = shape_a.bounding_radius + shape_b.bounding_radius;
+        if ((X_BA.translation() - X_BB.translation()).squaredNorm() > reach * reach) continue;
+        if (ExactlyCollide(shape_a.geometry, X_BA, shape_b.geometry, X_BB)) {
           return true;
         }
       }
@@ -200,13 +224,13 @@ struct CollisionChecker::Impl {
   bool HitsEnvironment(int link, const Poses& placed) const {
     for (size_t i = 0; i < shapes[link].size(); ++i) {
       const Shape& shape = shapes[link][i];
-      const Eigen::Isometry3d& X_BG = placed[link][i];
+      const Eigen::Isometry3d& X_BS = X_BG(placed, link, i);
       auto exact = [&](const Eigen::Vector3d& p_BoV_B) {
         Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
         X_BV.translation() = p_BoV_B;
-        return ExactlyCollide(shape.geometry, X_BG, voxel_box, X_BV);
+        return ExactlyCollide(shape.geometry, X_BS, voxel_box, X_BV);
       };
-      if (environment.Touches(shape.primitive, X_BG, exact)) return true;
+      if (environment.Touches(shape.primitive, X_BS, exact)) return true;
     }
     return false;
   }
@@ -222,6 +246,31 @@ void CollisionChecker::Impl::AddShapes(const robot_model::KinematicChain& chain,
     }
   }
   moves_with_arm = WalkFrom(model, ArmJointFlags(chain), model.root_link()).through_arm;
+}
+
+void CollisionChecker::Impl::IndexMovingParts() {
+  first_shape.assign(1, 0);
+  for (const std::vector<Shape>& link_shapes : shapes) {
+    first_shape.push_back(first_shape.back() + static_cast<int>(link_shapes.size()));
+  }
+  arm_moved_joints.clear();
+  for (int j : model.topological_joints()) {
+    if (moves_with_arm[model.joint(j).child_link]) arm_moved_joints.push_back(j);
+  }
+  arm_moved_links.clear();
+  for (int l = 0; l < static_cast<int>(shapes.size()); ++l) {
+    if (moves_with_arm[l] && !shapes[l].empty()) arm_moved_links.push_back(l);
+  }
+}
+
+void CollisionChecker::Impl::PlaceFixedParts() {
+  X_BL_fixed = model.CalcLinkPoses(q_model);
+  placed_fixed.assign(first_shape.back(), Eigen::Isometry3d::Identity());
+  for (size_t l = 0; l < shapes.size(); ++l) {
+    for (size_t i = 0; i < shapes[l].size(); ++i) {
+      placed_fixed[first_shape[l] + i] = X_BL_fixed[l] * shapes[l][i].X_LG;
+    }
+  }
 }
 
 std::vector<bool> CollisionChecker::Impl::ArmJointFlags(
@@ -315,13 +364,29 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
   if (absl::Status s = environment.Validate(); !s.ok()) return s;
   if (absl::Status s = model.ValidatePositions(q_model); !s.ok()) return s;
   return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
-    auto impl = std::make_unique<Impl>(
-        Impl{model, arm, options.padding_m, q_model, {}, {}, {}, {}, {}, {}, nullptr});
+    auto impl = std::make_unique<Impl>(Impl{model,
+                                            arm,
+                                            options.padding_m,
+                                            q_model,
+                                            {},
+                                            {},
+                                            {},
+                                            {},
+                                            {},
+                                            {},
+                                            nullptr,
+                                            {},
+                                            {},
+                                            {},
+                                            {},
+                                            {}});
     for (int j : chain.movable_joints) {
       if (model.joint(j).position_index >= 0)
         impl->arm_positions.push_back(model.joint(j).position_index);
     }
     impl->AddShapes(chain, options);
+    impl->IndexMovingParts();
+    impl->PlaceFixedParts();
     impl->KeepPairsThatCanSeparate(impl->CandidatePairs(chain, options), options);
     impl->CalcLeverArms(chain);
     impl->AddEnvironment(environment);
@@ -343,8 +408,14 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::WithScene(
                                           impl_->pairs,
                                           impl_->lever,
                                           {},
-                                          nullptr});
+                                          nullptr,
+                                          impl_->first_shape,
+                                          impl_->arm_moved_joints,
+                                          impl_->arm_moved_links,
+                                          {},
+                                          {}});
   return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
+    impl->PlaceFixedParts();
     impl->AddEnvironment(environment);
     return std::unique_ptr<CollisionChecker>(new CollisionChecker(std::move(impl)));
   });
@@ -366,10 +437,8 @@ std::optional<Contact> CollisionChecker::FindContact(const Eigen::VectorXd& q) c
       return Contact{impl_->model.link(a).name, impl_->model.link(b).name};
     }
   }
-  for (size_t l = 0; l < placed.size(); ++l) {
-    if (impl_->moves_with_arm[l] && impl_->HitsEnvironment(static_cast<int>(l), placed)) {
-      return Contact{impl_->model.link(l).name, "environment"};
-    }
+  for (int l : impl_->arm_moved_links) {
+    if (impl_->HitsEnvironment(l, placed)) return Contact{impl_->model.link(l).name, "environment"};
   }
   return std::nullopt;
 }
@@ -386,13 +455,12 @@ Environment CollisionChecker::WithoutVoxelsOnTheArm(const Eigen::VectorXd& q,
   const auto on_the_arm = [&](const Eigen::Vector3d& p_BoV_B) {
     Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
     X_BV.translation() = p_BoV_B;
-    for (size_t l = 0; l < placed.size(); ++l) {
-      if (!impl_->moves_with_arm[l]) continue;
+    for (int l : impl_->arm_moved_links) {
       for (size_t i = 0; i < impl_->shapes[l].size(); ++i) {
         const Shape& shape = impl_->shapes[l][i];
-        if ((placed[l][i].translation() - p_BoV_B).norm() > shape.bounding_radius + voxel_radius)
-          continue;
-        if (Impl::ExactlyCollide(shape.geometry, placed[l][i], box, X_BV)) return true;
+        const Eigen::Isometry3d& X_BS = impl_->X_BG(placed, l, i);
+        if ((X_BS.translation() - p_BoV_B).norm() > shape.bounding_radius + voxel_radius) continue;
+        if (Impl::ExactlyCollide(shape.geometry, X_BS, box, X_BV)) return true;
       }
     }
     return false;

@@ -25,6 +25,7 @@
 #include <map>
 #include <mutex>
 
+#include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/guarded.h"
 
@@ -102,21 +103,57 @@ std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker,
   return std::nullopt;
 }
 
+/// The segments one plan has found free, by their end states (exactly: the same ends give the
+/// same checked states), so a segment the search or a shortcut checked is not checked again when
+/// the simplified path is checked whole.
+class FreeSegments {
+ public:
+  FreeSegments(const CollisionChecker& checker, double max_step_m)
+      : checker_(checker), max_step_m_(max_step_m) {}
+
+  /// Whether the segment from a to b (a excluded) is free at max_step_m.
+  bool IsFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    std::vector<double> key(a.data(), a.data() + a.size());
+    key.insert(key.end(), b.data(), b.data() + b.size());
+    if (free_.contains(key)) return true;
+    if (FindContactOnSegment(checker_, a, b, max_step_m_)) return false;
+    free_.insert(std::move(key));
+    return true;
+  }
+
+  /// Records a segment found free by another walk over the same states.
+  void Add(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    std::vector<double> key(a.data(), a.data() + a.size());
+    key.insert(key.end(), b.data(), b.data() + b.size());
+    free_.insert(std::move(key));
+  }
+
+ private:
+  const CollisionChecker& checker_;
+  double max_step_m_;
+  absl::flat_hash_set<std::vector<double>> free_;
+};
+
 class DenseMotionValidator final : public ob::MotionValidator {
  public:
-  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionChecker* checker, int n,
-                       double max_step_m)
-      : ob::MotionValidator(si), checker_(checker), n_(n), max_step_m_(max_step_m) {}
+  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionChecker* checker,
+                       FreeSegments* free_segments, int n, double max_step_m)
+      : ob::MotionValidator(si),
+        checker_(checker),
+        free_segments_(free_segments),
+        n_(n),
+        max_step_m_(max_step_m) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    return !FindContactOnSegment(*checker_, ToEigen(s1, n_), ToEigen(s2, n_), max_step_m_);
+    return free_segments_->IsFree(ToEigen(s1, n_), ToEigen(s2, n_));
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
     double fraction = 1.0;
-    const bool valid = !FindFirstContactOnSegment(*checker_, ToEigen(s1, n_), ToEigen(s2, n_),
-                                                  max_step_m_, &fraction);
+    const Eigen::VectorXd a = ToEigen(s1, n_), b = ToEigen(s2, n_);
+    const bool valid = !FindFirstContactOnSegment(*checker_, a, b, max_step_m_, &fraction);
+    if (valid) free_segments_->Add(a, b);
     if (!valid) {
       if (last_valid.first != nullptr) {
         si_->getStateSpace()->interpolate(s1, s2, fraction, last_valid.first);
@@ -128,16 +165,15 @@ class DenseMotionValidator final : public ob::MotionValidator {
 
  private:
   const CollisionChecker* checker_;
+  FreeSegments* free_segments_;
   int n_;
   double max_step_m_;
 };
 
 /// A joint-space problem from q_start to q_goal with our validity and segment checks.
-std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm,
-                                           const CollisionChecker& checker,
-                                           const Eigen::VectorXd& q_start,
-                                           const Eigen::VectorXd& q_goal,
-                                           const PlannerOptions& options) {
+std::unique_ptr<og::SimpleSetup> MakeSetup(
+    const ArmKinematics& arm, const CollisionChecker& checker, const Eigen::VectorXd& q_start,
+    const Eigen::VectorXd& q_goal, const PlannerOptions& options, FreeSegments* free_segments) {
   const int n = arm.num_joints();
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
   ob::RealVectorBounds bounds(n);
@@ -152,7 +188,7 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const ArmKinematics& arm,
   setup->setStateValidityChecker(
       [&checker, n](const ob::State* state) { return checker.IsValid(ToEigen(state, n)); });
   si->setMotionValidator(
-      std::make_shared<DenseMotionValidator>(si, &checker, n, options.max_step_m));
+      std::make_shared<DenseMotionValidator>(si, &checker, free_segments, n, options.max_step_m));
   setup->setPlanner(Planners().at(options.planner)(si));
   if (!options.refine_until_budget) {
     // Every finite cost satisfies an infinite threshold: an anytime planner ends at its first path.
@@ -213,6 +249,43 @@ bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double
     length = shorter;
   }
   return checked;
+}
+
+/// The first hint whose path, q_start then the hint's waypoints then q_goal, is free: its index,
+/// or -1. A hint of the wrong size, not finite or outside the limits is passed over.
+int FirstFreeHint(const std::vector<std::vector<Eigen::VectorXd>>& hints,
+                  const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                  FreeSegments* free_segments) {
+  for (size_t h = 0; h < hints.size(); ++h) {
+    const std::vector<Eigen::VectorXd>& via = hints[h];
+    const bool usable = !via.empty() && std::all_of(via.begin(), via.end(), [&](const auto& q) {
+      return q.size() == q_start.size() && q.allFinite();
+    });
+    if (!usable) continue;
+    bool free = free_segments->IsFree(q_start, via.front());
+    for (size_t i = 1; i < via.size() && free; ++i)
+      free = free_segments->IsFree(via[i - 1], via[i]);
+    if (free && free_segments->IsFree(via.back(), q_goal)) return static_cast<int>(h);
+  }
+  return -1;
+}
+
+/// The path q_start, via..., q_goal in OMPL's terms.
+og::PathGeometric PathThrough(const ob::SpaceInformationPtr& si, const Eigen::VectorXd& q_start,
+                              const std::vector<Eigen::VectorXd>& via,
+                              const Eigen::VectorXd& q_goal) {
+  og::PathGeometric path(si);
+  ob::State* state = si->allocState();
+  auto append = [&](const Eigen::VectorXd& q) {
+    double* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (int i = 0; i < q.size(); ++i) values[i] = q[i];
+    path.append(state);  // copies the state.
+  };
+  append(q_start);
+  for (const Eigen::VectorXd& q : via) append(q);
+  append(q_goal);
+  si->freeState(state);
+  return path;
 }
 
 void QuietOmpl() {
@@ -318,28 +391,39 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     result.direct = true;
   } else {
     QuietOmpl();
-    std::unique_ptr<og::SimpleSetup> setup = MakeSetup(arm, checker, q_start, q_goal, options);
-    const ob::PlannerStatus status = setup->solve(budget_s);
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-      result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? PlanOutcome::kApproximate
-                                                                         : PlanOutcome::kTimeout;
-      result.message =
-          absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
-      result.planning_time_s = SecondsSince(started);
-      return result;
+    FreeSegments free_segments(checker, options.max_step_m);
+    std::unique_ptr<og::SimpleSetup> setup =
+        MakeSetup(arm, checker, q_start, q_goal, options, &free_segments);
+    const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
+    result.via_hint = FirstFreeHint(options.via_hints, q_start, q_goal, &free_segments);
+    if (result.via_hint >= 0) {
+      setup->getProblemDefinition()->addSolutionPath(std::make_shared<og::PathGeometric>(
+          PathThrough(si, q_start, options.via_hints[result.via_hint], q_goal)));
+    } else {
+      const ob::PlannerStatus status = setup->solve(budget_s);
+      if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+        result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION
+                             ? PlanOutcome::kApproximate
+                             : PlanOutcome::kTimeout;
+        result.message =
+            absl::StrCat("no exact path within ", budget_s, " s (OMPL: ", status.asString(), ")");
+        result.planning_time_s = SecondsSince(started);
+        return result;
+      }
     }
+    og::PathGeometric& path = setup->getSolutionPath();
     if (options.simplify) {
-      auto passes = [&](const og::PathGeometric& path) {
-        std::vector<Eigen::VectorXd> states;
-        for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-          states.push_back(ToEigen(path.getState(i), n));
+      auto passes = [&](const og::PathGeometric& candidate) {
+        bool ok = true;
+        for (std::size_t i = 1; i < candidate.getStateCount() && ok; ++i) {
+          ok = free_segments.IsFree(ToEigen(candidate.getState(i - 1), n),
+                                    ToEigen(candidate.getState(i), n));
         }
-        return !FindInvalidWaypoint(checker, states, options.max_step_m).has_value();
+        return ok;
       };
-      checked = Simplify(setup->getSpaceInformation(), &setup->getSolutionPath(),
-                         budget_s - SecondsSince(started), passes);
+      checked = Simplify(si, &path, budget_s - SecondsSince(started), passes);
     }
-    for (const ob::State* state : setup->getSolutionPath().getStates()) {
+    for (const ob::State* state : path.getStates()) {
       waypoints.push_back(ToEigen(state, n));
     }
   }

@@ -12,10 +12,11 @@
 // samples; PlanPath refuses a max_step_m above twice the padding.
 //
 // Search: the straight joint-space segment from start to goal is checked first (densely, as any
-// segment); when it is free it is the path, and OMPL is not called. Otherwise OMPL's planner
-// searches, and its path is simplified by rounds of vertex reduction and shortcutting while a round
-// shortens it by at least 1%. Segments are checked from their end and then at ever finer
-// midpoints, so a blocked segment is usually refused within a few checks.
+// segment); when it is free it is the path, and OMPL is not called. Next the caller's via hints
+// (earlier paths' via points) are tried the same way. Otherwise OMPL's planner searches, and its
+// path is simplified by rounds of vertex reduction and shortcutting while a round shortens it by at
+// least 1%. Segments are checked from their end and then at ever finer midpoints, so a blocked
+// segment is usually refused within a few checks.
 //
 // Outcomes follow OMPL's PlannerStatus: exact, approximate (never returned as a path: the arm does
 // not follow an approximate path), timeout, invalid start, invalid goal.
@@ -53,6 +54,12 @@ struct PlannerOptions {
   /// stop at the first exact path, as the others do (the simplifier shortens it); true lets them
   /// spend the whole of max_planning_time_s.
   bool refine_until_budget = false;
+  /// Interior waypoints of earlier paths, tried in order after the straight segment and before
+  /// the search: q_start, a hint's waypoints, q_goal. The first that is free (checked as densely
+  /// as any segment) replaces the search, and is simplified as a search's path would be. An arm
+  /// that starts from the same pose again and again (stowed) reaches goals near an earlier one
+  /// through that one's via points.
+  std::vector<std::vector<Eigen::VectorXd>> via_hints;
 
   absl::Status Validate() const;
 };
@@ -68,6 +75,7 @@ struct PlanResult {
   std::string message;  // what collided, for invalid start or goal.
   double planning_time_s = 0;
   bool direct = false;  // the straight joint-space segment was free, and is the path.
+  int via_hint = -1;    // the index of the via hint that was free, when one was.
   /// The caller's deadline, not max_planning_time_s, bounded the search (so a timeout or an
   /// approximate outcome says the deadline passed, not that the budget was too short).
   bool deadline_bound = false;

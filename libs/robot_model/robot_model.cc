@@ -365,14 +365,14 @@ Eigen::Isometry3d RobotModel::CalcJointTransform(int joint_index, const Eigen::V
       X_JC.translation() = JointPosition(joint_index, q) * joint.axis_J;
       break;
   }
-  return joint.X_PJ * X_JC;
+  return geometry::Compose(joint.X_PJ, X_JC);
 }
 
 std::vector<Eigen::Isometry3d> RobotModel::CalcLinkPoses(const Eigen::VectorXd& q) const {
   std::vector<Eigen::Isometry3d> X_RL(links_.size(), Eigen::Isometry3d::Identity());
   for (int j : topological_joints_) {
     const Joint& joint = joints_[j];
-    X_RL[joint.child_link] = X_RL[joint.parent_link] * CalcJointTransform(j, q);
+    X_RL[joint.child_link] = geometry::Compose(X_RL[joint.parent_link], CalcJointTransform(j, q));
   }
   return X_RL;
 }

@@ -139,6 +139,9 @@ class RobotModel {
   /// X_AB: frame of link B in the frame of link A.
   Eigen::Isometry3d CalcRelativePose(int link_a, int link_b, const Eigen::VectorXd& q) const;
 
+  /// Every joint, each after the joint above its parent link (the order CalcLinkPoses walks).
+  const std::vector<int>& topological_joints() const { return topological_joints_; }
+
   /// Joints from the root down to `link_index`, root first.
   std::vector<int> JointsFromRoot(int link_index) const;
 

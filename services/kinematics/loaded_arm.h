@@ -12,6 +12,7 @@
 #include "libs/kinematics/collision_checker.h"
 #include "libs/kinematics/goal_pose.h"
 #include "libs/kinematics/ik_solver.h"
+#include "libs/kinematics/via_memory.h"
 #include "libs/robot_model/kinematic_chain.h"
 #include "libs/robot_model/robot_model.h"
 
@@ -26,6 +27,9 @@ struct LoadedArm {
   // The arm's collision geometry and checked pairs, found once at load (no environment);
   // requests place it in their scene with WithScene().
   std::unique_ptr<kinematics::CollisionChecker> self_collision;
+  // The via points of this arm's recent paths, offered to its next plans (docs/kinematics.md
+  // "Via hints"); a new LoadRobot starts with none.
+  std::unique_ptr<kinematics::ViaMemory> via_memory = std::make_unique<kinematics::ViaMemory>();
 };
 
 /// An arm's movable joints at most (docs/limits.md): loading costs grow with their cube.

@@ -139,9 +139,13 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   }
   if (request->max_planning_time_s() != 0.0)
     options.max_planning_time_s = request->max_planning_time_s();
+  options.via_hints = arm.via_memory->Hints();
   absl::StatusOr<kinematics::PlanResult> result = kinematics::PlanPath(
       arm.solver.arm(), **checker, *start, *goal, options, SteadyDeadline(*context));
   if (!result.ok()) return ToGrpcStatus(result.status());
+  if (result->outcome == kinematics::PlanOutcome::kExact) {
+    arm.via_memory->Remember(result->path.waypoints);
+  }
   response->set_planning_time_s(result->planning_time_s);
   // The RPC's own deadline cut the planning short: the caller asked for no later answer.
   if (result->deadline_bound && result->outcome != kinematics::PlanOutcome::kExact) {

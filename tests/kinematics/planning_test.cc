@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "libs/kinematics/path_planner.h"
+#include "libs/kinematics/via_memory.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "tests/kinematics/planar_arm.h"
 #include "tests/kinematics/robots.h"
@@ -70,6 +71,34 @@ TEST(CollisionCheckerTest, WithScenePlacesTheSameRobotInAnotherEnvironment) {
   bad.resolution_m = -1;
   EXPECT_EQ(empty->WithScene(planar.model.DefaultPositions(), bad).status().code(),
             absl::StatusCode::kInvalidArgument);
+}
+
+// A post on a turret joint that is not the arm's: where q_model turns the turret, the post stays
+// (the checker places only the arm's links per state), and WithScene's q_model moves it.
+TEST(CollisionCheckerTest, PartsOffTheArmStandWhereTheModelPositionsPutThem) {
+  std::string urdf = testing::kPlanarArm;
+  urdf.insert(urdf.rfind("</robot>"), R"(
+  <link name="post"><collision><origin xyz="0 0.75 0.15"/>
+    <geometry><box size="0.1 0.1 0.3"/></geometry></collision></link>
+  <joint name="turret" type="revolute"><parent link="base"/><child link="post"/>
+    <axis xyz="0 0 1"/><limit lower="-4" upper="4" velocity="1" effort="1"/></joint>
+)");
+  const robot_model::RobotModel model = *robot_model::ParseUrdf(urdf);
+  const robot_model::KinematicChain chain = *robot_model::GetChain(model, "base", "tool");
+  const ArmKinematics arm = *ArmKinematics::Create(model, chain, Eigen::Isometry3d::Identity());
+  Eigen::VectorXd q_model = model.DefaultPositions();  // the turret at 0: the post on +y.
+  auto checker = CollisionChecker::Create(model, chain, arm, q_model, Environment{}, {});
+  ASSERT_TRUE(checker.ok()) << checker.status();
+  const Eigen::VectorXd toward_plus_y = Q(M_PI / 2, 0, 0), toward_minus_y = Q(-M_PI / 2, 0, 0);
+  const std::optional<Contact> hit = (*checker)->FindContact(toward_plus_y);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_THAT(hit->Describe(), HasSubstr("post"));
+  EXPECT_TRUE((*checker)->IsValid(toward_minus_y));
+  q_model[model.joint(*model.FindJoint("turret")).position_index] = M_PI;  // the post on -y.
+  auto turned = (*checker)->WithScene(q_model, Environment{});
+  ASSERT_TRUE(turned.ok()) << turned.status();
+  EXPECT_TRUE((*turned)->IsValid(toward_plus_y));
+  EXPECT_FALSE((*turned)->IsValid(toward_minus_y));
 }
 
 // Voxels where the arm stands are the arm's own (self-filter leftovers): dropped, the others kept,
@@ -158,6 +187,60 @@ TEST(PathPlannerTest, AFreeStraightSegmentIsThePathWithoutASearch) {
   EXPECT_TRUE(result->path.waypoints.front().isApprox(start));
   EXPECT_TRUE(result->path.waypoints.back().isApprox(goal));
   EXPECT_GT(result->path.times_s.back(), 0.0);
+}
+
+// An earlier path's via points, offered as a hint, replace the search when they lead to the new
+// goal free; a blocked or malformed hint is passed over and the search runs.
+TEST(PathPlannerTest, AFreeViaHintReplacesTheSearchAndABlockedOneIsPassedOver) {
+  const Planar planar;
+  const auto checker = planar.Checker(testing::Wall());
+  const Eigen::VectorXd start = Q(-1.2, 0, 0);
+  absl::StatusOr<PlanResult> first = PlanPath(planar.arm, *checker, start, Q(1.2, 0, 0), {});
+  ASSERT_TRUE(first.ok() && first->outcome == PlanOutcome::kExact) << first.status();
+  ASSERT_GT(first->path.waypoints.size(), 2u);
+  ASSERT_EQ(first->via_hint, -1);  // no hints offered.
+
+  PlannerOptions options;
+  const std::vector<Eigen::VectorXd>& earlier = first->path.waypoints;
+  const std::vector<Eigen::VectorXd> through_the_wall = {Q(0, 0, 0)};
+  options.via_hints = {{Eigen::Vector2d(1, 2)},  // the wrong size: passed over.
+                       through_the_wall,
+                       std::vector<Eigen::VectorXd>(earlier.begin() + 1, earlier.end() - 1)};
+  const Eigen::VectorXd near_goal = Q(1.25, 0.05, -0.05);
+  ASSERT_TRUE(FindContactOnStraightLine(*checker, start, near_goal));
+  absl::StatusOr<PlanResult> second = PlanPath(planar.arm, *checker, start, near_goal, options);
+  ASSERT_TRUE(second.ok()) << second.status();
+  ASSERT_EQ(second->outcome, PlanOutcome::kExact) << second->message;
+  EXPECT_EQ(second->via_hint, 2);
+  EXPECT_FALSE(second->direct);
+  EXPECT_TRUE(second->path.waypoints.front().isApprox(start));
+  EXPECT_TRUE(second->path.waypoints.back().isApprox(near_goal));
+  EXPECT_FALSE(FindInvalidWaypoint(*checker, second->path.waypoints, options.max_step_m));
+
+  options.via_hints = {through_the_wall};
+  absl::StatusOr<PlanResult> searched = PlanPath(planar.arm, *checker, start, near_goal, options);
+  ASSERT_TRUE(searched.ok() && searched->outcome == PlanOutcome::kExact) << searched.status();
+  EXPECT_EQ(searched->via_hint, -1);
+  EXPECT_FALSE(FindInvalidWaypoint(*checker, searched->path.waypoints, options.max_step_m));
+}
+
+TEST(ViaMemoryTest, KeepsTheNewestInteriorPointsOnceEachUpToItsCapacity) {
+  ViaMemory memory(2);
+  const Eigen::VectorXd a = Q(0, 0, 0), b = Q(1, 0, 0), c = Q(2, 0, 0), d = Q(3, 0, 0);
+  memory.Remember({a, d});  // a straight segment has no via points.
+  EXPECT_TRUE(memory.Hints().empty());
+  memory.Remember({a, b, d});
+  memory.Remember({a, c, b, d});
+  memory.Remember({d, b, a});  // the same via points as the first: moved to the front.
+  std::vector<std::vector<Eigen::VectorXd>> hints = memory.Hints();
+  ASSERT_EQ(hints.size(), 2u);
+  EXPECT_EQ(hints[0], std::vector<Eigen::VectorXd>{b});
+  EXPECT_EQ(hints[1], (std::vector<Eigen::VectorXd>{c, b}));
+  memory.Remember({a, c, d});  // over the capacity: the oldest, {c, b}, is forgotten.
+  hints = memory.Hints();
+  ASSERT_EQ(hints.size(), 2u);
+  EXPECT_EQ(hints[0], std::vector<Eigen::VectorXd>{c});
+  EXPECT_EQ(hints[1], std::vector<Eigen::VectorXd>{b});
 }
 
 TEST(PathPlannerTest, GoalInsideAnObstacleIsRefusedUnlessInTheAllowedZone) {
