@@ -484,6 +484,16 @@ double CollisionChecker::MotionBound(const Eigen::VectorXd& dq) const {
   return bound;
 }
 
+double CollisionChecker::GeometryReach() const {
+  if (impl_->lever.empty()) return 0.0;
+  // lever[0] is the farthest downstream geometry from the first joint's origin; a prismatic first
+  // joint carries it up to its stroke farther.
+  const ArmKinematics& arm = impl_->arm;
+  const double stroke =
+      arm.is_prismatic(0) ? std::max(std::abs(arm.lower()[0]), std::abs(arm.upper()[0])) : 0.0;
+  return impl_->lever[0] + stroke;
+}
+
 double CollisionChecker::padding_m() const { return impl_->padding_m; }
 
 std::vector<std::pair<std::string, std::string>> CollisionChecker::CheckedPairs() const {

@@ -102,6 +102,11 @@ class CollisionChecker {
   /// can be from its axis), plus |dq_j| for prismatic joints.
   double MotionBound(const Eigen::VectorXd& dq) const;
 
+  /// How far from the origin of the arm's first joint any point of the padded geometry that moves
+  /// with the arm can be, in any configuration within the limits (m): voxels beyond it can never
+  /// touch the arm.
+  double GeometryReach() const;
+
   /// The padding every shape carries, m.
   double padding_m() const;
 

@@ -524,7 +524,10 @@ absl::Status Run::Ik() {
 // the next ones (a different elbow or wrist may be free), up to max_solutions_tried.
 absl::Status Run::Plan(double standoff_m) {
   StageTimer timer(Stage::kPlan, result_);
-  absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels();
+  // Only what the arm can touch: a map grows with every scan and every drive.
+  const MapRegion reach{.p_MoC_M = X_MB_ * robot_.bounds.workspace_center_B,
+                        .radius_m = robot_.bounds.collision_radius_m};
+  absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels(reach);
   if (!voxels.ok()) return AtStage(Stage::kPlan, voxels.status());
   if (MapFrame() != robot_.base_frame) {  // into B, where the planner works.
     const Eigen::Isometry3d X_BM = X_MB_.inverse();
@@ -846,7 +849,7 @@ absl::StatusOr<bool> Run::ReachableFrom(const geometry::Pose2d& pose,
 // `standing`.
 absl::StatusOr<GroundMap> Run::GroundNow(const geometry::Pose2d& standing) {
   const std::string& odom = robot_.base->odom_frame;
-  absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels();
+  absl::StatusOr<VoxelSet> voxels = ports_.perception->GetOccupiedVoxels(MapRegion{});
   if (!voxels.ok()) return AtStage(Stage::kApproach, voxels.status());
   absl::StatusOr<Eigen::Isometry3d> X_OM =
       Lookup(Stage::kApproach, odom, MapFrame(), now_.stamp_ns);

@@ -74,6 +74,9 @@ struct Ray {
 struct RobotBounds {
   Eigen::Vector3d workspace_center_B = Eigen::Vector3d::Zero();
   double workspace_radius_m = 0;
+  /// The arm's padded geometry lies within this distance of the workspace centre (0: unknown);
+  /// PLAN asks the map for its voxels within it only.
+  double collision_radius_m = 0;
   Eigen::Vector3d ground_point_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d ground_normal_B = Eigen::Vector3d::UnitZ();
 };
@@ -166,6 +169,12 @@ struct VoxelSet {
   std::vector<Eigen::Vector3d> centers;
 };
 
+/// A ball of the map (its frame): the voxels whose cube reaches into it. Radius 0: the whole map.
+struct MapRegion {
+  Eigen::Vector3d p_MoC_M = Eigen::Vector3d::Zero();
+  double radius_m = 0;
+};
+
 struct IkSolutions {
   std::vector<JointState> solutions;  // nearest to the current joints first.
   std::vector<double> distances;      // SPEC s(q) of each.
@@ -238,7 +247,7 @@ class Perception {
                                               const std::vector<std::string>& ptu_joint_names) = 0;
   virtual absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) = 0;
   virtual absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() = 0;
-  virtual absl::StatusOr<VoxelSet> GetOccupiedVoxels() = 0;
+  virtual absl::StatusOr<VoxelSet> GetOccupiedVoxels(const MapRegion& within) = 0;
   /// The newest scan's stamp in the map (robot clock, ns; 0 for an empty map): a continuous_3d
   /// sensor's stream feeds the map without the pipeline asking.
   virtual absl::StatusOr<int64_t> NewestScanStamp() = 0;

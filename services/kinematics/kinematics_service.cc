@@ -13,6 +13,7 @@ void FillWorkspace(const LoadedArm& arm, v1::Workspace* out) {
   out->set_frame_id(arm.model.link(arm.chain.base_link).name);
   wire::ToProto(arm.workspace.p_BoC_B, out->mutable_sphere()->mutable_center());
   out->mutable_sphere()->set_radius(arm.workspace.radius);
+  out->set_collision_radius_m(arm.self_collision->GeometryReach());
   out->set_lowest_joint(arm.model.joint(arm.workspace.lowest_joint).name);
   for (const std::string& name : arm.solver.arm().joint_names()) out->add_joint_names(name);
 }

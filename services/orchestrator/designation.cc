@@ -123,6 +123,7 @@ orchestration::RobotContext RobotOf(const Session& session) {
           .bounds = {.workspace_center_B = {sphere.center().x(), sphere.center().y(),
                                             sphere.center().z()},
                      .workspace_radius_m = sphere.radius(),
+                     .collision_radius_m = session.workspace.collision_radius_m(),
                      .ground_point_B = {d.ground_point().x(), d.ground_point().y(),
                                         d.ground_point().z()},
                      .ground_normal_B = {d.ground_normal().x(), d.ground_normal().y(),

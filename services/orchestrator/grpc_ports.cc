@@ -298,11 +298,15 @@ class GrpcPerception final : public orchestration::Perception {
     return std::make_unique<GrpcMapWriter>(perception_, timeouts_.scan_s);
   }
 
-  absl::StatusOr<orchestration::VoxelSet> GetOccupiedVoxels() override {
+  absl::StatusOr<orchestration::VoxelSet> GetOccupiedVoxels(
+      const orchestration::MapRegion& within) override {
     grpc::ClientContext c;
     SetDeadline(&c, timeouts_.call_s);
+    v1::GetOccupiedVoxelsRequest request;
+    wire::ToProto(within.p_MoC_M, request.mutable_within()->mutable_center());
+    request.mutable_within()->set_radius(within.radius_m);
     v1::VoxelSet voxels;
-    if (grpc::Status s = perception_->GetOccupiedVoxels(&c, {}, &voxels); !s.ok())
+    if (grpc::Status s = perception_->GetOccupiedVoxels(&c, request, &voxels); !s.ok())
       return Answer(s, "perception");
     orchestration::VoxelSet out{.frame_id = voxels.frame_id(),
                                 .resolution_m = voxels.resolution_m()};

@@ -1,5 +1,6 @@
 // The perception service's map RPCs: InsertCloud, CastRay, Refine, ClearMap and GetMapInfo.
 #include <chrono>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "libs/perception/cloud_batch.h"
@@ -251,12 +252,25 @@ grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
       !s.ok()) {
     return wire::ToGrpcStatus(s);
   }
+  absl::StatusOr<Eigen::Vector3d> p_MoC_M =
+      wire::FromProto(request->within().center(), "within.center");
+  if (!p_MoC_M.ok()) return wire::ToGrpcStatus(p_MoC_M.status());
+  const double radius_m = request->within().radius();
+  if (!std::isfinite(radius_m) || radius_m < 0) {
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("within.radius must be finite and >= 0 (0: the whole map), got ", radius_m)));
+  }
   std::lock_guard lock(map_mutex_);
+  const double resolution_m = map_->options().resolution_m;
   voxels->set_frame_id(map_frame_);
-  voxels->set_resolution_m(map_->options().resolution_m);
+  voxels->set_resolution_m(resolution_m);
+  // A voxel's cube reaches within the sphere when its centre is within the radius plus the
+  // cube's half diagonal.
+  const double reach_m = radius_m + resolution_m * std::sqrt(3.0) / 2;
   for (const Eigen::Vector3d& c :
        map_->OccupiedVoxels(request->min_points() == 0 ? kDefaultMinPointsPerVoxel
                                                        : static_cast<int>(request->min_points()))) {
+    if (radius_m > 0 && (c - *p_MoC_M).squaredNorm() > reach_m * reach_m) continue;
     wire::ToProto(c, voxels->add_centers());
   }
   return grpc::Status::OK;

@@ -128,6 +128,24 @@ TEST(CollisionCheckerTest, VoxelsOnTheArmAtItsStartAreDropped) {
       wall);
 }
 
+// The planar arm stretched along +x reaches 1.1 m from j1 with l3's padded end cap a little
+// farther: the bound holds that and is not much looser.
+TEST(CollisionCheckerTest, GeometryReachBoundsThePaddedArm) {
+  const Planar planar;
+  const auto checker = planar.Checker(Environment{});
+  const double reach = checker->GeometryReach();
+  EXPECT_GE(reach, std::hypot(1.1 + 0.01, 0.03 + 0.01));
+  EXPECT_LE(reach, 1.2);
+  // A voxel just outside the bound (j1's origin is 0.15 m up) is never touched; one just inside,
+  // on the stretched arm's axis, is.
+  Environment outside, inside;
+  outside.resolution_m = inside.resolution_m = 0.01;
+  outside.voxel_centers_B = {{reach + 0.01, 0, 0.15}};
+  inside.voxel_centers_B = {{1.1, 0, 0.15}};
+  EXPECT_TRUE((*checker->WithScene(planar.model.DefaultPositions(), outside))->IsValid(Q(0, 0, 0)));
+  EXPECT_FALSE((*checker->WithScene(planar.model.DefaultPositions(), inside))->IsValid(Q(0, 0, 0)));
+}
+
 TEST(CollisionCheckerTest, MotionBoundCoversEveryLinkPoint) {
   const Planar planar;
   const auto checker = planar.Checker(Environment{});

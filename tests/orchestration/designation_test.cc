@@ -73,6 +73,20 @@ TEST_F(DesignationTest, PlanOnlyRunsEveryStageInOrderAndMovesNothing) {
   EXPECT_EQ(result_.stage_times.size(), 8u);  // RAY .. PLAN, each once.
 }
 
+// PLAN asks the map only for what the arm can touch: the voxels within its collision reach of
+// the workspace centre (the map is the base frame here); without a reach, the whole map.
+TEST_F(DesignationTest, PlanAsksForTheVoxelsWithinTheArmsCollisionReach) {
+  robot_.bounds.workspace_center_B = {0.1, 0, 0.3};
+  robot_.bounds.collision_radius_m = 1.2;
+  ASSERT_TRUE(Run().ok());
+  ASSERT_EQ(perception_.voxels_within.size(), 1u);
+  EXPECT_TRUE(perception_.voxels_within[0].p_MoC_M.isApprox(Eigen::Vector3d(0.1, 0, 0.3)));
+  EXPECT_DOUBLE_EQ(perception_.voxels_within[0].radius_m, 1.2);
+  robot_.bounds.collision_radius_m = 0;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_DOUBLE_EQ(perception_.voxels_within.back().radius_m, 0.0);
+}
+
 TEST_F(DesignationTest, ExecuteMovesAlongThePlannedPathAndReportsProgress) {
   request_.execute = true;
   ASSERT_TRUE(Run().ok());

@@ -186,7 +186,8 @@ class FakePerception final : public Perception, FakeCalls {
     if (absl::Status s = Called("BeginInsert"); !s.ok()) return s;
     return std::make_unique<FakeMapWriter>(log_, failures_->Of("InsertFinish"));
   }
-  absl::StatusOr<VoxelSet> GetOccupiedVoxels() override {
+  absl::StatusOr<VoxelSet> GetOccupiedVoxels(const MapRegion& within) override {
+    voxels_within.push_back(within);
     if (absl::Status s = Called("GetOccupiedVoxels"); !s.ok()) return s;
     return VoxelSet{.frame_id = "base", .resolution_m = 0.0762, .centers = {{0.75, 0, 0}}};
   }
@@ -195,6 +196,7 @@ class FakePerception final : public Perception, FakeCalls {
     return newest_scan_stamp_ns;
   }
 
+  std::vector<MapRegion> voxels_within;  // each GetOccupiedVoxels call's region.
   EstimateSource estimate_source = EstimateSource::kSphere;
   int64_t newest_scan_stamp_ns = 0;  // what the map's newest scan says (a continuous feed).
   ScanWindow window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};

@@ -355,6 +355,12 @@ inline std::vector<BadInput> BadInputCases() {
        kInvalid, "min_points"},
       {"PercVoxelsHugeMinPoints", "Perception.GetOccupiedVoxels", "min_points: 4294967295",
        kInvalid, "min_points"},
+      {"PercVoxelsNegativeWithin", "Perception.GetOccupiedVoxels", "within {radius: -0.5}",
+       kInvalid, "within.radius"},
+      {"PercVoxelsInfiniteWithin", "Perception.GetOccupiedVoxels", "within {radius: inf}", kInvalid,
+       "within.radius"},
+      {"PercVoxelsNanWithinCenter", "Perception.GetOccupiedVoxels",
+       "within {center {x: nan} radius: 1}", kInvalid, "within.center"},
       {"PercInsertNoLayout", "Perception.InsertCloud", "data: 'abc'", kInvalid, "layout"},
       {"PercInsertNoFields", "Perception.InsertCloud",
        "layout { header { frame_id: 'lidar_link' } height: 1 width: 1 point_step: 12 row_step: 12 "

@@ -78,6 +78,9 @@ TEST_F(KinematicsServiceTest, LoadsTheJacoAndReportsItsWorkspace) {
   EXPECT_NEAR(workspace.sphere().center().z(), 0.15675, 1e-12);
   EXPECT_NEAR(workspace.sphere().radius(), 1.0445, 1e-4);
   EXPECT_EQ(workspace.lowest_joint(), "j2n6s300_joint_1");
+  // The padded geometry reaches past the tip's reach (the hand and the links' girth), not far.
+  EXPECT_GT(workspace.collision_radius_m(), workspace.sphere().radius());
+  EXPECT_LT(workspace.collision_radius_m(), workspace.sphere().radius() + 0.5);
 }
 
 TEST_F(KinematicsServiceTest, BadRequestsAreInvalidArgumentsAndKeepTheLoadedRobot) {

@@ -219,6 +219,43 @@ TEST_F(PerceptionMapTest, InsertCastClearAndInfo) {
   EXPECT_EQ(MapPoints(), 0u);
 }
 
+// The planner's caller asks only for what the arm can touch: the voxels whose cube reaches into
+// a sphere; radius 0 is the whole map, and a bad sphere is refused naming the field.
+TEST_F(PerceptionMapTest, OccupiedVoxelsWithinASphere) {
+  v1::PointCloudChunk chunk = Layout("arm_base_link");
+  Append(Wall(), &chunk);
+  v1::InsertCloudResponse inserted;
+  ASSERT_TRUE(Insert({chunk}, &inserted).ok());
+  auto voxels = [&](const v1::GetOccupiedVoxelsRequest& request, v1::VoxelSet* out) {
+    grpc::ClientContext context;
+    return stub_->GetOccupiedVoxels(&context, request, out);
+  };
+  v1::VoxelSet all, near;
+  ASSERT_TRUE(voxels({}, &all).ok());
+  v1::GetOccupiedVoxelsRequest request;
+  request.mutable_within()->mutable_center()->set_x(1.5);
+  request.mutable_within()->set_radius(0.2);
+  ASSERT_TRUE(voxels(request, &near).ok());
+  const double reach = 0.2 + all.resolution_m() * std::sqrt(3.0) / 2;
+  int expected = 0;
+  for (const v1::Point& c : all.centers()) {
+    expected += Eigen::Vector3d(c.x() - 1.5, c.y(), c.z()).norm() <= reach;
+  }
+  EXPECT_GT(expected, 0);
+  EXPECT_LT(expected, all.centers_size());
+  EXPECT_EQ(near.centers_size(), expected);
+  for (const v1::Point& c : near.centers()) {
+    EXPECT_LE(Eigen::Vector3d(c.x() - 1.5, c.y(), c.z()).norm(), reach);
+  }
+  request.mutable_within()->set_radius(-1);
+  const grpc::Status negative = voxels(request, &near);
+  EXPECT_EQ(negative.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(negative.error_message(), HasSubstr("within.radius"));
+  request.mutable_within()->set_radius(0.2);
+  request.mutable_within()->mutable_center()->set_y(NAN);
+  EXPECT_EQ(voxels(request, &near).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+}
+
 TEST_F(PerceptionMapTest, MalformedCloudsAreRefusedAndTheMapIsUnchanged) {
   v1::PointCloudChunk good = Layout("arm_base_link");
   Append(Wall(), &good);
