@@ -3,5 +3,5 @@
 designate_library(designate_orchestration
   SOURCES designation.cc approach.cc lattice_route.cc reach_view.cc
   PUBLIC_DEPS designate_camera designate_robot_model designate_geometry Eigen3::Eigen absl::status
-              absl::statusor
+              absl::statusor absl::flat_hash_map absl::flat_hash_set
   DEPS absl::strings absl::str_format)

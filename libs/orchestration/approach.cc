@@ -33,19 +33,20 @@ bool Inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& 
   return inside;
 }
 
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                         const Eigen::Vector2d& b) {
+double SquaredDistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double length2 = ab.squaredNorm();
   const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
+  return (p - (a + t * ab)).squaredNorm();
 }
 
 bool WithinMargin(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p,
                   double margin) {
   if (Inside(polygon, p)) return true;
+  if (margin < 0) return false;
   for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    if (DistanceToSegment(p, polygon[j], polygon[i]) <= margin) return true;
+    if (SquaredDistanceToSegment(p, polygon[j], polygon[i]) <= margin * margin) return true;
   }
   return false;
 }
@@ -198,7 +199,7 @@ Eigen::Vector2d GroundMap::CenterOf(const Cell& cell) const {
 std::vector<GroundMap::Cell> GroundMap::Covered(
     const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const {
   std::vector<Cell> cells;
-  std::unordered_set<Cell, CellHash> added;
+  absl::flat_hash_set<Cell> added;
   // A cell is covered when its centre lies within the margin plus half a cell's diagonal of a
   // polygon: every point of it the footprint could touch.
   const double reach = margin_m + options_.cell_m * M_SQRT1_2;

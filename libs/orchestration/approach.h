@@ -21,10 +21,10 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
-#include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "libs/geometry/planar_drive.h"
 
@@ -156,11 +156,6 @@ class GroundMap {
 
  private:
   using Cell = std::pair<int, int>;
-  struct CellHash {
-    size_t operator()(const Cell& c) const {
-      return std::hash<int64_t>()((static_cast<int64_t>(c.first) << 32) ^ (c.second & 0xffffffff));
-    }
-  };
   Cell CellOf(const Eigen::Vector2d& p) const;
   Eigen::Vector2d CenterOf(const Cell& cell) const;
   Eigen::Vector3d OnGround(const Eigen::Vector2d& p_O) const;  // on the ground plane.
@@ -181,10 +176,10 @@ class GroundMap {
 
   ApproachOptions options_;
   Eigen::Vector3d ground_point_O_, ground_normal_O_;
-  std::unordered_map<Cell, std::vector<Eigen::Vector3d>, CellHash> obstacles_;  // by cell.
-  std::unordered_set<Cell, CellHash> seen_;
-  bool unseen_is_free_ = false;                   // Optimistic(): unseen cells are free,
-  std::unordered_set<Cell, CellHash> unseeable_;  // but for these.
+  absl::flat_hash_map<Cell, std::vector<Eigen::Vector3d>> obstacles_;  // by cell.
+  absl::flat_hash_set<Cell> seen_;
+  bool unseen_is_free_ = false;          // Optimistic(): unseen cells are free,
+  absl::flat_hash_set<Cell> unseeable_;  // but for these.
 };
 
 }  // namespace designate::orchestration
