@@ -138,6 +138,28 @@ std::string Contact::Describe() const {
 struct CollisionChecker::Impl {
   using Poses = std::vector<Eigen::Isometry3d>;  // X_BG of every shape, link by link.
 
+  /// A robot to be built by the steps of Create().
+  Impl(RobotModel model_in, ArmKinematics arm_in, double padding, Eigen::VectorXd q)
+      : model(std::move(model_in)),
+        arm(std::move(arm_in)),
+        padding_m(padding),
+        q_model(std::move(q)) {}
+  /// The robot `built` made (its shapes, pairs and indexes), in a scene of its own: the
+  /// environment and PlaceFixedParts() are still to come.
+  Impl(const Impl& built, Eigen::VectorXd q)
+      : model(built.model),
+        arm(built.arm),
+        padding_m(built.padding_m),
+        q_model(std::move(q)),
+        arm_positions(built.arm_positions),
+        shapes(built.shapes),
+        moves_with_arm(built.moves_with_arm),
+        pairs(built.pairs),
+        lever(built.lever),
+        first_shape(built.first_shape),
+        arm_moved_joints(built.arm_moved_joints),
+        arm_moved_links(built.arm_moved_links) {}
+
   RobotModel model;
   ArmKinematics arm;
   double padding_m;
@@ -364,22 +386,7 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::Create(
   if (absl::Status s = environment.Validate(); !s.ok()) return s;
   if (absl::Status s = model.ValidatePositions(q_model); !s.ok()) return s;
   return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
-    auto impl = std::make_unique<Impl>(Impl{model,
-                                            arm,
-                                            options.padding_m,
-                                            q_model,
-                                            {},
-                                            {},
-                                            {},
-                                            {},
-                                            {},
-                                            {},
-                                            nullptr,
-                                            {},
-                                            {},
-                                            {},
-                                            {},
-                                            {}});
+    auto impl = std::make_unique<Impl>(model, arm, options.padding_m, q_model);
     for (int j : chain.movable_joints) {
       if (model.joint(j).position_index >= 0)
         impl->arm_positions.push_back(model.joint(j).position_index);
@@ -398,22 +405,7 @@ absl::StatusOr<std::unique_ptr<CollisionChecker>> CollisionChecker::WithScene(
     const Eigen::VectorXd& q_model, const Environment& environment) const {
   if (absl::Status s = environment.Validate(); !s.ok()) return s;
   if (absl::Status s = impl_->model.ValidatePositions(q_model); !s.ok()) return s;
-  auto impl = std::make_unique<Impl>(Impl{impl_->model,
-                                          impl_->arm,
-                                          impl_->padding_m,
-                                          q_model,
-                                          impl_->arm_positions,
-                                          impl_->shapes,
-                                          impl_->moves_with_arm,
-                                          impl_->pairs,
-                                          impl_->lever,
-                                          {},
-                                          nullptr,
-                                          impl_->first_shape,
-                                          impl_->arm_moved_joints,
-                                          impl_->arm_moved_links,
-                                          {},
-                                          {}});
+  auto impl = std::make_unique<Impl>(*impl_, q_model);
   return geometry::Guarded("FCL", [&]() -> absl::StatusOr<std::unique_ptr<CollisionChecker>> {
     impl->PlaceFixedParts();
     impl->AddEnvironment(environment);

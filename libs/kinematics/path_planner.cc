@@ -105,7 +105,7 @@ std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker,
 
 /// The segments one plan has found free, by their end states (exactly: the same ends give the
 /// same checked states), so a segment the search or a shortcut checked is not checked again when
-/// the simplified path is checked whole.
+/// the simplified path is checked whole. Not thread-safe: one plan's, like its OMPL setup.
 class FreeSegments {
  public:
   FreeSegments(const CollisionChecker& checker, double max_step_m)
@@ -113,22 +113,31 @@ class FreeSegments {
 
   /// Whether the segment from a to b (a excluded) is free at max_step_m.
   bool IsFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    std::vector<double> key(a.data(), a.data() + a.size());
-    key.insert(key.end(), b.data(), b.data() + b.size());
+    std::vector<double> key = KeyOf(a, b);
     if (free_.contains(key)) return true;
     if (FindContactOnSegment(checker_, a, b, max_step_m_)) return false;
-    free_.insert(std::move(key));
+    Remember(std::move(key));
     return true;
   }
 
   /// Records a segment found free by another walk over the same states.
-  void Add(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    std::vector<double> key(a.data(), a.data() + a.size());
-    key.insert(key.end(), b.data(), b.data() + b.size());
-    free_.insert(std::move(key));
-  }
+  void Add(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { Remember(KeyOf(a, b)); }
 
  private:
+  // A long search checks a motion for every extension it tries: beyond this many segments
+  // (about 20 MB for seven joints) no more are remembered; later ones are only checked.
+  static constexpr std::size_t kMaxRemembered = 1 << 17;
+
+  static std::vector<double> KeyOf(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    std::vector<double> key(a.data(), a.data() + a.size());
+    key.insert(key.end(), b.data(), b.data() + b.size());
+    return key;
+  }
+
+  void Remember(std::vector<double> key) {
+    if (free_.size() < kMaxRemembered) free_.insert(std::move(key));
+  }
+
   const CollisionChecker& checker_;
   double max_step_m_;
   absl::flat_hash_set<std::vector<double>> free_;
