@@ -108,8 +108,8 @@ std::optional<Contact> FindContactOnSegment(const CollisionChecker& checker,
 /// the simplified path is checked whole. Not thread-safe: one plan's, like its OMPL setup.
 class FreeSegments {
  public:
-  FreeSegments(const CollisionChecker& checker, double max_step_m)
-      : checker_(checker), max_step_m_(max_step_m) {}
+  FreeSegments(const CollisionChecker& checker, int n, double max_step_m)
+      : checker_(checker), n_(n), max_step_m_(max_step_m) {}
 
   /// Whether the segment from a to b (a excluded) is free at max_step_m.
   bool IsFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -120,8 +120,25 @@ class FreeSegments {
     return true;
   }
 
-  /// Records a segment found free by another walk over the same states.
-  void Add(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { Remember(KeyOf(a, b)); }
+  /// IsFree, walking from a when it must check: when the segment is not free,
+  /// `*last_valid_fraction` is the share of it before the first invalid state (for planners that
+  /// extend to the last valid state).
+  bool IsFreeFromStart(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                       double* last_valid_fraction) {
+    std::vector<double> key = KeyOf(a, b);
+    if (free_.contains(key)) return true;
+    if (FindFirstContactOnSegment(checker_, a, b, max_step_m_, last_valid_fraction)) return false;
+    Remember(std::move(key));
+    return true;
+  }
+
+  /// Whether every segment of the path is free (its first state is the plan's start, checked).
+  bool PathIsFree(const og::PathGeometric& path) {
+    for (std::size_t i = 1; i < path.getStateCount(); ++i) {
+      if (!IsFree(ToEigen(path.getState(i - 1), n_), ToEigen(path.getState(i), n_))) return false;
+    }
+    return true;
+  }
 
  private:
   // A long search checks a motion for every extension it tries: beyond this many segments
@@ -139,19 +156,15 @@ class FreeSegments {
   }
 
   const CollisionChecker& checker_;
+  int n_;
   double max_step_m_;
   absl::flat_hash_set<std::vector<double>> free_;
 };
 
 class DenseMotionValidator final : public ob::MotionValidator {
  public:
-  DenseMotionValidator(const ob::SpaceInformationPtr& si, const CollisionChecker* checker,
-                       FreeSegments* free_segments, int n, double max_step_m)
-      : ob::MotionValidator(si),
-        checker_(checker),
-        free_segments_(free_segments),
-        n_(n),
-        max_step_m_(max_step_m) {}
+  DenseMotionValidator(const ob::SpaceInformationPtr& si, FreeSegments* free_segments, int n)
+      : ob::MotionValidator(si), free_segments_(free_segments), n_(n) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     return free_segments_->IsFree(ToEigen(s1, n_), ToEigen(s2, n_));
@@ -160,9 +173,7 @@ class DenseMotionValidator final : public ob::MotionValidator {
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
     double fraction = 1.0;
-    const Eigen::VectorXd a = ToEigen(s1, n_), b = ToEigen(s2, n_);
-    const bool valid = !FindFirstContactOnSegment(*checker_, a, b, max_step_m_, &fraction);
-    if (valid) free_segments_->Add(a, b);
+    const bool valid = free_segments_->IsFreeFromStart(ToEigen(s1, n_), ToEigen(s2, n_), &fraction);
     if (!valid) {
       if (last_valid.first != nullptr) {
         si_->getStateSpace()->interpolate(s1, s2, fraction, last_valid.first);
@@ -173,10 +184,8 @@ class DenseMotionValidator final : public ob::MotionValidator {
   }
 
  private:
-  const CollisionChecker* checker_;
   FreeSegments* free_segments_;
   int n_;
-  double max_step_m_;
 };
 
 /// A joint-space problem from q_start to q_goal with our validity and segment checks.
@@ -196,8 +205,7 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(
   const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
   setup->setStateValidityChecker(
       [&checker, n](const ob::State* state) { return checker.IsValid(ToEigen(state, n)); });
-  si->setMotionValidator(
-      std::make_shared<DenseMotionValidator>(si, &checker, free_segments, n, options.max_step_m));
+  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si, free_segments, n));
   setup->setPlanner(Planners().at(options.planner)(si));
   if (!options.refine_until_budget) {
     // Every finite cost satisfies an infinite threshold: an anytime planner ends at its first path.
@@ -260,25 +268,6 @@ bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double
   return checked;
 }
 
-/// The first hint whose path, q_start then the hint's waypoints then q_goal, is free: its index,
-/// or -1. A hint of the wrong size, not finite or outside the limits is passed over.
-int FirstFreeHint(const std::vector<std::vector<Eigen::VectorXd>>& hints,
-                  const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
-                  FreeSegments* free_segments) {
-  for (size_t h = 0; h < hints.size(); ++h) {
-    const std::vector<Eigen::VectorXd>& via = hints[h];
-    const bool usable = !via.empty() && std::all_of(via.begin(), via.end(), [&](const auto& q) {
-      return q.size() == q_start.size() && q.allFinite();
-    });
-    if (!usable) continue;
-    bool free = free_segments->IsFree(q_start, via.front());
-    for (size_t i = 1; i < via.size() && free; ++i)
-      free = free_segments->IsFree(via[i - 1], via[i]);
-    if (free && free_segments->IsFree(via.back(), q_goal)) return static_cast<int>(h);
-  }
-  return -1;
-}
-
 /// The path q_start, via..., q_goal in OMPL's terms.
 og::PathGeometric PathThrough(const ob::SpaceInformationPtr& si, const Eigen::VectorXd& q_start,
                               const std::vector<Eigen::VectorXd>& via,
@@ -295,6 +284,28 @@ og::PathGeometric PathThrough(const ob::SpaceInformationPtr& si, const Eigen::Ve
   append(q_goal);
   si->freeState(state);
   return path;
+}
+
+/// The first hint whose path, q_start then the hint's waypoints then q_goal, is free: its index
+/// (and the path in `*path`), or -1. A hint of the wrong size or not finite is passed over; one
+/// outside the limits fails its check.
+int FirstFreeHint(const ob::SpaceInformationPtr& si,
+                  const std::vector<std::vector<Eigen::VectorXd>>& hints,
+                  const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                  FreeSegments* free_segments, og::PathGeometric* path) {
+  for (size_t h = 0; h < hints.size(); ++h) {
+    const std::vector<Eigen::VectorXd>& via = hints[h];
+    const bool usable = !via.empty() && std::all_of(via.begin(), via.end(), [&](const auto& q) {
+      return q.size() == q_start.size() && q.allFinite();
+    });
+    if (!usable) continue;
+    og::PathGeometric through = PathThrough(si, q_start, via, q_goal);
+    if (free_segments->PathIsFree(through)) {
+      *path = std::move(through);
+      return static_cast<int>(h);
+    }
+  }
+  return -1;
 }
 
 void QuietOmpl() {
@@ -400,14 +411,15 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     result.direct = true;
   } else {
     QuietOmpl();
-    FreeSegments free_segments(checker, options.max_step_m);
+    FreeSegments free_segments(checker, n, options.max_step_m);
     std::unique_ptr<og::SimpleSetup> setup =
         MakeSetup(arm, checker, q_start, q_goal, options, &free_segments);
     const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
-    result.via_hint = FirstFreeHint(options.via_hints, q_start, q_goal, &free_segments);
+    auto hinted = std::make_shared<og::PathGeometric>(si);
+    result.via_hint =
+        FirstFreeHint(si, options.via_hints, q_start, q_goal, &free_segments, hinted.get());
     if (result.via_hint >= 0) {
-      setup->getProblemDefinition()->addSolutionPath(std::make_shared<og::PathGeometric>(
-          PathThrough(si, q_start, options.via_hints[result.via_hint], q_goal)));
+      setup->getProblemDefinition()->addSolutionPath(hinted);
     } else {
       const ob::PlannerStatus status = setup->solve(budget_s);
       if (status != ob::PlannerStatus::EXACT_SOLUTION) {
@@ -423,12 +435,7 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     og::PathGeometric& path = setup->getSolutionPath();
     if (options.simplify) {
       auto passes = [&](const og::PathGeometric& candidate) {
-        bool ok = true;
-        for (std::size_t i = 1; i < candidate.getStateCount() && ok; ++i) {
-          ok = free_segments.IsFree(ToEigen(candidate.getState(i - 1), n),
-                                    ToEigen(candidate.getState(i), n));
-        }
-        return ok;
+        return free_segments.PathIsFree(candidate);
       };
       checked = Simplify(si, &path, budget_s - SecondsSince(started), passes);
     }
