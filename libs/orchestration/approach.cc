@@ -192,6 +192,17 @@ Eigen::Vector3d GroundMap::OnGround(const Eigen::Vector2d& p) const {
   return OnGroundPlane(p, ground_point_O_, ground_normal_O_);
 }
 
+std::pair<GroundMap::Cell, GroundMap::Cell> GroundMap::CellRange(
+    const std::vector<Eigen::Vector2d>& polygon, double margin_m) const {
+  Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
+  for (const Eigen::Vector2d& p : polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {CellOf(lo - Eigen::Vector2d::Constant(margin_m)),
+          CellOf(hi + Eigen::Vector2d::Constant(margin_m))};
+}
+
 Eigen::Vector2d GroundMap::CenterOf(const Cell& cell) const {
   return {(cell.first + 0.5) * options_.cell_m, (cell.second + 0.5) * options_.cell_m};
 }
@@ -204,13 +215,7 @@ std::vector<GroundMap::Cell> GroundMap::Covered(
   // polygon: every point of it the footprint could touch.
   const double reach = margin_m + options_.cell_m * M_SQRT1_2;
   for (const std::vector<Eigen::Vector2d>& polygon : polygons) {
-    Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
-    for (const Eigen::Vector2d& p : polygon) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const Cell a = CellOf(lo - Eigen::Vector2d::Constant(reach));
-    const Cell b = CellOf(hi + Eigen::Vector2d::Constant(reach));
+    const auto [a, b] = CellRange(polygon, reach);
     for (int i = a.first; i <= b.first; ++i) {
       for (int j = a.second; j <= b.second; ++j) {
         const Cell cell{i, j};
@@ -294,13 +299,7 @@ std::vector<std::vector<Eigen::Vector2d>> GroundMap::Swept(
 std::optional<Eigen::Vector3d> GroundMap::FirstObstacle(
     const std::vector<std::vector<Eigen::Vector2d>>& polygons, double margin_m) const {
   for (const std::vector<Eigen::Vector2d>& polygon : polygons) {
-    Eigen::Vector2d lo = polygon.front(), hi = polygon.front();
-    for (const Eigen::Vector2d& p : polygon) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const Cell a = CellOf(lo - Eigen::Vector2d::Constant(margin_m));
-    const Cell b = CellOf(hi + Eigen::Vector2d::Constant(margin_m));
+    const auto [a, b] = CellRange(polygon, margin_m);
     for (int i = a.first; i <= b.first; ++i) {
       for (int j = a.second; j <= b.second; ++j) {
         const auto it = obstacles_.find({i, j});

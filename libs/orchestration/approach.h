@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
@@ -157,6 +158,9 @@ class GroundMap {
  private:
   using Cell = std::pair<int, int>;
   Cell CellOf(const Eigen::Vector2d& p) const;
+  /// The lowest and highest cells of the polygon's bounding box, widened by `margin_m`.
+  std::pair<Cell, Cell> CellRange(const std::vector<Eigen::Vector2d>& polygon,
+                                  double margin_m) const;
   Eigen::Vector2d CenterOf(const Cell& cell) const;
   Eigen::Vector3d OnGround(const Eigen::Vector2d& p_O) const;  // on the ground plane.
   /// Every cell any of `polygons` (in O) covers, inflated by `margin_m`.
