@@ -69,10 +69,31 @@ class Run {
 
   // The joints now, into the history too (the camera pose at a stamp is looked up there).
   absl::StatusOr<JointState> JointsNow(Stage stage) {
-    absl::StatusOr<JointState> now = ports_.devices->GetJointState();
+    absl::StatusOr<JointState> now = ports_.devices->GetJointState(0);
     if (!now.ok()) return AtStage(stage, now.status());
     (void)robot_.history->AddJointState(now->stamp_ns, now->names, now->positions);
     return now;
+  }
+
+  // X_BC at `stamp_ns` from the joint history. A frame captured before the history begins (the
+  // first click after the orchestrator started, on a frame it relayed earlier) takes the joints
+  // at its stamp from the device layer's own history, which goes into ours.
+  absl::StatusOr<Eigen::Isometry3d> CameraPoseAt(const std::string& frame_id, int64_t stamp_ns) {
+    absl::StatusOr<Eigen::Isometry3d> X_BC =
+        robot_.history->LookupTransform(robot_.base_frame, frame_id, stamp_ns);
+    if (X_BC.ok() || !absl::IsOutOfRange(X_BC.status())) return X_BC;
+    absl::StatusOr<JointState> then = ports_.devices->GetJointState(stamp_ns);
+    if (!then.ok()) {
+      return absl::Status(X_BC.status().code(),
+                          absl::StrCat(X_BC.status().message(),
+                                       "; the devices' history: ", then.status().message()));
+    }
+    if (absl::Status s =
+            robot_.history->AddJointState(then->stamp_ns, then->names, then->positions);
+        !s.ok()) {
+      return X_BC.status();
+    }
+    return robot_.history->LookupTransform(robot_.base_frame, frame_id, stamp_ns);
   }
 
   absl::Status Ray();
@@ -175,8 +196,7 @@ absl::Status Run::Ray() {
                        now_.stamp_ns, "): no frame was captured then")));
   }
   const int64_t stamp = ClickStamp();
-  absl::StatusOr<Eigen::Isometry3d> X_BC =
-      robot_.history->LookupTransform(robot_.base_frame, camera->frame_id, stamp);
+  absl::StatusOr<Eigen::Isometry3d> X_BC = CameraPoseAt(camera->frame_id, stamp);
   if (!X_BC.ok()) {
     return AtStage(
         Stage::kRay,

@@ -206,8 +206,9 @@ class Devices {
   virtual ~Devices() = default;
   /// The camera `camera_id` (empty: the first). NOT_FOUND for an unknown camera.
   virtual absl::StatusOr<CameraView> GetCamera(const std::string& camera_id) = 0;
-  /// Every joint now, PTU included.
-  virtual absl::StatusOr<JointState> GetJointState() = 0;
+  /// Every joint, PTU included: now (stamp_ns 0), or at a past stamp from the device layer's
+  /// own history (OUT_OF_RANGE when it keeps nothing from then).
+  virtual absl::StatusOr<JointState> GetJointState(int64_t stamp_ns) = 0;
   /// Points the pan-tilt unit; the device time it took (ns).
   virtual absl::StatusOr<int64_t> Aim(double pan, double tilt) = 0;
   /// Takes the sensor `sensor_id`'s data over `window` (a sweep, or one frame) into `map`, chunk

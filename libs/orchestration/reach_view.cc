@@ -95,7 +95,7 @@ absl::StatusOr<ReachView> ComputeReachView(const std::string& camera_id, const R
   if (!camera.ok()) return camera.status();
   absl::StatusOr<camera::CameraModel> model = camera::CameraModel::Create(camera->calibration);
   if (!model.ok()) return model.status();
-  absl::StatusOr<JointState> now = ports.devices->GetJointState();
+  absl::StatusOr<JointState> now = ports.devices->GetJointState(0);
   if (!now.ok()) return now.status();
   (void)robot.history->AddJointState(now->stamp_ns, now->names, now->positions);
   const std::string& map_frame = robot.map_frame.empty() ? robot.base_frame : robot.map_frame;

@@ -196,9 +196,30 @@ void HardwareGatewayService::FillRobotState(v1::RobotState* state) const {
 }
 
 grpc::Status HardwareGatewayService::GetRobotState(grpc::ServerContext*,
-                                                   const v1::GetRobotStateRequest*,
+                                                   const v1::GetRobotStateRequest* request,
                                                    v1::RobotState* response) {
-  FillRobotState(response);
+  const int64_t stamp_ns = request->stamp_ns();
+  if (stamp_ns < 0) {
+    return wire::ToGrpcStatus(
+        absl::InvalidArgumentError(absl::StrCat("stamp_ns must be >= 0 (0: now), got ", stamp_ns)));
+  }
+  v1::RobotState state;
+  FillRobotState(&state);
+  if (stamp_ns != 0) {
+    if (stamp_ns > state.joints().header().stamp_ns()) {
+      return wire::ToGrpcStatus(absl::OutOfRangeError(
+          absl::StrCat("stamp_ns ", stamp_ns, " is after the rig's clock (",
+                       state.joints().header().stamp_ns(), "): no joint state is known then")));
+    }
+    absl::StatusOr<hardware::JointSnapshot> then = rig_->joints().At(stamp_ns);
+    if (!then.ok()) {
+      return wire::ToGrpcStatus(absl::OutOfRangeError(
+          absl::StrCat("stamp_ns ", stamp_ns, ": ", then.status().message())));
+    }
+    state.clear_joints();
+    ToJointState(*then, state.mutable_joints());
+  }
+  *response = std::move(state);
   return grpc::Status::OK;
 }
 

@@ -64,11 +64,13 @@ class GrpcDevices final : public orchestration::Devices {
                                      .calibration = wire::CalibrationFromProto(info)};
   }
 
-  absl::StatusOr<orchestration::JointState> GetJointState() override {
+  absl::StatusOr<orchestration::JointState> GetJointState(int64_t stamp_ns) override {
     grpc::ClientContext c;
     SetDeadline(&c, timeouts_.call_s);
+    v1::GetRobotStateRequest request;
+    request.set_stamp_ns(stamp_ns);
     v1::RobotState state;
-    if (grpc::Status s = gateway_->GetRobotState(&c, {}, &state); !s.ok())
+    if (grpc::Status s = gateway_->GetRobotState(&c, request, &state); !s.ok())
       return Answer(s, "gateway");
     return FromProto(state.joints());
   }

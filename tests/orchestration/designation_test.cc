@@ -315,6 +315,26 @@ TEST_F(DesignationTest, AStaleFrameStampIsOutOfRangeAtRay) {
               StartsWith("RAY: camera pose at the frame's capture time 1"));
 }
 
+// A frame captured before the pipeline's history began (the orchestrator started after it): the
+// camera pose comes from the joints the device layer kept for the frame's stamp.
+TEST_F(DesignationTest, AFrameFromBeforeTheHistoryTakesItsJointsFromTheDevices) {
+  request_.frame_stamp_ns = devices_.stamp_ns - 500'000'000;
+  devices_.past_shoulder = 0.7;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(log_.Count("GetJointStateAt"), 1);
+  EXPECT_EQ(result_.camera_stamp_ns, request_.frame_stamp_ns);
+  const Eigen::AngleAxisd R_BC(result_.X_BC.rotation());
+  EXPECT_NEAR(R_BC.angle(), 0.7, 1e-9);
+
+  // When the devices keep nothing from then either, both histories are named.
+  devices_.oldest_joint_stamp_ns = devices_.stamp_ns;
+  request_.frame_stamp_ns = 100'000'000;  // before both.
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("outside the kept joint-state history"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("the devices' history: time"));
+}
+
 RangeSensorInfo Sensor(const std::string& id, geometry::SensorKind kind) {
   return {.id = id, .kind = kind, .frame_id = id + "_frame", .mount_link = "base"};
 }

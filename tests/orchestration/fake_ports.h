@@ -96,7 +96,15 @@ class FakeDevices final : public Devices, FakeCalls {
         .width = 640, .height = 480, .K = {500, 0, 320, 0, 500, 240, 0, 0, 1}};
     return CameraView{.camera_id = camera_id, .frame_id = "camera", .calibration = calibration};
   }
-  absl::StatusOr<JointState> GetJointState() override {
+  absl::StatusOr<JointState> GetJointState(int64_t at_ns) override {
+    if (at_ns != 0) {  // the device layer's history: the shoulder at past_shoulder back to oldest.
+      if (absl::Status s = Called("GetJointStateAt"); !s.ok()) return s;
+      if (at_ns < oldest_joint_stamp_ns) {
+        return absl::OutOfRangeError(absl::StrCat("time ", at_ns, " is before the oldest"));
+      }
+      return JointState{
+          .stamp_ns = at_ns, .names = {"shoulder", "elbow"}, .positions = {past_shoulder, 0.2}};
+    }
     if (absl::Status s = Called("GetJointState"); !s.ok()) return s;
     stamp_ns += 1'000'000;  // 1 ms between readings.
     return JointState{
@@ -130,6 +138,8 @@ class FakeDevices final : public Devices, FakeCalls {
   }
 
   int64_t stamp_ns = 1'000'000'000;
+  int64_t oldest_joint_stamp_ns = 0;  // the device layer's history begins here.
+  double past_shoulder = 0.1;
   int64_t aim_device_ns = 500'000'000;
   double aimed_pan = 0, aimed_tilt = 0, scanned_range = 0;
   std::string scanned_sensor;

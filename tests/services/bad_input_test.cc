@@ -214,6 +214,8 @@ grpc::Status BadInputTest::Call(const testing::BadInput& c) {
       {"HardwareGateway.GetFrame", [](auto& t) { return Unary(gateway_, &G::GetFrame, t); }},
       {"HardwareGateway.StreamFrames",
        [](auto& t) { return Streamed(gateway_, &G::StreamFrames, t, 3); }},
+      {"HardwareGateway.GetRobotState",
+       [](auto& t) { return Unary(gateway_, &G::GetRobotState, t); }},
       {"HardwareGateway.StreamRobotState",
        [](auto& t) { return Streamed(gateway_, &G::StreamRobotState, t, 3); }},
       {"HardwareGateway.Aim", [](auto& t) { return Unary(gateway_, &G::Aim, t); }},

@@ -21,6 +21,7 @@
 namespace designate {
 namespace {
 
+using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -349,6 +350,56 @@ TEST_F(DesignateTest, AWristCameraFrameStampedAfterTheArmStoppedFindsItsPose) {
   EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
   ASSERT_FALSE(events.empty()) << status.error_message();
   EXPECT_EQ(events.front().stage(), v1::RAY);
+}
+
+// The very first click after the orchestrator started, on a frame captured before its session
+// (and its joint history) began: the camera pose comes from the gateway's own joint history.
+TEST_F(DesignateTest, TheFirstClickOnAFrameFromBeforeTheSessionFindsItsPose) {
+  grpc::ClientContext frame_context;
+  v1::GetFrameRequest get;
+  get.set_camera_id("wrist_camera");
+  v1::Frame frame;
+  ASSERT_TRUE(stub_->GetFrame(&frame_context, get, &frame).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  v1::DesignateRequest request;
+  request.set_camera_id("wrist_camera");
+  request.mutable_pixel()->set_u(320);
+  request.mutable_pixel()->set_v(240);
+  request.set_frame_stamp_ns(frame.stamp_ns());
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(request, &events);
+  EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
+  ASSERT_FALSE(events.empty()) << status.error_message();
+  EXPECT_EQ(events.front().stage(), v1::RAY);
+}
+
+// The gateway answers the joints at a past stamp from its own history, and refuses a stamp it
+// cannot know (negative, after its clock, before its history) naming stamp_ns.
+TEST_F(DesignateTest, TheGatewayAnswersTheJointsAtAPastStamp) {
+  const auto state_at = [&](int64_t stamp_ns, v1::RobotState* state) {
+    grpc::ClientContext context;
+    v1::GetRobotStateRequest request;
+    request.set_stamp_ns(stamp_ns);
+    return gateway_->GetRobotState(&context, request, state);
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the rig has some history.
+  v1::RobotState now;
+  ASSERT_TRUE(state_at(0, &now).ok());
+  const int64_t now_ns = now.joints().header().stamp_ns();
+  v1::RobotState then;
+  ASSERT_TRUE(state_at(now_ns - 100'000'000, &then).ok());
+  EXPECT_EQ(then.joints().header().stamp_ns(), now_ns - 100'000'000);
+  EXPECT_EQ(then.joints().name_size(), now.joints().name_size());
+  EXPECT_THAT(then.joints().position(), ElementsAreArray(now.joints().position()));  // still.
+  for (const auto& [stamp_ns, code] : std::vector<std::pair<int64_t, grpc::StatusCode>>{
+           {-1, grpc::StatusCode::INVALID_ARGUMENT},
+           {std::numeric_limits<int64_t>::max(), grpc::StatusCode::OUT_OF_RANGE},
+           {1, grpc::StatusCode::OUT_OF_RANGE}}) {
+    v1::RobotState refused;
+    const grpc::Status status = state_at(stamp_ns, &refused);
+    EXPECT_EQ(status.error_code(), code) << stamp_ns;
+    EXPECT_THAT(status.error_message(), HasSubstr("stamp_ns")) << stamp_ns;
+  }
 }
 
 // A clicked frame cannot be stamped after the robot's clock, nor before the epoch.
