@@ -9,6 +9,9 @@
 #                                  kinematics)
 #   client.pem client.key          a client certificate, subject CN=CLIENT_NAME (default ocu-1),
 #                                  O=designate test
+#   orchestrator.pem/.key perception.pem/.key
+#                                  the internal services' client certificates (CN=orchestrator,
+#                                  CN=perception), for peers.tls and server.tls.allowed_clients
 #   other-ca.pem other-client.pem other-client.key
 #                                  a client certificate from an unrelated CA (must be refused)
 set -euo pipefail
@@ -35,8 +38,11 @@ leaf server "/O=designate test/CN=designate server" ca \
   "subjectAltName=DNS:localhost,IP:127.0.0.1,IP:::1,DNS:orchestrator,DNS:gateway,DNS:perception,DNS:kinematics
 extendedKeyUsage=serverAuth,clientAuth"
 leaf client "/O=designate test/CN=$client" ca "extendedKeyUsage=clientAuth"
+for service in orchestrator perception; do
+  leaf $service "/O=designate test/CN=$service" ca "extendedKeyUsage=clientAuth"
+done
 ca other-ca "/O=somebody else/CN=another CA"
 leaf other-client "/O=somebody else/CN=intruder" other-ca "extendedKeyUsage=clientAuth"
 rm -f ./*.srl
 chmod 600 ./*.key
-echo "test certificates in $dir: ca.pem, server.pem/.key, client.pem/.key (CN=$client), other-client.pem/.key"
+echo "test certificates in $dir: ca.pem, server.pem/.key, client.pem/.key (CN=$client), orchestrator.pem/.key, perception.pem/.key, other-client.pem/.key"

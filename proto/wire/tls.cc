@@ -1,13 +1,16 @@
 #include "proto/wire/tls.h"
 
 #include <grpc/grpc_security_constants.h>
+#include <grpcpp/security/auth_metadata_processor.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 
 namespace designate::wire {
 namespace {
@@ -25,6 +28,47 @@ absl::StatusOr<std::string> ReadPem(const std::string& path, absl::string_view w
   }
   return bytes.str();
 }
+
+// Who may call: every call's client identity (its certificate's common name and DNS subject
+// alternative names) against a list, after the handshake verified the certificate. Health and
+// reflection are open to any verified client.
+class AllowedClients final : public grpc::AuthMetadataProcessor {
+ public:
+  explicit AllowedClients(std::vector<std::string> allowed) : allowed_(std::move(allowed)) {}
+
+  bool IsBlocking() const override { return false; }  // no I/O: answered on the call's thread.
+
+  grpc::Status Process(const InputMetadata& metadata, grpc::AuthContext* context, OutputMetadata*,
+                       OutputMetadata*) override {
+    const auto path = metadata.find(":path");
+    std::string method =
+        path == metadata.end() ? "" : std::string(path->second.data(), path->second.size());
+    if (absl::StartsWith(method, "/")) method.erase(0, 1);
+    if (absl::StartsWith(method, "grpc.health.v1.Health/") ||
+        absl::StartsWith(method, "grpc.reflection.")) {
+      return grpc::Status::OK;
+    }
+    std::vector<std::string> names;
+    for (const char* property : {GRPC_X509_CN_PROPERTY_NAME, GRPC_X509_SAN_PROPERTY_NAME}) {
+      for (const grpc::string_ref& value : context->FindPropertyValues(property)) {
+        names.emplace_back(value.data(), value.size());
+      }
+    }
+    for (const std::string& name : names) {
+      if (std::find(allowed_.begin(), allowed_.end(), name) != allowed_.end()) {
+        return grpc::Status::OK;
+      }
+    }
+    return grpc::Status(
+        grpc::StatusCode::PERMISSION_DENIED,
+        absl::StrCat("client '", names.empty() ? "(no name)" : names.front(), "' may not call ",
+                     method.empty() ? "this port's services" : method, ": this port allows only ",
+                     absl::StrJoin(allowed_, ", ")));
+  }
+
+ private:
+  const std::vector<std::string> allowed_;
+};
 
 }  // namespace
 
@@ -62,7 +106,11 @@ std::shared_ptr<grpc::ServerCredentials> ServerCredentialsFor(const TlsPem* pem)
       GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
   options.pem_root_certs = pem->ca;
   options.pem_key_cert_pairs.push_back({pem->key, pem->cert});
-  return grpc::SslServerCredentials(options);
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::SslServerCredentials(options);
+  if (!pem->allowed_clients.empty()) {
+    credentials->SetAuthMetadataProcessor(std::make_shared<AllowedClients>(pem->allowed_clients));
+  }
+  return credentials;
 }
 
 std::shared_ptr<grpc::ChannelCredentials> ChannelCredentialsFor(const TlsPem* pem) {

@@ -16,6 +16,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
@@ -34,6 +35,10 @@ struct TlsFiles {
 /// The files' contents.
 struct TlsPem {
   std::string cert, key, ca;
+  // Server side only: the client identities (a certificate's common name or one of its DNS
+  // subject alternative names) that may call this port's services. Empty: any certificate `ca`
+  // signed. Health and reflection stay open to every verified client (probes, grpcurl).
+  std::vector<std::string> allowed_clients;
 };
 
 /// Reads `files` (relative paths against `base_dir` when it is not empty). All three are needed:
@@ -46,7 +51,9 @@ absl::StatusOr<TlsPem> LoadTls(const TlsFiles& files, absl::string_view prefix,
 /// Only a CA (`flag` names it in errors): TLS that verifies the server but shows no certificate.
 absl::StatusOr<TlsPem> LoadTlsCa(const std::string& ca, absl::string_view flag);
 
-/// Server credentials that require and verify a client certificate; insecure ones without `pem`.
+/// Server credentials that require and verify a client certificate, and with
+/// pem->allowed_clients refuse every other client's calls PERMISSION_DENIED (naming the client,
+/// the method and who may call it); insecure ones without `pem`.
 std::shared_ptr<grpc::ServerCredentials> ServerCredentialsFor(const TlsPem* pem);
 /// Channel credentials that verify the server against pem->ca and present pem->cert (when it has
 /// one); insecure ones without `pem`.

@@ -37,12 +37,32 @@ void ReadIfPresent(const YAML::Node& section, const char* key, T* value) {
 // A `tls` mapping: its three paths, loaded (relative ones beside the config file).
 absl::StatusOr<wire::TlsPem> ReadTls(const YAML::Node& node, const std::string& where,
                                      const char* ca_key, const std::string& base_dir) {
-  if (absl::Status s = CheckKeys(node, where, {"cert", "key", ca_key}); !s.ok()) return s;
+  const bool server_side = std::string(ca_key) == "client_ca";
+  std::vector<std::string> keys = {"cert", "key", ca_key};
+  if (server_side) keys.push_back("allowed_clients");
+  if (absl::Status s = CheckKeys(node, where, keys); !s.ok()) return s;
   wire::TlsFiles files;
   ReadIfPresent(node, "cert", &files.cert);
   ReadIfPresent(node, "key", &files.key);
   ReadIfPresent(node, ca_key, &files.ca);
-  return wire::LoadTls(files, where + ".", base_dir, ca_key);
+  absl::StatusOr<wire::TlsPem> pem = wire::LoadTls(files, where + ".", base_dir, ca_key);
+  if (!pem.ok() || !server_side || !node["allowed_clients"]) return pem;
+  const YAML::Node allowed = node["allowed_clients"];
+  if (!allowed.IsSequence() || allowed.size() == 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where,
+        ".allowed_clients must be a list of certificate names (leave it out to allow every "
+        "certificate client_ca signed)"));
+  }
+  for (const YAML::Node& name : allowed) {
+    const std::string text = name.IsScalar() ? name.as<std::string>() : "";
+    if (text.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ".allowed_clients holds an empty or non-text entry"));
+    }
+    pem->allowed_clients.push_back(text);
+  }
+  return pem;
 }
 
 absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>& allowed_sections,

@@ -4,8 +4,10 @@
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "grpc/health/v1/health.pb.h"
 
 namespace designate::chassis {
@@ -19,7 +21,35 @@ bool SplitHostPort(const std::string& address, std::string* host, int* port) {
   return absl::SimpleAtoi(address.substr(colon + 1), port) && *port >= 0 && *port <= 65535;
 }
 
+bool IsLoopback(std::string host) {
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  return host == "localhost" || host == "::1" || absl::StartsWith(host, "127.");
+}
+
 }  // namespace
+
+std::string RolesWarning(const ServerOptions& options,
+                         const std::vector<std::string>& service_names) {
+  std::string host;
+  int port = 0;
+  if (options.listen_address.empty() || !SplitHostPort(options.listen_address, &host, &port) ||
+      IsLoopback(host)) {
+    return "";
+  }
+  std::vector<std::string> internal;
+  for (const std::string& name : service_names) {
+    if (name != "designate.v1.Orchestrator") internal.push_back(name);
+  }
+  if (internal.empty()) return "";
+  if (options.tls && !options.tls->allowed_clients.empty()) return "";
+  return absl::StrCat(
+      absl::StrJoin(internal, ", "), " on ", options.listen_address,
+      options.tls ? " with TLS but no server.tls.allowed_clients: any certificate client_ca signed"
+                  : " in plaintext: anyone who reaches this address",
+      " may move the arm, replace its model or clear the map (docs/deploy.md \"Roles\")");
+}
 
 absl::Status ServerOptions::Validate() const {
   std::string host;

@@ -38,6 +38,13 @@ struct ServerOptions {
   absl::Status Validate() const;
 };
 
+/// Why these options leave the robot's internal services (the gateway, perception, kinematics)
+/// open to whoever reaches the port, or "" when they do not: a listener on an address other than
+/// a loopback one, in plaintext or with TLS that names no allowed_clients (docs/deploy.md "Roles").
+/// `service_names` are the full proto names served there.
+std::string RolesWarning(const ServerOptions& options,
+                         const std::vector<std::string>& service_names);
+
 /// A service to register with its full proto name ("designate.v1.Perception"), used for health.
 struct NamedService {
   std::string full_name;

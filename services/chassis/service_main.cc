@@ -124,11 +124,20 @@ int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
     spdlog::warn("server.internal_listen ignored: {} has no internal services of its own",
                  spec.program);
   }
+  const auto warn_roles = [](const ServerOptions& options,
+                             const std::vector<NamedService>& services) {
+    std::vector<std::string> names;
+    for (const NamedService& service : services) names.push_back(service.full_name);
+    if (std::string warning = RolesWarning(options, names); !warning.empty()) {
+      spdlog::warn("{}", warning);
+    }
+  };
   std::unique_ptr<RunningServer> internal;
   if (!bundle->internal_services.empty()) {
     ServerOptions options = config->server;
     options.listen_address = config->internal_listen;
     options.tls = config->internal_tls;
+    warn_roles(options, bundle->internal_services);
     absl::StatusOr<std::unique_ptr<RunningServer>> started =
         RunningServer::Start(options, std::move(bundle->internal_services));
     if (!started.ok()) return FailLine(spec.program, started.status().message(), 1);
@@ -140,6 +149,7 @@ int RunServiceMain(int argc, char** argv, const ServiceMainSpec& spec) {
       spdlog::info("internal services on {}", internal->address());
     }
   }
+  warn_roles(config->server, bundle->services);
   absl::StatusOr<std::unique_ptr<RunningServer>> server =
       RunningServer::Start(config->server, std::move(bundle->services));
   if (!server.ok()) return FailLine(spec.program, server.status().message(), 1);

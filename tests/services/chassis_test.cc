@@ -102,6 +102,27 @@ TEST(ChassisConfigTest, ValidateNamesTheBadValue) {
   EXPECT_THAT(std::string(config.Validate().message()), HasSubstr("'no-port'"));
 }
 
+// An internal service on an address beyond the machine, with no client names to check, is open to
+// whoever reaches it: the server says so at start. The orchestrator alone, or a loopback address,
+// is not.
+TEST(RolesWarningTest, NamesAnInternalServiceOpenBeyondTheLoopback) {
+  ServerOptions options;
+  const std::vector<std::string> gateway = {"designate.v1.HardwareGateway"};
+  options.listen_address = "0.0.0.0:50051";
+  EXPECT_THAT(RolesWarning(options, gateway),
+              HasSubstr("designate.v1.HardwareGateway on 0.0.0.0:50051 in plaintext"));
+  EXPECT_EQ(RolesWarning(options, {"designate.v1.Orchestrator"}), "");
+  options.tls = wire::TlsPem{};
+  EXPECT_THAT(RolesWarning(options, gateway), HasSubstr("no server.tls.allowed_clients"));
+  options.tls->allowed_clients = {"orchestrator"};
+  EXPECT_EQ(RolesWarning(options, gateway), "");
+  options.tls.reset();
+  for (const char* loopback : {"127.0.0.1:50051", "[::1]:50051", "localhost:50051", ""}) {
+    options.listen_address = loopback;
+    EXPECT_EQ(RolesWarning(options, gateway), "") << loopback;
+  }
+}
+
 TEST(PeerChannelsTest, UnsetPeerIsUnavailableNamingIt) {
   PeerChannels peers;
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = peers.Get(Peer::kPerception);

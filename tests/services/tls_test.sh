@@ -67,15 +67,31 @@ printf 'server: {tls: {cert: %s/server.pem, key: %s/server.key}}\n' "$c" "$c" > 
 [[ $rc -eq 2 && $(wc -l < "$work/err.txt") -eq 1 ]] && grep -q "server.tls.client_ca is missing" "$work/err.txt" \
   || fail "half a TLS section: rc $rc, $(cat "$work/err.txt")"
 
-# Four processes, every link over mutual TLS: the orchestrator is a client of the other three.
-srv="server: {tls: {cert: $c/server.pem, key: $c/server.key, client_ca: $c/ca.pem}}"
-printf '%s\nhardware_gateway: {time_scale: 0}\n' "$srv" > "$work/gw.yaml"
-printf '%s\n' "$srv" > "$work/srv.yaml"
-printf '%s\norchestrator: {audit_db: %s/audit4.db}\n' "$srv" "$work" > "$work/or.yaml"
-printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/server.pem, key: %s/server.key}}\n' "$c" "$c" "$c" >> "$work/or.yaml"
+# allowed_clients belongs to a server's tls only, and is a list of names.
+printf 'server: {tls: {cert: %s/server.pem, key: %s/server.key, client_ca: %s/ca.pem, allowed_clients: []}}\n' \
+  "$c" "$c" "$c" > "$work/empty.yaml"
+"$bin/designate-kinematics" --config "$work/empty.yaml" > /dev/null 2> "$work/err.txt"; rc=$?
+[[ $rc -eq 2 ]] && grep -q "server.tls.allowed_clients must be a list" "$work/err.txt" \
+  || fail "an empty allowed_clients: rc $rc, $(cat "$work/err.txt")"
+printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/client.pem, key: %s/client.key, allowed_clients: [x]}}\n' \
+  "$c" "$c" "$c" > "$work/peers.yaml"
+"$bin/designate-orchestrator" --config "$work/peers.yaml" > /dev/null 2> "$work/err.txt"; rc=$?
+[[ $rc -eq 2 ]] && grep -q "unknown key 'allowed_clients'" "$work/err.txt" \
+  || fail "allowed_clients in peers.tls: rc $rc, $(cat "$work/err.txt")"
+
+# Four processes, every link over mutual TLS: the orchestrator is a client of the other three,
+# each with its own certificate. One CA signs the operators' and the services' certificates here,
+# so the internal ports name who may call them (allowed_clients): an operator's certificate
+# passes the handshake there but no call, except health.
+srv="cert: $c/server.pem, key: $c/server.key, client_ca: $c/ca.pem"
+printf 'server: {tls: {%s, allowed_clients: [orchestrator, perception]}}\nhardware_gateway: {time_scale: 0}\n' \
+  "$srv" > "$work/gw.yaml"
+printf 'server: {tls: {%s, allowed_clients: [orchestrator]}}\n' "$srv" > "$work/srv.yaml"
+printf 'server: {tls: {%s}}\norchestrator: {audit_db: %s/audit4.db}\n' "$srv" "$work" > "$work/or.yaml"
+printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/orchestrator.pem, key: %s/orchestrator.key}}\n' "$c" "$c" "$c" >> "$work/or.yaml"
 # Perception takes the robot description from the gateway, over TLS too.
-printf '%s\nperception: {}\n' "$srv" > "$work/pe.yaml"
-printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/server.pem, key: %s/server.key}}\n' "$c" "$c" "$c" >> "$work/pe.yaml"
+printf 'server: {tls: {%s, allowed_clients: [orchestrator]}}\nperception: {}\n' "$srv" > "$work/pe.yaml"
+printf 'peers: {tls: {ca: %s/ca.pem, cert: %s/perception.pem, key: %s/perception.key}}\n' "$c" "$c" "$c" >> "$work/pe.yaml"
 if start designate-hardware-gateway --config "$work/gw.yaml" && gw=$addr && gw_pid=$pid &&
    start designate-perception --config "$work/pe.yaml" --gateway "$gw" && pe=$addr && pe_pid=$pid &&
    start designate-kinematics --config "$work/srv.yaml" && ki=$addr && ki_pid=$pid &&
@@ -83,11 +99,28 @@ if start designate-hardware-gateway --config "$work/gw.yaml" && gw=$addr && gw_p
   "$bin/designate-cli" --server "$addr" "${good[@]}" designate --camera mast_camera --pixel 440,560 -o "" \
     > "$work/d4.txt" 2>&1 || fail "designation over four TLS links: $(cat "$work/d4.txt")"
   "$bin/designate-cli" --server "$gw" cameras > "$work/out.txt" 2>&1 && fail "the gateway took a plaintext client"
+  # The operator's certificate on the internal ports: refused per call, naming the client.
+  "$bin/designate-cli" --server "$gw" "${good[@]}" robot-state > "$work/out.txt" 2>&1 && fail "the gateway served an operator"
+  grep -q "PERMISSION_DENIED: client 'ocu-alice' may not call designate.v1.HardwareGateway/GetRobotState" "$work/out.txt" \
+    || fail "the gateway's refusal: $(cat "$work/out.txt")"
+  "$bin/designate-cli" --server "$ki" "${good[@]}" workspace > "$work/out.txt" 2>&1 && fail "kinematics served an operator"
+  grep -q "PERMISSION_DENIED.*ocu-alice" "$work/out.txt" || fail "kinematics' refusal: $(cat "$work/out.txt")"
+  # Perception may read the gateway, not the kinematics service.
+  "$bin/designate-cli" --server "$gw" --ca "$c/ca.pem" --cert "$c/perception.pem" --key "$c/perception.key" \
+    robot-state > "$work/out.txt" 2>&1 || fail "the gateway refused perception: $(cat "$work/out.txt")"
+  "$bin/designate-cli" --server "$ki" --ca "$c/ca.pem" --cert "$c/perception.pem" --key "$c/perception.key" \
+    workspace > "$work/out.txt" 2>&1 && fail "kinematics served perception"
+  grep -q "PERMISSION_DENIED.*'perception'" "$work/out.txt" || fail "kinematics' refusal of perception: $(cat "$work/out.txt")"
+  # Health stays open to any verified client (probes).
+  "$bin/designate-health" --server "$gw" "${good[@]}" > "$work/out.txt" 2>&1 \
+    || fail "health on the gateway with an operator's certificate: $(cat "$work/out.txt")"
   kill -TERM $pid $gw_pid $pe_pid $ki_pid; wait $pid $gw_pid $pe_pid $ki_pid 2>/dev/null
+else
+  fail "the four-process stack over TLS did not start"
 fi
 
 if ((failures > 0)); then
   echo "$failures check(s) failed"
   exit 1
 fi
-echo "ok: mutual TLS refuses plaintext, missing and foreign certificates, names clients by subject, and carries internal links"
+echo "ok: mutual TLS refuses plaintext, missing and foreign certificates, names clients by subject, carries internal links, and the internal ports serve only the clients they name"
