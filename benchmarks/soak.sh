@@ -27,7 +27,7 @@ rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
 mib() { awk -v kb="$1" 'BEGIN { printf "%.1f", kb / 1024 }'; }
 # Objects of the default scene and pixels between them, as the mast camera sees them.
 pixels=(440,560 700,420 900,470 300,500 640,300 1000,600 200,650 640,560 520,480 800,380)
-declare -A outcomes faults
+declare -A outcomes faults examples
 restart() {  # restart NAME: SIGKILL the peer and start it again on its own port.
   case $1 in
     gateway) kill -9 $gw_pid; wait $gw_pid 2>/dev/null
@@ -75,6 +75,7 @@ for ((i = 1; i <= n; i++)); do
     [[ -n $code ]] || code="no status: $(tail -1 "$work/out.txt" | cut -c1-60)"
   fi
   outcomes["$code"]=$((${outcomes["$code"]:-0} + 1))
+  [[ -n ${examples["$code"]:-} ]] || examples["$code"]=$(grep -m1 -F "${code%%:*}" "$work/out.txt" | cut -c1-200)
   done_count=$((done_count + 1))
 done
 elapsed=$((SECONDS - start_s))
@@ -82,9 +83,9 @@ health=$("$bin/designate-cli" --server "$or" health 2>&1 | tr '\n' ' ')
 
 echo "## Soak: $done_count designations in $elapsed s (seed $seed)"
 echo
-echo "| outcome (status: stage) | count |"
-echo "|---|---|"
-for k in "${!outcomes[@]}"; do echo "| $k | ${outcomes[$k]} |"; done | sort -t'|' -k3 -nr
+echo "| outcome (status: stage) | count | first message |"
+echo "|---|---|---|"
+for k in "${!outcomes[@]}"; do echo "| $k | ${outcomes[$k]} | ${examples[$k]//|/\\|} |"; done | sort -t'|' -k3 -nr
 echo
 echo "| fault injected | count |"
 echo "|---|---|"

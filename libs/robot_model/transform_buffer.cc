@@ -89,6 +89,11 @@ absl::Status TransformBuffer::AddJointState(int64_t stamp_ns, const std::vector<
         absl::StrCat("joint state stamp must be positive nanoseconds, got ", stamp_ns));
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!states_.empty() && stamp_ns < states_.rbegin()->first - SecondsToNs(options_.history_s)) {
+    // Older than anything the buffer keeps: the source's clock went back (a restarted device
+    // layer, a replay started over). What is kept is on the old clock: start again from here.
+    states_.clear();
+  }
   auto after = states_.upper_bound(stamp_ns);
   Eigen::VectorXd q =
       after == states_.begin() ? model_.DefaultPositions() : std::prev(after)->second;

@@ -49,6 +49,7 @@ class TransformBuffer {
       RobotModel model, TransformBufferOptions options = {});
 
   const RobotModel& model() const { return model_; }
+  const TransformBufferOptions& options() const { return options_; }
 
   /// Declares frame `child` fixed at X_PC in frame `parent`. The child is a new frame, or the
   /// URDF's root link (to hang the robot under, say, "world"); restating a static transform updates
@@ -60,7 +61,8 @@ class TransformBuffer {
   /// Records the named joints' positions at stamp_ns. Joints left out keep their value from the
   /// state before this one (the model's default positions for the first). Unknown joint:
   /// NOT_FOUND; NaN, a mimic or fixed joint, a stamp <= 0: INVALID_ARGUMENT. The buffer is
-  /// unchanged after an error.
+  /// unchanged after an error. A stamp more than history_s before the newest kept state means
+  /// the source's clock went back (a restarted device layer): the history starts again from it.
   absl::Status AddJointState(int64_t stamp_ns, const std::vector<std::string>& names,
                              const std::vector<double>& positions);
 

@@ -152,13 +152,22 @@ absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
       // load the session's again rather than fail every GOAL after it.
       absl::StatusOr<bool> kept = KinematicsHoldsTheArm(*session_);
       if (!kept.ok()) return kept.status();
-      if (*kept) return session_;
+      if (*kept) {
+        // A gateway restarted between designations ended the state stream: follow it again.
+        if (!following_) FollowInBackground(session_);
+        return session_;
+      }
       spdlog::warn("kinematics lost the robot's arm (restarted?): loading it again");
     }
   }
   auto session = std::make_shared<Session>();
   if (absl::Status s = StartSession(session.get()); !s.ok()) return s;
   session_ = session;
+  FollowInBackground(session);
+  return session;
+}
+
+void OrchestratorService::FollowInBackground(std::shared_ptr<Session> session) {
   if (state_thread_.joinable()) {
     {
       std::lock_guard context_lock(state_context_mutex_);
@@ -166,8 +175,11 @@ absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
     }
     state_thread_.join();
   }
-  state_thread_ = std::thread([this, session] { FollowRobotState(session); });
-  return session;
+  following_ = true;
+  state_thread_ = std::thread([this, session] {
+    FollowRobotState(session);
+    following_ = false;
+  });
 }
 
 void OrchestratorService::DropSession() {
@@ -189,6 +201,7 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
   v1::StreamRobotStateRequest request;
   request.set_rate_hz(50);
   auto reader = (*gateway)->StreamRobotState(&context, request);
+  spdlog::info("following the gateway's robot state (joint history of the session)");
   v1::RobotState state;
   while (!shutting_down_ && reader->Read(&state)) {
     const auto& j = state.joints();
@@ -198,7 +211,12 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
                         state.base_moving());
   }
   context.TryCancel();
-  reader->Finish();
+  if (const grpc::Status s = reader->Finish(); !shutting_down_ && !s.ok()) {
+    spdlog::warn(
+        "the gateway's robot-state stream ended ({}); followed again at the next "
+        "designation",
+        s.error_message());
+  }
   std::lock_guard lock(state_context_mutex_);
   state_context_ = nullptr;
 }

@@ -140,6 +140,8 @@ class OrchestratorService final : public v1::Orchestrator::Service {
                            grpc::ServerWriter<v1::DesignateEvent>* writer,
                            v1::DesignateResult* result);
   void FollowRobotState(std::shared_ptr<Session> session);
+  /// (Re)starts the thread that runs FollowRobotState; the caller holds session_mutex_.
+  void FollowInBackground(std::shared_ptr<Session> session);
   /// Takes the arm for `client` (execute); FAILED_PRECONDITION naming the holder otherwise.
   absl::Status TakeArm(const std::string& client);
   void ReleaseArm(const std::string& client);
@@ -151,6 +153,7 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   std::shared_ptr<Session> session_;
   std::atomic<bool> shutting_down_{false};
   std::thread state_thread_;
+  std::atomic<bool> following_{false};  // the state thread is reading the gateway's stream.
   std::mutex state_context_mutex_;
   grpc::ClientContext* state_context_ = nullptr;
   orchestration::SweepMemory sweeps_;  // the last sweep, shared by every designation.

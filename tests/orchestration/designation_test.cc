@@ -306,13 +306,13 @@ TEST_F(DesignationTest, BadRequestsAndOptionsChangeNothing) {
 }
 
 TEST_F(DesignationTest, AStaleFrameStampIsOutOfRangeAtRay) {
-  request_.frame_stamp_ns = 1;  // long before any joint state the history holds.
-  ASSERT_TRUE(
-      history_->AddJointState(devices_.stamp_ns + 120'000'000'000, {"shoulder"}, {0.0}).ok());
+  request_.frame_stamp_ns = 1;  // longer before the joints now than the history keeps (60 s).
+  devices_.stamp_ns = 200'000'000'000;
   const absl::Status status = Run();
   EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
   EXPECT_THAT(std::string(status.message()),
               StartsWith("RAY: camera pose at the frame's capture time 1"));
+  EXPECT_EQ(log_.Count("GetJointStateAt"), 0);  // what the devices kept could not be kept here.
 }
 
 // A frame captured before the pipeline's history began (the orchestrator started after it): the

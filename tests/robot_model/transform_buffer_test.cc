@@ -81,6 +81,20 @@ TEST_F(TransformBufferTest, OldStatesAgeOut) {
   EXPECT_EQ(buffer_->PositionsAt(kT0).status().code(), absl::StatusCode::kOutOfRange);
 }
 
+// A restarted device layer stamps from a clock behind the old one (the simulator's runs ahead of
+// the wall clock by the device time it skipped). A state older than the whole kept window starts
+// the history again; one within the window is an ordinary late state.
+TEST_F(TransformBufferTest, AClockThatWentBackStartsTheHistoryAgain) {
+  ASSERT_TRUE(buffer_->AddJointState(kT0 + 100 * kSecond, {"j1"}, {0.3}).ok());
+  ASSERT_TRUE(buffer_->AddJointState(kT0 + 95 * kSecond, {"j1"}, {0.2}).ok());  // late, kept.
+  EXPECT_EQ(buffer_->HistoryRange()->first, kT0 + 95 * kSecond);
+  ASSERT_TRUE(buffer_->AddJointState(kT0, {"j1"}, {0.1}).ok());  // 100 s back: a new clock.
+  EXPECT_EQ(*buffer_->HistoryRange(), std::make_pair(kT0, kT0));
+  const absl::StatusOr<Eigen::VectorXd> q = buffer_->PositionsAt(kT0);
+  ASSERT_TRUE(q.ok()) << q.status();
+  EXPECT_DOUBLE_EQ((*q)[PositionIndex("j1")], 0.1);
+}
+
 TEST_F(TransformBufferTest, StaticFramesNeedNoJointState) {
   const Eigen::Isometry3d X_WorldBase =
       geometry::MakeTransform(Eigen::Vector3d(1, 2, 0), Eigen::Vector3d(0, 0, kPi / 2));

@@ -220,6 +220,16 @@ if ((stack_ok)) && start_orchestrator; then
   grep -q "^\[SCAN.*into the map" "$work/d2.txt" || fail "no sweep after perception restarted: $(cat "$work/d2.txt")"
   grep -Eq "executed|FAILED_PRECONDITION: REFINE: cannot tell the clicked surface" "$work/d2.txt" \
     || fail "designation after perception restarted: $(cat "$work/d2.txt")"
+  # The gateway restarted between two designations: the orchestrator follows the new one's robot
+  # state again (the joint history the camera poses come from), on the new one's clock.
+  followed=$(grep -c "following the gateway's robot state" "$work/designate-orchestrator.log")
+  kill -9 $gw_pid; wait $gw_pid 2>/dev/null
+  LISTEN=$gw start designate-hardware-gateway --config "$work/gateway.yaml" && gw_pid=$pid
+  "${cli[@]}" designate --camera mast_camera --pixel 440,560 -o "" > "$work/dg.txt" 2>&1
+  grep -q "^\[RAY" "$work/dg.txt" || fail "designation after the gateway restarted: $(cat "$work/dg.txt")"
+  sleep 0.5
+  [[ $(grep -c "following the gateway's robot state" "$work/designate-orchestrator.log") -gt $followed ]] \
+    || fail "the orchestrator did not follow the restarted gateway: $(tail -5 "$work/designate-orchestrator.log")"
   # Kinematics restarted between two designations (no call saw it down): the orchestrator loads
   # the arm into the new one instead of failing every GOAL with "no robot loaded" (the soak found it).
   kill -9 $ki_pid; wait $ki_pid 2>/dev/null
@@ -233,7 +243,7 @@ if ((stack_ok)) && start_orchestrator; then
   kill -9 $or_pid; wait $or_pid 2>/dev/null
   if start_orchestrator; then
     "${cli_cmd[@]}" --server "$or" history --limit 100 > "$work/history.txt" 2>&1 || fail "history: $(cat "$work/history.txt")"
-    [[ $(wc -l < "$work/history.txt") -eq 10 ]] || fail "audit log after kill -9 (5 system_test + 5 here): $(cat "$work/history.txt")"
+    [[ $(wc -l < "$work/history.txt") -eq 11 ]] || fail "audit log after kill -9 (5 system_test + 6 here): $(cat "$work/history.txt")"
     cmp -s "$work/history_before.txt" "$work/history.txt" || fail "the audit log changed across kill -9"
     grep -q "UNAVAILABLE" "$work/history.txt" || fail "audit log lacks the failed designation: $(cat "$work/history.txt")"
     kill -TERM $or_pid; wait $or_pid 2>/dev/null
