@@ -75,7 +75,7 @@ for ((i = 1; i <= n; i++)); do
     [[ -n $code ]] || code="no status: $(tail -1 "$work/out.txt" | cut -c1-60)"
   fi
   outcomes["$code"]=$((${outcomes["$code"]:-0} + 1))
-  [[ -n ${examples["$code"]:-} ]] || examples["$code"]=$(grep -m1 -F "${code%%:*}" "$work/out.txt" | cut -c1-200)
+  [[ -n ${examples["$code"]:-} ]] || examples["$code"]=$(grep -m1 -F "${code%%:*}" "$work/out.txt" | cut -c1-400)
   done_count=$((done_count + 1))
 done
 elapsed=$((SECONDS - start_s))
