@@ -1,5 +1,6 @@
 #include "hardware_gateway/sim/depth_models.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -9,25 +10,54 @@ namespace {
 
 struct DepthPixel {
   double z = std::numeric_limits<double>::infinity();  // true depth; inf: no surface.
-  double incidence = 0;                                // rad between ray and normal.
+  double cos_incidence = 1;  // cosine of the angle between the ray and the surface normal.
 };
 
-// The true depth image: z of the first surface along each pixel's ray, and its incidence.
+// The unit ray through pixel (u, v) in the camera frame.
+Eigen::Vector3d PixelRay_C(double u, double v, const DepthCameraOptions& o) {
+  return Eigen::Vector3d((u - o.cx) / o.fx, (v - o.cy) / o.fy, 1.0).normalized();
+}
+
+// The shapes a tile of pixels [u0, u1) x [v0, v1) can see: those meeting the cone around the
+// tile's centre ray that holds every pixel's ray (the tile's corners bound the angle).
+std::vector<int> TileShapes(const ShapeSet& world, const Eigen::Isometry3d& X_WC,
+                            const DepthCameraOptions& o, int u0, int v0, int u1, int v1) {
+  const Eigen::Vector3d axis_C = PixelRay_C(0.5 * (u0 + u1 - 1), 0.5 * (v0 + v1 - 1), o);
+  double half_angle = 0;
+  for (const double u : {u0 - 0.5, u1 - 0.5}) {
+    for (const double v : {v0 - 0.5, v1 - 0.5}) {
+      const double c = std::clamp(axis_C.dot(PixelRay_C(u, v, o)), -1.0, 1.0);
+      half_angle = std::max(half_angle, std::acos(c));
+    }
+  }
+  return world.ShapesInCone(X_WC.translation(), X_WC.linear() * axis_C, half_angle + 1e-6);
+}
+
+// The true depth image: z of the first surface along each pixel's ray, and its incidence. The
+// image is cast tile by tile, each against the shapes its cone of rays can meet.
 std::vector<DepthPixel> TrueDepth(const ShapeSet& world, const Eigen::Isometry3d& X_WC,
                                   const DepthCameraOptions& o) {
+  constexpr int kTile = 16;
   std::vector<DepthPixel> depth(static_cast<size_t>(o.width) * o.height);
   const Eigen::Vector3d origin_W = X_WC.translation();
-  for (int v = 0; v < o.height; ++v) {
-    for (int u = 0; u < o.width; ++u) {
-      const Eigen::Vector3d ray_C((u - o.cx) / o.fx, (v - o.cy) / o.fy, 1.0);
-      const double scale = ray_C.norm();  // distance along the unit ray per metre of z.
-      const Eigen::Vector3d d_W = X_WC.linear() * (ray_C / scale);
-      // Start at 1 mm so the sensor's own housing (which holds the origin) is never seen.
-      const std::optional<RayHit> hit = world.Cast(origin_W, d_W, 1e-3, o.max_range_m * scale);
-      if (!hit) continue;
-      DepthPixel& p = depth[static_cast<size_t>(v) * o.width + u];
-      p.z = hit->distance / scale;
-      p.incidence = std::acos(std::min(1.0, std::abs(hit->normal_W.dot(d_W))));
+  for (int v0 = 0; v0 < o.height; v0 += kTile) {
+    for (int u0 = 0; u0 < o.width; u0 += kTile) {
+      const int u1 = std::min(u0 + kTile, o.width), v1 = std::min(v0 + kTile, o.height);
+      const std::vector<int> shapes = TileShapes(world, X_WC, o, u0, v0, u1, v1);
+      for (int v = v0; v < v1; ++v) {
+        for (int u = u0; u < u1; ++u) {
+          const Eigen::Vector3d ray_C((u - o.cx) / o.fx, (v - o.cy) / o.fy, 1.0);
+          const double scale = ray_C.norm();  // distance along the unit ray per metre of z.
+          const Eigen::Vector3d d_W = X_WC.linear() * (ray_C / scale);
+          // Start at 1 mm so the sensor's own housing (which holds the origin) is never seen.
+          const std::optional<RayHit> hit =
+              world.CastAmong(origin_W, d_W, 1e-3, o.max_range_m * scale, shapes);
+          if (!hit) continue;
+          DepthPixel& p = depth[static_cast<size_t>(v) * o.width + u];
+          p.z = hit->distance / scale;
+          p.cos_incidence = std::min(1.0, std::abs(hit->normal_W.dot(d_W)));
+        }
+      }
     }
   }
   return depth;
@@ -55,6 +85,7 @@ std::vector<Eigen::Vector3f> SimulateDepthFrame(const ShapeSet& world,
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::normal_distribution<double> unit_noise(0.0, 1.0);
   const double fb = o.fx * o.baseline_m;  // disparity (px) times depth (m).
+  const double min_cos_incidence = std::cos(o.max_incidence_rad);
   std::vector<Eigen::Vector3f> points;
   points.reserve(depth.size());
   for (int v = 0; v < o.height; ++v) {
@@ -62,7 +93,7 @@ std::vector<Eigen::Vector3f> SimulateDepthFrame(const ShapeSet& world,
       // Draw every variate for every pixel so one pixel's outcome never shifts another's.
       const double u_drop = uniform(rng), n = unit_noise(rng);
       const DepthPixel& p = depth[static_cast<size_t>(v) * o.width + u];
-      if (!std::isfinite(p.z) || u_drop < o.dropout || p.incidence > o.max_incidence_rad ||
+      if (!std::isfinite(p.z) || u_drop < o.dropout || p.cos_incidence < min_cos_incidence ||
           AtDepthEdge(depth, u, v, o)) {
         continue;
       }

@@ -181,11 +181,36 @@ ShapeSet::ShapeSet(Ground ground, std::vector<Shape> shapes)
     centers_W_.push_back(shape.X_WS.translation());
     radii_.push_back(BoundingRadius(shape));
     X_SW_.push_back(shape.X_WS.inverse());
+    all_.push_back(static_cast<int>(all_.size()));
   }
+}
+
+std::vector<int> ShapeSet::ShapesInCone(const Eigen::Vector3d& o_W, const Eigen::Vector3d& axis_W,
+                                        double half_angle_rad) const {
+  std::vector<int> inside;
+  for (size_t i = 0; i < shapes_.size(); ++i) {
+    const Eigen::Vector3d v = centers_W_[i] - o_W;
+    const double distance = v.norm();
+    if (distance <= radii_[i]) {  // the apex is inside the sphere.
+      inside.push_back(static_cast<int>(i));
+      continue;
+    }
+    const double off_axis = std::acos(std::clamp(v.dot(axis_W) / distance, -1.0, 1.0));
+    if (off_axis <= half_angle_rad + std::asin(radii_[i] / distance)) {
+      inside.push_back(static_cast<int>(i));
+    }
+  }
+  return inside;
 }
 
 std::optional<RayHit> ShapeSet::Cast(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W,
                                      double min_distance, double max_distance) const {
+  return CastAmong(o_W, d_W, min_distance, max_distance, all_);
+}
+
+std::optional<RayHit> ShapeSet::CastAmong(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W,
+                                          double min_distance, double max_distance,
+                                          const std::vector<int>& candidates) const {
   std::optional<RayHit> best;
   double limit = max_distance;
   if (ground_.present && d_W.z() < -kParallel && o_W.z() > ground_.height) {
@@ -202,7 +227,7 @@ std::optional<RayHit> ShapeSet::Cast(const Eigen::Vector3d& o_W, const Eigen::Ve
       limit = t;
     }
   }
-  for (size_t i = 0; i < shapes_.size(); ++i) {
+  for (const int i : candidates) {
     const Eigen::Vector3d v = centers_W_[i] - o_W;
     const double along = v.dot(d_W);
     const double r = radii_[i];
@@ -210,7 +235,7 @@ std::optional<RayHit> ShapeSet::Cast(const Eigen::Vector3d& o_W, const Eigen::Ve
     if (along + r < min_distance || along - r > limit) continue;
     std::optional<RayHit> hit = IntersectShape(shapes_[i], X_SW_[i], o_W, d_W, min_distance, limit);
     if (hit) {
-      hit->shape = static_cast<int>(i);
+      hit->shape = i;
       limit = hit->distance;
       best = hit;
     }

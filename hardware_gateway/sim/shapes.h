@@ -80,6 +80,18 @@ class ShapeSet {
   std::optional<RayHit> Cast(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W,
                              double min_distance, double max_distance) const;
 
+  /// The shapes whose bounding spheres meet the cone from o_W around the unit axis_W with the
+  /// given half-angle: the only shapes a ray from o_W inside the cone can hit. A camera casts a
+  /// tile of pixels against these instead of every shape.
+  std::vector<int> ShapesInCone(const Eigen::Vector3d& o_W, const Eigen::Vector3d& axis_W,
+                                double half_angle_rad) const;
+
+  /// Cast against the ground and `candidates` only (indices into shapes()): the same hit as
+  /// Cast for a ray that only the candidates' bounding spheres can hold.
+  std::optional<RayHit> CastAmong(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W,
+                                  double min_distance, double max_distance,
+                                  const std::vector<int>& candidates) const;
+
   const std::vector<Shape>& shapes() const { return shapes_; }
   const Ground& ground() const { return ground_; }
 
@@ -89,6 +101,7 @@ class ShapeSet {
   std::vector<Eigen::Vector3d> centers_W_;
   std::vector<double> radii_;
   std::vector<Eigen::Isometry3d> X_SW_;  // each shape's inverse pose.
+  std::vector<int> all_;                 // 0 .. shapes_.size() - 1.
 };
 
 }  // namespace designate::hardware

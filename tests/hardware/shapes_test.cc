@@ -109,5 +109,50 @@ TEST(ShapesTest, ShapeSetReturnsTheNearestAndTheGround) {
   EXPECT_NEAR(floor->distance, 1.0, 1e-12);
 }
 
+// The cone culling a depth camera casts its tiles with: any ray inside the cone hits what a cast
+// against every shape hits, whatever the shapes, the cone or the ray (property test).
+TEST(ShapesTest, ACastAmongTheShapesInAConeHitsWhatACastAmongAllHits) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.02, 0.4);
+  const Shape::Kind kinds[] = {Shape::Kind::kBox, Shape::Kind::kSphere, Shape::Kind::kCylinder,
+                               Shape::Kind::kCapsule};
+  std::vector<Shape> shapes;
+  for (int i = 0; i < 60; ++i) {
+    Shape s = MakeShape(kinds[i % 4]);
+    s.size = Eigen::Vector3d(size(rng), size(rng), size(rng));
+    s.radius = size(rng) / 2;
+    s.length = size(rng);
+    s.X_WS =
+        Eigen::Translation3d(3 * unit(rng), 3 * unit(rng), 1 + unit(rng)) *
+        Eigen::AngleAxisd(M_PI * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1).normalized());
+    shapes.push_back(s);
+  }
+  const ShapeSet world(Ground{}, shapes);
+  int hits = 0, culled = 0;
+  for (int cone = 0; cone < 300; ++cone) {
+    const Eigen::Vector3d o(0.5 * unit(rng), 0.5 * unit(rng), 1.2 + 0.3 * unit(rng));
+    const Eigen::Vector3d axis = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    const double half_angle = 0.005 + 0.3 * (unit(rng) + 1) / 2;
+    const std::vector<int> inside = world.ShapesInCone(o, axis, half_angle);
+    culled += static_cast<int>(shapes.size() - inside.size());
+    const Eigen::Vector3d across = axis.unitOrthogonal();
+    for (int ray = 0; ray < 40; ++ray) {
+      // A ray within the cone: the axis turned by up to the half-angle about an axis across it.
+      const Eigen::Vector3d turn_axis = Eigen::AngleAxisd(M_PI * unit(rng), axis) * across;
+      const Eigen::Vector3d d =
+          Eigen::AngleAxisd(half_angle * (unit(rng) + 1) / 2, turn_axis) * axis;
+      const std::optional<RayHit> all = world.Cast(o, d, 1e-3, 20);
+      const std::optional<RayHit> among = world.CastAmong(o, d, 1e-3, 20, inside);
+      ASSERT_EQ(all.has_value(), among.has_value());
+      if (!all) continue;
+      EXPECT_EQ(all->shape, among->shape);
+      EXPECT_EQ(all->distance, among->distance);
+      hits += all->shape >= 0;
+    }
+  }
+  EXPECT_GT(hits, 1000);    // the rays do meet shapes,
+  EXPECT_GT(culled, 3000);  // and the cones leave most shapes out.
+}
+
 }  // namespace
 }  // namespace designate::hardware
