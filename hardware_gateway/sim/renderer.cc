@@ -1,5 +1,6 @@
 #include "hardware_gateway/sim/renderer.h"
 
+#include <algorithm>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -68,7 +69,35 @@ absl::StatusOr<SceneRenderer> SceneRenderer::Create(const camera::CameraCalibrat
     renderer.rays_C_[i] =
         Eigen::Vector3f(static_cast<float>(n[0]), static_cast<float>(n[1]), 1.0f).normalized();
   }
+  renderer.tile_columns_ = (calibration.width + kTile - 1) / kTile;
+  const int tile_rows = (calibration.height + kTile - 1) / kTile;
+  for (int ty = 0; ty < tile_rows; ++ty) {
+    for (int tx = 0; tx < renderer.tile_columns_; ++tx) {
+      renderer.tiles_.push_back(renderer.ConeOfTile(tx, ty));
+    }
+  }
   return renderer;
+}
+
+// The tile's rays' mean direction, and the largest angle from it to any of them.
+SceneRenderer::TileCone SceneRenderer::ConeOfTile(int tx, int ty) const {
+  const int s = supersample_, row_rays = width_ * s;
+  const int x1 = std::min(width_, (tx + 1) * kTile) * s,
+            y1 = std::min(height_, (ty + 1) * kTile) * s;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int y = ty * kTile * s; y < y1; ++y) {
+    for (int x = tx * kTile * s; x < x1; ++x) sum += rays_C_[y * row_rays + x].cast<double>();
+  }
+  TileCone cone{.axis_C = sum.normalized(), .half_angle_rad = 0};
+  for (int y = ty * kTile * s; y < y1; ++y) {
+    for (int x = tx * kTile * s; x < x1; ++x) {
+      const double c =
+          std::clamp(cone.axis_C.dot(rays_C_[y * row_rays + x].cast<double>()), -1.0, 1.0);
+      cone.half_angle_rad = std::max(cone.half_angle_rad, std::acos(c));
+    }
+  }
+  cone.half_angle_rad += 1e-5;  // the rays are floats.
+  return cone;
 }
 
 std::vector<uint8_t> SceneRenderer::Render(const ShapeSet& world, const Eigen::Isometry3d& X_WC,
@@ -77,27 +106,33 @@ std::vector<uint8_t> SceneRenderer::Render(const ShapeSet& world, const Eigen::I
   const Eigen::Matrix3d R_WC = X_WC.linear();
   const Eigen::Vector3d p_WC = X_WC.translation();
   const int s = supersample_, row_rays = width_ * s;
-  cv::parallel_for_(cv::Range(0, height_), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      for (int x = 0; x < width_; ++x) {
-        float sum[3] = {0, 0, 0};
-        for (int sy = 0; sy < s; ++sy) {
-          for (int sx = 0; sx < s; ++sx) {
-            const Eigen::Vector3d d_W =
-                R_WC * rays_C_[(y * s + sy) * row_rays + x * s + sx].cast<double>();
-            const std::optional<RayHit> hit = world.Cast(p_WC, d_W, 1e-4, kMaxDistance);
-            if (!hit) {
-              for (int c = 0; c < 3; ++c) sum[c] += kSky[c];
-              continue;
+  cv::parallel_for_(cv::Range(0, static_cast<int>(tiles_.size())), [&](const cv::Range& tiles) {
+    for (int t = tiles.start; t < tiles.end; ++t) {
+      const int tx = t % tile_columns_, ty = t / tile_columns_;
+      const std::vector<int> shapes =
+          world.ShapesInCone(p_WC, R_WC * tiles_[t].axis_C, tiles_[t].half_angle_rad);
+      for (int y = ty * kTile; y < std::min(height_, (ty + 1) * kTile); ++y) {
+        for (int x = tx * kTile; x < std::min(width_, (tx + 1) * kTile); ++x) {
+          float sum[3] = {0, 0, 0};
+          for (int sy = 0; sy < s; ++sy) {
+            for (int sx = 0; sx < s; ++sx) {
+              const Eigen::Vector3d d_W =
+                  R_WC * rays_C_[(y * s + sy) * row_rays + x * s + sx].cast<double>();
+              const std::optional<RayHit> hit =
+                  world.CastAmong(p_WC, d_W, 1e-4, kMaxDistance, shapes);
+              if (!hit) {
+                for (int c = 0; c < 3; ++c) sum[c] += kSky[c];
+                continue;
+              }
+              const Rgb color = Shade(*hit, d_W, lighting);
+              sum[0] += color.b;
+              sum[1] += color.g;
+              sum[2] += color.r;
             }
-            const Rgb color = Shade(*hit, d_W, lighting);
-            sum[0] += color.b;
-            sum[1] += color.g;
-            sum[2] += color.r;
           }
+          uint8_t* out = &bgr[(static_cast<size_t>(y) * width_ + x) * 3];
+          for (int c = 0; c < 3; ++c) out[c] = cv::saturate_cast<uint8_t>(sum[c] / (s * s));
         }
-        uint8_t* out = &bgr[(static_cast<size_t>(y) * width_ + x) * 3];
-        for (int c = 0; c < 3; ++c) out[c] = cv::saturate_cast<uint8_t>(sum[c] / (s * s));
       }
     }
   });

@@ -49,6 +49,16 @@ class SceneRenderer {
   SceneRenderer() = default;
   int width_ = 0, height_ = 0, supersample_ = 1;
   std::vector<Eigen::Vector3f> rays_C_;  // unit rays, sub-pixel row-major.
+  // Each kTile x kTile block of pixels (row-major over the blocks): a cone around axis_C that
+  // holds all its rays, so a frame casts the block only against the shapes the cone meets.
+  static constexpr int kTile = 16;
+  struct TileCone {
+    Eigen::Vector3d axis_C;
+    double half_angle_rad;
+  };
+  TileCone ConeOfTile(int tx, int ty) const;
+  std::vector<TileCone> tiles_;
+  int tile_columns_ = 0;
 };
 
 }  // namespace designate::hardware
