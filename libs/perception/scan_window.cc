@@ -185,21 +185,28 @@ absl::StatusOr<FramePlan> PlanFrameSensor(const robot_model::RobotModel& model,
       model, r.q, r.pan_index, r.tilt_index, r.mount_link, X_WM * r.p_MEstimate_M,
       robot_model::BoresightFrame(r.X_LS, r.view.Boresight()));
   if (!aim.ok()) return aim.status();
-  for (const auto& [index, angle] :
-       {std::pair{r.pan_index, aim->pan}, std::pair{r.tilt_index, aim->tilt}}) {
+  // Beyond a limit, the sensor points as near the estimate as the limit allows: its field of
+  // view may still hold the segment (an object just below the lowest tilt).
+  std::string beyond;
+  for (auto& [index, angle] :
+       {std::pair{r.pan_index, &aim->pan}, std::pair{r.tilt_index, &aim->tilt}}) {
     const robot_model::Joint& joint = model.joint(model.position_joint_indices()[index]);
-    if (angle < joint.limits.lower || angle > joint.limits.upper) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "the object is outside ", r.sensor_id, "'s reach: pointing at the estimate needs ",
-          joint.name, " at ", angle, " rad, beyond its limits [", joint.limits.lower, ", ",
-          joint.limits.upper, "]"));
-    }
+    if (*angle >= joint.limits.lower && *angle <= joint.limits.upper) continue;
+    absl::StrAppend(&beyond, beyond.empty() ? "" : " and ", joint.name, " at ", *angle,
+                    " rad, beyond its limits [", joint.limits.lower, ", ", joint.limits.upper, "]");
+    *angle = std::clamp(*angle, joint.limits.lower, joint.limits.upper);
   }
   Eigen::VectorXd q = r.q;
   q[r.pan_index] = aim->pan;
   q[r.tilt_index] = aim->tilt;
   const Seen aimed = SeenPart(model, r, q, a_W, b_W);
   if (!enough(aimed, &plan.unseen_near_m)) {
+    if (!beyond.empty()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "the object is outside ", r.sensor_id, "'s reach: pointing at the estimate needs ",
+          beyond, ", and pointed at the limit, of the ray's ", length_m, " m in-reach segment, ",
+          DescribeSeen(aimed, length_m), view));
+    }
     return absl::FailedPreconditionError(
         absl::StrCat("the object is outside ", r.sensor_id,
                      "'s view even when pointed at the estimate: of "
@@ -209,7 +216,11 @@ absl::StatusOr<FramePlan> PlanFrameSensor(const robot_model::RobotModel& model,
   plan.aim = true;
   plan.pan = aim->pan;
   plan.tilt = aim->tilt;
-  plan.message = absl::StrCat("pointing ", r.sensor_id, " at the estimate");
+  plan.message = beyond.empty() ? absl::StrCat("pointing ", r.sensor_id, " at the estimate")
+                                : absl::StrCat("pointing ", r.sensor_id,
+                                               " as near the estimate as its limits allow (it "
+                                               "needs ",
+                                               beyond, "); the segment is in view");
   return plan;
 }
 

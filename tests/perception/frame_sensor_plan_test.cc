@@ -137,6 +137,36 @@ TEST_F(FrameSensorPlanTest, APointedSensorRefusesWhatThePanTiltLimitsCannotReach
   EXPECT_TRUE(absl::StrContains(plan.status().message(), "beyond its limits")) << plan.status();
 }
 
+// An object a little beyond the lowest tilt is still in the sensor's view with the tilt at its
+// limit: the sensor points there instead of refusing (rgbd_ptu refused such clicks at AIM).
+TEST_F(FrameSensorPlanTest, APointedSensorJustPastATiltLimitPointsAtTheLimitAndSeesTheSegment) {
+  FrameSensorRequest r = Request("ptu_rgbd_optical_frame", geometry::SensorKind::kPointed3d);
+  const robot_model::Joint& tilt = model_->joint(*model_->FindJoint("ptu_tilt"));
+  // Find a point the exact aim would need just past a tilt limit, along the cart's front.
+  std::optional<Eigen::Vector3d> just_past;
+  for (double x = 2.5; x > 0.3 && !just_past; x -= 0.01) {
+    for (double z : {0.0, 0.1}) {
+      Through(&r, Eigen::Vector3d(x, 0, z), 0.3);
+      absl::StatusOr<FramePlan> plan = PlanFrameSensor(*model_, r);
+      if (plan.ok() && absl::StrContains(plan->message, "as near the estimate as its limits")) {
+        just_past = Eigen::Vector3d(x, 0, z);
+        EXPECT_TRUE(plan->aim);
+        EXPECT_TRUE(plan->tilt == tilt.limits.lower || plan->tilt == tilt.limits.upper)
+            << plan->tilt;
+        EXPECT_TRUE(absl::StrContains(plan->message, "ptu_tilt at")) << plan->message;
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(just_past.has_value()) << "no point just past a tilt limit in view";
+  // Far past it the segment leaves the view, and the refusal names the limit.
+  Through(&r, Eigen::Vector3d(0.05, 0, 0.0), 0.3);
+  absl::StatusOr<FramePlan> refused = PlanFrameSensor(*model_, r);
+  ASSERT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition) << refused.status();
+  EXPECT_TRUE(absl::StrContains(refused.status().message(), "beyond its limits"))
+      << refused.status();
+}
+
 TEST_F(FrameSensorPlanTest, BadRequestsAreInvalidArguments) {
   FrameSensorRequest r = Request("mast_camera_optical_frame", geometry::SensorKind::kFixed3d);
   Through(&r, Ahead("mast_camera_optical_frame", 2.0), 1.0);
