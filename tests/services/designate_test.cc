@@ -69,6 +69,29 @@ class DesignateTest : public ::testing::Test {
     return reader->Finish();
   }
 
+  /// A wrist-camera frame from the orchestrator, as the OCU gets it (a fatal failure without).
+  void GetWristFrame(v1::Frame* frame) {
+    grpc::ClientContext context;
+    v1::GetFrameRequest get;
+    get.set_camera_id("wrist_camera");
+    ASSERT_TRUE(stub_->GetFrame(&context, get, frame).ok());
+  }
+
+  /// Clicks the middle of `frame` with its own stamp, as the OCU does: the camera pose at that
+  /// stamp must be found (the designation gets past RAY's history lookup).
+  void ExpectAClickOnItFindsTheCameraPose(const v1::Frame& frame) {
+    v1::DesignateRequest request;
+    request.set_camera_id("wrist_camera");
+    request.mutable_pixel()->set_u(320);
+    request.mutable_pixel()->set_v(240);
+    request.set_frame_stamp_ns(frame.stamp_ns());
+    std::vector<v1::DesignateEvent> events;
+    const grpc::Status status = Designate(request, &events);
+    EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
+    ASSERT_FALSE(events.empty()) << status.error_message();
+    EXPECT_EQ(events.front().stage(), v1::RAY);
+  }
+
   chassis::PeerChannels peers_;
   std::unique_ptr<chassis::RunningServer> server_;
   std::unique_ptr<v1::Orchestrator::Stub> stub_;
@@ -334,43 +357,19 @@ TEST_F(DesignateTest, AWristCameraFrameStampedAfterTheArmStoppedFindsItsPose) {
   std::vector<v1::DesignateEvent> ignored;
   EXPECT_EQ(Designate(outside, &ignored).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   std::this_thread::sleep_for(std::chrono::seconds(1));  // the arm has been still a while.
-  grpc::ClientContext frame_context;
-  v1::GetFrameRequest get;
-  get.set_camera_id("wrist_camera");
   v1::Frame frame;
-  ASSERT_TRUE(stub_->GetFrame(&frame_context, get, &frame).ok());
+  ASSERT_NO_FATAL_FAILURE(GetWristFrame(&frame));
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  v1::DesignateRequest request;
-  request.set_camera_id("wrist_camera");
-  request.mutable_pixel()->set_u(320);
-  request.mutable_pixel()->set_v(240);
-  request.set_frame_stamp_ns(frame.stamp_ns());
-  std::vector<v1::DesignateEvent> events;
-  const grpc::Status status = Designate(request, &events);
-  EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
-  ASSERT_FALSE(events.empty()) << status.error_message();
-  EXPECT_EQ(events.front().stage(), v1::RAY);
+  ExpectAClickOnItFindsTheCameraPose(frame);
 }
 
 // The very first click after the orchestrator started, on a frame captured before its session
 // (and its joint history) began: the camera pose comes from the gateway's own joint history.
 TEST_F(DesignateTest, TheFirstClickOnAFrameFromBeforeTheSessionFindsItsPose) {
-  grpc::ClientContext frame_context;
-  v1::GetFrameRequest get;
-  get.set_camera_id("wrist_camera");
   v1::Frame frame;
-  ASSERT_TRUE(stub_->GetFrame(&frame_context, get, &frame).ok());
+  ASSERT_NO_FATAL_FAILURE(GetWristFrame(&frame));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  v1::DesignateRequest request;
-  request.set_camera_id("wrist_camera");
-  request.mutable_pixel()->set_u(320);
-  request.mutable_pixel()->set_v(240);
-  request.set_frame_stamp_ns(frame.stamp_ns());
-  std::vector<v1::DesignateEvent> events;
-  const grpc::Status status = Designate(request, &events);
-  EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
-  ASSERT_FALSE(events.empty()) << status.error_message();
-  EXPECT_EQ(events.front().stage(), v1::RAY);
+  ExpectAClickOnItFindsTheCameraPose(frame);
 }
 
 // The gateway answers the joints at a past stamp from its own history, and refuses a stamp it
