@@ -83,8 +83,7 @@ class Run {
         robot_.history->LookupTransform(robot_.base_frame, frame_id, stamp_ns);
     if (X_BC.ok() || !absl::IsOutOfRange(X_BC.status())) return X_BC;
     const std::optional<std::pair<int64_t, int64_t>> range = robot_.history->HistoryRange();
-    const int64_t window_ns = static_cast<int64_t>(robot_.history->options().history_s * 1e9);
-    if (!range || stamp_ns > range->second || range->second - stamp_ns > window_ns) {
+    if (!range || stamp_ns > range->second || !robot_.history->WouldKeep(stamp_ns)) {
       return X_BC;  // after the newest state, or older than the history could keep.
     }
     absl::StatusOr<JointState> then = ports_.devices->GetJointState(stamp_ns);

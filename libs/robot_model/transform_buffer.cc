@@ -89,7 +89,7 @@ absl::Status TransformBuffer::AddJointState(int64_t stamp_ns, const std::vector<
         absl::StrCat("joint state stamp must be positive nanoseconds, got ", stamp_ns));
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!states_.empty() && stamp_ns < states_.rbegin()->first - SecondsToNs(options_.history_s)) {
+  if (!WouldKeepLocked(stamp_ns)) {
     // Older than anything the buffer keeps: the source's clock went back (a restarted device
     // layer, a replay started over). What is kept is on the old clock: start again from here.
     states_.clear();
@@ -102,6 +102,15 @@ absl::Status TransformBuffer::AddJointState(int64_t stamp_ns, const std::vector<
   const int64_t oldest_kept = states_.rbegin()->first - SecondsToNs(options_.history_s);
   states_.erase(states_.begin(), states_.lower_bound(oldest_kept));
   return absl::OkStatus();
+}
+
+bool TransformBuffer::WouldKeep(int64_t stamp_ns) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return WouldKeepLocked(stamp_ns);
+}
+
+bool TransformBuffer::WouldKeepLocked(int64_t stamp_ns) const {
+  return states_.empty() || stamp_ns >= states_.rbegin()->first - SecondsToNs(options_.history_s);
 }
 
 absl::StatusOr<Eigen::VectorXd> TransformBuffer::PositionsAt(int64_t stamp_ns) const {

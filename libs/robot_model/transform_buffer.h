@@ -49,7 +49,6 @@ class TransformBuffer {
       RobotModel model, TransformBufferOptions options = {});
 
   const RobotModel& model() const { return model_; }
-  const TransformBufferOptions& options() const { return options_; }
 
   /// Declares frame `child` fixed at X_PC in frame `parent`. The child is a new frame, or the
   /// URDF's root link (to hang the robot under, say, "world"); restating a static transform updates
@@ -79,6 +78,11 @@ class TransformBuffer {
 
   bool HasFrame(absl::string_view frame) const;
 
+  /// Whether a joint state at stamp_ns would be kept beside the newest one: true when the buffer
+  /// is empty or the stamp is at most history_s before the newest (older ones mean the source's
+  /// clock went back, and AddJointState starts the history again from them).
+  bool WouldKeep(int64_t stamp_ns) const;
+
   /// Stamps of the oldest and newest kept joint states, if any.
   std::optional<std::pair<int64_t, int64_t>> HistoryRange() const;
 
@@ -91,6 +95,7 @@ class TransformBuffer {
   };
 
   TransformBuffer(RobotModel model, TransformBufferOptions options);
+  bool WouldKeepLocked(int64_t stamp_ns) const;
   std::vector<std::string> AncestryLocked(const std::string& frame) const;
   absl::StatusOr<Eigen::VectorXd> PositionsAtLocked(int64_t stamp_ns) const;
   Eigen::Isometry3d PoseInAncestorLocked(const std::string& frame, const std::string& ancestor,

@@ -211,7 +211,9 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
                         state.base_moving());
   }
   context.TryCancel();
-  if (const grpc::Status s = reader->Finish(); !shutting_down_ && !s.ok()) {
+  // Cancelled: this thread was replaced (a new session) or the server stops; no warning then.
+  if (const grpc::Status s = reader->Finish();
+      !shutting_down_ && !s.ok() && s.error_code() != grpc::StatusCode::CANCELLED) {
     spdlog::warn(
         "the gateway's robot-state stream ended ({}); followed again at the next "
         "designation",

@@ -88,6 +88,8 @@ TEST_F(TransformBufferTest, AClockThatWentBackStartsTheHistoryAgain) {
   ASSERT_TRUE(buffer_->AddJointState(kT0 + 100 * kSecond, {"j1"}, {0.3}).ok());
   ASSERT_TRUE(buffer_->AddJointState(kT0 + 95 * kSecond, {"j1"}, {0.2}).ok());  // late, kept.
   EXPECT_EQ(buffer_->HistoryRange()->first, kT0 + 95 * kSecond);
+  EXPECT_TRUE(buffer_->WouldKeep(kT0 + 90 * kSecond));  // the 10 s window's edge.
+  EXPECT_FALSE(buffer_->WouldKeep(kT0));
   ASSERT_TRUE(buffer_->AddJointState(kT0, {"j1"}, {0.1}).ok());  // 100 s back: a new clock.
   EXPECT_EQ(*buffer_->HistoryRange(), std::make_pair(kT0, kT0));
   const absl::StatusOr<Eigen::VectorXd> q = buffer_->PositionsAt(kT0);
