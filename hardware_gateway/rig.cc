@@ -100,22 +100,30 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
 /// integrator adds without editing the robot's file), so every service sees the same frames. One
 /// transform may instead give the URDF's root a new parent (the robot placed in a world frame,
 /// which the scene and the ground are then given in).
-absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* description) {
+/// What AddStaticLinks added to the robot's file, so the base can be placed without parsing the
+/// text again.
+struct AddedFrames {
+  std::string root;  // the URDF's root after the additions.
+  std::set<std::string> links, joints;
+};
+
+absl::Status AddStaticLinks(const config::ConfigNode& robot, const RobotModel& stock,
+                            RigDescription* description, AddedFrames* frames) {
+  const std::string root = stock.link(stock.root_link()).name;
+  frames->root = root;
   if (description->static_transforms.empty()) return absl::OkStatus();
-  absl::StatusOr<RobotModel> stock = robot_model::ParseUrdf(description->urdf);
-  if (!stock.ok()) return absl::OkStatus();  // the parse after this names the file and the fault.
-  const std::string root = stock->link(stock->root_link()).name;
   std::string links;
-  std::set<std::string> added;
+  std::set<std::string>& added = frames->links;
   bool rerooted = false;
   const auto known = [&](const std::string& link) {
-    return stock->HasLink(link) || added.contains(link);
+    return stock.HasLink(link) || added.contains(link);
   };
   for (size_t i = 0; i < description->static_transforms.size(); ++i) {
     const StaticTransform& t = description->static_transforms[i];
     const std::string key = absl::StrCat("static_transforms[", i, "]");
     if (t.child == root && !rerooted && !known(t.parent)) {
       rerooted = true;  // a new root above the robot's.
+      frames->root = t.parent;
       added.insert(t.parent);
       absl::StrAppendFormat(&links, "  <link name=\"%s\"/>\n", t.parent);
     } else {
@@ -134,6 +142,7 @@ absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* des
                           "rpy=\"%.9g %.9g %.9g\"/></joint>\n",
                           t.child, t.parent, t.child, t.xyz.x(), t.xyz.y(), t.xyz.z(), t.rpy.x(),
                           t.rpy.y(), t.rpy.z());
+    frames->joints.insert(t.child + "_static");
   }
   const size_t end = description->urdf.rfind("</robot>");
   if (end == std::string::npos) return robot.Error("urdf_file", "has no </robot> end tag");
@@ -145,20 +154,19 @@ absl::Status AddStaticLinks(const config::ConfigNode& robot, RigDescription* des
 /// with the joints base_x, base_y (prismatic) and base_yaw (continuous) down to the robot's own
 /// root link, which the base drives. The scene and the ground are then given in the odometry
 /// frame, which coincides with the robot's root at start.
-absl::Status AddBaseJoints(const config::ConfigNode& base, RigDescription* description) {
+absl::Status AddBaseJoints(const config::ConfigNode& base, const RobotModel& stock,
+                           const AddedFrames& added, RigDescription* description) {
   absl::StatusOr<std::string> odom = base.String("odom_frame", "odom");
   if (!odom.ok()) return odom.status();
-  absl::StatusOr<RobotModel> stock = robot_model::ParseUrdf(description->urdf);
-  if (!stock.ok()) return absl::OkStatus();  // the parse after this names the file and the fault.
-  const std::string root = stock->link(stock->root_link()).name;
+  const std::string& root = added.root;
   const std::vector<std::string> joints = {"base_x", "base_y", "base_yaw"};
   const std::vector<std::string> links = {*odom, "base_x_link", "base_y_link"};
   for (const std::string& name : links) {
-    if (stock->HasLink(name))
+    if (stock.HasLink(name) || added.links.contains(name))
       return base.Error("odom_frame", absl::StrCat("'", name, "' is already a link of the URDF"));
   }
   for (const std::string& name : joints) {
-    if (stock->FindJoint(name).ok())
+    if (stock.FindJoint(name).ok() || added.joints.contains(name))
       return base.Error("", absl::StrCat("the URDF already has a joint '", name,
                                          "' (the base's planar joints are base_x, base_y, "
                                          "base_yaw)"));
@@ -265,16 +273,27 @@ absl::Status ReadRobot(const config::ConfigNode& robot, const config::ConfigNode
     description->urdf = *std::move(text);
   }
   if (absl::Status s = ReadStaticTransforms(robot, description); !s.ok()) return s;
-  if (absl::Status s = AddStaticLinks(robot, description); !s.ok()) return s;
-  if (base_node.node() && !base_node.node().IsNull()) {
-    if (absl::Status s = AddBaseJoints(base_node, description); !s.ok()) return s;
-  }
-  absl::StatusOr<RobotModel> parsed = robot_model::ParseUrdf(description->urdf);
-  if (!parsed.ok()) {
+  // The robot's own file is parsed once; only when links or the base's joints were added to it is
+  // the text parsed again, so the model is always the parse of the URDF the gateway serves.
+  const auto parse = [&]() -> absl::StatusOr<RobotModel> {
+    absl::StatusOr<RobotModel> parsed = robot_model::ParseUrdf(description->urdf);
+    if (parsed.ok()) return parsed;
     return absl::Status(
         parsed.status().code(),
         absl::StrCat(robot.path(), ".urdf_file '", urdf_file->empty() ? "(built-in)" : *urdf_file,
                      "': ", parsed.status().message()));
+  };
+  absl::StatusOr<RobotModel> parsed = parse();
+  if (!parsed.ok()) return parsed.status();
+  const bool has_base = base_node.node() && !base_node.node().IsNull();
+  if (!description->static_transforms.empty() || has_base) {
+    AddedFrames added;
+    if (absl::Status s = AddStaticLinks(robot, *parsed, description, &added); !s.ok()) return s;
+    if (has_base) {
+      if (absl::Status s = AddBaseJoints(base_node, *parsed, added, description); !s.ok()) return s;
+    }
+    parsed = parse();
+    if (!parsed.ok()) return parsed.status();
   }
   *model = std::make_unique<RobotModel>(*std::move(parsed));
   absl::StatusOr<std::string> base = robot.String("arm_base_link", "");

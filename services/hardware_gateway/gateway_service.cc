@@ -153,6 +153,18 @@ absl::Status CaptureInto(hardware::Camera& camera, v1::Frame* frame) {
   return absl::OkStatus();
 }
 
+// Waits for `until` in short steps, so a slow stream whose client left ends (and frees its thread)
+// within a step rather than at its next frame.
+void SleepUntilOrCancelled(const grpc::ServerContext& context,
+                           std::chrono::steady_clock::time_point until) {
+  constexpr auto kStep = std::chrono::milliseconds(20);
+  while (!context.IsCancelled()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= until) return;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(until - now, kStep));
+  }
+}
+
 }  // namespace
 
 grpc::Status HardwareGatewayService::GetFrame(grpc::ServerContext*,
@@ -169,9 +181,12 @@ grpc::Status HardwareGatewayService::StreamFrames(grpc::ServerContext* context,
   absl::StatusOr<hardware::Camera*> camera = rig_->FindCamera(request->camera_id());
   if (!camera.ok()) return wire::ToGrpcStatus(camera.status());
   const double max_rate = request->max_rate_hz();
-  if (!std::isfinite(max_rate) || max_rate < 0) {
-    return wire::ToGrpcStatus(
-        absl::InvalidArgumentError(absl::StrCat("max_rate_hz must be >= 0, got ", max_rate)));
+  // A floor on the rate keeps the period representable (and a stream that shows nothing for
+  // hours is no stream): 0 is the camera's own rate.
+  constexpr double kMinRateHz = 1e-3;
+  if (!std::isfinite(max_rate) || max_rate < 0 || (max_rate > 0 && max_rate < kMinRateHz)) {
+    return wire::ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+        "max_rate_hz must be 0 (the camera's rate) or at least ", kMinRateHz, ", got ", max_rate)));
   }
   const double rate =
       max_rate > 0 ? std::min(max_rate, (*camera)->rate_hz()) : (*camera)->rate_hz();
@@ -182,7 +197,7 @@ grpc::Status HardwareGatewayService::StreamFrames(grpc::ServerContext* context,
     if (absl::Status s = CaptureInto(**camera, &frame); !s.ok()) return wire::ToGrpcStatus(s);
     if (!writer->Write(frame)) break;
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    std::this_thread::sleep_until(next);
+    SleepUntilOrCancelled(*context, next);
   }
   return grpc::Status::OK;
 }

@@ -11,6 +11,7 @@
 #include "proto/wire/limits.h"
 #include "proto/wire/status.h"
 #include "proto/wire/tls.h"
+#include "services/chassis/relay_cancel.h"
 #include "services/orchestrator/grpc_ports.h"
 
 namespace designate::orchestrator_service {
@@ -283,13 +284,18 @@ grpc::Status OrchestratorService::StreamFrames(grpc::ServerContext* server_conte
   if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;
   auto reader = (*gateway)->StreamFrames(&context, *request);
-  v1::Frame frame;
   bool client_gone = false;
-  while (reader->Read(&frame)) {
-    if (server_context->IsCancelled() || !writer->Write(frame)) {
-      client_gone = true;
-      break;
+  {
+    // The gateway's stream is cancelled as soon as the client goes, not at its next frame.
+    chassis::RelayCancel relay(server_context, &context);
+    v1::Frame frame;
+    while (reader->Read(&frame)) {
+      if (server_context->IsCancelled() || !writer->Write(frame)) {
+        client_gone = true;
+        break;
+      }
     }
+    client_gone = client_gone || relay.client_gone();
   }
   // Cancelled only when the client went away: the gateway's own error (an unknown camera, a bad
   // rate) ends its stream by itself and reaches the client as it is.

@@ -480,6 +480,46 @@ TEST_F(DesignateTest, StreamsOverTheLimitPerClientAreResourceExhausted) {
   EXPECT_TRUE(reopened);
 }
 
+// A slow stream (a frame every 100 s) whose client leaves frees its slot at once, not at its next
+// frame: the orchestrator cancels its own stream from the gateway when the client goes.
+TEST_F(DesignateTest, ASlowStreamsSlotIsFreedAsSoonAsItsClientLeaves) {
+  v1::StreamFramesRequest request;
+  request.set_camera_id("mast_camera");
+  request.set_max_rate_hz(0.01);
+  auto open_all = [&](std::vector<std::unique_ptr<grpc::ClientContext>>* contexts) {
+    std::vector<std::unique_ptr<grpc::ClientReader<v1::Frame>>> streams;
+    for (size_t i = 0; i < orchestrator_service::kMaxStreamsPerClient; ++i) {
+      contexts->push_back(std::make_unique<grpc::ClientContext>());
+      streams.push_back(stub_->StreamFrames(contexts->back().get(), request));
+      v1::Frame frame;
+      EXPECT_TRUE(streams.back()->Read(&frame)) << "stream " << i;  // the first frame at once.
+    }
+    return streams;
+  };
+  std::vector<std::unique_ptr<grpc::ClientContext>> first_contexts;
+  auto first = open_all(&first_contexts);
+  for (auto& context : first_contexts) context->TryCancel();
+  for (auto& stream : first) (void)stream->Finish();
+  // Within 2 s (the next frames are 100 s away), every slot is open again.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  bool reopened = false;
+  while (!reopened && std::chrono::steady_clock::now() < deadline) {
+    grpc::ClientContext probe;
+    auto stream = stub_->StreamFrames(&probe, request);
+    v1::Frame frame;
+    reopened = stream->Read(&frame);
+    probe.TryCancel();
+    (void)stream->Finish();
+    if (!reopened) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(reopened) << "a slot was still held 2 s after its client left";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the probe's own slot.
+  std::vector<std::unique_ptr<grpc::ClientContext>> second_contexts;
+  auto second = open_all(&second_contexts);
+  for (auto& context : second_contexts) context->TryCancel();
+  for (auto& stream : second) (void)stream->Finish();
+}
+
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
   const v1::RobotState before = State();
   v1::DesignateRequest unknown;
