@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "grpc/health/v1/health.pb.h"
+#include "services/chassis/unix_socket.h"
 
 namespace designate::chassis {
 namespace {
@@ -34,8 +35,9 @@ std::string RolesWarning(const ServerOptions& options,
                          const std::vector<std::string>& service_names) {
   std::string host;
   int port = 0;
-  if (options.listen_address.empty() || !SplitHostPort(options.listen_address, &host, &port) ||
-      IsLoopback(host)) {
+  // A Unix socket is reached only through the file system, whose permissions guard it.
+  if (options.listen_address.empty() || IsUnixAddress(options.listen_address) ||
+      !SplitHostPort(options.listen_address, &host, &port) || IsLoopback(host)) {
     return "";
   }
   std::vector<std::string> internal;
@@ -54,9 +56,12 @@ std::string RolesWarning(const ServerOptions& options,
 absl::Status ServerOptions::Validate() const {
   std::string host;
   int port = 0;
-  if (!listen_address.empty() && !SplitHostPort(listen_address, &host, &port)) {
-    return absl::InvalidArgumentError(absl::StrCat("listen address '", listen_address,
-                                                   "' is not HOST:PORT (e.g. 127.0.0.1:50051)"));
+  if (IsUnixAddress(listen_address)) {
+    if (absl::Status s = CheckUnixAddress(listen_address); !s.ok()) return s;
+  } else if (!listen_address.empty() && !SplitHostPort(listen_address, &host, &port)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("listen address '", listen_address,
+                     "' is not HOST:PORT (e.g. 127.0.0.1:50051) or unix:/PATH"));
   }
   if (max_message_mb < 1 || max_message_mb > 1024) {
     return absl::InvalidArgumentError(
@@ -82,6 +87,10 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   running->services_ = std::move(services);
   grpc::ServerBuilder builder;
   const bool listens = !options.listen_address.empty();
+  const bool unix_socket = IsUnixAddress(options.listen_address);
+  if (unix_socket) {
+    if (absl::Status s = ClaimUnixSocket(options.listen_address); !s.ok()) return s;
+  }
   if (listens) {
     builder.AddListeningPort(options.listen_address,
                              wire::ServerCredentialsFor(options.tls ? &*options.tls : nullptr),
@@ -108,10 +117,16 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(
   for (NamedService& named : running->services_) builder.RegisterService(named.service.get());
   running->server_ = builder.BuildAndStart();
   if (!running->server_ || (listens && running->port_ == 0)) {
-    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen_address,
-                                               " (port in use, or not an address of this host)"));
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", options.listen_address,
+                     unix_socket ? " (its directory missing or not writable)"
+                                 : " (port in use, or not an address of this host)"));
   }
-  if (listens) {
+  if (unix_socket) {
+    running->unix_socket_ = true;
+    running->address_ = options.listen_address;
+    if (absl::Status s = RestrictUnixSocket(options.listen_address); !s.ok()) return s;
+  } else if (listens) {
     std::string host;
     int requested_port = 0;
     SplitHostPort(options.listen_address, &host, &requested_port);
@@ -141,6 +156,7 @@ void RunningServer::Shutdown(std::chrono::milliseconds grace) {
   }
   server_->Shutdown(std::chrono::system_clock::now() + grace);
   server_->Wait();
+  if (unix_socket_) RemoveUnixSocket(address_);
 }
 
 }  // namespace designate::chassis

@@ -24,7 +24,9 @@
 namespace designate::chassis {
 
 struct ServerOptions {
-  // HOST:PORT; port 0 picks a free port. Empty: no port at all, the in-process channel only.
+  // HOST:PORT; port 0 picks a free port. Or unix:/PATH, a Unix socket made 0660 once bound (a
+  // stale socket left by a killed server is replaced; a live one is UNAVAILABLE). Empty: no port
+  // at all, the in-process channel only.
   std::string listen_address = "127.0.0.1:0";
   int max_message_mb = 64;          // receive and send limit per message, MiB.
   std::optional<wire::TlsPem> tls;  // mutual TLS when set (chassis/tls.h); plaintext otherwise.
@@ -65,8 +67,8 @@ class RunningServer {
   RunningServer& operator=(const RunningServer&) = delete;
 
   int port() const { return port_; }
-  /// host:port actually bound (the port filled in when the options asked for port 0); empty for
-  /// a server without a port.
+  /// host:port actually bound (the port filled in when the options asked for port 0), or the
+  /// unix: address; empty for a server without a port.
   const std::string& address() const { return address_; }
   /// A channel to this server that does not touch the network.
   std::shared_ptr<grpc::Channel> InProcessChannel();
@@ -82,6 +84,7 @@ class RunningServer {
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   std::string address_;
+  bool unix_socket_ = false;
   bool shut_down_ = false;
 };
 

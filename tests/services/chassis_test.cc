@@ -117,7 +117,8 @@ TEST(RolesWarningTest, NamesAnInternalServiceOpenBeyondTheLoopback) {
   options.tls->allowed_clients = {"orchestrator"};
   EXPECT_EQ(RolesWarning(options, gateway), "");
   options.tls.reset();
-  for (const char* loopback : {"127.0.0.1:50051", "[::1]:50051", "localhost:50051", ""}) {
+  for (const char* loopback :
+       {"127.0.0.1:50051", "[::1]:50051", "localhost:50051", "", "unix:/run/designate/gw.sock"}) {
     options.listen_address = loopback;
     EXPECT_EQ(RolesWarning(options, gateway), "") << loopback;
   }

@@ -252,6 +252,43 @@ if ((stack_ok)) && start_orchestrator; then
   echo "ok: designations through four processes, perception down and back, audit log across kill -9"
 fi
 
+# The internal services on Unix sockets, the plaintext way to keep them off every network
+# (docs/deploy.md "Roles"): a designation through them, each socket 0660 in a directory of its
+# own, no roles warning, a killed gateway's stale socket taken over by its restart, a live one
+# refused, and every socket removed at a clean exit.
+socks="$work/sockets"; mkdir -m 700 "$socks"
+ux_ok=1
+LISTEN="unix:$socks/gateway.sock" start designate-hardware-gateway --config "$work/gateway.yaml" \
+  && ugw_pid=$pid || ux_ok=0
+LISTEN="unix:$socks/perception.sock" start designate-perception --gateway "unix:$socks/gateway.sock" \
+  && upe_pid=$pid || ux_ok=0
+LISTEN="unix:$socks/kinematics.sock" start designate-kinematics && uki_pid=$pid || ux_ok=0
+printf 'orchestrator: {audit_db: %s/ux_audit.db, call_timeout_s: 60}\n' "$work" > "$work/ux_orchestrator.yaml"
+if ((ux_ok)) && start designate-orchestrator --config "$work/ux_orchestrator.yaml" \
+    --gateway "unix:$socks/gateway.sock" --perception "unix:$socks/perception.sock" \
+    --kinematics "unix:$socks/kinematics.sock"; then
+  uor_pid=$pid uor=$addr
+  for name in gateway perception kinematics; do
+    [[ $(stat -c %a "$socks/$name.sock") == 660 ]] || fail "$name.sock is $(stat -c %a "$socks/$name.sock"), not 660"
+    grep -q "in plaintext" "$work/designate-$name.log" && fail "$name warned of plaintext on its socket"
+  done
+  "${cli_cmd[@]}" --server "$uor" designate --camera mast_camera --pixel 440,560 -o "" > "$work/ux1.txt" 2>&1 \
+    || fail "designation over Unix sockets: $(cat "$work/ux1.txt")"
+  grep -q "^\[PLAN" "$work/ux1.txt" || fail "no PLAN over Unix sockets: $(cat "$work/ux1.txt")"
+  kill -9 $ugw_pid; wait $ugw_pid 2>/dev/null
+  [[ -S $socks/gateway.sock ]] || fail "kill -9 left no stale socket to test with"
+  LISTEN="unix:$socks/gateway.sock" start designate-hardware-gateway --config "$work/gateway.yaml" && ugw_pid=$pid
+  "$bin/designate-hardware-gateway" --listen "unix:$socks/gateway.sock" > "$work/ux_second.txt" 2>&1 \
+    && fail "a second gateway started on a live socket"
+  grep -q "a server is listening there" "$work/ux_second.txt" || fail "second gateway: $(cat "$work/ux_second.txt")"
+  "${cli_cmd[@]}" --server "$uor" designate --camera mast_camera --pixel 440,560 -o "" > "$work/ux2.txt" 2>&1 \
+    || fail "designation after the gateway restarted on its socket: $(cat "$work/ux2.txt")"
+  kill -TERM $uor_pid $ugw_pid $upe_pid $uki_pid; wait $uor_pid $ugw_pid $upe_pid $uki_pid 2>/dev/null
+  left=$(ls "$socks")
+  [[ -z $left ]] || fail "sockets left after a clean exit: $left"
+  echo "ok: the internal services over Unix sockets (0660, stale socket replaced, removed at exit)"
+fi
+
 # Mid-designation faults need time to happen in: a second stack whose devices run at half their
 # real speed (the sweep lasts about half a second, the move a few seconds), sharing kinematics.
 wait_line() {  # waits up to 30 s for file $1 to hold a line starting with $2.

@@ -5,6 +5,14 @@
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "client/probe.h"
 #include "designate/v1/kinematics.grpc.pb.h"
@@ -143,9 +151,81 @@ TEST(RunningServerTest, PortInUseIsUnavailable) {
   EXPECT_THAT(std::string(second.status().message()), ::testing::HasSubstr((*first)->address()));
 }
 
+// A directory of its own for a test's sockets, removed with what is in it.
+class SocketDir {
+ public:
+  SocketDir() {
+    std::string pattern = ::testing::TempDir() + "designate-sock-XXXXXX";
+    path_ = ::mkdtemp(pattern.data()) ? pattern : "";
+  }
+  ~SocketDir() {
+    if (!path_.empty()) std::filesystem::remove_all(path_);
+  }
+  std::string Address(const std::string& name) const { return "unix:" + path_ + "/" + name; }
+  std::string Path(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+TEST(RunningServerTest, AUnixSocketServesItsOwnerAndGroupOnlyAndIsRemovedAtShutdown) {
+  SocketDir dir;
+  auto server = chassis::RunningServer::Start({.listen_address = dir.Address("gw.sock")}, {});
+  ASSERT_TRUE(server.ok()) << server.status();
+  EXPECT_EQ((*server)->address(), dir.Address("gw.sock"));
+  auto channel = grpc::CreateChannel(dir.Address("gw.sock"), grpc::InsecureChannelCredentials());
+  EXPECT_TRUE(client::CheckHealth(channel, "", kTimeout).ok());
+  struct stat info {};
+  ASSERT_EQ(::stat(dir.Path("gw.sock").c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0660u);
+  // A second server on the same socket is refused and the first keeps it.
+  auto second = chassis::RunningServer::Start({.listen_address = dir.Address("gw.sock")}, {});
+  EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(std::string(second.status().message()),
+              ::testing::HasSubstr("a server is listening"));
+  EXPECT_TRUE(client::CheckHealth(channel, "", kTimeout).ok());
+  (*server)->Shutdown();
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("gw.sock")));
+}
+
+TEST(RunningServerTest, AStaleSocketIsReplacedAndAnythingElseIsLeftAlone) {
+  SocketDir dir;
+  {  // a socket bound and closed without unlinking, as a killed server leaves it.
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    const std::string path = dir.Path("stale.sock");
+    std::memcpy(address.sun_path, path.data(), path.size());
+    ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)), 0);
+    ::close(fd);
+  }
+  auto server = chassis::RunningServer::Start({.listen_address = dir.Address("stale.sock")}, {});
+  ASSERT_TRUE(server.ok()) << server.status();
+  EXPECT_TRUE(client::CheckHealth(grpc::CreateChannel(dir.Address("stale.sock"),
+                                                      grpc::InsecureChannelCredentials()),
+                                  "", kTimeout)
+                  .ok());
+  std::ofstream(dir.Path("notes.txt")) << "keep me";
+  auto on_a_file = chassis::RunningServer::Start({.listen_address = dir.Address("notes.txt")}, {});
+  EXPECT_EQ(on_a_file.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(std::string(on_a_file.status().message()), ::testing::HasSubstr("not a socket"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.Path("notes.txt")));
+  auto nowhere =
+      chassis::RunningServer::Start({.listen_address = dir.Address("missing-dir/gw.sock")}, {});
+  EXPECT_EQ(nowhere.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_THAT(std::string(nowhere.status().message()), ::testing::HasSubstr("missing-dir"));
+}
+
 TEST(RunningServerTest, BadOptionsAreInvalidArguments) {
   EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "localhost"}, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
+  for (const std::string& address :
+       std::vector<std::string>{"unix:relative.sock", "unix:", "unix:/" + std::string(200, 'a')}) {
+    const absl::Status status =
+        chassis::RunningServer::Start({.listen_address = address}, {}).status();
+    EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << address;
+    EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("listen address")) << address;
+  }
   EXPECT_EQ(
       chassis::RunningServer::Start({.listen_address = "127.0.0.1:0", .max_message_mb = 0}, {})
           .status()

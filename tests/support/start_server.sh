@@ -12,8 +12,8 @@ start() {
   pid=$!
   addr=""
   for _ in $(seq 100); do
-    addr=$(grep -o 'serving on [0-9.]*:[0-9]*' "$work/$exe.log" | awk '{print $3}')
-    internal=$(grep -o 'internal services on [0-9.]*:[0-9]*' "$work/$exe.log" | awk '{print $4}')
+    addr=$(grep -o 'serving on [^ ]*' "$work/$exe.log" | awk '{print $3}')
+    internal=$(grep -o 'internal services on [^ ]*' "$work/$exe.log" | awk '{print $4}')
     [[ -n $addr ]] && return 0
     kill -0 $pid 2>/dev/null || break
     sleep 0.05
