@@ -1,6 +1,7 @@
 // IK benchmark: our solver against KDL's ChainIkSolverPos_LMA and ChainIkSolverPos_NR_JL on the
 // same random reachable poses of every shared arm, in one run. Prints a table; asserts nothing.
-//   build/bin/ik_benchmark [poses per robot, default 1000]
+//   build/bin/ik_benchmark [poses per robot, default 1000] [robot, e.g. kuka] [closed]
+// A robot name runs only that arm; "closed" only the closed-form rows (for profiling them).
 //
 // Success: the returned joints put the tool within 1e-5 m and 1e-4 rad of the target and lie
 // within the joint limits. "closed form, all" enumerates every distinct solution through the
@@ -95,7 +96,7 @@ Outcome Time(Solve&& solve) {
   return outcome;
 }
 
-void Benchmark(const testing::ArmCase& arm_case, int poses) {
+void Benchmark(const testing::ArmCase& arm_case, int poses, bool closed_only) {
   const testing::LoadedArm loaded = testing::LoadArm(arm_case);
   const kinematics::ArmKinematics& arm = loaded.arm;
   const kinematics::IkSolver solver(arm);
@@ -139,6 +140,7 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
     options.mode = kinematics::IkMode::kPose6D;
     options.seed = pose + 1;
     for (Row* row : {&first, &all, &numeric}) {
+      if (closed_only && row == &numeric) continue;
       options.max_solutions = row == &first ? 1 : 0;
       options.use_closed_form = row != &numeric;
       row->outcomes.push_back(Time([&] {
@@ -152,6 +154,7 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
         return o;
       }));
     }
+    if (closed_only) continue;
     std::mt19937 restart_rng(pose + 1);
     kdl_lma.outcomes.push_back(Time([&] {
       KDL::JntArray q_out(arm.num_joints());
@@ -176,7 +179,9 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
       return o;
     }));
   }
-  for (const Row* row : {&first, &all, &numeric, &kdl_lma, &kdl_nr}) Print(*row);
+  for (const Row* row : {&first, &all, &numeric, &kdl_lma, &kdl_nr}) {
+    if (!row->outcomes.empty()) Print(*row);
+  }
   for (const std::string& structure : structures)
     std::printf("|            | %s |\n", structure.c_str());
   if (worst_fk_mismatch > 1e-9) {
@@ -189,6 +194,8 @@ void Benchmark(const testing::ArmCase& arm_case, int poses) {
 
 int main(int argc, char** argv) {
   const int poses = argc > 1 ? std::max(1, std::atoi(argv[1])) : 1000;
+  const std::string only = argc > 2 ? argv[2] : "";
+  const bool closed_only = argc > 3 && std::string(argv[3]) == "closed";
   std::printf(
       "IK on %d random reachable poses per robot (6D; success = within 1e-5 m, 1e-4 rad "
       "and the joint limits)\n\n",
@@ -198,7 +205,8 @@ int main(int argc, char** argv) {
   std::printf(
       "|------------|--------------------|---------|------------|------------|-----------|\n");
   for (const auto& arm_case : designate::testing::SharedArms()) {
-    designate::benchmarks::Benchmark(arm_case, poses);
+    if (!only.empty() && arm_case.urdf.rfind(only, 0) != 0) continue;
+    designate::benchmarks::Benchmark(arm_case, poses, closed_only);
   }
   return 0;
 }

@@ -332,21 +332,53 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
     Key last_key = ~Key{0};
     Voxel* last = nullptr;     // consecutive points often share a voxel: skip the lookup.
     std::vector<Key> touched;  // voxels this scan added to, each once.
-    for (const Eigen::Vector3f& p : p_M) {
-      if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
-        ++outside;
-        continue;
+    // Points in no order (a merged cloud) land in a different part of the table each: the keys
+    // of a chunk are computed first, and each point's table slot is fetched from memory a few
+    // points ahead of its insertion, so the misses overlap instead of stalling one by one.
+    constexpr size_t kChunk = 256, kAhead = 8;
+    constexpr Key kOutside = ~Key{0};
+    std::array<Key, kChunk> keys;
+    for (size_t begin = 0; begin < p_M.size(); begin += kChunk) {
+      const size_t n = std::min(kChunk, p_M.size() - begin);
+      for (size_t j = 0; j < n; ++j) {
+        const Eigen::Vector3f& p = p_M[begin + j];
+        const bool in_box = (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
+        keys[j] = in_box ? KeyOf(CellOf(p.cast<double>(), m.resolution)) : kOutside;
       }
-      const Key key = KeyOf(CellOf(p.cast<double>(), m.resolution));
-      if (key != last_key) {
-        last = &m.voxels[key];
-        last_key = key;
+      for (size_t j = 0; j < n; ++j) {
+        // A point in the voxel of the point before it (an image's rows, a sweep's line) needs
+        // neither: its voxel is the one just used.
+        const auto fresh = [&](size_t a) {
+          return a < n && keys[a] != kOutside && keys[a] != keys[a - 1];
+        };
+        if (fresh(j + kAhead)) m.voxels.prefetch(keys[j + kAhead]);
+        // Half way there, the slot has arrived: fetch the voxel's newest block in turn.
+        if (fresh(j + kAhead / 2)) {
+          const Voxel* ahead = m.Find(keys[j + kAhead / 2]);
+          if (ahead != nullptr && ahead->head != kNone) {
+            const Block& block = m.blocks[ahead->head];
+            // 108 bytes over two or three cache lines; reading its count here would wait.
+            __builtin_prefetch(&block.points[0]);
+            __builtin_prefetch(&block.points[kBlockPoints / 2]);
+            __builtin_prefetch(&block.count);
+          }
+        }
+        const Key key = keys[j];
+        if (key == kOutside) {
+          ++outside;
+          continue;
+        }
+        const Eigen::Vector3f& p = p_M[begin + j];
+        if (key != last_key) {
+          last = &m.voxels[key];
+          last_key = key;
+        }
+        const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
+        if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
+        m.Add(*last, p, scan);
+        m.min_point = m.min_point.cwiseMin(p);
+        m.max_point = m.max_point.cwiseMax(p);
       }
-      const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
-      if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
-      m.Add(*last, p, scan);
-      m.min_point = m.min_point.cwiseMin(p);
-      m.max_point = m.max_point.cwiseMax(p);
     }
     for (Key key : touched) {
       Voxel& voxel = m.voxels[key];

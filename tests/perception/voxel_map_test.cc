@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -167,6 +168,37 @@ TEST(VoxelMapTest, PointsNearAgreesWithBruteForce) {
     EXPECT_EQ(found, expected) << "trial " << trial << " about " << center.transpose() << " r "
                                << r;
   }
+}
+
+// Insertion reads ahead in chunks (keys first, memory fetched a few points early): a cloud in no
+// order, longer than many chunks, with points outside the box among runs of one voxel, keeps
+// exactly the points inside and counts the rest.
+TEST(VoxelMapTest, AShuffledCloudWithPointsOutsideKeepsExactlyThoseInside) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-2.5f, 2.5f);
+  std::vector<Eigen::Vector3f> cloud, inside;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    const int run = i % 7 == 0 ? 5 : 1;  // some points repeated: one voxel several times over.
+    for (int k = 0; k < run; ++k) cloud.push_back(p);
+  }
+  std::shuffle(cloud.begin(), cloud.end() - 500, rng);  // the last 500 keep their runs.
+  for (const Eigen::Vector3f& p : cloud) {
+    if ((p.array().abs() < 2.0f).all()) inside.push_back(p);
+  }
+  std::unique_ptr<VoxelMap> map = MakeMap(0.1, 2.0);
+  absl::StatusOr<uint64_t> outside = map->Insert(cloud, 1);
+  ASSERT_TRUE(outside.ok()) << outside.status();
+  EXPECT_EQ(*outside, cloud.size() - inside.size());
+  EXPECT_EQ(map->Stats().points, inside.size());
+  std::vector<Eigen::Vector3f> kept;
+  for (int i : map->PointsNear(Eigen::Vector3d::Zero(), 4.0)) kept.push_back(map->point(i));
+  auto by_coordinates = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(kept.begin(), kept.end(), by_coordinates);
+  std::sort(inside.begin(), inside.end(), by_coordinates);
+  EXPECT_EQ(kept, inside);
 }
 
 TEST(VoxelMapTest, AVoxelScannedAgainAndAgainKeepsItsNewestPointsWithinTheLimit) {
