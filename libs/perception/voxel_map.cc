@@ -515,9 +515,24 @@ std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double ra
     for (const auto& [key, voxel] : m.voxels) m.ForEachIndex(voxel, near);  // a radius this large
     return indices;                                                         // reads every voxel.
   }
+  // Only cells whose box comes within the radius: a ball about a voxel's centre spans five cells
+  // an axis, but the sphere meets 27 or so of the 125 (the slack keeps a point on the sphere,
+  // tested in float, from being culled with its cell).
+  const double reach2 = radius * radius * (1 + 1e-5) + 1e-12;
+  auto box_gap2 = [&](int axis, int64_t cell) {
+    const double below = cell * resolution - center_M[axis];
+    const double above = center_M[axis] - (cell + 1) * resolution;
+    const double gap = std::max({0.0, below, above});
+    return gap * gap;
+  };
   for (int64_t x = low.x(); x <= high.x(); ++x) {
+    const double gx = box_gap2(0, x);
+    if (gx > reach2) continue;
     for (int64_t y = low.y(); y <= high.y(); ++y) {
+      const double gxy = gx + box_gap2(1, y);
+      if (gxy > reach2) continue;
       for (int64_t z = low.z(); z <= high.z(); ++z) {
+        if (gxy + box_gap2(2, z) > reach2) continue;
         const Voxel* found = m.Find(KeyOf(Cell(x, y, z)));
         if (found != nullptr) m.ForEachIndex(*found, near);
       }
