@@ -23,3 +23,13 @@ designate_fuzz_target(camera_info DEPS designate_camera)
 designate_fuzz_target(cloud DEPS designate_perception_service)
 designate_fuzz_target(pcd_header DEPS designate_hardware)
 designate_fuzz_target(rig_yaml DEPS designate_hardware_drivers designate_hardware yaml-cpp)
+designate_fuzz_target(requests DEPS designate_emulators designate_gateway_service
+  designate_perception_service designate_kinematics_service designate_orchestrator_service
+  designate_hardware_drivers designate_wire)
+
+# The seed writer for requests_fuzz (regular build only: it reads the bad-input suite's cases).
+if(NOT DESIGNATE_FUZZ)
+  add_executable(request_seeds request_seeds.cc)
+  target_link_libraries(request_seeds PRIVATE gRPC::grpc++ absl::strings designate_test_support)
+  designate_warnings(request_seeds)
+endif()

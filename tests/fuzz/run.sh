@@ -8,7 +8,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 runs=${1:-1000000}; shift || true
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(urdf scip2 ptu camera_info cloud pcd_header rig_yaml)
+[[ ${#targets[@]} -gt 0 ]] || targets=(urdf scip2 ptu camera_info cloud pcd_header rig_yaml requests)
 dir="$root/build-fuzz"
 if [[ ! -f $dir/CMakeCache.txt ]]; then
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$dir" -DDESIGNATE_FUZZ=ON \
