@@ -143,16 +143,18 @@ void Benchmark(const testing::ArmCase& arm_case, int poses, bool closed_only) {
       if (closed_only && row == &numeric) continue;
       options.max_solutions = row == &first ? 1 : 0;
       options.use_closed_form = row != &numeric;
-      row->outcomes.push_back(Time([&] {
-        absl::StatusOr<kinematics::IkResult> result = solver.Solve(request, options);
-        Outcome o;
-        if (result.ok()) {
-          o.solutions = static_cast<int>(result->solutions.size());
-          o.success = std::all_of(result->solutions.begin(), result->solutions.end(),
-                                  [&](const auto& s) { return Reaches(arm, s.q, target); });
-        }
-        return o;
-      }));
+      // Only the solve is timed; checking every solution it returns (one FK each) is not.
+      absl::StatusOr<kinematics::IkResult> result;
+      Outcome o = Time([&] {
+        result = solver.Solve(request, options);
+        return Outcome{};
+      });
+      if (result.ok()) {
+        o.solutions = static_cast<int>(result->solutions.size());
+        o.success = std::all_of(result->solutions.begin(), result->solutions.end(),
+                                [&](const auto& s) { return Reaches(arm, s.q, target); });
+      }
+      row->outcomes.push_back(o);
     }
     if (closed_only) continue;
     std::mt19937 restart_rng(pose + 1);

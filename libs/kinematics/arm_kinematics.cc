@@ -30,6 +30,14 @@ absl::StatusOr<ArmKinematics> ArmKinematics::Create(const robot_model::RobotMode
   for (int j : chain.joints) {
     const Joint& joint = model.joint(j);
     Element element{joint.X_PJ, joint.type, joint.axis_J, -1, 1.0, 0.0};
+    element.origin_rotates = !joint.X_PJ.linear().isIdentity(0.0);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(std::abs(joint.axis_J[axis]) - 1.0) <= 1e-15 &&
+          joint.axis_J.squaredNorm() <= 1.0 + 1e-15) {
+        element.principal_axis = axis;
+        element.axis_sign = joint.axis_J[axis] > 0 ? 1.0 : -1.0;
+      }
+    }
     if (joint.is_movable() && !joint.mimic) {
       element.q_index = arm.num_joints();
       q_index_of_joint[j] = element.q_index;
@@ -75,7 +83,11 @@ void ArmKinematics::Evaluate(const Eigen::VectorXd& q, Eigen::Isometry3d* X_BToo
   }
   for (size_t e = 0; e < elements_.size(); ++e) {
     const Element& element = elements_[e];
-    X = X * element.X_PJ;
+    if (element.origin_rotates) {
+      X = X * element.X_PJ;
+    } else {
+      X.translation() += X.linear() * element.X_PJ.translation();
+    }
     if (element.q_index < 0) continue;
     const double value = element.multiplier * q[element.q_index] + element.offset;
     if constexpr (kWithJacobian) {
@@ -84,6 +96,14 @@ void ArmKinematics::Evaluate(const Eigen::VectorXd& q, Eigen::Isometry3d* X_BToo
     }
     if (element.type == JointType::kPrismatic) {
       X.translation() += X.linear() * (value * element.axis_J);
+    } else if (element.principal_axis >= 0) {
+      // R * Rot_i(angle): columns j and k (the axes after i) turn within their plane.
+      const double angle = element.axis_sign * value;
+      const double c = std::cos(angle), s = std::sin(angle);
+      const int j = (element.principal_axis + 1) % 3, k = (element.principal_axis + 2) % 3;
+      const Eigen::Vector3d column_j = X.linear().col(j), column_k = X.linear().col(k);
+      X.linear().col(j) = c * column_j + s * column_k;
+      X.linear().col(k) = c * column_k - s * column_j;
     } else {
       X.linear() = X.linear() * Eigen::AngleAxisd(value, element.axis_J).toRotationMatrix();
     }

@@ -76,6 +76,11 @@ class ArmKinematics {
     int q_index = -1;  // -1: fixed.
     double multiplier = 1.0;
     double offset = 0.0;
+    // Found at Create, for a faster FK: the joint axis as +-x, y or z (most URDFs' axes), where a
+    // turn is two columns' blend instead of a rotation matrix's product; and whether X_PJ turns.
+    int principal_axis = -1;
+    double axis_sign = 1.0;
+    bool origin_rotates = true;
   };
 
   ArmKinematics() = default;

@@ -181,10 +181,11 @@ class IkSolver::SolutionSet {
         continuum_(mode == IkMode::kPose6D ? arm_.num_joints() > 6 : arm_.num_joints() > 5) {}
 
   /// Keeps q when the set is not full and q is within limits, within the pitch tolerance (5D)
-  /// and new; true if kept.
-  bool Add(Eigen::VectorXd q) {
+  /// and new; true if kept. `at_nearest_turn`: the caller already turned q to the turn nearest
+  /// q_current and found it within the limits.
+  bool Add(Eigen::VectorXd q, bool at_nearest_turn = false) {
     if (full()) return false;
-    q = arm_.NearestEquivalent(q, request_.q_current);
+    if (!at_nearest_turn) q = arm_.NearestEquivalent(q, request_.q_current);
     if (!arm_.WithinLimits(q)) {
       ++closest_->outside_limits;
       return false;
@@ -296,8 +297,10 @@ bool IkSolver::SolveClosedForm(const IkRequest& request, const IkOptions& option
           const Residual r = CalcResidual(X_BTool, arm_.CalcToolPose(q), IkMode::kPose6D, nullptr);
           const bool exact = r.position_error <= options.position_tolerance_m &&
                              r.orientation_error <= options.orientation_tolerance_rad;
-          if (exact || Converge(target, options, IkMode::kPose6D, &q, closest)) {
-            set->Add(std::move(q));
+          if (exact) {
+            set->Add(std::move(q), /*at_nearest_turn=*/true);
+          } else if (Converge(target, options, IkMode::kPose6D, &q, closest)) {
+            set->Add(std::move(q));  // the polish may have moved it.
           }
         }
       }

@@ -4,6 +4,7 @@
 
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "libs/robot_model/urdf_parser.h"
 #include "tests/kinematics/robots.h"
@@ -124,6 +125,41 @@ TEST(ArmKinematicsTest, PrismaticAndMimicJointsInTheChain) {
                 1e-5);
       EXPECT_LT((dR.angle() * dR.axis() / 1e-7 - J.col(i).tail<3>()).norm(), 1e-5);
     }
+  }
+}
+
+// The FK's fast paths (a joint axis along +-x, y or z turns two columns; an origin without a
+// rotation only moves) agree with the model's FK on an arm of every kind of axis and origin.
+TEST(ArmKinematicsTest, EveryKindOfAxisAndOriginMatchesTheRobotModel) {
+  const std::string axes[] = {"1 0 0", "0 -1 0", "0 0 1", "0 0 -1", "0.6 0 0.8", "-1 0 0"};
+  const std::string rpys[] = {"0 0 0",         "0.3 -0.2 0.1", "0 0 0",
+                              "1.5707963 0 0", "0 0 0",        "0 0.4 0"};
+  std::string urdf = "<robot name='axes'><link name='l0'/>";
+  for (int i = 0; i < 6; ++i) {
+    urdf += "<link name='l" + std::to_string(i + 1) + "'/><joint name='j" + std::to_string(i) +
+            "' type='revolute'><parent link='l" + std::to_string(i) + "'/><child link='l" +
+            std::to_string(i + 1) + "'/><origin xyz='0.1 0.02 0.2' rpy='" + rpys[i] +
+            "'/><axis xyz='" + axes[i] + "'/><limit lower='-3' upper='3' effort='1' " +
+            "velocity='1'/></joint>";
+  }
+  urdf += "</robot>";
+  const robot_model::RobotModel model = *robot_model::ParseUrdf(urdf);
+  const ArmKinematics arm = *ArmKinematics::Create(model, *robot_model::GetChain(model, "l0", "l6"),
+                                                   Eigen::Isometry3d::Identity());
+  std::mt19937 rng(17);
+  for (int sample = 0; sample < 100; ++sample) {
+    const Eigen::VectorXd q = testing::RandomArmPositions(arm, rng);
+    Eigen::VectorXd q_model = model.DefaultPositions();
+    ASSERT_TRUE(model
+                    .SetNamedPositions(arm.joint_names(),
+                                       std::vector<double>(q.data(), q.data() + q.size()), &q_model)
+                    .ok());
+    const Eigen::Isometry3d X_model = model.CalcLinkPose(*model.FindLink("l6"), q_model);
+    Eigen::Isometry3d X_with_jacobian;
+    Jacobian J(6, 6);
+    arm.CalcToolPoseAndJacobian(q, &X_with_jacobian, &J);
+    EXPECT_TRUE(arm.CalcToolPose(q).isApprox(X_model, 1e-12)) << "sample " << sample;
+    EXPECT_TRUE(X_with_jacobian.isApprox(X_model, 1e-12)) << "sample " << sample;
   }
 }
 
