@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <thread>
 
@@ -157,6 +158,23 @@ TEST_F(GatewayServiceTest, CamerasTheirCalibrationAndFrames) {
     EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND) << rpc;
     EXPECT_THAT(status.error_message(), HasSubstr("unknown camera 'nose_camera'")) << rpc;
   }
+}
+
+// A slow frame stream (a frame every 100 s) whose client left ends at once: the gateway shuts
+// down within its grace instead of sleeping out the 100 s to the next frame.
+TEST_F(GatewayServiceTest, ASlowFrameStreamEndsSoonAfterItsClientLeaves) {
+  grpc::ClientContext context;
+  v1::StreamFramesRequest request;
+  request.set_camera_id("wrist_camera");
+  request.set_max_rate_hz(0.01);
+  auto frames = stub_->StreamFrames(&context, request);
+  v1::Frame frame;
+  ASSERT_TRUE(frames->Read(&frame));
+  context.TryCancel();
+  (void)frames->Finish();
+  const auto start = std::chrono::steady_clock::now();
+  server_->Shutdown(std::chrono::milliseconds(500));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
 }
 
 TEST_F(GatewayServiceTest, StreamsFramesAndStatesUntilCancelled) {
