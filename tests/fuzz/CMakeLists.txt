@@ -25,7 +25,7 @@ designate_fuzz_target(pcd_header DEPS designate_hardware)
 designate_fuzz_target(rig_yaml DEPS designate_hardware_drivers designate_hardware yaml-cpp)
 designate_fuzz_target(requests DEPS designate_emulators designate_gateway_service
   designate_perception_service designate_kinematics_service designate_orchestrator_service
-  designate_hardware_drivers designate_wire)
+  designate_hardware_drivers designate_wire spdlog::spdlog)
 
 # The seed writer for requests_fuzz (regular build only: it reads the bad-input suite's cases).
 if(NOT DESIGNATE_FUZZ)

@@ -11,8 +11,10 @@
 // fields are checked by the bad-input suite.
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/message.h>
+#include <google/protobuf/stubs/logging.h>
 #include <google/protobuf/text_format.h>
 #include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +47,12 @@ constexpr std::chrono::seconds kDeadline{5};
 
 struct Stack {
   Stack() {
+    // The services' logs and protobuf's (a string that is not UTF-8) are silent unless asked
+    // for: a line per input costs more than many inputs do.
+    if (std::getenv("DESIGNATE_FUZZ_VERBOSE") == nullptr) {
+      google::protobuf::SetLogHandler(nullptr);
+      spdlog::set_level(spdlog::level::off);
+    }
     chassis::ChassisConfig config;
     config.document =
         YAML::Load("{hardware_gateway: {time_scale: 0}, orchestrator: {audit_db: ':memory:'}}");
