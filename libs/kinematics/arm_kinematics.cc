@@ -32,9 +32,9 @@ absl::StatusOr<ArmKinematics> ArmKinematics::Create(const robot_model::RobotMode
     Element element{joint.X_PJ, joint.type, joint.axis_J, -1, 1.0, 0.0};
     element.origin_rotates = !joint.X_PJ.linear().isIdentity(0.0);
     for (int axis = 0; axis < 3; ++axis) {  // exactly: the other two components are zero.
-      const int j = (axis + 1) % 3, k = (axis + 2) % 3;
-      if (std::abs(joint.axis_J[axis]) == 1.0 && joint.axis_J[j] == 0.0 &&
-          joint.axis_J[k] == 0.0) {
+      const int second = (axis + 1) % 3, third = (axis + 2) % 3;
+      if (std::abs(joint.axis_J[axis]) == 1.0 && joint.axis_J[second] == 0.0 &&
+          joint.axis_J[third] == 0.0) {
         element.principal_axis = axis;
         element.axis_sign = joint.axis_J[axis] > 0 ? 1.0 : -1.0;
       }
