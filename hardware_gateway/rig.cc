@@ -96,10 +96,6 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
   return absl::OkStatus();
 }
 
-/// Each static transform's child becomes a fixed link of the URDF (a camera or sensor frame an
-/// integrator adds without editing the robot's file), so every service sees the same frames. One
-/// transform may instead give the URDF's root a new parent (the robot placed in a world frame,
-/// which the scene and the ground are then given in).
 /// What AddStaticLinks added to the robot's file, so the base can be placed without parsing the
 /// text again.
 struct AddedFrames {
@@ -107,6 +103,10 @@ struct AddedFrames {
   std::set<std::string> links, joints;
 };
 
+/// Each static transform's child becomes a fixed link of the URDF (a camera or sensor frame an
+/// integrator adds without editing the robot's file), so every service sees the same frames. One
+/// transform may instead give the URDF's root a new parent (the robot placed in a world frame,
+/// which the scene and the ground are then given in).
 absl::Status AddStaticLinks(const config::ConfigNode& robot, const RobotModel& stock,
                             RigDescription* description, AddedFrames* frames) {
   const std::string root = stock.link(stock.root_link()).name;

@@ -345,12 +345,12 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
         const bool in_box = (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
         keys[j] = in_box ? KeyOf(CellOf(p.cast<double>(), m.resolution)) : kOutside;
       }
+      // A point in the voxel of the point before it (an image's rows, a sweep's line) needs
+      // neither fetch: its voxel is the one just used.
+      const auto fresh = [&](size_t a) {
+        return a < n && keys[a] != kOutside && keys[a] != keys[a - 1];
+      };
       for (size_t j = 0; j < n; ++j) {
-        // A point in the voxel of the point before it (an image's rows, a sweep's line) needs
-        // neither: its voxel is the one just used.
-        const auto fresh = [&](size_t a) {
-          return a < n && keys[a] != kOutside && keys[a] != keys[a - 1];
-        };
         if (fresh(j + kAhead)) m.voxels.prefetch(keys[j + kAhead]);
         // Half way there, the slot has arrived: fetch the voxel's newest block in turn.
         if (fresh(j + kAhead / 2)) {
