@@ -71,9 +71,19 @@ struct Stack {
   std::unique_ptr<K> kinematics;
 };
 
+Stack* the_stack = nullptr;
+
 Stack& TheStack() {
-  static Stack* stack = new Stack;  // never destroyed: the fuzzer exits without unwinding.
-  return *stack;
+  if (the_stack == nullptr) {
+    the_stack = new Stack;
+    // Shut down at exit, before LeakSanitizer looks: a server left running still holds the
+    // worker threads gRPC started under load, which it reports as leaks.
+    std::atexit([] {
+      delete the_stack;
+      the_stack = nullptr;
+    });
+  }
+  return *the_stack;
 }
 
 void SetDeadline(grpc::ClientContext* context) {
