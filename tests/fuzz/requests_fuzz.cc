@@ -26,8 +26,10 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "absl/strings/str_split.h"
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/kinematics.grpc.pb.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
@@ -112,12 +114,15 @@ bool ParseInto(const uint8_t* data, size_t size, google::protobuf::Message* requ
   return parsed;
 }
 
+/// `bound` may change the request before it is sent (PlanPath's planning time).
 template <typename Stub, typename Request, typename Response>
 Call Unary(Stub* stub,
-           grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*)) {
-  return [stub, method](const uint8_t* data, size_t size) {
+           grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+           std::type_identity_t<std::function<void(Request*)>> bound = nullptr) {
+  return [stub, method, bound](const uint8_t* data, size_t size) {
     Request request;
     if (!ParseInto(data, size, &request)) return;
+    if (bound) bound(&request);
     grpc::ClientContext context;
     SetDeadline(&context);
     Response response;
@@ -174,16 +179,11 @@ std::map<std::string_view, Call> CallsByName(Stack& s) {
       {"Kinematics.ComputeGoalPose", Unary(k, &K::ComputeGoalPose)},
       {"Kinematics.SolveIk", Unary(k, &K::SolveIk)},
       // Its planning time bounded, so an input asking for minutes explores instead.
-      {"Kinematics.PlanPath",
-       [k](const uint8_t* data, size_t size) {
-         v1::PlanPathRequest request;
-         if (!ParseInto(data, size, &request)) return;
-         if (!(request.max_planning_time_s() <= 0.2)) request.set_max_planning_time_s(0.2);
-         grpc::ClientContext context;
-         SetDeadline(&context);
-         v1::PlanPathResponse response;
-         (void)k->PlanPath(&context, request, &response);
-       }},
+      {"Kinematics.PlanPath", Unary(k, &K::PlanPath,
+                                    [](v1::PlanPathRequest* request) {
+                                      if (!(request->max_planning_time_s() <= 0.2))
+                                        request->set_max_planning_time_s(0.2);
+                                    })},
       {"Kinematics.CheckPath", Unary(k, &K::CheckPath)},
       {"Perception.PixelToRay", Unary(p, &P::PixelToRay)},
       {"Perception.EstimatePoi", Unary(p, &P::EstimatePoi)},
@@ -196,15 +196,12 @@ std::map<std::string_view, Call> CallsByName(Stack& s) {
          SetDeadline(&context);
          v1::InsertCloudResponse response;
          auto writer = p->InsertCloud(&context, &response);
-         for (size_t begin = 0; begin <= text.size();) {
-           const size_t end = std::min(text.find("---", begin), text.size());
+         for (absl::string_view part : absl::StrSplit(text, "---")) {
            v1::PointCloudChunk chunk;
-           const std::string part = text.substr(begin, end - begin);
            if (!ParseInto(reinterpret_cast<const uint8_t*>(part.data()), part.size(), &chunk) ||
                !writer->Write(chunk)) {
              break;
            }
-           begin = end + 3;
          }
          writer->WritesDone();
          (void)writer->Finish();

@@ -69,6 +69,44 @@ class DesignateTest : public ::testing::Test {
     return reader->Finish();
   }
 
+  /// One client's streams, each read to its first frame when opened.
+  struct OpenStreams {
+    std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+    std::vector<std::unique_ptr<grpc::ClientReader<v1::Frame>>> readers;
+    size_t flowing = 0;  // the streams whose first frame came.
+    void Close() {
+      for (auto& context : contexts) context->TryCancel();
+      for (auto& reader : readers) (void)reader->Finish();
+    }
+  };
+  /// The per-client limit of StreamFrames streams, opened in turn.
+  OpenStreams OpenTheLimit(const v1::StreamFramesRequest& request) {
+    OpenStreams streams;
+    for (size_t i = 0; i < orchestrator_service::kMaxStreamsPerClient; ++i) {
+      streams.contexts.push_back(std::make_unique<grpc::ClientContext>());
+      streams.readers.push_back(stub_->StreamFrames(streams.contexts.back().get(), request));
+      v1::Frame frame;
+      if (streams.readers.back()->Read(&frame)) ++streams.flowing;
+    }
+    return streams;
+  }
+  /// Whether a new stream gets its first frame within `within`, tried every `pause`.
+  bool OpensWithin(const v1::StreamFramesRequest& request, std::chrono::milliseconds within,
+                   std::chrono::milliseconds pause) {
+    const auto deadline = std::chrono::steady_clock::now() + within;
+    while (std::chrono::steady_clock::now() < deadline) {
+      grpc::ClientContext probe;
+      auto stream = stub_->StreamFrames(&probe, request);
+      v1::Frame frame;
+      const bool opened = stream->Read(&frame);
+      probe.TryCancel();
+      (void)stream->Finish();
+      if (opened) return true;
+      std::this_thread::sleep_for(pause);
+    }
+    return false;
+  }
+
   /// A wrist-camera frame from the orchestrator, as the OCU gets it (a fatal failure without).
   void GetWristFrame(v1::Frame* frame) {
     grpc::ClientContext context;
@@ -446,17 +484,11 @@ TEST_F(DesignateTest, ClicksAtTheEdgesOfTheViewAreNeverRefusedAsArguments) {
 // A client that opens stream after stream is refused once it holds the limit, and the others'
 // streams go on.
 TEST_F(DesignateTest, StreamsOverTheLimitPerClientAreResourceExhausted) {
-  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
-  std::vector<std::unique_ptr<grpc::ClientReader<v1::Frame>>> streams;
   v1::StreamFramesRequest request;
   request.set_camera_id("mast_camera");
   request.set_max_rate_hz(1);
-  for (size_t i = 0; i < orchestrator_service::kMaxStreamsPerClient; ++i) {
-    contexts.push_back(std::make_unique<grpc::ClientContext>());
-    streams.push_back(stub_->StreamFrames(contexts.back().get(), request));
-    v1::Frame frame;
-    ASSERT_TRUE(streams.back()->Read(&frame)) << "stream " << i;  // open and flowing.
-  }
+  OpenStreams streams = OpenTheLimit(request);
+  ASSERT_EQ(streams.flowing, orchestrator_service::kMaxStreamsPerClient);  // open and flowing.
   grpc::ClientContext one_more;
   auto refused = stub_->StreamFrames(&one_more, request);
   v1::Frame frame;
@@ -464,20 +496,9 @@ TEST_F(DesignateTest, StreamsOverTheLimitPerClientAreResourceExhausted) {
   const grpc::Status status = refused->Finish();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(status.error_message(), HasSubstr("per client"));
-  for (auto& context : contexts) context->TryCancel();
-  for (auto& stream : streams) (void)stream->Finish();
-  // The streams ended: their slots are free again once the server's handlers return (each
-  // notices its cancelled client at its next frame, within a second at 1 Hz).
-  bool reopened = false;
-  for (int attempt = 0; attempt < 50 && !reopened; ++attempt) {
-    grpc::ClientContext after;
-    auto again = stub_->StreamFrames(&after, request);
-    reopened = again->Read(&frame);
-    after.TryCancel();
-    (void)again->Finish();
-    if (!reopened) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  EXPECT_TRUE(reopened);
+  streams.Close();
+  // The streams ended: their slots are free again once the server's handlers return.
+  EXPECT_TRUE(OpensWithin(request, std::chrono::seconds(5), std::chrono::milliseconds(100)));
 }
 
 // A slow stream (a frame every 100 s) whose client leaves frees its slot at once, not at its next
@@ -486,38 +507,16 @@ TEST_F(DesignateTest, ASlowStreamsSlotIsFreedAsSoonAsItsClientLeaves) {
   v1::StreamFramesRequest request;
   request.set_camera_id("mast_camera");
   request.set_max_rate_hz(0.01);
-  auto open_all = [&](std::vector<std::unique_ptr<grpc::ClientContext>>* contexts) {
-    std::vector<std::unique_ptr<grpc::ClientReader<v1::Frame>>> streams;
-    for (size_t i = 0; i < orchestrator_service::kMaxStreamsPerClient; ++i) {
-      contexts->push_back(std::make_unique<grpc::ClientContext>());
-      streams.push_back(stub_->StreamFrames(contexts->back().get(), request));
-      v1::Frame frame;
-      EXPECT_TRUE(streams.back()->Read(&frame)) << "stream " << i;  // the first frame at once.
-    }
-    return streams;
-  };
-  std::vector<std::unique_ptr<grpc::ClientContext>> first_contexts;
-  auto first = open_all(&first_contexts);
-  for (auto& context : first_contexts) context->TryCancel();
-  for (auto& stream : first) (void)stream->Finish();
+  OpenStreams first = OpenTheLimit(request);
+  EXPECT_EQ(first.flowing, orchestrator_service::kMaxStreamsPerClient);  // first frames at once.
+  first.Close();
   // Within 2 s (the next frames are 100 s away), every slot is open again.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  bool reopened = false;
-  while (!reopened && std::chrono::steady_clock::now() < deadline) {
-    grpc::ClientContext probe;
-    auto stream = stub_->StreamFrames(&probe, request);
-    v1::Frame frame;
-    reopened = stream->Read(&frame);
-    probe.TryCancel();
-    (void)stream->Finish();
-    if (!reopened) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ASSERT_TRUE(reopened) << "a slot was still held 2 s after its client left";
+  ASSERT_TRUE(OpensWithin(request, std::chrono::seconds(2), std::chrono::milliseconds(50)))
+      << "a slot was still held 2 s after its client left";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the probe's own slot.
-  std::vector<std::unique_ptr<grpc::ClientContext>> second_contexts;
-  auto second = open_all(&second_contexts);
-  for (auto& context : second_contexts) context->TryCancel();
-  for (auto& stream : second) (void)stream->Finish();
+  OpenStreams second = OpenTheLimit(request);
+  EXPECT_EQ(second.flowing, orchestrator_service::kMaxStreamsPerClient);
+  second.Close();
 }
 
 TEST_F(DesignateTest, BadRequestsFailNamingTheStageAndNothingMoves) {
