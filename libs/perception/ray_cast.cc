@@ -187,14 +187,23 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
       options.resolution_m > 0 ? options.resolution_m : map.options().resolution_m;
   CastResult result;
   std::optional<CastResult> first_accepted;  // the paper answer, refined mode's fallback.
-  const std::vector<VoxelMap::CrossedVoxel> crossed =
-      map.CrossedVoxels(origin_M, d, options.resolution_m);
-  for (size_t k = 0; k < crossed.size(); ++k) {
-    const VoxelMap::CrossedVoxel& voxel = crossed[k];
+  bool answered = false;
+  // A ray in a voxel boundary plane enters the voxels on both sides at once: an edge seen from one
+  // of them may be the middle of the surface seen from the other. An ambiguous voxel's verdict
+  // waits for the next voxel, to see whether the ray entered it at the same distance.
+  std::optional<double> ambiguous_t_enter;
+  map.VisitCrossedVoxels(origin_M, d, options.resolution_m, [&](VoxelMap::CrossedVoxel& voxel) {
+    if (ambiguous_t_enter) {
+      // At the edge of the surface's points the ray may pass the object by to what lies behind
+      // it, seen or in the sensor's shadow; a hole in the points (the arm's shadow) looks the
+      // same. Neither is safe to answer: the paper point, refined = false.
+      if (voxel.t_enter - *ambiguous_t_enter >= 1e-9) return false;
+      ambiguous_t_enter.reset();
+    }
     ++result.voxels_crossed;
     if (static_cast<int>(voxel.indices.size()) < options.min_points) {
       ++result.voxels_rejected;
-      continue;
+      return true;
     }
     result.points_in_voxel = static_cast<int>(voxel.indices.size());
     result.voxel_center_M = voxel.center_M;
@@ -202,26 +211,22 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
     result.p_MPoi_M = map.point(static_cast<int>(result.point_index)).cast<double>();
     result.distance_m = (result.p_MPoi_M - origin_M).dot(d);
     result.confidence = options.mode == CastMode::kPaper ? 1.0 : 0.0;
-    if (options.mode == CastMode::kPaper) return result;
+    if (options.mode == CastMode::kPaper) {
+      answered = true;
+      return false;
+    }
     if (!first_accepted) first_accepted = result;
     const Surface surface =
         RefineOnSurface(map, origin_M, d, voxel.center_M, resolution, options.min_points, &result);
     if (surface == Surface::kFound) {
       result.passed_m = std::max(0.0, result.distance_m - first_accepted->distance_m);
-      return result;
+      answered = true;
+      return false;
     }
-    // A ray in a voxel boundary plane enters the voxels on both sides at once: an edge seen from
-    // one of them may be the middle of the surface seen from the other.
-    const bool tied = k + 1 < crossed.size() && crossed[k + 1].t_enter - voxel.t_enter < 1e-9;
-    if (surface == Surface::kAmbiguous && !tied) {
-      // At the edge of the surface's points the ray may pass the object by to what lies behind
-      // it, seen or in the sensor's shadow; a hole in the points (the arm's shadow) looks the
-      // same. Neither is safe to answer.
-      result.refined = false;
-      break;  // the paper point, refined = false.
-    }
-    // The ray passed this voxel's surface by: look further along it.
-  }
+    if (surface == Surface::kAmbiguous) ambiguous_t_enter = voxel.t_enter;
+    return true;  // the ray passed this voxel's surface by (or may have): look further along it.
+  });
+  if (answered) return result;
   if (first_accepted) {
     first_accepted->voxels_crossed = result.voxels_crossed;
     first_accepted->voxels_rejected = result.voxels_rejected;

@@ -46,10 +46,11 @@ bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::
 }
 
 /// Calls visit(cell, t_enter) for every grid cell the ray o + t d (d unit) passes
-/// through for t in [t0, t1], in order (Amanatides and Woo's traversal, "A Fast Voxel Traversal
-/// Algorithm", 1987). A ray lying in a boundary plane (within a micrometre all along) touches the
-/// cells on both sides of it, and visits both: a camera's centre column, say, lies in the plane y =
-/// 0 of a map anchored at its base, give or take the rounding of its pose.
+/// through for t in [t0, t1], in order, until visit returns false (Amanatides and Woo's traversal,
+/// "A Fast Voxel Traversal Algorithm", 1987). A ray lying in a boundary plane (within a micrometre
+/// all along) touches the cells on both sides of it, and visits both: a camera's centre column,
+/// say, lies in the plane y = 0 of a map anchored at its base, give or take the rounding of its
+/// pose.
 template <typename Visit>
 void WalkCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1,
                double resolution, const Visit& visit) {
@@ -76,11 +77,11 @@ void WalkCells(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, do
   }
   double t = t0;
   while (t <= t1) {
-    visit(cell, t);
+    if (!visit(cell, t)) return;
     for (int64_t x = 0; x <= lower_side.x(); ++x) {
       for (int64_t y = 0; y <= lower_side.y(); ++y) {
         for (int64_t z = 0; z <= lower_side.z(); ++z) {
-          if (x + y + z > 0) visit(Cell(cell - Cell(x, y, z)), t);
+          if (x + y + z > 0 && !visit(Cell(cell - Cell(x, y, z)), t)) return;
         }
       }
     }
@@ -106,6 +107,13 @@ struct Block {
   uint32_t scan = 0;
   uint32_t count = 0;
 };
+
+// Asks the memory for a block's cache lines (108 bytes over two or three), without waiting.
+void Prefetch(const Block& block) {
+  __builtin_prefetch(&block.points[0]);
+  __builtin_prefetch(&block.points[kBlockPoints / 2]);
+  __builtin_prefetch(&block.count);
+}
 
 struct Voxel {
   uint32_t head = kNone;  // newest block.
@@ -198,6 +206,34 @@ struct VoxelMap::Impl {
       for (uint32_t slot = 0; slot < blocks[b].count; ++slot) {
         visit(static_cast<int>(b * kBlockPoints + slot), blocks[b].points[slot]);
       }
+    }
+  }
+
+  /// Calls visit(index, point) for every point of the voxels at `keys` (absent ones hold none), in
+  /// no set order. One voxel's blocks are a chain of dependent fetches from memory, each waiting
+  /// for the one before; here the chains of all the voxels are walked side by side, a block of
+  /// each at a time, every block of a round asked for before the first is read, so the fetches
+  /// overlap (a cast reads about 60 voxels of 3 to 6 blocks each).
+  template <typename Visit>
+  void ForEachIndexOf(const std::vector<Key>& keys, const Visit& visit) const {
+    for (Key key : keys) voxels.prefetch(key);
+    std::vector<uint32_t> live;  // each voxel's next block to read.
+    live.reserve(keys.size());
+    for (Key key : keys) {
+      const Voxel* voxel = Find(key);
+      if (voxel != nullptr && voxel->head != kNone) live.push_back(voxel->head);
+    }
+    while (!live.empty()) {
+      for (uint32_t b : live) Prefetch(blocks[b]);
+      size_t kept = 0;
+      for (uint32_t b : live) {
+        const Block& block = blocks[b];
+        for (uint32_t slot = 0; slot < block.count; ++slot) {
+          visit(static_cast<int>(b * kBlockPoints + slot), block.points[slot]);
+        }
+        if (block.next != kNone) live[kept++] = block.next;
+      }
+      live.resize(kept);
     }
   }
 
@@ -356,11 +392,7 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
         if (fresh(j + kAhead / 2)) {
           const Voxel* ahead = m.Find(keys[j + kAhead / 2]);
           if (ahead != nullptr && ahead->head != kNone) {
-            const Block& block = m.blocks[ahead->head];
-            // 108 bytes over two or three cache lines; reading its count here would wait.
-            __builtin_prefetch(&block.points[0]);
-            __builtin_prefetch(&block.points[kBlockPoints / 2]);
-            __builtin_prefetch(&block.count);
+            Prefetch(m.blocks[ahead->head]);  // reading its count here would wait.
           }
         }
         const Key key = keys[j];
@@ -438,8 +470,18 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
                                                             const Eigen::Vector3d& direction_M,
                                                             double resolution_m) const {
   std::vector<CrossedVoxel> crossed;
+  VisitCrossedVoxels(origin_M, direction_M, resolution_m, [&](CrossedVoxel& voxel) {
+    crossed.push_back(std::move(voxel));
+    return true;
+  });
+  return crossed;
+}
+
+void VoxelMap::VisitCrossedVoxels(const Eigen::Vector3d& origin_M,
+                                  const Eigen::Vector3d& direction_M, double resolution_m,
+                                  const std::function<bool(CrossedVoxel&)>& visit) const {
   const Impl& m = *impl_;
-  if (m.points == 0) return crossed;
+  if (m.points == 0) return;
   const bool other = resolution_m > 0 && resolution_m != options_.resolution_m;
   const double resolution = other ? resolution_m : options_.resolution_m;
   SecondIndex temporary;  // for a resolution IndexAt did not prepare.
@@ -454,18 +496,19 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
   const Eigen::Vector3d hi =
       ((m.max_point.cast<double>() / resolution).array().floor() + 1) * resolution;
   double t0 = 0, t1 = 0;
-  if (!ClipToBox(origin_M, d, lo.cwiseMax(m.lo), hi.cwiseMin(m.hi), &t0, &t1)) return crossed;
+  if (!ClipToBox(origin_M, d, lo.cwiseMax(m.lo), hi.cwiseMin(m.hi), &t0, &t1)) return;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(resolution / 2);
+  CrossedVoxel voxel;
   WalkCells(origin_M, d, t0, t1, resolution, [&](const Cell& cell, double) {
     const Key key = KeyOf(cell);
-    CrossedVoxel voxel;
+    voxel.indices.clear();
     if (other_cells != nullptr) {
       const auto found = other_cells->find(key);
-      if (found == other_cells->end()) return;
+      if (found == other_cells->end()) return true;
       voxel.indices = found->second;
     } else {
       const Voxel* found = m.Find(key);
-      if (found == nullptr) return;
+      if (found == nullptr) return true;
       m.ForEachIndex(*found,
                      [&](int index, const Eigen::Vector3f&) { voxel.indices.push_back(index); });
       std::sort(voxel.indices.begin(), voxel.indices.end());
@@ -474,9 +517,8 @@ std::vector<VoxelMap::CrossedVoxel> VoxelMap::CrossedVoxels(const Eigen::Vector3
     double enter = 0, exit = 0;
     ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit);
     voxel.t_enter = enter;
-    crossed.push_back(std::move(voxel));
+    return visit(voxel);
   });
-  return crossed;
 }
 
 std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
@@ -525,6 +567,7 @@ std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double ra
     const double gap = std::max({0.0, below, above});
     return gap * gap;
   };
+  std::vector<Key> keys;
   for (int64_t x = low.x(); x <= high.x(); ++x) {
     const double gx = box_gap2(0, x);
     if (gx > reach2) continue;
@@ -532,12 +575,11 @@ std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double ra
       const double gxy = gx + box_gap2(1, y);
       if (gxy > reach2) continue;
       for (int64_t z = low.z(); z <= high.z(); ++z) {
-        if (gxy + box_gap2(2, z) > reach2) continue;
-        const Voxel* found = m.Find(KeyOf(Cell(x, y, z)));
-        if (found != nullptr) m.ForEachIndex(*found, near);
+        if (gxy + box_gap2(2, z) <= reach2) keys.push_back(KeyOf(Cell(x, y, z)));
       }
     }
   }
+  m.ForEachIndexOf(keys, near);
   return indices;
 }
 

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -113,6 +114,12 @@ class VoxelMap {
   std::vector<CrossedVoxel> CrossedVoxels(const Eigen::Vector3d& origin_M,
                                           const Eigen::Vector3d& direction_M,
                                           double resolution_m = 0.0) const;
+  /// The same voxels in the same order, handed to `visit` one at a time until it returns false:
+  /// a cast that stops at the first surface reads nothing of the ray beyond it. `visit` may move
+  /// from the voxel it is given.
+  void VisitCrossedVoxels(const Eigen::Vector3d& origin_M, const Eigen::Vector3d& direction_M,
+                          double resolution_m,
+                          const std::function<bool(CrossedVoxel&)>& visit) const;
 
   /// Keeps a second index of the points at `resolution_m`, for casts at that resolution (one at a
   /// time: it replaces the previous; Insert and Clear drop it). INVALID_ARGUMENT for a resolution
