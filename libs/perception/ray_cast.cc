@@ -27,18 +27,18 @@ absl::Status CheckInputs(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   return absl::OkStatus();
 }
 
-int ClosestToOrigin(const VoxelMap& map, const std::vector<int>& indices,
-                    const Eigen::Vector3d& o) {
-  int best = indices.front();
+const VoxelMap::MapPoint& ClosestToOrigin(const std::vector<VoxelMap::MapPoint>& points,
+                                          const Eigen::Vector3d& o) {
+  const VoxelMap::MapPoint* best = &points.front();
   double best_d2 = std::numeric_limits<double>::infinity();
-  for (int i : indices) {
-    const double d2 = (map.point(i).cast<double>() - o).squaredNorm();
+  for (const VoxelMap::MapPoint& point : points) {
+    const double d2 = (point.p_M.cast<double>() - o).squaredNorm();
     if (d2 < best_d2) {
       best_d2 = d2;
-      best = i;
+      best = &point;
     }
   }
-  return best;
+  return *best;
 }
 
 struct PlaneFit {
@@ -49,49 +49,72 @@ struct PlaneFit {
   double effective_count = 0;  // (sum w)^2 / sum w^2: three heavy points fit any plane exactly.
 };
 
-// The map points within 1.5 voxels of the voxel's centre, each with its distance from the ray:
-// gathered once for all the tubes a fit tries.
+// The map points within 1.5 voxels of the voxel's centre, each with its squared distance from the
+// ray: gathered once for all the tubes a fit tries. Points are kept relative to the voxel's centre,
+// so that the fit's moments (of centimetres, not of the tens of metres from M's origin) can be
+// summed in one pass without cancelling.
 struct NearRay {
-  Eigen::Vector3d p;
-  double off_ray;
+  Eigen::Vector3d p_CP;  // C: the voxel's centre.
+  double off_ray2;
 };
 
-std::vector<NearRay> PointsAroundVoxel(const VoxelMap& map, const Eigen::Vector3d& o,
-                                       const Eigen::Vector3d& d,
-                                       const Eigen::Vector3d& voxel_center, double resolution) {
-  std::vector<NearRay> near;
-  for (int i : map.PointsNear(voxel_center, 1.5 * resolution)) {
-    const Eigen::Vector3d p = map.point(i).cast<double>();
+struct AroundVoxel {
+  Eigen::Vector3d center;
+  std::vector<NearRay> points;
+};
+
+AroundVoxel PointsAroundVoxel(const VoxelMap& map, const Eigen::Vector3d& o,
+                              const Eigen::Vector3d& d, const Eigen::Vector3d& voxel_center,
+                              double resolution) {
+  AroundVoxel around{.center = voxel_center, .points = {}};
+  const std::vector<VoxelMap::MapPoint> near = map.PointsNear(voxel_center, 1.5 * resolution);
+  around.points.reserve(near.size());
+  for (const VoxelMap::MapPoint& point : near) {
+    const Eigen::Vector3d p = point.p_M.cast<double>();
     const Eigen::Vector3d v = p - o;
-    near.push_back({p, (v - v.dot(d) * d).norm()});
+    around.points.push_back({p - voxel_center, (v - v.dot(d) * d).squaredNorm()});
   }
-  return near;
+  return around;
 }
 
 // A plane fitted (weighted PCA) to the points around the voxel that lie within `tube` of the ray.
-PlaneFit FitNearRay(const std::vector<NearRay>& around, double tube) {
+PlaneFit FitNearRay(const AroundVoxel& around, double tube) {
   const double sigma = 0.5 * tube;  // weight falloff with distance from the ray.
+  const double tube2 = tube * tube, falloff = -0.5 / (sigma * sigma);
   PlaneFit fit;
   double total = 0, total_squares = 0;
-  std::vector<std::pair<Eigen::Vector3d, double>> weighted;
-  for (const auto& [p, off_ray] : around) {
-    if (off_ray > tube) continue;
-    const double w = std::exp(-0.5 * off_ray * off_ray / (sigma * sigma));
-    weighted.emplace_back(p, w);
-    fit.mean += w * p;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();  // the weighted sums of p_CP, p_CP p_CP^T.
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& [p_CP, off_ray2] : around.points) {
+    if (off_ray2 > tube2) continue;
+    const double w = std::exp(falloff * off_ray2);
+    ++fit.count;
+    first += w * p_CP;
+    second.noalias() += w * p_CP * p_CP.transpose();
     total += w;
     total_squares += w * w;
   }
-  fit.count = static_cast<int>(weighted.size());
   if (fit.count < 3) return fit;
   fit.effective_count = total * total / total_squares;
-  fit.mean /= total;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& [p, w] : weighted) scatter += w * (p - fit.mean) * (p - fit.mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter / total);
+  const Eigen::Vector3d mean_CP = first / total;
+  fit.mean = around.center + mean_CP;
+  const Eigen::Matrix3d scatter = second / total - mean_CP * mean_CP.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
   fit.normal = eigen.eigenvectors().col(0);
   fit.eigenvalues = eigen.eigenvalues();
   return fit;
+}
+
+// Which eighth of the circle, counted from the angle -pi, the direction (x, y) points in:
+// floor((atan2(y, x) + pi) / (pi / 4)), without the arctangent.
+int Octant(double x, double y) {
+  if (x == 0 && y == 0) return 4;  // atan2(0, 0) is 0.
+  if (y < 0) {
+    if (x < 0) return -y < -x ? 0 : 1;
+    return -y > x ? 2 : 3;
+  }
+  if (x > 0) return y < x ? 4 : 5;
+  return y > -x ? 6 : 7;
 }
 
 // Whether the surface's points surround p: seen along the ray, the tube cuts the plane in a disc
@@ -113,16 +136,13 @@ bool Surrounded(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vect
   const Eigen::Vector3d e2 = fit.normal.cross(e1);
   const double squash = std::abs(fit.normal.dot(d));  // seen along the ray, e1 shrinks by this.
   int filled = 0;
-  for (int i : map.PointsNear(p, 1.5 * resolution)) {
-    const Eigen::Vector3d q = map.point(i).cast<double>();
+  for (const VoxelMap::MapPoint& point : map.PointsNear(p, 1.5 * resolution)) {
+    const Eigen::Vector3d q = point.p_M.cast<double>();
     const Eigen::Vector3d v = q - o;
     if ((v - v.dot(d) * d).norm() > tube) continue;
     const Eigen::Vector3d w = q - p;
     if (std::abs(fit.normal.dot(w)) > on_plane) continue;
-    const double angle = std::atan2(w.dot(e2), squash * w.dot(e1));
-    const int sector =
-        std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI / kSectors)), 0, kSectors - 1);
-    filled |= 1 << sector;
+    filled |= 1 << Octant(squash * w.dot(e1), w.dot(e2));
   }
   int run = 0, longest = 0;
   for (int k = 0; k < 2 * kSectors; ++k) {  // twice round: runs wrap.
@@ -143,7 +163,7 @@ Surface RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eig
                         const Eigen::Vector3d& voxel_center, double resolution, int min_points,
                         CastResult* result) {
   bool ambiguous = false;
-  const std::vector<NearRay> around = PointsAroundVoxel(map, o, d, voxel_center, resolution);
+  const AroundVoxel around = PointsAroundVoxel(map, o, d, voxel_center, resolution);
   for (const double tube : {0.4 * resolution, 0.8 * resolution, 1.2 * resolution}) {
     const PlaneFit fit = FitNearRay(around, tube);
     if (fit.effective_count < std::max(3, min_points)) continue;
@@ -201,14 +221,15 @@ static absl::StatusOr<CastResult> CastRayUnguarded(const VoxelMap& map,
       ambiguous_t_enter.reset();
     }
     ++result.voxels_crossed;
-    if (static_cast<int>(voxel.indices.size()) < options.min_points) {
+    if (static_cast<int>(voxel.points.size()) < options.min_points) {
       ++result.voxels_rejected;
       return true;
     }
-    result.points_in_voxel = static_cast<int>(voxel.indices.size());
+    result.points_in_voxel = static_cast<int>(voxel.points.size());
     result.voxel_center_M = voxel.center_M;
-    result.point_index = ClosestToOrigin(map, voxel.indices, origin_M);
-    result.p_MPoi_M = map.point(static_cast<int>(result.point_index)).cast<double>();
+    const VoxelMap::MapPoint& closest = ClosestToOrigin(voxel.points, origin_M);
+    result.point_index = closest.index;
+    result.p_MPoi_M = closest.p_M.cast<double>();
     result.distance_m = (result.p_MPoi_M - origin_M).dot(d);
     result.confidence = options.mode == CastMode::kPaper ? 1.0 : 0.0;
     if (options.mode == CastMode::kPaper) {

@@ -15,7 +15,7 @@ namespace designate::perception {
 namespace {
 
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
-constexpr int kBlockPoints = 8;  // points per block; a point's index is block * 8 + slot.
+constexpr int kBlockPoints = 18;  // points per block; a point's index is block * 18 + slot.
 
 using Key = uint64_t;
 using Cell = geometry::GridCell;
@@ -100,19 +100,54 @@ struct Scan {
   uint32_t id = 0;  // the blocks holding its points carry it.
 };
 
-// Eight points of one voxel and one scan; a voxel's blocks are a list, newest first.
-struct Block {
-  std::array<Eigen::Vector3f, kBlockPoints> points;
+// A point is kept as its place in its voxel, in 65536ths of the voxel's side on each axis: to
+// within 1/131072 of the side (0.6 um at 7.6 cm, finer than a float's step 5 m from the origin), in
+// 6 bytes where a float vector takes 12.
+using Offset = std::array<uint16_t, 3>;
+constexpr double kOffsetSteps = 65536.0;
+
+Offset OffsetIn(const Eigen::Vector3d& p_over_resolution, const Cell& cell) {
+  Offset offset;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double steps = (p_over_resolution[axis] - cell[axis]) * kOffsetSteps;
+    offset[axis] = static_cast<uint16_t>(std::clamp(steps, 0.0, kOffsetSteps - 1));
+  }
+  return offset;
+}
+
+// Up to 18 points of one voxel and one scan in two cache lines; a voxel's blocks are a list,
+// newest first.
+struct alignas(64) Block {
+  Key key = 0;  // the voxel's: its corner anchors the offsets.
   uint32_t next = kNone;
   uint32_t scan = 0;
-  uint32_t count = 0;
+  uint16_t count = 0;
+  std::array<Offset, kBlockPoints> offsets;
+};
+static_assert(sizeof(Block) == 128, "a block is two cache lines");
+
+// Turns a block's offsets back into points in M. In float: the corner rounds once to a float and
+// the sum once more, an error of at most one float step (4 um 50 m from the origin) on top of the
+// offset's own.
+class BlockPoints {
+ public:
+  BlockPoints(const Block& block, double resolution)
+      : corner_((geometry::CellOfGridKey(block.key).cast<double>() * resolution).cast<float>()),
+        step_(static_cast<float>(resolution / kOffsetSteps)) {}
+  Eigen::Vector3f operator()(const Offset& offset) const {
+    const Eigen::Array3f steps(offset[0], offset[1], offset[2]);
+    return corner_ + ((steps + 0.5f) * step_).matrix();
+  }
+
+ private:
+  Eigen::Vector3f corner_;
+  float step_;
 };
 
-// Asks the memory for a block's cache lines (108 bytes over two or three), without waiting.
+// Asks the memory for a block's two cache lines, without waiting.
 void Prefetch(const Block& block) {
-  __builtin_prefetch(&block.points[0]);
-  __builtin_prefetch(&block.points[kBlockPoints / 2]);
-  __builtin_prefetch(&block.count);
+  __builtin_prefetch(&block);
+  __builtin_prefetch(reinterpret_cast<const char*>(&block) + 64);
 }
 
 struct Voxel {
@@ -181,21 +216,22 @@ struct VoxelMap::Impl {
     max_point = -min_point;
   }
 
-  uint32_t NewBlock(uint32_t scan, uint32_t next) {
+  uint32_t NewBlock(Key key, uint32_t scan, uint32_t next) {
     const uint32_t b = blocks.Allocate();
+    blocks[b].key = key;
     blocks[b].next = next;
     blocks[b].scan = scan;
     blocks[b].count = 0;
     return b;
   }
 
-  void Add(Voxel& voxel, const Eigen::Vector3f& p, uint32_t scan) {
+  void Add(Voxel& voxel, Key key, const Offset& offset, uint32_t scan) {
     if (voxel.head == kNone || blocks[voxel.head].scan != scan ||
         blocks[voxel.head].count == kBlockPoints) {
-      voxel.head = NewBlock(scan, voxel.head);
+      voxel.head = NewBlock(key, scan, voxel.head);
     }
     Block& block = blocks[voxel.head];
-    block.points[block.count++] = p;
+    block.offsets[block.count++] = offset;
     ++voxel.points;
     ++points;
   }
@@ -203,8 +239,10 @@ struct VoxelMap::Impl {
   template <typename Visit>
   void ForEachIndex(const Voxel& voxel, const Visit& visit) const {
     for (uint32_t b = voxel.head; b != kNone; b = blocks[b].next) {
-      for (uint32_t slot = 0; slot < blocks[b].count; ++slot) {
-        visit(static_cast<int>(b * kBlockPoints + slot), blocks[b].points[slot]);
+      const Block& block = blocks[b];
+      const BlockPoints decode(block, resolution);
+      for (uint32_t slot = 0; slot < block.count; ++slot) {
+        visit(static_cast<int>(b * kBlockPoints + slot), decode(block.offsets[slot]));
       }
     }
   }
@@ -228,8 +266,9 @@ struct VoxelMap::Impl {
       size_t kept = 0;
       for (uint32_t b : live) {
         const Block& block = blocks[b];
+        const BlockPoints decode(block, resolution);
         for (uint32_t slot = 0; slot < block.count; ++slot) {
-          visit(static_cast<int>(b * kBlockPoints + slot), block.points[slot]);
+          visit(static_cast<int>(b * kBlockPoints + slot), decode(block.offsets[slot]));
         }
         if (block.next != kNone) live[kept++] = block.next;
       }
@@ -374,12 +413,18 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
     constexpr size_t kChunk = 256, kAhead = 8;
     constexpr Key kOutside = ~Key{0};
     std::array<Key, kChunk> keys;
+    std::array<Offset, kChunk> offsets;
     for (size_t begin = 0; begin < p_M.size(); begin += kChunk) {
       const size_t n = std::min(kChunk, p_M.size() - begin);
       for (size_t j = 0; j < n; ++j) {
         const Eigen::Vector3f& p = p_M[begin + j];
         const bool in_box = (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
-        keys[j] = in_box ? KeyOf(CellOf(p.cast<double>(), m.resolution)) : kOutside;
+        keys[j] = kOutside;
+        if (!in_box) continue;
+        const Eigen::Vector3d p_over_resolution = p.cast<double>() / m.resolution;
+        const Cell cell = p_over_resolution.array().floor().cast<int64_t>();
+        keys[j] = KeyOf(cell);
+        offsets[j] = OffsetIn(p_over_resolution, cell);
       }
       // A point in the voxel of the point before it (an image's rows, a sweep's line) needs
       // neither fetch: its voxel is the one just used.
@@ -407,7 +452,7 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
         }
         const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
         if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
-        m.Add(*last, p, scan);
+        m.Add(*last, key, offsets[j], scan);
         m.min_point = m.min_point.cwiseMin(p);
         m.max_point = m.max_point.cwiseMax(p);
       }
@@ -501,17 +546,19 @@ void VoxelMap::VisitCrossedVoxels(const Eigen::Vector3d& origin_M,
   CrossedVoxel voxel;
   WalkCells(origin_M, d, t0, t1, resolution, [&](const Cell& cell, double) {
     const Key key = KeyOf(cell);
-    voxel.indices.clear();
+    voxel.points.clear();
     if (other_cells != nullptr) {
       const auto found = other_cells->find(key);
       if (found == other_cells->end()) return true;
-      voxel.indices = found->second;
+      for (int index : found->second) voxel.points.push_back({index, point(index)});
     } else {
       const Voxel* found = m.Find(key);
       if (found == nullptr) return true;
-      m.ForEachIndex(*found,
-                     [&](int index, const Eigen::Vector3f&) { voxel.indices.push_back(index); });
-      std::sort(voxel.indices.begin(), voxel.indices.end());
+      m.ForEachIndex(*found, [&](int index, const Eigen::Vector3f& p) {
+        voxel.points.push_back({index, p});
+      });
+      std::sort(voxel.points.begin(), voxel.points.end(),
+                [](const MapPoint& a, const MapPoint& b) { return a.index < b.index; });
     }
     voxel.center_M = (cell.cast<double>().array() + 0.5) * resolution;
     double enter = 0, exit = 0;
@@ -536,10 +583,11 @@ std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
   return centers;
 }
 
-std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double radius) const {
-  std::vector<int> indices;
+std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& center_M,
+                                                     double radius) const {
+  std::vector<MapPoint> found_points;
   const Impl& m = *impl_;
-  if (m.points == 0 || !(radius >= 0) || !center_M.allFinite()) return indices;
+  if (m.points == 0 || !(radius >= 0) || !center_M.allFinite()) return found_points;
   const double resolution = options_.resolution_m;
   const Eigen::Vector3d reach = Eigen::Vector3d::Constant(radius);
   // Only cells that can hold points: within the points' bounds.
@@ -548,14 +596,14 @@ std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double ra
   const Eigen::Vector3f c = center_M.cast<float>();
   const float r2 = static_cast<float>(radius * radius);
   auto near = [&](int index, const Eigen::Vector3f& p) {
-    if ((p - c).squaredNorm() <= r2) indices.push_back(index);
+    if ((p - c).squaredNorm() <= r2) found_points.push_back({index, p});
   };
-  if ((high - low).minCoeff() < 0) return indices;
+  if ((high - low).minCoeff() < 0) return found_points;
   const Cell extent = high - low + Cell::Ones();
   if (static_cast<double>(extent.x()) * extent.y() * extent.z() >
       static_cast<double>(m.voxels.size())) {
     for (const auto& [key, voxel] : m.voxels) m.ForEachIndex(voxel, near);  // a radius this large
-    return indices;                                                         // reads every voxel.
+    return found_points;                                                    // reads every voxel.
   }
   // Only cells whose box comes within the radius: a ball about a voxel's centre spans five cells
   // an axis, but the sphere meets 27 or so of the 125 (the slack keeps a point on the sphere,
@@ -580,11 +628,12 @@ std::vector<int> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double ra
     }
   }
   m.ForEachIndexOf(keys, near);
-  return indices;
+  return found_points;
 }
 
-const Eigen::Vector3f& VoxelMap::point(int index) const {
-  return impl_->blocks[index / kBlockPoints].points[index % kBlockPoints];
+Eigen::Vector3f VoxelMap::point(int index) const {
+  const Block& block = impl_->blocks[index / kBlockPoints];
+  return BlockPoints(block, impl_->resolution)(block.offsets[index % kBlockPoints]);
 }
 
 Eigen::Vector3d VoxelMap::grid_origin() const { return impl_->lo; }

@@ -100,14 +100,18 @@ class VoxelMap {
       options_.max_scan_age_s = max_scan_age_s;
   }
 
-  /// The map point indices (handles for point(), not insertion order) in each occupied voxel the
-  /// ray crosses, front to back (by the
+  /// A map point: its index (a handle for point(), not the order of insertion) and where it is.
+  struct MapPoint {
+    int index = 0;
+    Eigen::Vector3f p_M = Eigen::Vector3f::Zero();
+  };
+  /// The map points in each occupied voxel the ray crosses (by index), front to back (by the
   /// distance along the ray at which it enters the voxel), with that distance and the voxel's
   /// centre. Origin outside the box is fine (PCL's trap: handled by clipping to the box).
   struct CrossedVoxel {
     double t_enter = 0.0;
     Eigen::Vector3d center_M = Eigen::Vector3d::Zero();
-    std::vector<int> indices;
+    std::vector<MapPoint> points;
   };
   /// At another resolution than the map's, the points are indexed at that one: by the index
   /// IndexAt built when it matches, else by a temporary one built for this call (O(points)).
@@ -129,10 +133,12 @@ class VoxelMap {
   /// Centres of the occupied voxels (map resolution) holding at least min_points points.
   std::vector<Eigen::Vector3d> OccupiedVoxels(int min_points) const;
 
-  /// Indices of points within `radius` of `center` (for surface fits), at the map's resolution.
-  std::vector<int> PointsNear(const Eigen::Vector3d& center_M, double radius) const;
+  /// The points within `radius` of `center` (for surface fits), in no set order.
+  std::vector<MapPoint> PointsNear(const Eigen::Vector3d& center_M, double radius) const;
 
-  const Eigen::Vector3f& point(int index) const;
+  /// Where the point with this index is. A point is kept to within 1/131072 of a voxel's side of
+  /// where it was inserted (0.6 um at the default 7.62 cm; docs/perception.md "Map structure").
+  Eigen::Vector3f point(int index) const;
   /// The box's lower corner: the grid's anchor (a multiple of the resolution).
   Eigen::Vector3d grid_origin() const;
 

@@ -23,6 +23,42 @@ std::unique_ptr<VoxelMap> MakeMap(double resolution = 0.1, double half_extent = 
   return *std::move(map);
 }
 
+// How closely the map keeps a point: within 1/131072 of a voxel's side, plus the float's rounding
+// (a 65536th is a generous bound on both at these coordinates).
+double KeptTo(double resolution) { return resolution / 65536; }
+
+bool Near(const Eigen::Vector3f& a, const Eigen::Vector3f& b, double tolerance) {
+  return ((a - b).cwiseAbs().array() <= tolerance).all();
+}
+
+// Every point of `inserted` has its own point in `kept`, within the tolerance, and nothing is left
+// over (points a micrometre apart may pair either way; the count still has to match).
+void ExpectSamePoints(std::vector<Eigen::Vector3f> kept, std::vector<Eigen::Vector3f> inserted,
+                      double tolerance) {
+  ASSERT_EQ(kept.size(), inserted.size());
+  auto by_x = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.x() < b.x(); };
+  std::sort(kept.begin(), kept.end(), by_x);
+  std::vector<bool> used(kept.size(), false);
+  for (const Eigen::Vector3f& p : inserted) {
+    auto k =
+        std::lower_bound(kept.begin(), kept.end(), Eigen::Vector3f(p.x() - tolerance, 0, 0), by_x) -
+        kept.begin();
+    while (k < static_cast<long>(kept.size()) && kept[k].x() <= p.x() + tolerance &&
+           (used[k] || !Near(kept[k], p, tolerance))) {
+      ++k;
+    }
+    ASSERT_TRUE(k < static_cast<long>(kept.size()) && kept[k].x() <= p.x() + tolerance)
+        << "no kept point within " << tolerance << " m of " << p.transpose();
+    used[k] = true;
+  }
+}
+
+std::vector<Eigen::Vector3f> PointsOf(const std::vector<VoxelMap::MapPoint>& map_points) {
+  std::vector<Eigen::Vector3f> points;
+  for (const VoxelMap::MapPoint& point : map_points) points.push_back(point.p_M);
+  return points;
+}
+
 // Brute force over every point: group by voxel key, test each occupied voxel's box against the
 // ray, take the first (by entry distance) with min_points, and in it the point nearest the origin.
 struct BruteForce {
@@ -117,12 +153,57 @@ TEST(VoxelMapTest, CastAgreesWithBruteForceOnRandomRaysAndClouds) {
       ++hits;
       EXPECT_LT((cast->voxel_center_M - expected.center).norm(), 1e-6) << "ray " << rays;
       // Indices are the map's own handles (not insertion order): compare the points.
-      EXPECT_EQ(map->point(static_cast<int>(cast->point_index)), points[expected.point])
+      EXPECT_TRUE(Near(map->point(static_cast<int>(cast->point_index)), points[expected.point],
+                       KeptTo(res)))
           << "ray " << rays;
+      EXPECT_EQ(cast->p_MPoi_M, map->point(static_cast<int>(cast->point_index)).cast<double>());
     }
   }
   EXPECT_GE(rays, 1000);
   EXPECT_GT(hits, 200);
+}
+
+// A point is kept as its place in its voxel (16 bits an axis): within 1/131072 of the voxel's side
+// and the float's rounding of where it lands, at any resolution and far from the origin.
+TEST(VoxelMapTest, APointIsKeptWithinA131072thOfItsVoxelsSide) {
+  std::mt19937 rng(7);
+  for (const double res : {0.005, 0.0762, 0.5, 2.0}) {
+    std::unique_ptr<VoxelMap> map = MakeMap(res, 50.0);
+    std::uniform_real_distribution<float> u(-49.0f, 49.0f);
+    std::vector<Eigen::Vector3f> points;
+    for (int i = 0; i < 2000; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+    ASSERT_TRUE(map->Insert(points, 1).ok());
+    const double float_step = 49.0 * std::numeric_limits<float>::epsilon();
+    ExpectSamePoints(PointsOf(map->PointsNear(Eigen::Vector3d::Zero(), 100.0)), points,
+                     res / 131072 + float_step);
+  }
+}
+
+// A visit that stops is given the voxels CrossedVoxels lists, in its order, up to the stop.
+TEST(VoxelMapTest, VisitingCrossedVoxelsStopsWhereTheVisitSays) {
+  std::mt19937 rng(9);
+  std::unique_ptr<VoxelMap> map = MakeMap(0.1, 2.0);
+  ASSERT_TRUE(map->Insert(RandomCloud(rng, 0.1), 1).ok());
+  const Eigen::Vector3d o(-1.9, -1.7, -1.8), d = Eigen::Vector3d(1, 0.9, 0.95).normalized();
+  const std::vector<VoxelMap::CrossedVoxel> all = map->CrossedVoxels(o, d);
+  ASSERT_GE(all.size(), 4u);
+  for (size_t stop = 1; stop <= all.size(); stop += 3) {
+    std::vector<VoxelMap::CrossedVoxel> visited;
+    map->VisitCrossedVoxels(o, d, 0.0, [&](VoxelMap::CrossedVoxel& voxel) {
+      visited.push_back(voxel);
+      return visited.size() < stop;
+    });
+    ASSERT_EQ(visited.size(), stop);
+    for (size_t k = 0; k < stop; ++k) {
+      EXPECT_EQ(visited[k].center_M, all[k].center_M) << "voxel " << k;
+      EXPECT_EQ(visited[k].t_enter, all[k].t_enter) << "voxel " << k;
+      ASSERT_EQ(visited[k].points.size(), all[k].points.size()) << "voxel " << k;
+      for (size_t i = 0; i < all[k].points.size(); ++i) {
+        EXPECT_EQ(visited[k].points[i].index, all[k].points[i].index);
+        EXPECT_EQ(visited[k].points[i].p_M, map->point(all[k].points[i].index));
+      }
+    }
+  }
 }
 
 TEST(VoxelMapTest, TheGridIsAnchoredAtMultiplesOfTheResolution) {
@@ -144,27 +225,32 @@ std::vector<Eigen::Vector3f> NoisyWall(double x, int n, double sigma, std::mt199
   return points;
 }
 
+// The culled cells and the chains walked side by side find exactly what a test of every map point
+// finds (a radius beyond the whole map reads every voxel, one by one), and each found point is
+// where point() says.
 TEST(VoxelMapTest, PointsNearAgreesWithBruteForce) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1), radius(0.0, 0.4);
   std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 2.0);
   const std::vector<Eigen::Vector3f> points = RandomCloud(rng, 0.0762);
   ASSERT_TRUE(map->Insert(points, 1).ok());
+  const std::vector<VoxelMap::MapPoint> every = map->PointsNear(Eigen::Vector3d::Zero(), 100.0);
+  ExpectSamePoints(PointsOf(every), points, KeptTo(0.0762));
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::Vector3d center(u(rng), u(rng), u(rng));
     const double r = radius(rng);
-    std::vector<Eigen::Vector3f> expected, found;
-    for (const Eigen::Vector3f& p : points) {
-      if ((p - center.cast<float>()).squaredNorm() <= static_cast<float>(r * r)) {
-        expected.push_back(p);
+    std::vector<int> expected, found;
+    for (const VoxelMap::MapPoint& point : every) {
+      if ((point.p_M - center.cast<float>()).squaredNorm() <= static_cast<float>(r * r)) {
+        expected.push_back(point.index);
       }
     }
-    for (int i : map->PointsNear(center, r)) found.push_back(map->point(i));
-    auto by_coordinates = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-    };
-    std::sort(expected.begin(), expected.end(), by_coordinates);
-    std::sort(found.begin(), found.end(), by_coordinates);
+    for (const VoxelMap::MapPoint& point : map->PointsNear(center, r)) {
+      found.push_back(point.index);
+      EXPECT_EQ(point.p_M, map->point(point.index));
+    }
+    std::sort(expected.begin(), expected.end());
+    std::sort(found.begin(), found.end());
     EXPECT_EQ(found, expected) << "trial " << trial << " about " << center.transpose() << " r "
                                << r;
   }
@@ -191,14 +277,7 @@ TEST(VoxelMapTest, AShuffledCloudWithPointsOutsideKeepsExactlyThoseInside) {
   ASSERT_TRUE(outside.ok()) << outside.status();
   EXPECT_EQ(*outside, cloud.size() - inside.size());
   EXPECT_EQ(map->Stats().points, inside.size());
-  std::vector<Eigen::Vector3f> kept;
-  for (int i : map->PointsNear(Eigen::Vector3d::Zero(), 4.0)) kept.push_back(map->point(i));
-  auto by_coordinates = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  };
-  std::sort(kept.begin(), kept.end(), by_coordinates);
-  std::sort(inside.begin(), inside.end(), by_coordinates);
-  EXPECT_EQ(kept, inside);
+  ExpectSamePoints(PointsOf(map->PointsNear(Eigen::Vector3d::Zero(), 4.0)), inside, KeptTo(0.1));
 }
 
 TEST(VoxelMapTest, AVoxelScannedAgainAndAgainKeepsItsNewestPointsWithinTheLimit) {
@@ -215,12 +294,12 @@ TEST(VoxelMapTest, AVoxelScannedAgainAndAgainKeepsItsNewestPointsWithinTheLimit)
     ASSERT_TRUE(unlimited->Insert(points, scan).ok());
     EXPECT_LE(map->Stats().points, 256u + 100u) << "scan " << scan;
     EXPECT_EQ(map->Stats().occupied_voxels, 1u);
-    std::vector<Eigen::Vector3f> kept;
-    for (int i : map->PointsNear(Eigen::Vector3d(0.05, 0.05, 0.05), 0.2)) {
-      kept.push_back(map->point(i));
-    }
+    const std::vector<Eigen::Vector3f> kept =
+        PointsOf(map->PointsNear(Eigen::Vector3d(0.05, 0.05, 0.05), 0.2));
     for (const Eigen::Vector3f& p : points) {
-      EXPECT_NE(std::find(kept.begin(), kept.end(), p), kept.end()) << "scan " << scan;
+      EXPECT_TRUE(std::any_of(kept.begin(), kept.end(),
+                              [&](const Eigen::Vector3f& k) { return Near(k, p, KeptTo(0.1)); }))
+          << "scan " << scan;
     }
   }
   EXPECT_GE(map->Stats().points, 256u);
@@ -240,7 +319,8 @@ TEST(VoxelMapTest, ARayInVoxelBoundaryPlanesCrossesTheVoxelsOnBothSides) {
       map->CrossedVoxels(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX());
   ASSERT_EQ(crossed.size(), 4u);
   for (size_t i = 0; i < crossed.size(); ++i) {
-    EXPECT_EQ(map->point(crossed[i].indices.at(0)), points[i]) << "voxel " << i;
+    ASSERT_EQ(crossed[i].points.size(), 1u) << "voxel " << i;
+    EXPECT_TRUE(Near(crossed[i].points[0].p_M, points[i], KeptTo(0.1))) << "voxel " << i;
     if (i > 0) {
       EXPECT_GT(crossed[i].t_enter, crossed[i - 1].t_enter);
     }
