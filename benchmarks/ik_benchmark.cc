@@ -6,7 +6,9 @@
 // Success: the returned joints put the tool within 1e-5 m and 1e-4 rad of the target and lie
 // within the joint limits. "closed form, all" enumerates every distinct solution through the
 // arm's closed form (what the designation pipeline uses), "closed form, first" stops at the
-// first; "numerical, all" is our damped least squares enumeration alone. "KDL LMA x30" is what
+// first; "locked joint, all" (seven-joint arms) keeps the held joint at its current value, on
+// targets reachable so, and returns every solution there; "numerical, all" is our damped least
+// squares enumeration alone. "KDL LMA x30" is what
 // an integrator would do with KDL: LMA from the seed, then from up to 29 random restarts, until
 // an answer within the limits. KDL NR_JL runs once from the seed.
 
@@ -118,8 +120,9 @@ void Benchmark(const testing::ArmCase& arm_case, int poses, bool closed_only) {
 
   const std::string robot = arm_case.urdf.substr(0, arm_case.urdf.find_first_of("_."));
   Row first{robot, "closed form, first", {}}, all{robot, "closed form, all", {}},
-      numeric{robot, "numerical, all", {}}, kdl_lma{robot, "KDL LMA x30", {}},
-      kdl_nr{robot, "KDL NR_JL", {}};
+      locked{robot, "locked joint, all", {}}, numeric{robot, "numerical, all", {}},
+      kdl_lma{robot, "KDL LMA x30", {}}, kdl_nr{robot, "KDL NR_JL", {}};
+  const int held = solver.closed_form() != nullptr ? solver.closed_form()->locked_joint() : -1;
   std::vector<std::string> structures;
   structures.push_back(robot + ": " + solver.closed_form_summary());
   std::mt19937 rng(1000);
@@ -139,14 +142,23 @@ void Benchmark(const testing::ArmCase& arm_case, int poses, bool closed_only) {
     kinematics::IkOptions options;
     options.mode = kinematics::IkMode::kPose6D;
     options.seed = pose + 1;
-    for (Row* row : {&first, &all, &numeric}) {
+    for (Row* row : {&first, &all, &locked, &numeric}) {
       if (closed_only && row == &numeric) continue;
+      if (row == &locked && held < 0) continue;
       options.max_solutions = row == &first ? 1 : 0;
       options.use_closed_form = row != &numeric;
+      // Locked: the held joint stays where it is (the target is one it can reach from there), and
+      // only that value is solved: the arm as a six-joint closed form, every solution.
+      kinematics::IkOptions row_options = options;
+      kinematics::IkRequest row_request = request;
+      if (row == &locked) {
+        row_options.locked_joint_samples = 0;
+        row_request.q_current[held] = q_target[held];
+      }
       // Only the solve is timed; checking every solution it returns (one FK each) is not.
       absl::StatusOr<kinematics::IkResult> result;
       Outcome o = Time([&] {
-        result = solver.Solve(request, options);
+        result = solver.Solve(row_request, row_options);
         return Outcome{};
       });
       if (result.ok()) {
@@ -181,7 +193,7 @@ void Benchmark(const testing::ArmCase& arm_case, int poses, bool closed_only) {
       return o;
     }));
   }
-  for (const Row* row : {&first, &all, &numeric, &kdl_lma, &kdl_nr}) {
+  for (const Row* row : {&first, &all, &locked, &numeric, &kdl_lma, &kdl_nr}) {
     if (!row->outcomes.empty()) Print(*row);
   }
   for (const std::string& structure : structures)
