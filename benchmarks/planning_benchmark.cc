@@ -1,10 +1,13 @@
 // Planning benchmark: collision-checked paths for the shared arms among random clutter, several
 // OMPL planners on the same scenes in one run. Prints a table; asserts nothing.
-//   build/bin/planning_benchmark [scenes per robot, default 50]
+//   build/bin/planning_benchmark [scenes per robot, default 50] [long budget s, default 30]
 //
 // A scene: 6 boxes of occupied voxels (5 cm voxels, boxes 10-25 cm a side) at random places
 // inside the arm's workspace sphere, none within 25 cm of the base; start and goal are random
-// collision-free configurations within the limits. Each planner gets 5 s.
+// collision-free configurations within the limits. Each planner gets 5 s. Random clutter can wall
+// the start off from the goal, where no planner can succeed: a scene every planner failed is
+// given to RRTConnect again with the long budget, and a second table says how many found a path
+// then, and each planner's success over the scenes known to have one.
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +15,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "benchmarks/stats.h"
 #include "libs/kinematics/path_planner.h"
@@ -52,16 +56,25 @@ std::optional<Eigen::VectorXd> RandomValid(const kinematics::ArmKinematics& arm,
   return std::nullopt;
 }
 
-void Benchmark(const testing::ArmCase& arm_case, int scenes) {
+const std::vector<std::string> kPlanners = {"RRTConnect", "BKPIECE1", "RRT"};
+
+struct Solvable {
+  std::string robot;
+  int scenes = 0, failed_by_all = 0, solved_long = 0;
+  std::vector<int> successes;  // per planner, as in the first table.
+};
+
+Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_budget_s) {
   const testing::LoadedArm loaded = testing::LoadArm(arm_case);
   const robot_model::WorkspaceSphere sphere =
       *robot_model::CalcWorkspaceSphere(loaded.model, loaded.chain);
-  const std::vector<std::string> planners = {"RRTConnect", "BKPIECE1", "RRT"};
+  const std::vector<std::string>& planners = kPlanners;
   std::vector<std::vector<double>> times(planners.size());
   std::vector<int> successes(planners.size(), 0), timeouts(planners.size(), 0);
   std::vector<double> waypoints(planners.size(), 0), durations(planners.size(), 0);
   std::mt19937 rng(42);
   int used = 0;
+  Solvable solvable;
   for (int scene = 0; scene < scenes; ++scene) {
     const kinematics::Environment clutter = RandomClutter(sphere, rng);
     auto checker = kinematics::CollisionChecker::Create(loaded.model, loaded.chain, loaded.arm,
@@ -71,6 +84,7 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
     const auto goal = RandomValid(loaded.arm, **checker, rng);
     if (!start || !goal) continue;
     ++used;
+    bool any = false;
     for (size_t p = 0; p < planners.size(); ++p) {
       kinematics::PlannerOptions options;
       options.planner = planners[p];
@@ -81,6 +95,7 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
       if (result.ok() && result->outcome == kinematics::PlanOutcome::kExact) {
+        any = true;
         ++successes[p];
         times[p].push_back(seconds);
         waypoints[p] += result->path.waypoints.size();
@@ -97,6 +112,13 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
         }
       }
     }
+    if (!any) {
+      ++solvable.failed_by_all;
+      kinematics::PlannerOptions options;
+      options.max_planning_time_s = long_budget_s;
+      const auto result = kinematics::PlanPath(loaded.arm, **checker, *start, *goal, options);
+      solvable.solved_long += result.ok() && result->outcome == kinematics::PlanOutcome::kExact;
+    }
   }
   const std::string robot = arm_case.urdf.substr(0, arm_case.urdf.find_first_of("_."));
   for (size_t p = 0; p < planners.size(); ++p) {
@@ -106,6 +128,33 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
                 bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n,
                 durations[p] / n);
   }
+  solvable.robot = robot;
+  solvable.scenes = used;
+  solvable.successes = successes;
+  return solvable;
+}
+
+void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::string>& planners,
+                   double long_budget_s) {
+  std::printf(
+      "\nScenes every planner failed at 5 s, given to RRTConnect for %.0f s; success over the "
+      "scenes known to have a path (found by some planner)\n\n",
+      long_budget_s);
+  std::printf("| robot    | scenes | failed by all | path in %.0f s | known to have a path |",
+              long_budget_s);
+  for (const std::string& planner : planners) std::printf(" %s |", planner.c_str());
+  std::printf("\n|---|---|---|---|---|");
+  for (size_t p = 0; p < planners.size(); ++p) std::printf("---|");
+  std::printf("\n");
+  for (const Solvable& row : rows) {
+    const int known = row.scenes - row.failed_by_all + row.solved_long;
+    std::printf("| %-8s | %6d | %13d | %11d | %20d |", row.robot.c_str(), row.scenes,
+                row.failed_by_all, row.solved_long, known);
+    for (int successes : row.successes) {
+      std::printf(" %5.1f%% |", 100.0 * successes / std::max(1, known));
+    }
+    std::printf("\n");
+  }
 }
 
 }  // namespace
@@ -113,6 +162,7 @@ void Benchmark(const testing::ArmCase& arm_case, int scenes) {
 
 int main(int argc, char** argv) {
   const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
+  const double long_budget_s = argc > 2 ? std::max(1.0, std::atof(argv[2])) : 30.0;
   std::printf(
       "Planning among random clutter (6 voxel boxes per scene, 5 s per planner, segments "
       "checked at 1 cm)\n\n");
@@ -122,8 +172,10 @@ int main(int argc, char** argv) {
   std::printf(
       "|----------|------------|--------|---------|-----------|-----------|-----------|------------"
       "|\n");
+  std::vector<designate::benchmarks::Solvable> solvable;
   for (const auto& arm_case : designate::testing::SharedArms()) {
-    designate::benchmarks::Benchmark(arm_case, scenes);
+    solvable.push_back(designate::benchmarks::Benchmark(arm_case, scenes, long_budget_s));
   }
+  designate::benchmarks::PrintSolvable(solvable, designate::benchmarks::kPlanners, long_budget_s);
   return 0;
 }

@@ -7,9 +7,9 @@
 // newest scan (then their points are unlinked; nothing is rebuilt).
 //
 // Structure (docs/perception.md "Map structure"): a hash table from occupied voxel to a list of
-// blocks of 8 points, each block holding one scan's points; the points are stored in the blocks.
+// blocks of 18 points, each block holding one scan's points as 16-bit offsets within the voxel.
 // It answers what the PCL octree it replaced answered (the leaf voxels a ray crosses, the points
-// in a voxel or near a point), at 2-3 times PCL's insertion rate, in about 14 bytes a point.
+// in a voxel or near a point), at 2-3 times PCL's insertion rate, in about 11 bytes a point.
 //
 // Ray casting (SPEC step 8, ray_cast.h) reads the map through Cast(). PCL stays inside the .cc.
 //
