@@ -1,6 +1,6 @@
 // Planning benchmark: collision-checked paths for the shared arms among random clutter, several
 // OMPL planners on the same scenes in one run. Prints a table; asserts nothing.
-//   build/bin/planning_benchmark [scenes per robot, default 50] [long budget s, default 30]
+//   build/bin/planning_benchmark [scenes per robot, default 50] [long budget s, default 30] [robot]
 //
 // A scene: 6 boxes of occupied voxels (5 cm voxels, boxes 10-25 cm a side) at random places
 // inside the arm's workspace sphere, none within 25 cm of the base; start and goal are random
@@ -163,6 +163,7 @@ void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::str
 int main(int argc, char** argv) {
   const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
   const double long_budget_s = argc > 2 ? std::max(1.0, std::atof(argv[2])) : 30.0;
+  const std::string only = argc > 3 ? argv[3] : "";  // one robot, e.g. ur5 (for profiling).
   std::printf(
       "Planning among random clutter (6 voxel boxes per scene, 5 s per planner, segments "
       "checked at 1 cm)\n\n");
@@ -174,6 +175,7 @@ int main(int argc, char** argv) {
       "|\n");
   std::vector<designate::benchmarks::Solvable> solvable;
   for (const auto& arm_case : designate::testing::SharedArms()) {
+    if (!only.empty() && arm_case.urdf.rfind(only, 0) != 0) continue;
     solvable.push_back(designate::benchmarks::Benchmark(arm_case, scenes, long_budget_s));
   }
   designate::benchmarks::PrintSolvable(solvable, designate::benchmarks::kPlanners, long_budget_s);

@@ -131,6 +131,49 @@ TEST(VoxelBlocksTest, AgreesWithFclOnEveryVoxelCube) {
   EXPECT_GT(clear, 200);
 }
 
+// Boxes of voxels on the grid, as a map's clutter is, near the shape: blocks full enough that their
+// eighths are skipped or walked by their own balls, with the same answers as every cube tested.
+TEST(VoxelBlocksTest, AgreesWithFclOnBoxesOfVoxels) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> side(1, 6);
+  int touching = 0, clear = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const double resolution = std::uniform_real_distribution<double>(0.01, 0.05)(rng);
+    const RandomShape shape = MakeRandomShape(rng);
+    const Eigen::Isometry3d X_BG = RandomPose(rng, 0.5);
+    std::vector<Eigen::Vector3d> centers;
+    for (int box = 0; box < 3; ++box) {
+      const Eigen::Vector3d corner =
+          X_BG.translation() + (shape.primitive.BoundingRadius() + 2 * resolution) *
+                                   Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const Eigen::Vector3d snapped = ((corner / resolution).array().floor() + 0.5) * resolution;
+      const int nx = side(rng), ny = side(rng), nz = side(rng);
+      for (int x = 0; x < nx; ++x) {
+        for (int y = 0; y < ny; ++y) {
+          for (int z = 0; z < nz; ++z) {
+            centers.push_back(snapped + resolution * Eigen::Vector3d(x, y, z));
+          }
+        }
+      }
+    }
+    const auto cube = std::make_shared<fcl::Boxd>(resolution, resolution, resolution);
+    auto cube_touches = [&](const Eigen::Vector3d& p_BoV_B) {
+      Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
+      X_BV.translation() = p_BoV_B;
+      return FclCollide(shape.geometry, X_BG, cube, X_BV);
+    };
+    bool expected = false;
+    for (const Eigen::Vector3d& center : centers) expected = expected || cube_touches(center);
+    const VoxelBlocks blocks(centers, resolution);
+    EXPECT_EQ(blocks.Touches(shape.primitive, X_BG, cube_touches), expected)
+        << "trial " << trial << ", " << centers.size() << " voxels at resolution " << resolution;
+    (expected ? touching : clear)++;
+  }
+  EXPECT_GT(touching, 100);
+  EXPECT_GT(clear, 100);
+}
+
 TEST(VoxelBlocksTest, AShapeFarLargerThanTheBlocksIsCheckedAgainstEveryBlock) {
   // 1 mm voxels (8 mm blocks) against a 2 m box: the query walks the occupied blocks instead of
   // the ~10^7 blocks its bounding box covers.
