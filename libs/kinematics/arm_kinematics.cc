@@ -165,19 +165,6 @@ double ArmKinematics::Distance(const Eigen::VectorXd& q_from, const Eigen::Vecto
   return std::sqrt(sum);
 }
 
-bool ArmKinematics::Closer(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to,
-                           double distance) const {
-  const double limit = distance * distance;
-  double sum = 0.0;
-  for (int i = 0; i < num_joints(); ++i) {
-    const double f = is_continuous(i) ? geometry::ShortestAngularDisplacement(q_from[i], q_to[i])
-                                      : q_to[i] - q_from[i];
-    sum += f * f;
-    if (sum >= limit) return false;
-  }
-  return true;
-}
-
 Eigen::VectorXd ArmKinematics::NearestEquivalent(const Eigen::VectorXd& q,
                                                  const Eigen::VectorXd& q_reference) const {
   Eigen::VectorXd out = q;

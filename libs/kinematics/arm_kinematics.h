@@ -56,9 +56,6 @@ class ArmKinematics {
   /// The SPEC's joint distance s(q) = sqrt(sum f_j^2), with f the shortest angular displacement
   /// for continuous joints and the plain difference for limited revolute and prismatic joints.
   double Distance(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) const;
-  /// Distance(q_from, q_to) < distance, stopping at the first joints whose displacements already
-  /// reach it (most pairs of solutions differ in a joint or two by more than a spread apart).
-  bool Closer(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to, double distance) const;
 
   /// The same configuration (each revolute angle moved by whole turns, staying within limits)
   /// that is nearest to q_reference under Distance().

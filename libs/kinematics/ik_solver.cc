@@ -181,11 +181,11 @@ class IkSolver::SolutionSet {
         continuum_(mode == IkMode::kPose6D ? arm_.num_joints() > 6 : arm_.num_joints() > 5) {}
 
   /// Keeps q when the set is not full and q is within limits, within the pitch tolerance (5D)
-  /// and new; true if kept. `checked`: the caller already turned q to the turn nearest
-  /// q_current and found it within the limits, and that it is not Known().
-  bool Add(Eigen::VectorXd q, bool checked = false) {
+  /// and new; true if kept. `at_nearest_turn`: the caller already turned q to the turn nearest
+  /// q_current and found it within the limits.
+  bool Add(Eigen::VectorXd q, bool at_nearest_turn = false) {
     if (full()) return false;
-    if (!checked) q = arm_.NearestEquivalent(q, request_.q_current);
+    if (!at_nearest_turn) q = arm_.NearestEquivalent(q, request_.q_current);
     if (!arm_.WithinLimits(q)) {
       ++closest_->outside_limits;
       return false;
@@ -199,18 +199,13 @@ class IkSolver::SolutionSet {
         return false;
       }
     }
-    if (!checked && Known(q)) return false;
-    found_.push_back(std::move(q));
-    return true;
-  }
-
-  /// Whether q is a kept solution already: the same configuration, or for a continuum within
-  /// spread_distance of one.
-  bool Known(const Eigen::VectorXd& q) const {
-    return std::any_of(found_.begin(), found_.end(), [&](const Eigen::VectorXd& f) {
-      return continuum_ ? arm_.Closer(f, q, options_.spread_distance)
+    const bool known = std::any_of(found_.begin(), found_.end(), [&](const Eigen::VectorXd& f) {
+      return continuum_ ? arm_.Distance(f, q) < options_.spread_distance
                         : arm_.SameConfiguration(f, q, options_.distinct_tolerance);
     });
+    if (known) return false;
+    found_.push_back(std::move(q));
+    return true;
   }
 
   bool empty() const { return found_.empty(); }
@@ -298,15 +293,12 @@ bool IkSolver::SolveClosedForm(const IkRequest& request, const IkOptions& option
             ++closest->outside_limits;
             continue;
           }
-          // A candidate a kept solution already stands for needs no check (the iiwa's nine
-          // values of its held joint give about 70 candidates for 45 solutions).
-          if (set->Known(q)) continue;
           // Exact up to rounding; the polish settles a search's near double roots.
           const Residual r = CalcResidual(X_BTool, arm_.CalcToolPose(q), IkMode::kPose6D, nullptr);
           const bool exact = r.position_error <= options.position_tolerance_m &&
                              r.orientation_error <= options.orientation_tolerance_rad;
           if (exact) {
-            set->Add(std::move(q), /*checked=*/true);
+            set->Add(std::move(q), /*at_nearest_turn=*/true);
           } else if (Converge(target, options, IkMode::kPose6D, &q, closest)) {
             set->Add(std::move(q));  // the polish may have moved it.
           }

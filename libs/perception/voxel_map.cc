@@ -101,7 +101,7 @@ struct Scan {
 };
 
 // A point is kept as its place in its voxel, in 65536ths of the voxel's side on each axis: to
-// within 1/131072 of the side (0.6 um at 7.6 cm, finer than a float's step 5 m from the origin), in
+// within 1/131072 of the side (0.6 um at 7.6 cm, about a float's own step 8 m from the origin), in
 // 6 bytes where a float vector takes 12.
 using Offset = std::array<uint16_t, 3>;
 constexpr double kOffsetSteps = 65536.0;
@@ -251,7 +251,7 @@ struct VoxelMap::Impl {
   /// no set order. One voxel's blocks are a chain of dependent fetches from memory, each waiting
   /// for the one before; here the chains of all the voxels are walked side by side, a block of
   /// each at a time, every block of a round asked for before the first is read, so the fetches
-  /// overlap (a cast reads about 60 voxels of 3 to 6 blocks each).
+  /// overlap (a cast reads about 60 voxels of 2 or 3 blocks each).
   template <typename Visit>
   void ForEachIndexOf(const std::vector<Key>& keys, const Visit& visit) const {
     for (Key key : keys) voxels.prefetch(key);
@@ -359,7 +359,7 @@ absl::StatusOr<std::unique_ptr<VoxelMap>> VoxelMap::Create(const VoxelMapOptions
                                                    options.resolution_m,
                                                    " m is more than 2^20 voxels a side"));
   }
-  // A point's index (an int) is its block's times 8 plus its slot, and a block may hold one point.
+  // A point's index (an int) is its block's times 18 plus its slot, and a block may hold one point.
   constexpr uint64_t kMaxPoints = std::numeric_limits<int>::max() / kBlockPoints;
   if (options.max_points > kMaxPoints) {
     return absl::InvalidArgumentError(absl::StrCat(

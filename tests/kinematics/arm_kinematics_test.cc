@@ -66,27 +66,6 @@ TEST(ArmKinematicsTest, DistanceWrapsContinuousJointsOnly) {
   EXPECT_NEAR(arm.Distance(a, b), 4.0, 1e-12);
 }
 
-// Closer stops summing early; it must still say exactly what comparing Distance says, continuous
-// joints (the Jaco's) included.
-TEST(ArmKinematicsTest, CloserAgreesWithDistance) {
-  DESIGNATE_SKIP_WITHOUT_SHARED("robots");
-  const testing::LoadedArm jaco = testing::LoadArm(testing::SharedArms()[1]);
-  const ArmKinematics& arm = jaco.arm;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> spread(0.0, 3.0), nudge(-0.3, 0.3);
-  int closer = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
-    const Eigen::VectorXd a = testing::RandomArmPositions(arm, rng);
-    Eigen::VectorXd b = a;
-    for (int i = 0; i < b.size(); ++i) b[i] += trial % 2 == 0 ? nudge(rng) : 4 * nudge(rng);
-    const double d = spread(rng);
-    EXPECT_EQ(arm.Closer(a, b, d), arm.Distance(a, b) < d) << "trial " << trial;
-    closer += arm.Closer(a, b, d);
-  }
-  EXPECT_GT(closer, 200);
-  EXPECT_LT(closer, 1800);
-}
-
 TEST(ArmKinematicsTest, NearestEquivalentPicksTheTurnNearestTheCurrentJoints) {
   DESIGNATE_SKIP_WITHOUT_SHARED("robots");
   const testing::LoadedArm ur5 = testing::LoadArm(testing::SharedArms()[0]);  // +-2 pi limits.
