@@ -341,6 +341,60 @@ void VoxelMap::Impl::DropScans(const absl::flat_hash_set<uint32_t>& old) {
   }
 }
 
+namespace {
+
+// Puts a chunk's points in the order of their voxels, stably, when they come in no order (a
+// merged cloud, a recorded one): then each voxel's points are added one after another, with one
+// table lookup and one newest block for all of them, where in no order every point costs a miss
+// in the table and one in the blocks. A least-significant-digit radix sort on the voxel's number
+// within the chunk's box of cells, 11 bits a pass (two passes for a 20 m square at 7.6 cm). Points
+// already in runs (an image's rows, a sweep's lines), a chunk too small to pay for it, or a box of
+// cells too large to number in 32 bits are left as they are.
+void SortByVoxelWhenScattered(const Cell& low, const Cell& high, std::vector<Key>* keys,
+                              std::vector<Offset>* offsets) {
+  const size_t n = keys->size();
+  constexpr size_t kWorthSorting = 4096;
+  if (n < kWorthSorting) return;
+  size_t runs = 1;
+  for (size_t i = 1; i < n; ++i) runs += (*keys)[i] != (*keys)[i - 1];
+  if (runs * 4 < n) return;  // four points a run or more: in order enough.
+  const Cell extent = high - low + Cell::Ones();
+  const double cells = static_cast<double>(extent.x()) * extent.y() * extent.z();
+  if (cells > 4294967295.0) return;
+  struct Record {
+    uint32_t cell;  // (x * extent y + y) * extent z + z, from the lowest cell.
+    Offset offset;
+  };
+  std::vector<Record> from(n), to(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Cell c = geometry::CellOfGridKey((*keys)[i]) - low;
+    from[i] = {static_cast<uint32_t>((c.x() * extent.y() + c.y()) * extent.z() + c.z()),
+               (*offsets)[i]};
+  }
+  constexpr int kDigitBits = 11;
+  constexpr uint32_t kDigits = 1u << kDigitBits;
+  for (int shift = 0; shift < 32 && (cells - 1) >= std::ldexp(1.0, shift); shift += kDigitBits) {
+    std::array<uint32_t, kDigits + 1> start{};
+    for (const Record& r : from) ++start[((r.cell >> shift) & (kDigits - 1)) + 1];
+    for (uint32_t d = 1; d <= kDigits; ++d) start[d] += start[d - 1];
+    for (const Record& r : from) to[start[(r.cell >> shift) & (kDigits - 1)]++] = r;
+    std::swap(from, to);
+  }
+  uint32_t previous = ~from[0].cell;
+  Key key = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (from[i].cell != previous) {
+      previous = from[i].cell;
+      const int64_t z = previous % extent.z(), yx = previous / extent.z();
+      key = KeyOf(low + Cell(yx / extent.y(), yx % extent.y(), z));
+    }
+    (*keys)[i] = key;
+    (*offsets)[i] = from[i].offset;
+  }
+}
+
+}  // namespace
+
 VoxelMap::VoxelMap(const VoxelMapOptions& options)
     : impl_(std::make_unique<Impl>()), options_(options) {}
 VoxelMap::~VoxelMap() = default;
@@ -404,57 +458,57 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
   // Out of memory midway keeps the points added before it, recorded under this scan: ClearMap
   // empties them.
   const absl::Status added = geometry::Guarded("the map", [&] {
-    Key last_key = ~Key{0};
-    Voxel* last = nullptr;     // consecutive points often share a voxel: skip the lookup.
     std::vector<Key> touched;  // voxels this scan added to, each once.
-    // Points in no order (a merged cloud) land in a different part of the table each: the keys
-    // of a chunk are computed first, and each point's table slot is fetched from memory a few
-    // points ahead of its insertion, so the misses overlap instead of stalling one by one.
-    constexpr size_t kChunk = 256, kAhead = 8;
-    constexpr Key kOutside = ~Key{0};
-    std::array<Key, kChunk> keys;
-    std::array<Offset, kChunk> offsets;
+    // The cloud goes in by chunks: each chunk's keys and offsets first, its points taken out of
+    // the box counted, then (a cloud in no order) sorted by voxel, then added.
+    constexpr size_t kChunk = size_t{1} << 20;
+    std::vector<Key> keys;
+    std::vector<Offset> offsets;
     for (size_t begin = 0; begin < p_M.size(); begin += kChunk) {
-      const size_t n = std::min(kChunk, p_M.size() - begin);
-      for (size_t j = 0; j < n; ++j) {
-        const Eigen::Vector3f& p = p_M[begin + j];
-        const bool in_box = (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
-        keys[j] = kOutside;
-        if (!in_box) continue;
+      const size_t end = std::min(p_M.size(), begin + kChunk);
+      keys.clear();
+      offsets.clear();
+      Cell low = Cell::Constant(std::numeric_limits<int64_t>::max()), high = -low;
+      for (size_t i = begin; i < end; ++i) {
+        const Eigen::Vector3f& p = p_M[i];
+        if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
+          ++outside;
+          continue;
+        }
         const Eigen::Vector3d p_over_resolution = p.cast<double>() / m.resolution;
         const Cell cell = p_over_resolution.array().floor().cast<int64_t>();
-        keys[j] = KeyOf(cell);
-        offsets[j] = OffsetIn(p_over_resolution, cell);
+        keys.push_back(KeyOf(cell));
+        offsets.push_back(OffsetIn(p_over_resolution, cell));
+        low = low.cwiseMin(cell);
+        high = high.cwiseMax(cell);
+        m.min_point = m.min_point.cwiseMin(p);
+        m.max_point = m.max_point.cwiseMax(p);
       }
-      // A point in the voxel of the point before it (an image's rows, a sweep's line) needs
-      // neither fetch: its voxel is the one just used.
-      const auto fresh = [&](size_t a) {
-        return a < n && keys[a] != kOutside && keys[a] != keys[a - 1];
-      };
-      for (size_t j = 0; j < n; ++j) {
-        if (fresh(j + kAhead)) m.voxels.prefetch(keys[j + kAhead]);
-        // Half way there, the slot has arrived: fetch the voxel's newest block in turn.
-        if (fresh(j + kAhead / 2)) {
-          const Voxel* ahead = m.Find(keys[j + kAhead / 2]);
+      SortByVoxelWhenScattered(low, high, &keys, &offsets);
+      // Each run of points in one voxel (one point, in a cloud in no order; many, in an image's
+      // rows, a sweep's line or a sorted chunk) costs one table lookup and one newest block: the
+      // table slot of the run 8 ahead is fetched from memory, then, half way there, its newest
+      // block, so the misses overlap instead of stalling one by one.
+      std::vector<uint32_t> runs;  // where each run begins; the chunk's end last.
+      for (size_t j = 0; j < keys.size(); ++j) {
+        if (j == 0 || keys[j] != keys[j - 1]) runs.push_back(static_cast<uint32_t>(j));
+      }
+      runs.push_back(static_cast<uint32_t>(keys.size()));
+      constexpr size_t kAhead = 8;
+      const size_t run_count = runs.size() - 1;
+      for (size_t r = 0; r < run_count; ++r) {
+        if (r + kAhead < run_count) m.voxels.prefetch(keys[runs[r + kAhead]]);
+        if (r + kAhead / 2 < run_count) {
+          const Voxel* ahead = m.Find(keys[runs[r + kAhead / 2]]);
           if (ahead != nullptr && ahead->head != kNone) {
             Prefetch(m.blocks[ahead->head]);  // reading its count here would wait.
           }
         }
-        const Key key = keys[j];
-        if (key == kOutside) {
-          ++outside;
-          continue;
-        }
-        const Eigen::Vector3f& p = p_M[begin + j];
-        if (key != last_key) {
-          last = &m.voxels[key];
-          last_key = key;
-        }
-        const bool first_of_scan = last->head == kNone || m.blocks[last->head].scan != scan;
+        const Key key = keys[runs[r]];
+        Voxel& voxel = m.voxels[key];
+        const bool first_of_scan = voxel.head == kNone || m.blocks[voxel.head].scan != scan;
         if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
-        m.Add(*last, key, offsets[j], scan);
-        m.min_point = m.min_point.cwiseMin(p);
-        m.max_point = m.max_point.cwiseMax(p);
+        for (uint32_t j = runs[r]; j < runs[r + 1]; ++j) m.Add(voxel, key, offsets[j], scan);
       }
     }
     for (Key key : touched) {

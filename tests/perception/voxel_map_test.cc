@@ -280,6 +280,41 @@ TEST(VoxelMapTest, AShuffledCloudWithPointsOutsideKeepsExactlyThoseInside) {
   ExpectSamePoints(PointsOf(map->PointsNear(Eigen::Vector3d::Zero(), 4.0)), inside, KeptTo(0.1));
 }
 
+// A large cloud in no order is sorted by voxel before it goes in; the map must hold what the same
+// points give inserted a little at a time (batches too small to sort), voxel for voxel.
+TEST(VoxelMapTest, ACloudInNoOrderKeepsWhatItsPointsGiveInSmallBatches) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(-1.99f, 1.99f);
+  std::vector<Eigen::Vector3f> cloud;
+  for (int i = 0; i < 120000; ++i) cloud.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 2000; ++i) cloud.emplace_back(3.0f, 0.0f, 0.0f);  // outside the box.
+  std::shuffle(cloud.begin(), cloud.end(), rng);
+  std::unique_ptr<VoxelMap> whole = MakeMap(0.1, 2.0), batches = MakeMap(0.1, 2.0);
+  absl::StatusOr<uint64_t> outside = whole->Insert(cloud, 1);
+  ASSERT_TRUE(outside.ok()) << outside.status();
+  EXPECT_EQ(*outside, 2000u);
+  for (size_t begin = 0; begin < cloud.size(); begin += 1000) {
+    const std::vector<Eigen::Vector3f> batch(cloud.begin() + begin,
+                                             cloud.begin() + std::min(cloud.size(), begin + 1000));
+    ASSERT_TRUE(batches->Insert(batch, 1).ok());
+  }
+  EXPECT_EQ(whole->Stats().points, 120000u);
+  EXPECT_EQ(whole->Stats().points, batches->Stats().points);
+  EXPECT_EQ(whole->Stats().occupied_voxels, batches->Stats().occupied_voxels);
+  for (int min_points : {1, 2, 3, 5}) {
+    EXPECT_EQ(whole->OccupiedVoxels(min_points), batches->OccupiedVoxels(min_points))
+        << "min_points " << min_points;
+  }
+  auto by_coordinates = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::vector<Eigen::Vector3f> a = PointsOf(whole->PointsNear(Eigen::Vector3d::Zero(), 10.0));
+  std::vector<Eigen::Vector3f> b = PointsOf(batches->PointsNear(Eigen::Vector3d::Zero(), 10.0));
+  std::sort(a.begin(), a.end(), by_coordinates);
+  std::sort(b.begin(), b.end(), by_coordinates);
+  EXPECT_EQ(a, b);  // the same points, kept the same way.
+}
+
 TEST(VoxelMapTest, AVoxelScannedAgainAndAgainKeepsItsNewestPointsWithinTheLimit) {
   // 100 points in one voxel per scan, scanned 10 times: at most 256 + one scan's points stay, and
   // the newest scan's are among them.
