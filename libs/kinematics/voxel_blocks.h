@@ -54,7 +54,7 @@ class VoxelBlocks {
     Eigen::Vector3d center = Eigen::Vector3d::Zero();
     double radius = 0.0;
   };
-  // The voxels of one eighth of a block (4 x 4 x 4 cells): voxels_[begin, end).
+  // The voxels of one eighth of a block (4 x 4 x 4 cells): the block's voxels[begin, end).
   struct Group {
     Ball bound;
     uint32_t begin = 0, end = 0;

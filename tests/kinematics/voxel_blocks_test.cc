@@ -99,6 +99,25 @@ TEST(PrimitiveShapeTest, SignedDistanceMatchesFclOutsideAndIsNegativeInside) {
   EXPECT_GT(outside, 100);
 }
 
+// VoxelBlocks' answer for the voxels at `centers` against FCL testing every voxel's cube, with FCL
+// also deciding the voxels VoxelBlocks leaves open; returns FCL's answer.
+bool ExpectTouchesAsFclSays(const RandomShape& shape, const Eigen::Isometry3d& X_BG,
+                            const std::vector<Eigen::Vector3d>& centers, double resolution,
+                            int trial) {
+  const auto cube = std::make_shared<fcl::Boxd>(resolution, resolution, resolution);
+  auto cube_touches = [&](const Eigen::Vector3d& p_BoV_B) {
+    Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
+    X_BV.translation() = p_BoV_B;
+    return FclCollide(shape.geometry, X_BG, cube, X_BV);
+  };
+  bool expected = false;
+  for (const Eigen::Vector3d& center : centers) expected = expected || cube_touches(center);
+  const VoxelBlocks blocks(centers, resolution);
+  EXPECT_EQ(blocks.Touches(shape.primitive, X_BG, cube_touches), expected)
+      << "trial " << trial << ", " << centers.size() << " voxels at resolution " << resolution;
+  return expected;
+}
+
 TEST(VoxelBlocksTest, AgreesWithFclOnEveryVoxelCube) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -114,17 +133,7 @@ TEST(VoxelBlocksTest, AgreesWithFclOnEveryVoxelCube) {
       centers.push_back(X_BG.translation() + (shape.primitive.BoundingRadius() + resolution) *
                                                  Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
     }
-    const auto cube = std::make_shared<fcl::Boxd>(resolution, resolution, resolution);
-    auto cube_touches = [&](const Eigen::Vector3d& p_BoV_B) {
-      Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
-      X_BV.translation() = p_BoV_B;
-      return FclCollide(shape.geometry, X_BG, cube, X_BV);
-    };
-    bool expected = false;
-    for (const Eigen::Vector3d& center : centers) expected = expected || cube_touches(center);
-    const VoxelBlocks blocks(centers, resolution);
-    EXPECT_EQ(blocks.Touches(shape.primitive, X_BG, cube_touches), expected)
-        << "trial " << trial << ", " << count << " voxels at resolution " << resolution;
+    const bool expected = ExpectTouchesAsFclSays(shape, X_BG, centers, resolution, trial);
     (expected ? touching : clear)++;
   }
   EXPECT_GT(touching, 200);
@@ -157,17 +166,7 @@ TEST(VoxelBlocksTest, AgreesWithFclOnBoxesOfVoxels) {
         }
       }
     }
-    const auto cube = std::make_shared<fcl::Boxd>(resolution, resolution, resolution);
-    auto cube_touches = [&](const Eigen::Vector3d& p_BoV_B) {
-      Eigen::Isometry3d X_BV = Eigen::Isometry3d::Identity();
-      X_BV.translation() = p_BoV_B;
-      return FclCollide(shape.geometry, X_BG, cube, X_BV);
-    };
-    bool expected = false;
-    for (const Eigen::Vector3d& center : centers) expected = expected || cube_touches(center);
-    const VoxelBlocks blocks(centers, resolution);
-    EXPECT_EQ(blocks.Touches(shape.primitive, X_BG, cube_touches), expected)
-        << "trial " << trial << ", " << centers.size() << " voxels at resolution " << resolution;
+    const bool expected = ExpectTouchesAsFclSays(shape, X_BG, centers, resolution, trial);
     (expected ? touching : clear)++;
   }
   EXPECT_GT(touching, 100);
