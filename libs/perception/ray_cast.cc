@@ -49,10 +49,10 @@ struct PlaneFit {
   double effective_count = 0;  // (sum w)^2 / sum w^2: three heavy points fit any plane exactly.
 };
 
-// The map points within 1.5 voxels of the voxel's centre, each with its squared distance from the
-// ray: gathered once for all the tubes a fit tries. Points are kept relative to the voxel's centre,
-// so that the fit's moments (of centimetres, not of the tens of metres from M's origin) can be
-// summed in one pass without cancelling.
+// The map points within 1.5 voxels of the voxel's centre and within `tube` of the ray, each with
+// its squared distance from the ray: gathered once for the tubes a fit tries up to that one.
+// Points are kept relative to the voxel's centre, so that the fit's moments (of centimetres, not
+// of the tens of metres from M's origin) can be summed in one pass without cancelling.
 struct NearRay {
   Eigen::Vector3d p_CP;  // C: the voxel's centre.
   double off_ray2;
@@ -60,20 +60,29 @@ struct NearRay {
 
 struct AroundVoxel {
   Eigen::Vector3d center;
+  double tube = 0;  // the widest tube its points serve.
   std::vector<NearRay> points;
 };
 
 AroundVoxel PointsAroundVoxel(const VoxelMap& map, const Eigen::Vector3d& o,
                               const Eigen::Vector3d& d, const Eigen::Vector3d& voxel_center,
-                              double resolution) {
-  AroundVoxel around{.center = voxel_center, .points = {}};
-  const std::vector<VoxelMap::MapPoint> near = map.PointsNear(voxel_center, 1.5 * resolution);
-  around.points.reserve(near.size());
+                              double resolution, double tube) {
+  AroundVoxel around{.center = voxel_center, .tube = tube, .points = {}};
+  const std::vector<VoxelMap::MapPoint> near =
+      map.PointsNear(voxel_center, 1.5 * resolution,
+                     {.tube = {{.origin_M = o, .direction_M = d, .radius = tube}}});
+  // Every point is written and only those in the tube kept (the next overwrites the others): a
+  // test whose outcome the processor cannot guess costs no branch.
+  around.points.resize(near.size());
+  size_t kept = 0;
   for (const VoxelMap::MapPoint& point : near) {
     const Eigen::Vector3d p = point.p_M.cast<double>();
     const Eigen::Vector3d v = p - o;
-    around.points.push_back({p - voxel_center, (v - v.dot(d) * d).squaredNorm()});
+    const double off_ray2 = (v - v.dot(d) * d).squaredNorm();
+    around.points[kept] = {p - voxel_center, off_ray2};
+    kept += off_ray2 <= tube * tube;
   }
+  around.points.resize(kept);
   return around;
 }
 
@@ -136,13 +145,16 @@ bool Surrounded(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vect
   const Eigen::Vector3d e2 = fit.normal.cross(e1);
   const double squash = std::abs(fit.normal.dot(d));  // seen along the ray, e1 shrinks by this.
   int filled = 0;
-  for (const VoxelMap::MapPoint& point : map.PointsNear(p, 1.5 * resolution)) {
+  const VoxelMap::Narrowing narrowing{
+      .tube = {{.origin_M = o, .direction_M = d, .radius = tube}},
+      .slab = {{.point_M = p, .normal_M = fit.normal, .half_width = on_plane}}};
+  for (const VoxelMap::MapPoint& point : map.PointsNear(p, 1.5 * resolution, narrowing)) {
     const Eigen::Vector3d q = point.p_M.cast<double>();
     const Eigen::Vector3d v = q - o;
-    if ((v - v.dot(d) * d).norm() > tube) continue;
     const Eigen::Vector3d w = q - p;
-    if (std::abs(fit.normal.dot(w)) > on_plane) continue;
-    filled |= 1 << Octant(squash * w.dot(e1), w.dot(e2));
+    const bool counts =  // as a mask, not a branch: the processor cannot guess it.
+        (v - v.dot(d) * d).norm() <= tube && std::abs(fit.normal.dot(w)) <= on_plane;
+    filled |= int{counts} << Octant(squash * w.dot(e1), w.dot(e2));
   }
   int run = 0, longest = 0;
   for (int k = 0; k < 2 * kSectors; ++k) {  // twice round: runs wrap.
@@ -163,8 +175,14 @@ Surface RefineOnSurface(const VoxelMap& map, const Eigen::Vector3d& o, const Eig
                         const Eigen::Vector3d& voxel_center, double resolution, int min_points,
                         CastResult* result) {
   bool ambiguous = false;
-  const AroundVoxel around = PointsAroundVoxel(map, o, d, voxel_center, resolution);
+  // Most rays are answered at the narrowest tube, whose points are a few cells' worth: the wider
+  // ones are gathered only when it fails.
+  AroundVoxel around;
   for (const double tube : {0.4 * resolution, 0.8 * resolution, 1.2 * resolution}) {
+    if (tube > around.tube) {
+      const double gather = around.tube == 0 ? tube : 1.2 * resolution;
+      around = PointsAroundVoxel(map, o, d, voxel_center, resolution, gather);
+    }
     const PlaneFit fit = FitNearRay(around, tube);
     if (fit.effective_count < std::max(3, min_points)) continue;
     const double spread = 0.15 * tube;  // the middle axis's extent a plane needs.

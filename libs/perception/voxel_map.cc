@@ -247,30 +247,31 @@ struct VoxelMap::Impl {
     }
   }
 
-  /// Calls visit(index, point) for every point of the voxels at `keys` (absent ones hold none), in
-  /// no set order. One voxel's blocks are a chain of dependent fetches from memory, each waiting
-  /// for the one before; here the chains of all the voxels are walked side by side, a block of
-  /// each at a time, every block of a round asked for before the first is read, so the fetches
-  /// overlap (a cast reads about 60 voxels of 2 or 3 blocks each).
-  template <typename Visit>
-  void ForEachIndexOf(const std::vector<Key>& keys, const Visit& visit) const {
+  /// Calls visit(b, block) for every block of the voxels at `keys` (absent ones hold none), in no
+  /// set order, having told `total` how many points they hold. One voxel's blocks are a chain of
+  /// dependent fetches from memory, each waiting for the one before; here the chains of all the
+  /// voxels are walked side by side, a block of each at a time, every block of a round asked for
+  /// before the first is read, so the fetches overlap (a cast reads about 60 voxels of 2 or 3
+  /// blocks each).
+  template <typename Total, typename Visit>
+  void ForEachBlockOf(const std::vector<Key>& keys, const Total& total, const Visit& visit) const {
     for (Key key : keys) voxels.prefetch(key);
     std::vector<uint32_t> live;  // each voxel's next block to read.
     live.reserve(keys.size());
+    uint64_t points = 0;
     for (Key key : keys) {
       const Voxel* voxel = Find(key);
-      if (voxel != nullptr && voxel->head != kNone) live.push_back(voxel->head);
+      if (voxel == nullptr || voxel->head == kNone) continue;
+      live.push_back(voxel->head);
+      points += voxel->points;
     }
+    total(points);
     while (!live.empty()) {
       for (uint32_t b : live) Prefetch(blocks[b]);
       size_t kept = 0;
       for (uint32_t b : live) {
-        const Block& block = blocks[b];
-        const BlockPoints decode(block, resolution);
-        for (uint32_t slot = 0; slot < block.count; ++slot) {
-          visit(static_cast<int>(b * kBlockPoints + slot), decode(block.offsets[slot]));
-        }
-        if (block.next != kNone) live[kept++] = block.next;
+        visit(b, blocks[b]);
+        if (blocks[b].next != kNone) live[kept++] = blocks[b].next;
       }
       live.resize(kept);
     }
@@ -637,8 +638,53 @@ std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
   return centers;
 }
 
-std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& center_M,
-                                                     double radius) const {
+namespace {
+
+// Whether a cell may hold a point of a narrowing's tube and slab. A box whose centre lies off the
+// tube's line by `off`, along the unit direction u across it, holds no point nearer the line than
+// off - h |u|_1 (h: half the box's side; |u|_1 h is the box's reach along u); likewise along a
+// slab's normal. `slack` covers a stored point's rounding outside its box.
+class NarrowedCells {
+ public:
+  NarrowedCells(const VoxelMap::Narrowing& narrowing, double half_side, double slack)
+      : half_side_(half_side), slack_(slack) {
+    if (const auto& tube = narrowing.tube;
+        tube && tube->origin_M.allFinite() && tube->direction_M.allFinite() &&
+        tube->direction_M.norm() > 0 && std::isfinite(tube->radius)) {
+      tube_ = *tube;
+      tube_->direction_M.normalize();
+    }
+    if (const auto& slab = narrowing.slab;
+        slab && slab->point_M.allFinite() && slab->normal_M.allFinite() &&
+        slab->normal_M.norm() > 0 && std::isfinite(slab->half_width)) {
+      slab_ = *slab;
+      slab_->normal_M.normalize();
+      slab_reach_ = slab_->half_width + half_side * slab_->normal_M.lpNorm<1>() + slack;
+    }
+  }
+
+  bool MayHold(const Eigen::Vector3d& cell_center) const {
+    if (tube_) {
+      const Eigen::Vector3d w = cell_center - tube_->origin_M;
+      const Eigen::Vector3d across = w - w.dot(tube_->direction_M) * tube_->direction_M;
+      const double off = across.norm();  // off - h |across / off|_1 > radius, times off:
+      if (off * off - half_side_ * across.lpNorm<1>() > (tube_->radius + slack_) * off)
+        return false;
+    }
+    return !slab_ || std::abs(slab_->normal_M.dot(cell_center - slab_->point_M)) <= slab_reach_;
+  }
+
+ private:
+  double half_side_, slack_;
+  std::optional<VoxelMap::Narrowing::Tube> tube_;
+  std::optional<VoxelMap::Narrowing::Slab> slab_;
+  double slab_reach_ = 0;
+};
+
+}  // namespace
+
+std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& center_M, double radius,
+                                                     const Narrowing& narrowing) const {
   std::vector<MapPoint> found_points;
   const Impl& m = *impl_;
   if (m.points == 0 || !(radius >= 0) || !center_M.allFinite()) return found_points;
@@ -649,15 +695,16 @@ std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& cent
   const Cell high = CellOf((center_M + reach).cwiseMin(m.max_point.cast<double>()), resolution);
   const Eigen::Vector3f c = center_M.cast<float>();
   const float r2 = static_cast<float>(radius * radius);
-  auto near = [&](int index, const Eigen::Vector3f& p) {
-    if ((p - c).squaredNorm() <= r2) found_points.push_back({index, p});
-  };
   if ((high - low).minCoeff() < 0) return found_points;
   const Cell extent = high - low + Cell::Ones();
   if (static_cast<double>(extent.x()) * extent.y() * extent.z() >
       static_cast<double>(m.voxels.size())) {
-    for (const auto& [key, voxel] : m.voxels) m.ForEachIndex(voxel, near);  // a radius this large
-    return found_points;                                                    // reads every voxel.
+    for (const auto& [key, voxel] : m.voxels) {  // a radius this large reads every voxel.
+      m.ForEachIndex(voxel, [&](int index, const Eigen::Vector3f& p) {
+        if ((p - c).squaredNorm() <= r2) found_points.push_back({index, p});
+      });
+    }
+    return found_points;
   }
   // Only cells whose box comes within the radius: a ball about a voxel's centre spans five cells
   // an axis, but the sphere meets 27 or so of the 125 (the slack keeps a point on the sphere,
@@ -669,6 +716,10 @@ std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& cent
     const double gap = std::max({0.0, below, above});
     return gap * gap;
   };
+  // A stored point lies within a few float steps of its cell's box (BlockPoints).
+  const double far = std::max(m.min_point.cwiseAbs().maxCoeff(), m.max_point.cwiseAbs().maxCoeff());
+  const NarrowedCells narrowed(narrowing, 0.5 * resolution,
+                               8 * std::numeric_limits<float>::epsilon() * far);
   std::vector<Key> keys;
   for (int64_t x = low.x(); x <= high.x(); ++x) {
     const double gx = box_gap2(0, x);
@@ -677,11 +728,29 @@ std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& cent
       const double gxy = gx + box_gap2(1, y);
       if (gxy > reach2) continue;
       for (int64_t z = low.z(); z <= high.z(); ++z) {
-        if (gxy + box_gap2(2, z) <= reach2) keys.push_back(KeyOf(Cell(x, y, z)));
+        const Cell cell(x, y, z);
+        if (gxy + box_gap2(2, z) <= reach2 &&
+            narrowed.MayHold((cell.cast<double>().array() + 0.5) * resolution)) {
+          keys.push_back(KeyOf(cell));
+        }
       }
     }
   }
-  m.ForEachIndexOf(keys, near);
+  // Every point is written, and only those in the ball are kept (the next one overwrites the
+  // others): a test whose outcome the processor cannot guess costs no branch.
+  size_t kept = 0;
+  m.ForEachBlockOf(
+      keys, [&](uint64_t total) { found_points.resize(total); },
+      [&](uint32_t b, const Block& block) {
+        if (found_points.size() < kept + block.count) found_points.resize(kept + block.count);
+        const BlockPoints decode(block, resolution);
+        for (uint32_t slot = 0; slot < block.count; ++slot) {
+          const Eigen::Vector3f p = decode(block.offsets[slot]);
+          found_points[kept] = {static_cast<int>(b * kBlockPoints + slot), p};
+          kept += (p - c).squaredNorm() <= r2;
+        }
+      });
+  found_points.resize(kept);
   return found_points;
 }
 

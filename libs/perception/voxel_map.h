@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -133,8 +134,28 @@ class VoxelMap {
   /// Centres of the occupied voxels (map resolution) holding at least min_points points.
   std::vector<Eigen::Vector3d> OccupiedVoxels(int min_points) const;
 
-  /// The points within `radius` of `center` (for surface fits), in no set order.
-  std::vector<MapPoint> PointsNear(const Eigen::Vector3d& center_M, double radius) const;
+  /// Where a gather's caller will look, besides the ball: a tube about a line and a slab about a
+  /// plane (either or both). Cells whose box lies wholly outside one of them are not read.
+  struct Narrowing {
+    struct Tube {
+      Eigen::Vector3d origin_M = Eigen::Vector3d::Zero();
+      Eigen::Vector3d direction_M = Eigen::Vector3d::UnitZ();  // need not be unit.
+      double radius = 0.0;
+    };
+    struct Slab {
+      Eigen::Vector3d point_M = Eigen::Vector3d::Zero();
+      Eigen::Vector3d normal_M = Eigen::Vector3d::UnitZ();  // need not be unit.
+      double half_width = 0.0;
+    };
+    std::optional<Tube> tube;
+    std::optional<Slab> slab;
+  };
+  /// The points within `radius` of `center` (for surface fits), in no set order. With a
+  /// narrowing, every such point that also lies in its tube and slab, and perhaps others of the
+  /// ball (those of the cells read); the points keep the order they have without it. A tube or
+  /// slab that is not finite, or has a zero direction or normal, narrows nothing.
+  std::vector<MapPoint> PointsNear(const Eigen::Vector3d& center_M, double radius,
+                                   const Narrowing& narrowing = {}) const;
 
   /// Where the point with this index is. A point is kept to within 1/131072 of a voxel's side of
   /// where it was inserted (0.6 um at the default 7.62 cm; docs/perception.md "Map structure").

@@ -256,6 +256,93 @@ TEST(VoxelMapTest, PointsNearAgreesWithBruteForce) {
   }
 }
 
+// A narrowed gather skips only cells with no point in its tube and slab: it holds every point of
+// the ball that lies in both (tested in double, as a caller would), nothing outside the ball, and
+// keeps the order the whole ball's points come in. Tubes and slabs are as thin as a tenth of a
+// voxel and as wide as the ball, at every angle, so that many cells are cut and some only just.
+TEST(VoxelMapTest, ANarrowedGatherMissesNoPointOfItsTubeAndSlab) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1), width(0.0076, 0.3);
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 2.0);
+  std::vector<Eigen::Vector3f> cloud;  // dense, a third of it on the cells' faces.
+  for (int i = 0; i < 90000; ++i) {
+    Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    if (i % 3 == 0) p[i % 9 / 3] = std::round(p[i % 9 / 3] / 0.0762) * 0.0762;
+    cloud.push_back(p.cast<float>());
+  }
+  ASSERT_TRUE(map->Insert(cloud, 1).ok());
+  auto line_distance = [](const Eigen::Vector3d& q, const Eigen::Vector3d& o,
+                          const Eigen::Vector3d& d) {
+    const Eigen::Vector3d v = q - o;
+    return (v - v.dot(d) * d).norm();
+  };
+  int cut_trials = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector3d center(u(rng), u(rng), u(rng));
+    const double r = 0.25;
+    VoxelMap::Narrowing narrowing;  // by turns a tube, a slab, and both.
+    if (trial % 3 != 1) {
+      narrowing.tube = {{.origin_M = center + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1,
+                         .direction_M = Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                         .radius = width(rng)}};
+    }
+    if (trial % 3 != 0) {
+      narrowing.slab = {{.point_M = center + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1,
+                         .normal_M = Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                         .half_width = width(rng)}};
+    }
+    const std::vector<VoxelMap::MapPoint> ball = map->PointsNear(center, r);
+    const std::vector<VoxelMap::MapPoint> narrowed = map->PointsNear(center, r, narrowing);
+    std::vector<int> ball_order, narrowed_order, wanted;
+    for (const VoxelMap::MapPoint& point : ball) {
+      ball_order.push_back(point.index);
+      const Eigen::Vector3d q = point.p_M.cast<double>();
+      const auto& tube = narrowing.tube;
+      const auto& slab = narrowing.slab;
+      if ((!tube ||
+           line_distance(q, tube->origin_M, tube->direction_M.normalized()) <= tube->radius) &&
+          (!slab ||
+           std::abs(slab->normal_M.normalized().dot(q - slab->point_M)) <= slab->half_width)) {
+        wanted.push_back(point.index);
+      }
+    }
+    for (const VoxelMap::MapPoint& point : narrowed) narrowed_order.push_back(point.index);
+    // The narrowed points, in their order, are a subsequence of the ball's.
+    auto next = ball_order.begin();
+    for (int index : narrowed_order) {
+      next = std::find(next, ball_order.end(), index);
+      ASSERT_NE(next, ball_order.end())
+          << "trial " << trial << ": point " << index << " is out of the ball or out of order";
+    }
+    std::sort(narrowed_order.begin(), narrowed_order.end());
+    for (int index : wanted) {
+      EXPECT_TRUE(std::binary_search(narrowed_order.begin(), narrowed_order.end(), index))
+          << "trial " << trial << ": point " << index << " of the tube and slab was skipped";
+    }
+    cut_trials += narrowed.size() < ball.size();
+  }
+  EXPECT_GT(cut_trials, 200) << "the narrowing should leave cells out in most trials";
+}
+
+// A tube or slab that cannot bound anything (not finite, no direction) narrows nothing.
+TEST(VoxelMapTest, ANarrowingThatBoundsNothingReadsTheWholeBall) {
+  std::mt19937 rng(29);
+  std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 2.0);
+  ASSERT_TRUE(map->Insert(RandomCloud(rng, 0.0762), 1).ok());
+  const double nan = std::nan("");
+  const Eigen::Vector3d center(0.1, -0.2, 0.3);
+  const size_t whole = map->PointsNear(center, 0.3).size();
+  ASSERT_GT(whole, 0u);
+  for (const VoxelMap::Narrowing& narrowing :
+       {VoxelMap::Narrowing{.tube = {{.direction_M = Eigen::Vector3d::Zero(), .radius = 0.01}}},
+        VoxelMap::Narrowing{.tube = {{.origin_M = Eigen::Vector3d(nan, 0, 0), .radius = 0.01}}},
+        VoxelMap::Narrowing{.tube = {{.radius = nan}}},
+        VoxelMap::Narrowing{.slab = {{.normal_M = Eigen::Vector3d::Zero(), .half_width = 0.01}}},
+        VoxelMap::Narrowing{.slab = {{.half_width = std::numeric_limits<double>::infinity()}}}}) {
+    EXPECT_EQ(map->PointsNear(center, 0.3, narrowing).size(), whole);
+  }
+}
+
 // Insertion reads ahead in chunks (keys first, memory fetched a few points early): a cloud in no
 // order, longer than many chunks, with points outside the box among runs of one voxel, keeps
 // exactly the points inside and counts the rest.
