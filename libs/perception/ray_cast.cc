@@ -115,15 +115,14 @@ PlaneFit FitNearRay(const AroundVoxel& around, double tube) {
 }
 
 // Which eighth of the circle, counted from the angle -pi, the direction (x, y) points in:
-// floor((atan2(y, x) + pi) / (pi / 4)), without the arctangent.
+// floor((atan2(y, x) + pi) / (pi / 4)), without the arctangent, and without a branch (the
+// directions of a surface's points about p come in no order the processor could guess).
 int Octant(double x, double y) {
-  if (x == 0 && y == 0) return 4;  // atan2(0, 0) is 0.
-  if (y < 0) {
-    if (x < 0) return -y < -x ? 0 : 1;
-    return -y > x ? 2 : 3;
-  }
-  if (x > 0) return y < x ? 4 : 5;
-  return y > -x ? 6 : 7;
+  const bool below = y < 0, left = x < 0 || (!below && x == 0);
+  const double across = std::abs(x), up = std::abs(y);
+  const int quadrant = below ? (left ? 0 : 2) : (left ? 6 : 4);
+  const bool second = below == left ? up >= across : up <= across;  // the quadrant's later half.
+  return x == 0 && y == 0 ? 4 : quadrant + second;                  // atan2(0, 0) is 0.
 }
 
 // Whether the surface's points surround p: seen along the ray, the tube cuts the plane in a disc
@@ -153,7 +152,8 @@ bool Surrounded(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vect
     const Eigen::Vector3d v = q - o;
     const Eigen::Vector3d w = q - p;
     const bool counts =  // as a mask, not a branch: the processor cannot guess it.
-        (v - v.dot(d) * d).norm() <= tube && std::abs(fit.normal.dot(w)) <= on_plane;
+        ((v - v.dot(d) * d).squaredNorm() <= tube * tube) &
+        (std::abs(fit.normal.dot(w)) <= on_plane);
     filled |= int{counts} << Octant(squash * w.dot(e1), w.dot(e2));
   }
   int run = 0, longest = 0;

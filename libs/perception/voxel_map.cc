@@ -22,6 +22,12 @@ using Cell = geometry::GridCell;
 
 Key KeyOf(const Cell& cell) { return geometry::GridKey(cell); }
 
+// The brick of 8x8x8 cells a cell lies in (floor division: the shift rounds towards -infinity).
+constexpr int kBrickBits = 3;
+Key BrickOf(const Cell& cell) {
+  return KeyOf(cell.unaryExpr([](int64_t c) { return c >> kBrickBits; }));
+}
+
 Cell CellOf(const Eigen::Vector3d& p, double resolution) {
   return (p / resolution).array().floor().cast<int64_t>();
 }
@@ -200,6 +206,9 @@ struct VoxelMap::Impl {
   uint32_t max_points_per_voxel = 0;
   BlockPool blocks;
   absl::flat_hash_map<Key, Voxel> voxels;
+  // How many occupied voxels each brick holds (those holding none are absent): a ray through
+  // empty space asks this table, a few hundred times smaller than the voxels', once a brick.
+  absl::flat_hash_map<Key, uint32_t> bricks;
   uint64_t points = 0;
   std::vector<Scan> scans;
   uint32_t next_scan_id = 0;
@@ -209,6 +218,25 @@ struct VoxelMap::Impl {
   const Voxel* Find(Key key) const {
     const auto found = voxels.find(key);
     return found == voxels.end() ? nullptr : &found->second;
+  }
+
+  /// The voxel at `key`, made (and counted in its brick) if there is none. The brick is counted
+  /// first: running out of memory between the two leaves a brick counted without its voxel (it is
+  /// asked about in vain), never a voxel its brick does not count.
+  Voxel& FindOrAdd(Key key) {
+    auto found = voxels.find(key);
+    if (found == voxels.end()) {
+      ++bricks[BrickOf(geometry::CellOfGridKey(key))];
+      found = voxels.try_emplace(key).first;
+    }
+    return found->second;
+  }
+
+  /// Removes the voxel `it` points at from the table and from its brick's count.
+  void Erase(absl::flat_hash_map<Key, Voxel>::iterator it) {
+    const auto brick = bricks.find(BrickOf(geometry::CellOfGridKey(it->first)));
+    if (brick != bricks.end() && --brick->second == 0) bricks.erase(brick);
+    voxels.erase(it);
   }
 
   void ResetBounds() {
@@ -327,7 +355,7 @@ void VoxelMap::Impl::DropScans(const absl::flat_hash_set<uint32_t>& old) {
   for (auto it = voxels.begin(); it != voxels.end();) {
     UnlinkBlocks(it->second, [&](const Block& block) { return old.contains(block.scan); });
     if (it->second.head == kNone) {
-      voxels.erase(it++);
+      Erase(it++);
     } else {
       ++it;
     }
@@ -433,6 +461,7 @@ void VoxelMap::Clear() {
   impl_->blocks = {};
   impl_->max_points_per_voxel = options_.max_points_per_voxel;
   impl_->voxels = {};
+  impl_->bricks = {};
   impl_->points = 0;
   impl_->other = {};
   impl_->scans.clear();
@@ -506,7 +535,7 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
           }
         }
         const Key key = keys[runs[r]];
-        Voxel& voxel = m.voxels[key];
+        Voxel& voxel = m.FindOrAdd(key);
         const bool first_of_scan = voxel.head == kNone || m.blocks[voxel.head].scan != scan;
         if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
         for (uint32_t j = runs[r]; j < runs[r + 1]; ++j) m.Add(voxel, key, offsets[j], scan);
@@ -541,8 +570,9 @@ MapStats VoxelMap::Stats() const {
   stats.scans = static_cast<uint32_t>(impl_->scans.size());
   for (const Scan& s : impl_->scans)
     stats.newest_scan_stamp_ns = std::max(stats.newest_scan_stamp_ns, s.stamp_ns);
-  stats.memory_bytes =
-      impl_->blocks.bytes() + impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1);
+  stats.memory_bytes = impl_->blocks.bytes() +
+                       impl_->voxels.capacity() * (sizeof(Key) + sizeof(Voxel) + 1) +
+                       impl_->bricks.capacity() * (sizeof(Key) + sizeof(uint32_t) + 1);
   stats.memory_bytes += impl_->other.bytes;
   if (stats.points > 0) {
     stats.min_bound = impl_->min_point.cast<double>();
@@ -599,9 +629,19 @@ void VoxelMap::VisitCrossedVoxels(const Eigen::Vector3d& origin_M,
   if (!ClipToBox(origin_M, d, lo.cwiseMax(m.lo), hi.cwiseMin(m.hi), &t0, &t1)) return;
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(resolution / 2);
   CrossedVoxel voxel;
+  Key last_brick = ~Key{0};  // no brick has this key: GridKey uses 63 bits.
+  bool brick_occupied = false;
   WalkCells(origin_M, d, t0, t1, resolution, [&](const Cell& cell, double) {
     const Key key = KeyOf(cell);
     voxel.points.clear();
+    if (other_cells == nullptr) {  // a brick with no occupied voxel is passed by, cell by cell.
+      const Key brick = BrickOf(cell);
+      if (brick != last_brick) {
+        last_brick = brick;
+        brick_occupied = m.bricks.contains(brick);
+      }
+      if (!brick_occupied) return true;
+    }
     if (other_cells != nullptr) {
       const auto found = other_cells->find(key);
       if (found == other_cells->end()) return true;

@@ -165,7 +165,6 @@ class VoxelMap {
 
  private:
   explicit VoxelMap(const VoxelMapOptions& options);
-  void Rebuild();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   VoxelMapOptions options_;

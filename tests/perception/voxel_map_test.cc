@@ -535,6 +535,55 @@ TEST(VoxelMapTest, OldScansAgeOutAndClearEmpties) {
   EXPECT_EQ((*map)->Stats().points, 0u);
 }
 
+// A ray passes by empty bricks of cells without looking at their cells: as scans age out, empty
+// their voxels and so whole bricks, and as new ones fill other bricks, every cast finds what a
+// test of the points still in the map finds.
+TEST(VoxelMapTest, RaysSeeWhatARollingMapStillHoldsAndNothingItDropped) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1);
+  absl::StatusOr<std::unique_ptr<VoxelMap>> map =
+      VoxelMap::Create({.resolution_m = 0.1, .half_extent_m = 4.0, .max_scan_age_s = 1.0});
+  ASSERT_TRUE(map.ok());
+  std::vector<std::pair<int64_t, std::vector<Eigen::Vector3f>>> scans;
+  int hits = 0;
+  for (int k = 0; k < 12; ++k) {
+    if (k == 8) {  // and a map emptied by Clear fills again.
+      (*map)->Clear();
+      scans.clear();
+    }
+    // Each scan a patch somewhere in 2.4 m (bricks are 0.8 m), now and then on an older one's.
+    const Eigen::Vector3d center = 1.2 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    std::vector<Eigen::Vector3f> points;
+    for (int i = 0; i < 300; ++i) {
+      points.push_back((center + 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng))).cast<float>());
+    }
+    const int64_t stamp = k * 600'000'000LL;
+    ASSERT_TRUE((*map)->Insert(points, stamp).ok());
+    scans.push_back({stamp, points});
+    std::erase_if(scans, [&](const auto& scan) { return scan.first < stamp - 1'000'000'000; });
+    std::vector<Eigen::Vector3f> live;
+    for (const auto& [scan_stamp, scan_points] : scans) {
+      live.insert(live.end(), scan_points.begin(), scan_points.end());
+    }
+    ASSERT_EQ((*map)->Stats().points, live.size()) << "after scan " << k;
+    for (int r = 0; r < 60; ++r) {
+      const Eigen::Vector3d o = 3.5 * Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      const Eigen::Vector3d target =
+          r % 2 == 0 ? Eigen::Vector3d(live[rng() % live.size()].cast<double>())
+                     : Eigen::Vector3d(1.5 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      const Eigen::Vector3d d = (target - o).normalized();
+      const BruteForce expected = BruteForceCast(live, (*map)->grid_origin(), 0.1, o, d, 1);
+      absl::StatusOr<CastResult> cast =
+          CastRay(**map, o, d, {.mode = CastMode::kPaper, .min_points = 1});
+      ASSERT_EQ(cast.ok(), expected.found) << "scan " << k << " ray " << r << ": " << cast.status();
+      if (!expected.found) continue;
+      ++hits;
+      EXPECT_LT((cast->voxel_center_M - expected.center).norm(), 1e-6) << "scan " << k;
+    }
+  }
+  EXPECT_GT(hits, 360);
+}
+
 TEST(VoxelMapTest, AResolutionOverrideReindexesThePoints) {
   std::mt19937 rng(2);
   std::unique_ptr<VoxelMap> map = MakeMap(0.0762, 5.0);
