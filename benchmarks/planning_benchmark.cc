@@ -7,7 +7,8 @@
 // collision-free configurations within the limits. Each planner gets 5 s. Random clutter can wall
 // the start off from the goal, where no planner can succeed: a scene every planner failed is
 // given to RRTConnect again with the long budget, and a second table says how many found a path
-// then, and each planner's success over the scenes known to have one.
+// then, and each planner's success over the scenes known to have one. Then the same for scenes
+// whose clutter is placed around a witness path, so that every one has a path (RandomWitness).
 
 #include <algorithm>
 #include <chrono>
@@ -24,24 +25,37 @@
 namespace designate::benchmarks {
 namespace {
 
+constexpr int kBoxes = 6;
+
+// One box of 5 cm voxels, 10-25 cm a side, somewhere in the workspace sphere but not within 25
+// cm of the base.
+std::vector<Eigen::Vector3d> RandomBox(const robot_model::WorkspaceSphere& sphere,
+                                       std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.10, 0.25);
+  Eigen::Vector3d center;
+  do {
+    center = sphere.p_BoC_B + sphere.radius * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+  } while ((center - sphere.p_BoC_B).norm() > sphere.radius || center.norm() < 0.25 + 0.125);
+  const Eigen::Vector3d half = 0.5 * Eigen::Vector3d(size(rng), size(rng), size(rng));
+  std::vector<Eigen::Vector3d> voxels;
+  for (double x = -half.x(); x <= half.x(); x += 0.05) {
+    for (double y = -half.y(); y <= half.y(); y += 0.05) {
+      for (double z = -half.z(); z <= half.z(); z += 0.05) {
+        voxels.push_back(center + Eigen::Vector3d(x, y, z));
+      }
+    }
+  }
+  return voxels;
+}
+
 kinematics::Environment RandomClutter(const robot_model::WorkspaceSphere& sphere,
                                       std::mt19937& rng) {
   kinematics::Environment environment;
   environment.resolution_m = 0.05;
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.10, 0.25);
-  for (int box = 0; box < 6; ++box) {
-    Eigen::Vector3d center;
-    do {
-      center = sphere.p_BoC_B + sphere.radius * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    } while ((center - sphere.p_BoC_B).norm() > sphere.radius || center.norm() < 0.25 + 0.125);
-    const Eigen::Vector3d half = 0.5 * Eigen::Vector3d(size(rng), size(rng), size(rng));
-    for (double x = -half.x(); x <= half.x(); x += 0.05) {
-      for (double y = -half.y(); y <= half.y(); y += 0.05) {
-        for (double z = -half.z(); z <= half.z(); z += 0.05) {
-          environment.voxel_centers_B.push_back(center + Eigen::Vector3d(x, y, z));
-        }
-      }
-    }
+  for (int box = 0; box < kBoxes; ++box) {
+    const std::vector<Eigen::Vector3d> voxels = RandomBox(sphere, rng);
+    environment.voxel_centers_B.insert(environment.voxel_centers_B.end(), voxels.begin(),
+                                       voxels.end());
   }
   return environment;
 }
@@ -56,6 +70,65 @@ std::optional<Eigen::VectorXd> RandomValid(const kinematics::ArmKinematics& arm,
   return std::nullopt;
 }
 
+// A path known to exist: start, a via configuration and the goal, joined by straight segments in
+// joint space, free with the robot alone at every 2 mm of link motion (the planner checks every
+// 1 cm). The clutter is then placed where it leaves every sample free.
+struct Witness {
+  Eigen::VectorXd start, goal;
+  std::vector<Eigen::VectorXd> samples;  // in an order that meets a blocking box early.
+};
+
+bool AllValid(const kinematics::CollisionChecker& checker, const std::vector<Eigen::VectorXd>& qs) {
+  return std::all_of(qs.begin(), qs.end(), [&](const auto& q) { return checker.IsValid(q); });
+}
+
+std::optional<Witness> RandomWitness(const kinematics::ArmKinematics& arm,
+                                     const kinematics::CollisionChecker& alone, std::mt19937& rng) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const auto start = RandomValid(arm, alone, rng), via = RandomValid(arm, alone, rng),
+               goal = RandomValid(arm, alone, rng);
+    if (!start || !via || !goal) return std::nullopt;
+    std::vector<Eigen::VectorXd> along;
+    for (const auto& [a, b] : {std::pair(*start, *via), std::pair(*via, *goal)}) {
+      const int steps = std::max(1, static_cast<int>(std::ceil(alone.MotionBound(b - a) / 0.002)));
+      for (int k = 0; k <= steps; ++k) along.push_back(a + (b - a) * (double(k) / steps));
+    }
+    if (!AllValid(alone, along)) continue;
+    Witness witness{.start = *start, .goal = *goal, .samples = {}};
+    for (size_t stride = 64; stride > 0; stride /= 2) {  // every 64th, then the 32nds between...
+      for (size_t i = 0; i < along.size(); i += stride) {
+        if (stride == 64 || i % (2 * stride) != 0) witness.samples.push_back(along[i]);
+      }
+    }
+    return witness;
+  }
+  return std::nullopt;
+}
+
+// Six random boxes as RandomClutter places them, each kept only if the witness stays free.
+std::optional<kinematics::Environment> ClutterAround(const robot_model::WorkspaceSphere& sphere,
+                                                     const testing::LoadedArm& loaded,
+                                                     const kinematics::CollisionChecker& alone,
+                                                     const Witness& witness, std::mt19937& rng) {
+  kinematics::Environment environment;
+  environment.resolution_m = 0.05;
+  for (int box = 0; box < kBoxes; ++box) {
+    bool placed = false;
+    for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+      kinematics::Environment trial = environment;
+      const std::vector<Eigen::Vector3d> voxels = RandomBox(sphere, rng);
+      trial.voxel_centers_B.insert(trial.voxel_centers_B.end(), voxels.begin(), voxels.end());
+      auto scene = alone.WithScene(loaded.model.DefaultPositions(), trial);
+      if (scene.ok() && AllValid(**scene, witness.samples)) {
+        environment = std::move(trial);
+        placed = true;
+      }
+    }
+    if (!placed) return std::nullopt;
+  }
+  return environment;
+}
+
 const std::vector<std::string> kPlanners = {"RRTConnect", "BKPIECE1", "RRT"};
 
 struct Solvable {
@@ -64,7 +137,10 @@ struct Solvable {
   std::vector<int> successes;  // per planner, as in the first table.
 };
 
-Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_budget_s) {
+enum class Scenes { kRandom, kAroundAWitness };
+
+Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_budget_s,
+                   Scenes kind) {
   const testing::LoadedArm loaded = testing::LoadArm(arm_case);
   const robot_model::WorkspaceSphere sphere =
       *robot_model::CalcWorkspaceSphere(loaded.model, loaded.chain);
@@ -75,14 +151,28 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
   std::mt19937 rng(42);
   int used = 0;
   Solvable solvable;
+  const auto alone = kinematics::CollisionChecker::Create(loaded.model, loaded.chain, loaded.arm,
+                                                          loaded.model.DefaultPositions(), {});
+  if (!alone.ok()) return solvable;
   for (int scene = 0; scene < scenes; ++scene) {
-    const kinematics::Environment clutter = RandomClutter(sphere, rng);
+    std::optional<Eigen::VectorXd> start, goal;
+    std::optional<kinematics::Environment> clutter;
+    if (kind == Scenes::kRandom) {
+      clutter = RandomClutter(sphere, rng);
+    } else if (const std::optional<Witness> witness = RandomWitness(loaded.arm, **alone, rng)) {
+      clutter = ClutterAround(sphere, loaded, **alone, *witness, rng);
+      start = witness->start;
+      goal = witness->goal;
+    }
+    if (!clutter) continue;
     auto checker = kinematics::CollisionChecker::Create(loaded.model, loaded.chain, loaded.arm,
-                                                        loaded.model.DefaultPositions(), clutter);
+                                                        loaded.model.DefaultPositions(), *clutter);
     if (!checker.ok()) continue;
-    const auto start = RandomValid(loaded.arm, **checker, rng);
-    const auto goal = RandomValid(loaded.arm, **checker, rng);
-    if (!start || !goal) continue;
+    if (kind == Scenes::kRandom) {
+      start = RandomValid(loaded.arm, **checker, rng);
+      goal = RandomValid(loaded.arm, **checker, rng);
+    }
+    if (!start || !goal || !(*checker)->IsValid(*start) || !(*checker)->IsValid(*goal)) continue;
     ++used;
     bool any = false;
     for (size_t p = 0; p < planners.size(); ++p) {
@@ -134,12 +224,14 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
   return solvable;
 }
 
+// `kind` says what a scene known to have a path is: one a planner found a path in (random
+// clutter), or every scene (clutter around a witness path).
 void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::string>& planners,
-                   double long_budget_s) {
+                   double long_budget_s, Scenes kind) {
   std::printf(
       "\nScenes every planner failed at 5 s, given to RRTConnect for %.0f s; success over the "
-      "scenes known to have a path (found by some planner)\n\n",
-      long_budget_s);
+      "scenes known to have a path (%s)\n\n",
+      long_budget_s, kind == Scenes::kRandom ? "found by some planner" : "all: the witness's");
   std::printf("| robot    | scenes | failed by all | path in %.0f s | known to have a path |",
               long_budget_s);
   for (const std::string& planner : planners) std::printf(" %s |", planner.c_str());
@@ -147,7 +239,8 @@ void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::str
   for (size_t p = 0; p < planners.size(); ++p) std::printf("---|");
   std::printf("\n");
   for (const Solvable& row : rows) {
-    const int known = row.scenes - row.failed_by_all + row.solved_long;
+    const int known =
+        kind == Scenes::kRandom ? row.scenes - row.failed_by_all + row.solved_long : row.scenes;
     std::printf("| %-8s | %6d | %13d | %11d | %20d |", row.robot.c_str(), row.scenes,
                 row.failed_by_all, row.solved_long, known);
     for (int successes : row.successes) {
@@ -160,24 +253,45 @@ void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::str
 }  // namespace
 }  // namespace designate::benchmarks
 
-int main(int argc, char** argv) {
-  const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
-  const double long_budget_s = argc > 2 ? std::max(1.0, std::atof(argv[2])) : 30.0;
-  const std::string only = argc > 3 ? argv[3] : "";  // one robot, e.g. ur5 (for profiling).
-  std::printf(
-      "Planning among random clutter (6 voxel boxes per scene, 5 s per planner, segments "
-      "checked at 1 cm)\n\n");
+namespace designate::benchmarks {
+namespace {
+
+// The first table for one kind of scene, each robot's row as it is measured.
+std::vector<Solvable> RunAll(const std::string& only, int scenes, double long_budget_s,
+                             Scenes kind) {
   std::printf(
       "| robot    | planner    | scenes | success | median s  | p95 s     | waypoints | path s     "
       "|\n");
   std::printf(
       "|----------|------------|--------|---------|-----------|-----------|-----------|------------"
       "|\n");
-  std::vector<designate::benchmarks::Solvable> solvable;
-  for (const auto& arm_case : designate::testing::SharedArms()) {
+  std::vector<Solvable> solvable;
+  for (const auto& arm_case : testing::SharedArms()) {
     if (!only.empty() && arm_case.urdf.rfind(only, 0) != 0) continue;
-    solvable.push_back(designate::benchmarks::Benchmark(arm_case, scenes, long_budget_s));
+    solvable.push_back(Benchmark(arm_case, scenes, long_budget_s, kind));
   }
-  designate::benchmarks::PrintSolvable(solvable, designate::benchmarks::kPlanners, long_budget_s);
+  return solvable;
+}
+
+}  // namespace
+}  // namespace designate::benchmarks
+
+int main(int argc, char** argv) {
+  using namespace designate::benchmarks;
+  const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
+  const double long_budget_s = argc > 2 ? std::max(1.0, std::atof(argv[2])) : 30.0;
+  const std::string only = argc > 3 ? argv[3] : "";  // one robot, e.g. ur5 (for profiling).
+  std::printf(
+      "Planning among random clutter (6 voxel boxes per scene, 5 s per planner, segments "
+      "checked at 1 cm)\n\n");
+  const std::vector<Solvable> random = RunAll(only, scenes, long_budget_s, Scenes::kRandom);
+  PrintSolvable(random, kPlanners, long_budget_s, Scenes::kRandom);
+  std::printf(
+      "\nPlanning among clutter placed around a witness path (start, a random via configuration, "
+      "goal: the same 6 boxes, each kept only where every 2 mm of the path stays free, so every "
+      "scene has a path)\n\n");
+  const std::vector<Solvable> witnessed =
+      RunAll(only, scenes, long_budget_s, Scenes::kAroundAWitness);
+  PrintSolvable(witnessed, kPlanners, long_budget_s, Scenes::kAroundAWitness);
   return 0;
 }

@@ -7,7 +7,8 @@
 // newest scan (then their points are unlinked; nothing is rebuilt).
 //
 // Structure (docs/perception.md "Map structure"): a hash table from occupied voxel to a list of
-// blocks of 18 points, each block holding one scan's points as 16-bit offsets within the voxel.
+// blocks of 18 points, each block holding one scan's points as 16-bit offsets within the voxel,
+// and a small table of the bricks of 8x8x8 voxels that hold any, for rays through empty space.
 // It answers what the PCL octree it replaced answered (the leaf voxels a ray crosses, the points
 // in a voxel or near a point), at 2-3 times PCL's insertion rate, in about 11 bytes a point.
 //
