@@ -307,6 +307,22 @@ struct VoxelMap::Impl {
 
   /// Drops the blocks of the scans in `old` (and voxels left empty), then recomputes the bounds.
   void DropScans(const absl::flat_hash_set<uint32_t>& old);
+  /// Drops the scans more than max_scan_age_s behind the newest.
+  void AgeOut(double max_scan_age_s);
+
+  /// Points of a cloud as their voxels' keys and their offsets in them, and the box of cells
+  /// they fill.
+  struct Chunk {
+    std::vector<Key> keys;
+    std::vector<Offset> offsets;
+    Cell low, high;
+  };
+  /// The points in [begin, end) that lie inside the box, as a chunk (the points' bounds grow by
+  /// them); returns how many lay outside.
+  uint64_t ChunkOf(const Eigen::Vector3f* begin, const Eigen::Vector3f* end, Chunk* chunk);
+  /// Adds a chunk's points to scan `scan`, run by run (a run: points of one voxel side by side).
+  /// With voxels capped, `touched` gets each voxel the scan adds to for the first time.
+  void AddRuns(const Chunk& chunk, uint32_t scan, std::vector<Key>* touched);
 
   /// Unlinks and frees the voxel's blocks for which drop(block) is true, asked newest first.
   template <typename Drop>
@@ -468,6 +484,72 @@ void VoxelMap::Clear() {
   impl_->ResetBounds();
 }
 
+uint64_t VoxelMap::Impl::ChunkOf(const Eigen::Vector3f* begin, const Eigen::Vector3f* end,
+                                 Chunk* chunk) {
+  const Eigen::Vector3f box_lo = lo.cast<float>(), box_hi = hi.cast<float>();
+  chunk->keys.clear();
+  chunk->offsets.clear();
+  chunk->low = Cell::Constant(std::numeric_limits<int64_t>::max());
+  chunk->high = -chunk->low;
+  uint64_t outside = 0;
+  for (const Eigen::Vector3f* point = begin; point != end; ++point) {
+    const Eigen::Vector3f& p = *point;
+    if ((p.array() <= box_lo.array()).any() || (p.array() >= box_hi.array()).any()) {
+      ++outside;
+      continue;
+    }
+    const Eigen::Vector3d p_over_resolution = p.cast<double>() / resolution;
+    const Cell cell = p_over_resolution.array().floor().cast<int64_t>();
+    chunk->keys.push_back(KeyOf(cell));
+    chunk->offsets.push_back(OffsetIn(p_over_resolution, cell));
+    chunk->low = chunk->low.cwiseMin(cell);
+    chunk->high = chunk->high.cwiseMax(cell);
+    min_point = min_point.cwiseMin(p);
+    max_point = max_point.cwiseMax(p);
+  }
+  return outside;
+}
+
+// Each run of points in one voxel (one point, in a cloud in no order; many, in an image's rows, a
+// sweep's line or a sorted chunk) costs one table lookup and one newest block: the table slot of
+// the run 8 ahead is fetched from memory, then, half way there, its newest block, so the misses
+// overlap instead of stalling one by one.
+void VoxelMap::Impl::AddRuns(const Chunk& chunk, uint32_t scan, std::vector<Key>* touched) {
+  const std::vector<Key>& keys = chunk.keys;
+  std::vector<uint32_t> runs;  // where each run begins; the chunk's end last.
+  for (size_t j = 0; j < keys.size(); ++j) {
+    if (j == 0 || keys[j] != keys[j - 1]) runs.push_back(static_cast<uint32_t>(j));
+  }
+  runs.push_back(static_cast<uint32_t>(keys.size()));
+  constexpr size_t kAhead = 8;
+  const size_t run_count = runs.size() - 1;
+  for (size_t r = 0; r < run_count; ++r) {
+    if (r + kAhead < run_count) voxels.prefetch(keys[runs[r + kAhead]]);
+    if (r + kAhead / 2 < run_count) {
+      const Voxel* ahead = Find(keys[runs[r + kAhead / 2]]);
+      if (ahead != nullptr && ahead->head != kNone) {
+        Prefetch(blocks[ahead->head]);  // reading its count here would wait.
+      }
+    }
+    const Key key = keys[runs[r]];
+    Voxel& voxel = FindOrAdd(key);
+    const bool first_of_scan = voxel.head == kNone || blocks[voxel.head].scan != scan;
+    if (first_of_scan && max_points_per_voxel > 0) touched->push_back(key);
+    for (uint32_t j = runs[r]; j < runs[r + 1]; ++j) Add(voxel, key, chunk.offsets[j], scan);
+  }
+}
+
+void VoxelMap::Impl::AgeOut(double max_scan_age_s) {
+  int64_t newest = 0;
+  for (const Scan& s : scans) newest = std::max(newest, s.stamp_ns);
+  const int64_t cutoff = newest - static_cast<int64_t>(max_scan_age_s * 1e9);
+  absl::flat_hash_set<uint32_t> old;
+  for (const Scan& s : scans) {
+    if (s.stamp_ns < cutoff) old.insert(s.id);
+  }
+  if (!old.empty()) DropScans(old);
+}
+
 absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_M,
                                           int64_t stamp_ns) {
   for (size_t i = 0; i < p_M.size(); ++i) {
@@ -481,7 +563,6 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
                                                      options_.max_points));
   }
   Impl& m = *impl_;
-  const Eigen::Vector3f lo = m.lo.cast<float>(), hi = m.hi.cast<float>();
   const uint32_t scan = m.next_scan_id++;
   m.scans.push_back({stamp_ns, scan});
   uint64_t outside = 0;
@@ -492,54 +573,12 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
     // The cloud goes in by chunks: each chunk's keys and offsets first, its points taken out of
     // the box counted, then (a cloud in no order) sorted by voxel, then added.
     constexpr size_t kChunk = size_t{1} << 20;
-    std::vector<Key> keys;
-    std::vector<Offset> offsets;
+    Impl::Chunk chunk;
     for (size_t begin = 0; begin < p_M.size(); begin += kChunk) {
       const size_t end = std::min(p_M.size(), begin + kChunk);
-      keys.clear();
-      offsets.clear();
-      Cell low = Cell::Constant(std::numeric_limits<int64_t>::max()), high = -low;
-      for (size_t i = begin; i < end; ++i) {
-        const Eigen::Vector3f& p = p_M[i];
-        if ((p.array() <= lo.array()).any() || (p.array() >= hi.array()).any()) {
-          ++outside;
-          continue;
-        }
-        const Eigen::Vector3d p_over_resolution = p.cast<double>() / m.resolution;
-        const Cell cell = p_over_resolution.array().floor().cast<int64_t>();
-        keys.push_back(KeyOf(cell));
-        offsets.push_back(OffsetIn(p_over_resolution, cell));
-        low = low.cwiseMin(cell);
-        high = high.cwiseMax(cell);
-        m.min_point = m.min_point.cwiseMin(p);
-        m.max_point = m.max_point.cwiseMax(p);
-      }
-      SortByVoxelWhenScattered(low, high, &keys, &offsets);
-      // Each run of points in one voxel (one point, in a cloud in no order; many, in an image's
-      // rows, a sweep's line or a sorted chunk) costs one table lookup and one newest block: the
-      // table slot of the run 8 ahead is fetched from memory, then, half way there, its newest
-      // block, so the misses overlap instead of stalling one by one.
-      std::vector<uint32_t> runs;  // where each run begins; the chunk's end last.
-      for (size_t j = 0; j < keys.size(); ++j) {
-        if (j == 0 || keys[j] != keys[j - 1]) runs.push_back(static_cast<uint32_t>(j));
-      }
-      runs.push_back(static_cast<uint32_t>(keys.size()));
-      constexpr size_t kAhead = 8;
-      const size_t run_count = runs.size() - 1;
-      for (size_t r = 0; r < run_count; ++r) {
-        if (r + kAhead < run_count) m.voxels.prefetch(keys[runs[r + kAhead]]);
-        if (r + kAhead / 2 < run_count) {
-          const Voxel* ahead = m.Find(keys[runs[r + kAhead / 2]]);
-          if (ahead != nullptr && ahead->head != kNone) {
-            Prefetch(m.blocks[ahead->head]);  // reading its count here would wait.
-          }
-        }
-        const Key key = keys[runs[r]];
-        Voxel& voxel = m.FindOrAdd(key);
-        const bool first_of_scan = voxel.head == kNone || m.blocks[voxel.head].scan != scan;
-        if (first_of_scan && m.max_points_per_voxel > 0) touched.push_back(key);
-        for (uint32_t j = runs[r]; j < runs[r + 1]; ++j) m.Add(voxel, key, offsets[j], scan);
-      }
+      outside += m.ChunkOf(p_M.data() + begin, p_M.data() + end, &chunk);
+      SortByVoxelWhenScattered(chunk.low, chunk.high, &chunk.keys, &chunk.offsets);
+      m.AddRuns(chunk, scan, &touched);
     }
     for (Key key : touched) {
       Voxel& voxel = m.voxels[key];
@@ -549,16 +588,7 @@ absl::StatusOr<uint64_t> VoxelMap::Insert(const std::vector<Eigen::Vector3f>& p_
   });
   if (!added.ok()) return added;
   m.other = {};
-  if (options_.max_scan_age_s > 0) {
-    int64_t newest = 0;
-    for (const Scan& s : m.scans) newest = std::max(newest, s.stamp_ns);
-    const int64_t cutoff = newest - static_cast<int64_t>(options_.max_scan_age_s * 1e9);
-    absl::flat_hash_set<uint32_t> old;
-    for (const Scan& s : m.scans) {
-      if (s.stamp_ns < cutoff) old.insert(s.id);
-    }
-    if (!old.empty()) m.DropScans(old);
-  }
+  if (options_.max_scan_age_s > 0) m.AgeOut(options_.max_scan_age_s);
   return outside;
 }
 
