@@ -53,6 +53,13 @@ struct PlaneFit {
 // its squared distance from the ray: gathered once for the tubes a fit tries up to that one.
 // Points are kept relative to the voxel's centre, so that the fit's moments (of centimetres, not
 // of the tens of metres from M's origin) can be summed in one pass without cancelling.
+// The squared distance of q from the line through o along the unit d.
+double SquaredDistanceFromRay(const Eigen::Vector3d& q, const Eigen::Vector3d& o,
+                              const Eigen::Vector3d& d) {
+  const Eigen::Vector3d v = q - o;
+  return (v - v.dot(d) * d).squaredNorm();
+}
+
 struct NearRay {
   Eigen::Vector3d p_CP;  // C: the voxel's centre.
   double off_ray2;
@@ -77,8 +84,7 @@ AroundVoxel PointsAroundVoxel(const VoxelMap& map, const Eigen::Vector3d& o,
   size_t kept = 0;
   for (const VoxelMap::MapPoint& point : near) {
     const Eigen::Vector3d p = point.p_M.cast<double>();
-    const Eigen::Vector3d v = p - o;
-    const double off_ray2 = (v - v.dot(d) * d).squaredNorm();
+    const double off_ray2 = SquaredDistanceFromRay(p, o, d);
     around.points[kept] = {p - voxel_center, off_ray2};
     kept += off_ray2 <= tube * tube;
   }
@@ -149,10 +155,9 @@ bool Surrounded(const VoxelMap& map, const Eigen::Vector3d& o, const Eigen::Vect
       .slab = {{.point_M = p, .normal_M = fit.normal, .half_width = on_plane}}};
   for (const VoxelMap::MapPoint& point : map.PointsNear(p, 1.5 * resolution, narrowing)) {
     const Eigen::Vector3d q = point.p_M.cast<double>();
-    const Eigen::Vector3d v = q - o;
     const Eigen::Vector3d w = q - p;
     const bool counts =  // as a mask, not a branch: the processor cannot guess it.
-        ((v - v.dot(d) * d).squaredNorm() <= tube * tube) &
+        (SquaredDistanceFromRay(q, o, d) <= tube * tube) &
         (std::abs(fit.normal.dot(w)) <= on_plane);
     filled |= int{counts} << Octant(squash * w.dot(e1), w.dot(e2));
   }

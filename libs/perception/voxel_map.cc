@@ -32,6 +32,10 @@ Cell CellOf(const Eigen::Vector3d& p, double resolution) {
   return (p / resolution).array().floor().cast<int64_t>();
 }
 
+Eigen::Vector3d CenterOf(const Cell& cell, double resolution) {
+  return (cell.cast<double>().array() + 0.5) * resolution;
+}
+
 // Entry and exit distances of a ray through an axis-aligned box; empty when it misses.
 bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
                const Eigen::Vector3d& hi, double* t_enter, double* t_exit) {
@@ -664,19 +668,17 @@ void VoxelMap::VisitCrossedVoxels(const Eigen::Vector3d& origin_M,
   WalkCells(origin_M, d, t0, t1, resolution, [&](const Cell& cell, double) {
     const Key key = KeyOf(cell);
     voxel.points.clear();
-    if (other_cells == nullptr) {  // a brick with no occupied voxel is passed by, cell by cell.
-      const Key brick = BrickOf(cell);
-      if (brick != last_brick) {
-        last_brick = brick;
-        brick_occupied = m.bricks.contains(brick);
-      }
-      if (!brick_occupied) return true;
-    }
     if (other_cells != nullptr) {
       const auto found = other_cells->find(key);
       if (found == other_cells->end()) return true;
       for (int index : found->second) voxel.points.push_back({index, point(index)});
     } else {
+      const Key brick = BrickOf(cell);  // a brick with no occupied voxel: passed by, cell by cell.
+      if (brick != last_brick) {
+        last_brick = brick;
+        brick_occupied = m.bricks.contains(brick);
+      }
+      if (!brick_occupied) return true;
       const Voxel* found = m.Find(key);
       if (found == nullptr) return true;
       m.ForEachIndex(*found, [&](int index, const Eigen::Vector3f& p) {
@@ -685,7 +687,7 @@ void VoxelMap::VisitCrossedVoxels(const Eigen::Vector3d& origin_M,
       std::sort(voxel.points.begin(), voxel.points.end(),
                 [](const MapPoint& a, const MapPoint& b) { return a.index < b.index; });
     }
-    voxel.center_M = (cell.cast<double>().array() + 0.5) * resolution;
+    voxel.center_M = CenterOf(cell, resolution);
     double enter = 0, exit = 0;
     ClipToBox(origin_M, d, voxel.center_M - half, voxel.center_M + half, &enter, &exit);
     voxel.t_enter = enter;
@@ -702,8 +704,7 @@ std::vector<Eigen::Vector3d> VoxelMap::OccupiedVoxels(int min_points) const {
   std::vector<Eigen::Vector3d> centers;
   centers.reserve(keys.size());
   for (Key key : keys) {
-    centers.push_back((geometry::CellOfGridKey(key).cast<double>().array() + 0.5) *
-                      options_.resolution_m);
+    centers.push_back(CenterOf(geometry::CellOfGridKey(key), options_.resolution_m));
   }
   return centers;
 }
@@ -799,8 +800,7 @@ std::vector<VoxelMap::MapPoint> VoxelMap::PointsNear(const Eigen::Vector3d& cent
       if (gxy > reach2) continue;
       for (int64_t z = low.z(); z <= high.z(); ++z) {
         const Cell cell(x, y, z);
-        if (gxy + box_gap2(2, z) <= reach2 &&
-            narrowed.MayHold((cell.cast<double>().array() + 0.5) * resolution)) {
+        if (gxy + box_gap2(2, z) <= reach2 && narrowed.MayHold(CenterOf(cell, resolution))) {
           keys.push_back(KeyOf(cell));
         }
       }
