@@ -7,6 +7,7 @@
 // is measured in wall time.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -52,10 +53,17 @@ absl::StatusOr<Fixture> Build(const std::string& yaml, const std::string& base_d
   return f;
 }
 
+/// This process's folder for its recording. ctest runs each test in a process of its own, many
+/// at once: in a folder they shared, one test rewriting the files while another's rig read them
+/// could hand that rig a half-written file.
+std::string RecordingDir() {
+  return ::testing::TempDir() + "/conformance_replay_" + std::to_string(getpid());
+}
+
 /// A small recording: one PNG frame with its camera_info, a ten-frame video, and a three-point
 /// cloud.
 std::string WriteRecording() {
-  const std::string dir = ::testing::TempDir() + "/conformance_replay";
+  const std::string dir = RecordingDir();
   std::filesystem::create_directories(dir);
   cv::imwrite(dir + "/frame.png", cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 120, 200)));
   std::ofstream(dir + "/frame.yaml")
@@ -124,6 +132,10 @@ class ConformanceTest : public ::testing::TestWithParam<RigCase> {
   }
   void TearDown() override {
     if (f_.rig) f_.rig->gate().Resume();
+    f_.drop = nullptr;
+    f_.rig.reset();  // its drivers close the recording's files, and leave the emulators first.
+    f_.emulated.reset();
+    std::filesystem::remove_all(RecordingDir());
   }
   Rig& rig() { return *f_.rig; }
 

@@ -18,6 +18,7 @@
 namespace designate {
 namespace {
 
+using ::testing::AnyOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -419,10 +420,48 @@ TEST_F(PathServiceTest, BadRequests) {
   grpc::Status missing_status = Plan(missing, &response);
   EXPECT_EQ(missing_status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(missing_status.error_message(), HasSubstr("j3"));
-  EXPECT_EQ(
-      Plan(Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0)), &response, std::chrono::milliseconds(1))
-          .error_code(),
-      grpc::StatusCode::DEADLINE_EXCEEDED);
+}
+
+// A wall of voxels along the +x axis from the base out beyond the arm's reach: the first link
+// cannot pass angle 0, and its limits (+-3 rad) keep it from going round, so no path joins
+// j1 = -1.2 to j1 = +1.2. A scene with no path makes the planner's end independent of how fast
+// the machine is: only the budget or the deadline can end it.
+class NoPathTest : public PathServiceTest {
+ protected:
+  void SetUp() override {
+    PathServiceTest::SetUp();
+    wall_.clear_centers();
+    for (double x = 0.125; x < 1.2; x += 0.05) {
+      v1::Point* point = wall_.add_centers();
+      point->set_x(x);
+      point->set_y(0.0);
+      point->set_z(0.15);
+    }
+  }
+};
+
+TEST_F(NoPathTest, TheBudgetEndsTheSearchWithoutATrajectory) {
+  v1::PlanPathRequest request = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+  request.set_max_planning_time_s(0.3);
+  v1::PlanPathResponse response;
+  grpc::Status status = Plan(request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  // RRTConnect ends with its nearest miss (APPROXIMATE), another planner may have none (TIMEOUT):
+  // either way no trajectory comes with it.
+  EXPECT_THAT(response.outcome(),
+              AnyOf(v1::PlanPathResponse::APPROXIMATE, v1::PlanPathResponse::TIMEOUT));
+  EXPECT_THAT(response.message(), HasSubstr("no exact path within 0.3 s"));
+  EXPECT_EQ(response.trajectory().points_size(), 0);
+  EXPECT_GE(response.planning_time_s(), 0.25);
+}
+
+TEST_F(NoPathTest, TheCallsDeadlineEndsTheSearchAsDeadlineExceeded) {
+  // The budget (5 s by default) is longer than the call: the deadline ends the search. Whether
+  // the server's answer or the client's own timer comes first, the code is the same.
+  v1::PlanPathResponse response;
+  grpc::Status status = Plan(Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0)), &response,
+                             std::chrono::milliseconds(300));
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
 }
 
 TEST(KinematicsConfigTest, PreloadsAnArmFromTheConfigSection) {
