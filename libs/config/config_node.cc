@@ -82,6 +82,15 @@ absl::StatusOr<int> ConfigNode::Int(const std::string& key, int fallback) const 
   return value;
 }
 
+absl::StatusOr<bool> ConfigNode::Bool(const std::string& key, bool fallback) const {
+  if (!Has(key)) return fallback;
+  bool value = false;
+  if (!node_[key].IsScalar() || !YAML::convert<bool>::decode(node_[key], value)) {
+    return Error(key, "must be true or false");
+  }
+  return value;
+}
+
 absl::StatusOr<std::vector<double>> ConfigNode::Doubles(const std::string& key,
                                                         std::vector<double> fallback) const {
   if (!Has(key)) return fallback;

@@ -43,6 +43,8 @@ class ConfigNode {
   };
   absl::Status ReadInRange(std::initializer_list<Bounded> fields) const;
   absl::StatusOr<int> Int(const std::string& key, int fallback) const;
+  /// true or false (YAML's spellings of them).
+  absl::StatusOr<bool> Bool(const std::string& key, bool fallback) const;
   absl::StatusOr<std::vector<double>> Doubles(const std::string& key,
                                               std::vector<double> fallback) const;
   absl::StatusOr<Eigen::Vector3d> Vector3(const std::string& key,

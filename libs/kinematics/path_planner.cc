@@ -352,25 +352,6 @@ namespace {
 constexpr double kRepeatTolerance = 1e-9;
 }  // namespace
 
-std::vector<double> TimeParameterize(const ArmKinematics& arm,
-                                     const std::vector<Eigen::VectorXd>& waypoints,
-                                     double acceleration_limit) {
-  constexpr double kAccelerating = 0.25;  // share of a segment spent accelerating (and braking).
-  std::vector<double> times = {0.0};
-  for (size_t i = 1; i < waypoints.size(); ++i) {
-    double duration = 0.0;
-    for (int j = 0; j < arm.num_joints(); ++j) {
-      const double distance = std::abs(waypoints[i][j] - waypoints[i - 1][j]);
-      const double velocity = arm.velocity_limit()[j];
-      duration = std::max(duration, distance / (velocity * (1 - kAccelerating)));
-      duration = std::max(duration, std::sqrt(distance / (acceleration_limit * kAccelerating *
-                                                          (1 - kAccelerating))));
-    }
-    times.push_back(times.back() + duration);
-  }
-  return times;
-}
-
 static absl::StatusOr<PlanResult> PlanPathUnguarded(
     const ArmKinematics& arm, const CollisionChecker& checker, const Eigen::VectorXd& q_start,
     const Eigen::VectorXd& q_goal, const PlannerOptions& options, Clock::time_point deadline) {
@@ -447,19 +428,30 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
   // when start and goal are one): repeated waypoints would take no time, and a trajectory's times
   // must increase, so a repeat is dropped.
   for (Eigen::VectorXd& q : waypoints) {
-    const bool repeat = !result.path.waypoints.empty() &&
-                        (q - result.path.waypoints.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
-    if (!repeat) result.path.waypoints.push_back(std::move(q));
+    const bool repeat = !result.corners.empty() &&
+                        (q - result.corners.back()).cwiseAbs().maxCoeff() < kRepeatTolerance;
+    if (!repeat) result.corners.push_back(std::move(q));
   }
   // OMPL's path is checked again whole, unless the simplifier's last round just did (the direct
   // one was just checked, by the same function). Dropping repeats changes no segment.
-  if (auto invalid = result.direct || checked ? std::nullopt
-                                              : FindInvalidWaypoint(checker, result.path.waypoints,
-                                                                    options.max_step_m)) {
+  if (auto invalid = result.direct || checked
+                         ? std::nullopt
+                         : FindInvalidWaypoint(checker, result.corners, options.max_step_m)) {
     return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
                                             invalid->first, ": ", invalid->second.Describe()));
   }
-  result.path.times_s = TimeParameterize(arm, result.path.waypoints, options.acceleration_limit);
+  if (options.blend_corners) {
+    BlendedPath blended = BlendCorners(
+        arm, checker, result.corners,
+        {.acceleration_limit = options.acceleration_limit, .max_step_m = options.max_step_m});
+    result.path = std::move(blended.path);
+    result.stops = blended.stops;
+  } else {
+    result.path.waypoints = result.corners;
+    result.path.times_s = TimeParameterize(arm, result.corners, options.acceleration_limit);
+    result.path.velocities.assign(result.corners.size(), Eigen::VectorXd::Zero(arm.num_joints()));
+    result.stops = std::max(0, static_cast<int>(result.corners.size()) - 2);
+  }
   result.outcome = PlanOutcome::kExact;
   result.planning_time_s = SecondsSince(started);
   return result;

@@ -26,9 +26,10 @@
 // Lifetimes: `arm` and `checker` are borrowed for the call only. An exception inside OMPL becomes
 // INTERNAL naming its cause.
 //
-// Timing: each segment is a rest-to-rest trapezoid (a quarter of its time accelerating, a quarter
-// braking), long enough that every joint stays within its velocity limit and the acceleration
-// limit (URDFs carry none: `acceleration_limit` applies to every joint).
+// Timing (path_timing.h): the arm passes the path's corners on parabolic blends, each checked as
+// densely as the path and replaced by a stop where it meets something; every joint stays within
+// its velocity limit and the acceleration limit (URDFs carry none: `acceleration_limit` applies
+// to every joint). With `blend_corners` false it stops at every corner.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -39,6 +40,7 @@
 #include "absl/status/statusor.h"
 #include "libs/kinematics/arm_kinematics.h"
 #include "libs/kinematics/collision_checker.h"
+#include "libs/kinematics/path_timing.h"
 #include "libs/kinematics/plan_outcome.h"
 
 namespace designate::kinematics {
@@ -50,6 +52,9 @@ struct PlannerOptions {
   double max_step_m = 0.01;         // largest motion of any link point between checks.
   double acceleration_limit = 1.0;  // rad/s^2 or m/s^2, every joint.
   bool simplify = true;
+  /// Pass the path's interior corners without stopping, on blends checked as densely as the
+  /// path (path_timing.h); false stops at every corner.
+  bool blend_corners = true;
   /// Anytime planners (RRTstar, PRM) go on improving a path until the budget ends. By default they
   /// stop at the first exact path, as the others do (the simplifier shortens it); true lets them
   /// spend the whole of max_planning_time_s.
@@ -64,14 +69,12 @@ struct PlannerOptions {
   absl::Status Validate() const;
 };
 
-struct TimedPath {
-  std::vector<Eigen::VectorXd> waypoints;  // arm joints, start first, goal last.
-  std::vector<double> times_s;             // from the start, one per waypoint.
-};
-
 struct PlanResult {
   PlanOutcome outcome = PlanOutcome::kTimeout;
-  TimedPath path;       // set only for kExact.
+  TimedPath path;  // set only for kExact: the trajectory, blends sampled.
+  /// The checked polyline the trajectory follows: start, the corners it blends or stops at, goal.
+  std::vector<Eigen::VectorXd> corners;
+  int stops = 0;        // interior corners where a blend met something and the arm stops instead.
   std::string message;  // what collided, for invalid start or goal.
   double planning_time_s = 0;
   bool direct = false;  // the straight joint-space segment was free, and is the path.
@@ -93,10 +96,5 @@ absl::StatusOr<PlanResult> PlanPath(
 std::optional<std::pair<int, Contact>> FindInvalidWaypoint(const CollisionChecker& checker,
                                                            const std::vector<Eigen::VectorXd>& path,
                                                            double max_step_m);
-
-/// Rest-to-rest times for a path within the arm's velocity limits and `acceleration_limit`.
-std::vector<double> TimeParameterize(const ArmKinematics& arm,
-                                     const std::vector<Eigen::VectorXd>& waypoints,
-                                     double acceleration_limit);
 
 }  // namespace designate::kinematics

@@ -580,7 +580,8 @@ absl::StatusOr<bool> Run::PlanTo(size_t k, double standoff_m, const VoxelSet& vo
       .voxels = &voxels,
       .allowed_zone_center_B = result_->refined->p_BoPoi_B,
       .allowed_zone_radius_m = standoff_m + options_.allowed_zone_extra_m,
-      .max_planning_time_s = options_.plan_time_s};
+      .max_planning_time_s = options_.plan_time_s,
+      .stop_at_corners = options_.stop_at_corners};
   absl::StatusOr<PathPlan> plan = ports_.kinematics->PlanPath(path_request);
   if (!plan.ok()) return AtStage(Stage::kPlan, plan.status());
   if (plan->outcome == PlanOutcome::kExact) {

@@ -65,6 +65,7 @@ struct DesignationOptions {
   double standoff_m = kDefaultStandoffM;  // when the request gives none.
   double reuse_age_s = 30.0;              // a sweep this fresh may be reused; 0: always sweep.
   double plan_time_s = 5.0;               // the planner's budget per solution tried.
+  bool stop_at_corners = false;           // the arm rests at every corner of its path.
   double allowed_zone_extra_m = 0.12;  // the hand may touch map voxels this far past the standoff.
   int max_solutions_tried = 3;         // IK solutions PLAN tries, nearest first.
   double min_sweep_range_rad = 0.02;   // a window of nearly one line still sweeps several.

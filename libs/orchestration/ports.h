@@ -191,6 +191,7 @@ struct PathRequest {
   Eigen::Vector3d allowed_zone_center_B = Eigen::Vector3d::Zero();
   double allowed_zone_radius_m = 0;
   double max_planning_time_s = 0;
+  bool stop_at_corners = false;  // rest at every corner instead of blending (path_timing.h).
 };
 
 /// A planner's answer: the trajectory only when the outcome is kExact.

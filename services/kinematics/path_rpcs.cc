@@ -61,7 +61,7 @@ void FillTrajectory(const LoadedArm& arm, const kinematics::TimedPath& path,
     v1::JointTrajectoryPoint* point = out->add_points();
     for (int j = 0; j < path.waypoints[i].size(); ++j) {
       point->add_positions(path.waypoints[i][j]);
-      point->add_velocities(0.0);  // rest to rest at every waypoint.
+      point->add_velocities(path.velocities[i][j]);
     }
     point->set_time_from_start_ns(static_cast<int64_t>(path.times_s[i] * 1e9));
   }
@@ -140,11 +140,12 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   if (request->max_planning_time_s() != 0.0)
     options.max_planning_time_s = request->max_planning_time_s();
   options.via_hints = arm.via_memory->Hints();
+  options.blend_corners = !request->stop_at_corners();
   absl::StatusOr<kinematics::PlanResult> result = kinematics::PlanPath(
       arm.solver.arm(), **checker, *start, *goal, options, SteadyDeadline(*context));
   if (!result.ok()) return ToGrpcStatus(result.status());
   if (result->outcome == kinematics::PlanOutcome::kExact) {
-    arm.via_memory->Remember(result->path.waypoints);
+    arm.via_memory->Remember(result->corners);
   }
   response->set_planning_time_s(result->planning_time_s);
   // The RPC's own deadline cut the planning short: the caller asked for no later answer.

@@ -401,6 +401,7 @@ class GrpcKinematics final : public orchestration::Kinematics {
     wire::ToProto(r.allowed_zone_center_B, request.mutable_allowed_zone_center());
     request.set_allowed_zone_radius_m(r.allowed_zone_radius_m);
     request.set_max_planning_time_s(r.max_planning_time_s);
+    request.set_stop_at_corners(r.stop_at_corners);
     v1::PlanPathResponse planned;
     if (grpc::Status s = kinematics_->PlanPath(&c, request, &planned); !s.ok())
       return Answer(s, "kinematics");

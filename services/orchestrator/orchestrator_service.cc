@@ -420,10 +420,10 @@ absl::Status ReadApproach(const config::ConfigNode& node, orchestration::Approac
 
 absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* settings) {
   orchestration::DesignationOptions& pipeline = settings->pipeline;
-  if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
-                                       "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
-                                       "max_solutions_tried", "min_confidence", "max_incidence_deg",
-                                       "max_passed_m", "stream_wait_s", "approach"});
+  if (absl::Status s = node.CheckKeys(
+          {"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s", "scan_timeout_s",
+           "plan_time_s", "allowed_zone_extra_m", "max_solutions_tried", "min_confidence",
+           "max_incidence_deg", "max_passed_m", "stream_wait_s", "stop_at_corners", "approach"});
       !s.ok()) {
     return s;
   }
@@ -448,6 +448,9 @@ absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* 
     if (!v.ok()) return v.status();
     *n.value = *v;
   }
+  absl::StatusOr<bool> stop = node.Bool("stop_at_corners", pipeline.stop_at_corners);
+  if (!stop.ok()) return stop.status();
+  pipeline.stop_at_corners = *stop;
   absl::StatusOr<double> tries =
       node.Positive("max_solutions_tried", pipeline.max_solutions_tried, false);
   if (!tries.ok()) return tries.status();

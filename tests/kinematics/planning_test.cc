@@ -180,7 +180,7 @@ TEST(PathPlannerTest, FindsAPathAroundAWallAndEveryStateOnItIsValid) {
           path.waypoints[i - 1] + (k / 500.0) * (path.waypoints[i] - path.waypoints[i - 1]);
       ASSERT_TRUE(unpadded->IsValid(q)) << "segment " << i << " step " << k;
     }
-    // Rest to rest within the velocity limits: the mean speed is below the cruise speed.
+    // Within the velocity limits: the mean speed between points is below the cruise speed.
     const double dt = path.times_s[i] - path.times_s[i - 1];
     ASSERT_GT(dt, 0);
     for (int j = 0; j < 3; ++j) {
@@ -201,7 +201,8 @@ TEST(PathPlannerTest, AFreeStraightSegmentIsThePathWithoutASearch) {
   ASSERT_TRUE(result.ok()) << result.status();
   ASSERT_EQ(result->outcome, PlanOutcome::kExact) << result->message;
   EXPECT_TRUE(result->direct);
-  ASSERT_EQ(result->path.waypoints.size(), 2u);
+  ASSERT_EQ(result->corners.size(), 2u);
+  EXPECT_EQ(result->stops, 0);
   EXPECT_TRUE(result->path.waypoints.front().isApprox(start));
   EXPECT_TRUE(result->path.waypoints.back().isApprox(goal));
   EXPECT_GT(result->path.times_s.back(), 0.0);
@@ -216,11 +217,11 @@ TEST(PathPlannerTest, AFreeViaHintReplacesTheSearchAndABlockedOneIsPassedOver) {
   const Eigen::VectorXd start = Q(-1.2, 0, 0), goal = Q(1.2, 0, 0);
   absl::StatusOr<PlanResult> first = PlanPath(planar.arm, *checker, start, goal, {});
   ASSERT_TRUE(first.ok() && first->outcome == PlanOutcome::kExact) << first.status();
-  ASSERT_GT(first->path.waypoints.size(), 2u);
+  ASSERT_GT(first->corners.size(), 2u);
   ASSERT_EQ(first->via_hint, -1);  // no hints offered.
 
   PlannerOptions options;
-  const std::vector<Eigen::VectorXd>& earlier = first->path.waypoints;
+  const std::vector<Eigen::VectorXd>& earlier = first->corners;
   const std::vector<Eigen::VectorXd> through_the_wall = {Q(0, 0, 0)};
   options.via_hints = {{Eigen::Vector2d(1, 2)},  // the wrong size: passed over.
                        through_the_wall,

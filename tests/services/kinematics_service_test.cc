@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -336,6 +337,36 @@ TEST_F(PathServiceTest, PlansAroundTheWallAndThePathChecksValid) {
   ASSERT_TRUE(Check(trajectory, &check).ok());
   EXPECT_TRUE(check.valid());
   EXPECT_EQ(check.first_invalid_point(), -1);
+}
+
+// By default the arm passes the path's corners on checked blends and reaches its points moving;
+// stop_at_corners rests it at every point. Both paths check valid.
+TEST_F(PathServiceTest, CornersAreBlendedUnlessTheRequestStopsAtThem) {
+  for (const bool stop : {false, true}) {
+    v1::PlanPathRequest request = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
+    request.set_stop_at_corners(stop);
+    v1::PlanPathResponse response;
+    ASSERT_TRUE(Plan(request, &response).ok());
+    ASSERT_EQ(response.outcome(), v1::PlanPathResponse::EXACT) << response.message();
+    const v1::JointTrajectory& trajectory = response.trajectory();
+    ASSERT_GE(trajectory.points_size(), 3);
+    int moving = 0;
+    for (const v1::JointTrajectoryPoint& point : trajectory.points()) {
+      ASSERT_EQ(point.velocities_size(), 3);
+      moving += std::any_of(point.velocities().begin(), point.velocities().end(),
+                            [](double v) { return v != 0.0; });
+    }
+    // (A blended path may still stop at a corner whose blend met the wall, but not everywhere:
+    // it ramps up from the start and down to the goal through points of its own.)
+    if (stop) {
+      EXPECT_EQ(moving, 0);
+    } else {
+      EXPECT_GT(moving, 0);
+    }
+    v1::CheckPathResponse check;
+    ASSERT_TRUE(Check(trajectory, &check).ok());
+    EXPECT_TRUE(check.valid()) << "stop_at_corners " << stop;
+  }
 }
 
 TEST_F(PathServiceTest, CheckPathFindsTheStraightLineThroughTheWall) {

@@ -216,6 +216,23 @@ TEST(RunningServerTest, AStaleSocketIsReplacedAndAnythingElseIsLeftAlone) {
   EXPECT_THAT(std::string(nowhere.status().message()), ::testing::HasSubstr("missing-dir"));
 }
 
+TEST(OrchestratorSettingsTest, StopAtCornersIsTrueOrFalseAndABadValueNamesTheKey) {
+  for (const char* value : {"true", "false"}) {
+    EXPECT_TRUE(
+        orchestrator_service::BuildOrchestratorService(
+            YAML::Load(std::string("orchestrator: {audit_db: ':memory:', stop_at_corners: ") +
+                       value + "}"),
+            "", TestPeers())
+            .ok())
+        << value;
+  }
+  absl::StatusOr<chassis::NamedService> bad = orchestrator_service::BuildOrchestratorService(
+      YAML::Load("orchestrator: {audit_db: ':memory:', stop_at_corners: maybe}"), "", TestPeers());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("stop_at_corners"));
+}
+
 TEST(RunningServerTest, BadOptionsAreInvalidArguments) {
   EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "localhost"}, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
