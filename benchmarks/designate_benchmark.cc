@@ -108,6 +108,30 @@ void PrintReachAgreement(v1::Orchestrator::Stub& stub, const std::vector<Eigen::
   }
 }
 
+// The planned paths' durations (what executing them would add), blended as the stack plans them
+// beside the same clicks planned again on a fresh stack that stops at every corner.
+void PrintArmMotions(const std::string& variant, const std::vector<Eigen::Vector2d>& clicked,
+                     const std::vector<double>& blended_s, const std::vector<double>& points) {
+  std::unique_ptr<Stack> stopping = MakeStack(variant, /*stop_at_corners=*/true);
+  std::vector<double> stopping_s, stopping_points;
+  for (const Eigen::Vector2d& px : clicked) {
+    v1::DesignateResult result;
+    if (!Designate(*stopping->stub, px, false, &result).ok()) continue;
+    if (result.path().points_size() < 2) continue;
+    stopping_s.push_back(result.path().points().rbegin()->time_from_start_ns() * 1e-9);
+    stopping_points.push_back(result.path().points_size());
+  }
+  std::printf(
+      "\n| planned arm motion | paths | median s | p95 s | trajectory points, median |\n"
+      "|---|---|---|---|---|\n");
+  std::printf("| blended through corners | %zu | %.2f | %.2f | %.0f |\n", blended_s.size(),
+              bench::Quantile(blended_s, 0.5), bench::Quantile(blended_s, 0.95),
+              bench::Quantile(points, 0.5));
+  std::printf("| stopping at every corner | %zu | %.2f | %.2f | %.0f |\n", stopping_s.size(),
+              bench::Quantile(stopping_s, 0.5), bench::Quantile(stopping_s, 0.95),
+              bench::Quantile(stopping_points, 0.5));
+}
+
 std::string OutcomeOf(const grpc::Status& status) {
   const std::string stage = status.error_message().substr(0, status.error_message().find(':'));
   return status.ok()
@@ -154,6 +178,7 @@ int main(int argc, char** argv) {
   std::map<v1::Stage, std::pair<std::vector<double>, std::vector<double>>>
       times;  // device, compute (s)
   std::vector<double> device_total, compute_total;
+  std::vector<double> motion_s, points;  // the planned arm motion: its duration, its points.
   std::map<std::string, int> outcomes;
   std::map<std::string, std::string> examples;  // the first message of each outcome.
   std::vector<Eigen::Vector2d> clicked;
@@ -181,6 +206,10 @@ int main(int argc, char** argv) {
     }
     device_total.push_back(device);
     compute_total.push_back(compute);
+    if (result.path().points_size() > 1) {
+      motion_s.push_back(result.path().points().rbegin()->time_from_start_ns() * 1e-9);
+      points.push_back(result.path().points_size());
+    }
   }
   std::printf(
       "\nPlan-only designations on objects_on_ground from the mast camera (random pixels on "
@@ -211,6 +240,7 @@ int main(int argc, char** argv) {
       100 * bench::Quantile(ratio, 0.5), 100 * bench::Quantile(ratio, 0.95));
   PrintReachAgreement(*stub, clicked, codes);
   stack.reset();
+  PrintArmMotions(variant, clicked, motion_s, points);
 
   // The same clicks, executed with the base allowed to drive, each from the start pose.
   std::map<std::string, int> driven_outcomes;

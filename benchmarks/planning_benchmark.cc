@@ -6,9 +6,10 @@
 // inside the arm's workspace sphere, none within 25 cm of the base; start and goal are random
 // collision-free configurations within the limits. Each planner gets 5 s. Random clutter can wall
 // the start off from the goal, where no planner can succeed: a scene every planner failed is
-// given to RRTConnect again with the long budget, and a second table says how many found a path
-// then, and each planner's success over the scenes known to have one. Then the same for scenes
-// whose clutter is placed around a witness path, so that every one has a path (RandomWitness).
+// given the long budget again with RRTConnect, PRM and SBL in turn, and a second table says how
+// many found a path then, and each planner's success over the scenes known to have one. Then the
+// same for scenes whose clutter is placed around a witness path, so that every one has a path
+// (RandomWitness).
 
 #include <algorithm>
 #include <chrono>
@@ -139,6 +140,25 @@ struct Solvable {
 
 enum class Scenes { kRandom, kAroundAWitness };
 
+// A scene every planner failed at 5 s gets `budget_s` more with each of three kinds of search in
+// turn, until one finds a path: two trees grown towards each other (RRTConnect), a roadmap of
+// random configurations (PRM), and lazily checked trees (SBL), whose strengths in narrow passages
+// differ.
+const std::vector<std::string> kLongPlanners = {"RRTConnect", "PRM", "SBL"};
+
+bool SolvedGivenLonger(const kinematics::ArmKinematics& arm,
+                       const kinematics::CollisionChecker& checker, const Eigen::VectorXd& start,
+                       const Eigen::VectorXd& goal, double budget_s) {
+  for (const std::string& planner : kLongPlanners) {
+    kinematics::PlannerOptions options;
+    options.planner = planner;
+    options.max_planning_time_s = budget_s;
+    const auto result = kinematics::PlanPath(arm, checker, start, goal, options);
+    if (result.ok() && result->outcome == kinematics::PlanOutcome::kExact) return true;
+  }
+  return false;
+}
+
 Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_budget_s,
                    Scenes kind) {
   const testing::LoadedArm loaded = testing::LoadArm(arm_case);
@@ -147,7 +167,8 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
   const std::vector<std::string>& planners = kPlanners;
   std::vector<std::vector<double>> times(planners.size());
   std::vector<int> successes(planners.size(), 0), timeouts(planners.size(), 0);
-  std::vector<double> waypoints(planners.size(), 0), durations(planners.size(), 0);
+  std::vector<double> waypoints(planners.size(), 0), durations(planners.size(), 0),
+      rest_to_rest(planners.size(), 0), stops(planners.size(), 0);
   std::mt19937 rng(42);
   int used = 0;
   Solvable solvable;
@@ -188,8 +209,12 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
         any = true;
         ++successes[p];
         times[p].push_back(seconds);
-        waypoints[p] += result->path.waypoints.size();
+        waypoints[p] += result->corners.size();
         durations[p] += result->path.times_s.back();
+        rest_to_rest[p] +=
+            kinematics::TimeParameterize(loaded.arm, result->corners, options.acceleration_limit)
+                .back();
+        stops[p] += result->stops;
       } else {
         ++timeouts[p];
         if (std::getenv("DESIGNATE_PLAN_DEBUG") != nullptr) {
@@ -204,19 +229,18 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
     }
     if (!any) {
       ++solvable.failed_by_all;
-      kinematics::PlannerOptions options;
-      options.max_planning_time_s = long_budget_s;
-      const auto result = kinematics::PlanPath(loaded.arm, **checker, *start, *goal, options);
-      solvable.solved_long += result.ok() && result->outcome == kinematics::PlanOutcome::kExact;
+      solvable.solved_long +=
+          SolvedGivenLonger(loaded.arm, **checker, *start, *goal, long_budget_s);
     }
   }
   const std::string robot = arm_case.urdf.substr(0, arm_case.urdf.find_first_of("_."));
   for (size_t p = 0; p < planners.size(); ++p) {
     const double n = std::max(1, successes[p]);
-    std::printf("| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %10.2f |\n",
-                robot.c_str(), planners[p].c_str(), used, 100.0 * successes[p] / std::max(1, used),
-                bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n,
-                durations[p] / n);
+    std::printf(
+        "| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %7.2f | %12.2f | %5.2f |\n",
+        robot.c_str(), planners[p].c_str(), used, 100.0 * successes[p] / std::max(1, used),
+        bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n,
+        durations[p] / n, rest_to_rest[p] / n, stops[p] / n);
   }
   solvable.robot = robot;
   solvable.scenes = used;
@@ -229,10 +253,11 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
 void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::string>& planners,
                    double long_budget_s, Scenes kind) {
   std::printf(
-      "\nScenes every planner failed at 5 s, given to RRTConnect for %.0f s; success over the "
-      "scenes known to have a path (%s)\n\n",
+      "\nScenes every planner failed at 5 s, given %.0f s more with each of RRTConnect, PRM and "
+      "SBL "
+      "until one finds a path; success over the scenes known to have a path (%s)\n\n",
       long_budget_s, kind == Scenes::kRandom ? "found by some planner" : "all: the witness's");
-  std::printf("| robot    | scenes | failed by all | path in %.0f s | known to have a path |",
+  std::printf("| robot    | scenes | failed by all | path in 3 x %.0f s | known to have a path |",
               long_budget_s);
   for (const std::string& planner : planners) std::printf(" %s |", planner.c_str());
   std::printf("\n|---|---|---|---|---|");
@@ -241,7 +266,7 @@ void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::str
   for (const Solvable& row : rows) {
     const int known =
         kind == Scenes::kRandom ? row.scenes - row.failed_by_all + row.solved_long : row.scenes;
-    std::printf("| %-8s | %6d | %13d | %11d | %20d |", row.robot.c_str(), row.scenes,
+    std::printf("| %-8s | %6d | %13d | %15d | %20d |", row.robot.c_str(), row.scenes,
                 row.failed_by_all, row.solved_long, known);
     for (int successes : row.successes) {
       std::printf(" %5.1f%% |", 100.0 * successes / std::max(1, known));
@@ -259,12 +284,14 @@ namespace {
 // The first table for one kind of scene, each robot's row as it is measured.
 std::vector<Solvable> RunAll(const std::string& only, int scenes, double long_budget_s,
                              Scenes kind) {
+  // waypoints: the path's corners, start and goal included; path s: the blended trajectory's
+  // duration, beside the same corners timed rest to rest; stops: corners where a blend collided.
   std::printf(
-      "| robot    | planner    | scenes | success | median s  | p95 s     | waypoints | path s     "
-      "|\n");
+      "| robot    | planner    | scenes | success | median s  | p95 s     | waypoints | path s  "
+      "| rest to rest s | stops |\n");
   std::printf(
-      "|----------|------------|--------|---------|-----------|-----------|-----------|------------"
-      "|\n");
+      "|----------|------------|--------|---------|-----------|-----------|-----------|---------"
+      "|--------------|-------|\n");
   std::vector<Solvable> solvable;
   for (const auto& arm_case : testing::SharedArms()) {
     if (!only.empty() && arm_case.urdf.rfind(only, 0) != 0) continue;
