@@ -122,7 +122,7 @@ int RunReach(const Common& common, const ReachFlags& flags) {
     return 1;
   }
   const auto& points = path.trajectory().points();
-  std::printf("path: %d waypoints, %.2f s at the joints' velocity limits, planned in %.3f s\n",
+  std::printf("path: %d trajectory points, %.2f s within the joints' limits, planned in %.3f s\n",
               points.size(), points.empty() ? 0.0 : points.rbegin()->time_from_start_ns() * 1e-9,
               path.planning_time_s());
   return 0;

@@ -96,8 +96,10 @@ void PrintResult(const v1::DesignateResult& r) {
   std::printf("  %-13s %s:", "joints", r.ik_mode().c_str());
   for (int i = 0; i < r.joint_solution().name_size(); ++i)
     std::printf(" %.3f", r.joint_solution().position(i));
-  std::printf("\n  %-13s %d waypoints, %s\n", "path", r.path().points_size(),
-              r.executed() ? "executed" : "not executed");
+  const double motion_s =
+      r.path().points().empty() ? 0.0 : r.path().points().rbegin()->time_from_start_ns() * 1e-9;
+  std::printf("\n  %-13s %d trajectory points, %.2f s of arm motion, %s\n", "path",
+              r.path().points_size(), motion_s, r.executed() ? "executed" : "not executed");
   if (r.has_approach()) PrintApproach(r.approach());
   int64_t device = 0, compute = 0;
   for (const auto& t : r.stage_times()) {

@@ -81,7 +81,7 @@ cli=(nsenter --net="$netns" "$bin/designate-cli" --server 127.0.0.1:50050)
 "${cli[@]}" designate --camera mast_camera --pixel 440,560 --execute --client compose-cli -o "" \
   > "$work/d1.txt" 2>&1 || fail "designate through compose: $(cat "$work/d1.txt")"
 grep -q '^\[DONE' "$work/d1.txt" || fail "the designation did not end DONE: $(cat "$work/d1.txt")"
-grep -q 'waypoints, executed' "$work/d1.txt" || fail "the arm did not move: $(cat "$work/d1.txt")"
+grep -q 'of arm motion, executed' "$work/d1.txt" || fail "the arm did not move: $(cat "$work/d1.txt")"
 "${cli[@]}" history --limit 10 > "$work/history_before.txt" 2>&1 || fail "history: $(cat "$work/history_before.txt")"
 grep -q compose-cli "$work/history_before.txt" || fail "the audit log lacks the designation: $(cat "$work/history_before.txt")"
 

@@ -120,7 +120,7 @@ if start designate-kinematics --config "$work/kinematics.yaml"; then
   # Step 9 end to end through the CLI: goal pose, IK, a collision-checked path.
   "${cli_cmd[@]}" --server "$addr" reach --poi 0.5,0.2,0.1 --current 0,2.9,1.3,4.2,1.4,0 \
     > "$work/reach.txt" 2>&1 || fail "reach: $(cat "$work/reach.txt")"
-  grep -q "^path: [0-9]* waypoints" "$work/reach.txt" || fail "reach printed no path: $(cat "$work/reach.txt")"
+  grep -q "^path: [0-9]* trajectory points" "$work/reach.txt" || fail "reach printed no path: $(cat "$work/reach.txt")"
   expect_clean_exit designate-kinematics TERM
   echo "ok: config file with flag override and preloaded arm"
 fi
