@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -140,6 +141,25 @@ struct Solvable {
 
 enum class Scenes { kRandom, kAroundAWitness };
 
+// How the path's corners were timed before blending (session 19 and earlier), for comparison:
+// rest to rest, each segment a trapezoid a quarter of whose time accelerates and a quarter brakes.
+double QuarterRuleSeconds(const kinematics::ArmKinematics& arm,
+                          const std::vector<Eigen::VectorXd>& corners, double a_max) {
+  constexpr double kAccelerating = 0.25;
+  double total = 0;
+  for (size_t i = 1; i < corners.size(); ++i) {
+    double duration = 0;
+    for (int j = 0; j < arm.num_joints(); ++j) {
+      const double distance = std::abs(corners[i][j] - corners[i - 1][j]);
+      duration = std::max(duration, distance / (arm.velocity_limit()[j] * (1 - kAccelerating)));
+      duration =
+          std::max(duration, std::sqrt(distance / (a_max * kAccelerating * (1 - kAccelerating))));
+    }
+    total += duration;
+  }
+  return total;
+}
+
 // A scene every planner failed at 5 s gets `budget_s` more with each of three kinds of search in
 // turn, until one finds a path: two trees grown towards each other (RRTConnect), a roadmap of
 // random configurations (PRM), and lazily checked trees (SBL), whose strengths in narrow passages
@@ -168,7 +188,7 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
   std::vector<std::vector<double>> times(planners.size());
   std::vector<int> successes(planners.size(), 0), timeouts(planners.size(), 0);
   std::vector<double> waypoints(planners.size(), 0), durations(planners.size(), 0),
-      rest_to_rest(planners.size(), 0), stops(planners.size(), 0);
+      rest_to_rest(planners.size(), 0), quarter_rule(planners.size(), 0), stops(planners.size(), 0);
   std::mt19937 rng(42);
   int used = 0;
   Solvable solvable;
@@ -212,8 +232,13 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
         waypoints[p] += result->corners.size();
         durations[p] += result->path.times_s.back();
         rest_to_rest[p] +=
-            kinematics::TimeParameterize(loaded.arm, result->corners, options.acceleration_limit)
-                .back();
+            kinematics::BlendCorners(loaded.arm, **checker, result->corners,
+                                     {.acceleration_limit = options.acceleration_limit,
+                                      .max_step_m = options.max_step_m,
+                                      .stop_at_every_corner = true})
+                .path.times_s.back();
+        quarter_rule[p] +=
+            QuarterRuleSeconds(loaded.arm, result->corners, options.acceleration_limit);
         stops[p] += result->stops;
       } else {
         ++timeouts[p];
@@ -237,10 +262,11 @@ Solvable Benchmark(const testing::ArmCase& arm_case, int scenes, double long_bud
   for (size_t p = 0; p < planners.size(); ++p) {
     const double n = std::max(1, successes[p]);
     std::printf(
-        "| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %7.2f | %12.2f | %5.2f |\n",
+        "| %-8s | %-10s | %6d | %6.1f%% | %9.3f | %9.3f | %9.1f | %7.2f | %12.2f | %12.2f | %5.2f "
+        "|\n",
         robot.c_str(), planners[p].c_str(), used, 100.0 * successes[p] / std::max(1, used),
         bench::Quantile(times[p], 0.5), bench::Quantile(times[p], 0.95), waypoints[p] / n,
-        durations[p] / n, rest_to_rest[p] / n, stops[p] / n);
+        durations[p] / n, rest_to_rest[p] / n, quarter_rule[p] / n, stops[p] / n);
   }
   solvable.robot = robot;
   solvable.scenes = used;
@@ -285,13 +311,14 @@ namespace {
 std::vector<Solvable> RunAll(const std::string& only, int scenes, double long_budget_s,
                              Scenes kind) {
   // waypoints: the path's corners, start and goal included; path s: the blended trajectory's
-  // duration, beside the same corners timed rest to rest; stops: corners where a blend collided.
+  // mean duration, beside the same corners timed rest to rest (the fastest trapezoid per segment)
+  // and by the quarter rule used before blending; stops: corners a blended path stops at.
   std::printf(
       "| robot    | planner    | scenes | success | median s  | p95 s     | waypoints | path s  "
-      "| rest to rest s | stops |\n");
+      "| rest to rest s | quarter rule s | stops |\n");
   std::printf(
       "|----------|------------|--------|---------|-----------|-----------|-----------|---------"
-      "|--------------|-------|\n");
+      "|--------------|--------------|-------|\n");
   std::vector<Solvable> solvable;
   for (const auto& arm_case : testing::SharedArms()) {
     if (!only.empty() && arm_case.urdf.rfind(only, 0) != 0) continue;

@@ -440,18 +440,12 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     return absl::InternalError(absl::StrCat("the planned path failed its final check at waypoint ",
                                             invalid->first, ": ", invalid->second.Describe()));
   }
-  if (options.blend_corners) {
-    BlendedPath blended = BlendCorners(
-        arm, checker, result.corners,
-        {.acceleration_limit = options.acceleration_limit, .max_step_m = options.max_step_m});
-    result.path = std::move(blended.path);
-    result.stops = blended.stops;
-  } else {
-    result.path.waypoints = result.corners;
-    result.path.times_s = TimeParameterize(arm, result.corners, options.acceleration_limit);
-    result.path.velocities.assign(result.corners.size(), Eigen::VectorXd::Zero(arm.num_joints()));
-    result.stops = std::max(0, static_cast<int>(result.corners.size()) - 2);
-  }
+  BlendedPath timed = BlendCorners(arm, checker, result.corners,
+                                   {.acceleration_limit = options.acceleration_limit,
+                                    .max_step_m = options.max_step_m,
+                                    .stop_at_every_corner = !options.blend_corners});
+  result.path = std::move(timed.path);
+  result.stops = timed.stops;
   result.outcome = PlanOutcome::kExact;
   result.planning_time_s = SecondsSince(started);
   return result;

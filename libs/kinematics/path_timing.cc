@@ -133,18 +133,22 @@ BlendedPath BlendCorners(const ArmKinematics& arm, const CollisionChecker& check
   const Eigen::VectorXd rest = Eigen::VectorXd::Zero(corners.front().size());
   Append(&result.path, corners.front(), 0.0, rest);
   if (corners.size() == 1) return result;
-  std::vector<size_t> stops = {0, corners.size() - 1};  // sorted; the arm is at rest at each.
+  std::vector<size_t> stops;  // sorted; the arm is at rest at each.
+  for (size_t i = 0; i < corners.size(); ++i) {
+    if (i == 0 || i + 1 == corners.size() || options.stop_at_every_corner) stops.push_back(i);
+  }
+  result.stops = static_cast<int>(stops.size()) - 2;
   size_t run = 0;  // stops[run] is where the run being timed starts.
   while (run + 1 < stops.size()) {
     const size_t first = stops[run], last = stops[run + 1];
     const std::optional<RunTiming> timing =
         TimeRun(arm, corners, first, last, options.acceleration_limit);
     TimedPath sampled = result.path;
-    const size_t blocked =
-        timing ? SampleRun(corners, first, *timing, sampled.times_s.back(), checker, options,
-                           &sampled)
-               : first + 1;  // (a run with no timing has two segments or more)
-    if (blocked != 0) {      // stop there, and time this run again as two.
+    // A run with no timing stops at its first interior corner (and so, run by run, at all).
+    const size_t blocked = timing ? SampleRun(corners, first, *timing, sampled.times_s.back(),
+                                              checker, options, &sampled)
+                                  : first + 1;
+    if (blocked != 0) {  // stop there, and time this run again as two.
       stops.insert(stops.begin() + static_cast<std::ptrdiff_t>(run) + 1, blocked);
       ++result.stops;
       continue;
@@ -153,25 +157,6 @@ BlendedPath BlendCorners(const ArmKinematics& arm, const CollisionChecker& check
     ++run;
   }
   return result;
-}
-
-std::vector<double> TimeParameterize(const ArmKinematics& arm,
-                                     const std::vector<Eigen::VectorXd>& waypoints,
-                                     double acceleration_limit) {
-  constexpr double kAccelerating = 0.25;  // share of a segment spent accelerating (and braking).
-  std::vector<double> times = {0.0};
-  for (size_t i = 1; i < waypoints.size(); ++i) {
-    double duration = 0.0;
-    for (int j = 0; j < arm.num_joints(); ++j) {
-      const double distance = std::abs(waypoints[i][j] - waypoints[i - 1][j]);
-      const double velocity = arm.velocity_limit()[j];
-      duration = std::max(duration, distance / (velocity * (1 - kAccelerating)));
-      duration = std::max(duration, std::sqrt(distance / (acceleration_limit * kAccelerating *
-                                                          (1 - kAccelerating))));
-    }
-    times.push_back(times.back() + duration);
-  }
-  return times;
 }
 
 }  // namespace designate::kinematics

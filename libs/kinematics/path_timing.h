@@ -2,16 +2,16 @@
 
 // Timing a collision-free joint-space polyline for the arm to follow.
 //
-// Rest to rest (TimeParameterize) stops at every corner. Blended (BlendCorners) passes each
-// interior corner without stopping: the two segments' constant velocities are joined by a
-// parabolic blend, the same blend duration for every joint, so the blend is a quadratic Bezier
-// curve in joint space that cuts the corner inside the triangle of its two segments. The blend is
-// sent as samples whose chords stay within `max_chord_error` of the curve, and the chords are
-// checked for collision as densely as the planner checks its segments: the trajectory the arm
-// follows point to point is the trajectory that was checked. Where a corner's blend meets
-// something, the arm stops at that corner instead, and the runs on either side are blended on
-// their own. The start and the goal are at rest; every joint stays within its velocity limit,
-// `acceleration_limit` and the corners' convex hull (so within its position limits).
+// Rest to rest, each segment is the fastest trapezoid (or triangle) of velocity the limits allow.
+// Blended, the arm passes each interior corner without stopping: the two segments' constant
+// velocities are joined by a parabolic blend, the same blend duration for every joint, so the blend
+// is a quadratic Bezier curve in joint space that cuts the corner inside the triangle of its two
+// segments. The blend is sent as samples whose chords stay within `max_chord_error` of the curve,
+// and the chords are checked for collision as densely as the planner checks its segments: the
+// trajectory the arm follows point to point is the trajectory that was checked. Where a corner's
+// blend meets something, the arm stops at that corner instead, and the runs on either side are
+// blended on their own. The start and the goal are at rest; every joint stays within its velocity
+// limit, `acceleration_limit` and the corners' convex hull (so within its position limits).
 
 #include <Eigen/Core>
 #include <vector>
@@ -28,9 +28,10 @@ struct TimedPath {
 };
 
 struct BlendOptions {
-  double acceleration_limit = 1.0;  // rad/s^2 or m/s^2, every joint.
-  double max_step_m = 0.01;         // largest motion of any link point between checks.
-  double max_chord_error = 1e-3;    // rad or m: a blend's samples against the curve they sample.
+  double acceleration_limit = 1.0;    // rad/s^2 or m/s^2, every joint.
+  double max_step_m = 0.01;           // largest motion of any link point between checks.
+  double max_chord_error = 1e-3;      // rad or m: a blend's samples against the curve they sample.
+  bool stop_at_every_corner = false;  // rest at every corner: no blends.
 };
 
 struct BlendedPath {
@@ -42,11 +43,5 @@ struct BlendedPath {
 /// free by `checker` at `options.max_step_m`) with blends at the interior corners.
 BlendedPath BlendCorners(const ArmKinematics& arm, const CollisionChecker& checker,
                          const std::vector<Eigen::VectorXd>& corners, const BlendOptions& options);
-
-/// Rest-to-rest times for a path within the arm's velocity limits and `acceleration_limit`: each
-/// segment a trapezoid, a quarter of it accelerating and a quarter braking.
-std::vector<double> TimeParameterize(const ArmKinematics& arm,
-                                     const std::vector<Eigen::VectorXd>& waypoints,
-                                     double acceleration_limit);
 
 }  // namespace designate::kinematics

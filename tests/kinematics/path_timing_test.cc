@@ -83,8 +83,12 @@ TEST(PathTimingTest, RandomPolylinesInFreeSpaceAreFollowableAndNeverStop) {
       if (!FindInvalidWaypoint(*checker, corners, 0.01)) {
         EXPECT_EQ(blended.stops, 0);
         ++polylines;
-        faster += blended.path.times_s.back() <
-                  TimeParameterize(planar.arm, corners, a_max).back() + 1e-12;
+        const BlendedPath stopping =
+            BlendCorners(planar.arm, *checker, corners,
+                         {.acceleration_limit = a_max, .stop_at_every_corner = true});
+        ExpectAFollowableTrajectory(planar.arm, corners, stopping.path, a_max);
+        EXPECT_EQ(stopping.stops, n - 2);
+        faster += blended.path.times_s.back() <= stopping.path.times_s.back() + 1e-12;
       }
     }
   }
