@@ -108,30 +108,6 @@ void PrintReachAgreement(v1::Orchestrator::Stub& stub, const std::vector<Eigen::
   }
 }
 
-// The planned paths' durations (what executing them would add), blended as the stack plans them
-// beside the same clicks planned again on a fresh stack that stops at every corner.
-void PrintArmMotions(const std::string& variant, const std::vector<Eigen::Vector2d>& clicked,
-                     const std::vector<double>& blended_s, const std::vector<double>& points) {
-  std::unique_ptr<Stack> stopping = MakeStack(variant, /*stop_at_corners=*/true);
-  std::vector<double> stopping_s, stopping_points;
-  for (const Eigen::Vector2d& px : clicked) {
-    v1::DesignateResult result;
-    if (!Designate(*stopping->stub, px, false, &result).ok()) continue;
-    if (result.path().points_size() < 2) continue;
-    stopping_s.push_back(result.path().points().rbegin()->time_from_start_ns() * 1e-9);
-    stopping_points.push_back(result.path().points_size());
-  }
-  std::printf(
-      "\n| planned arm motion | paths | median s | p95 s | trajectory points, median |\n"
-      "|---|---|---|---|---|\n");
-  std::printf("| blended through corners | %zu | %.2f | %.2f | %.0f |\n", blended_s.size(),
-              bench::Quantile(blended_s, 0.5), bench::Quantile(blended_s, 0.95),
-              bench::Quantile(points, 0.5));
-  std::printf("| stopping at every corner | %zu | %.2f | %.2f | %.0f |\n", stopping_s.size(),
-              bench::Quantile(stopping_s, 0.5), bench::Quantile(stopping_s, 0.95),
-              bench::Quantile(stopping_points, 0.5));
-}
-
 std::string OutcomeOf(const grpc::Status& status) {
   const std::string stage = status.error_message().substr(0, status.error_message().find(':'));
   return status.ok()
@@ -238,9 +214,13 @@ int main(int argc, char** argv) {
   std::printf(
       "\ncompute / device time per designation: median %.1f%%, p95 %.1f%% (target: 5%% or less)\n",
       100 * bench::Quantile(ratio, 0.5), 100 * bench::Quantile(ratio, 0.95));
+  std::printf(
+      "planned arm motion (what executing the paths would add, blended through their corners): "
+      "median %.2f s, p95 %.2f s over %zu paths, median %.0f trajectory points\n",
+      bench::Quantile(motion_s, 0.5), bench::Quantile(motion_s, 0.95), motion_s.size(),
+      bench::Quantile(points, 0.5));
   PrintReachAgreement(*stub, clicked, codes);
   stack.reset();
-  PrintArmMotions(variant, clicked, motion_s, points);
 
   // The same clicks, executed with the base allowed to drive, each from the start pose.
   std::map<std::string, int> driven_outcomes;

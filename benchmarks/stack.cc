@@ -7,12 +7,11 @@
 
 namespace designate::bench {
 
-std::unique_ptr<Stack> MakeStack(const std::string& variant, bool stop_at_corners) {
+std::unique_ptr<Stack> MakeStack(const std::string& variant) {
   auto stack = std::make_unique<Stack>();
   const YAML::Node document =
       YAML::Load("{hardware_gateway: {time_scale: 0, variant: " + variant +
-                 "}, orchestrator: {audit_db: ':memory:', reuse_age_s: 0, stop_at_corners: " +
-                 (stop_at_corners ? "true" : "false") + "}}");
+                 "}, orchestrator: {audit_db: ':memory:', reuse_age_s: 0}}");
   chassis::ChassisConfig config;
   config.document = document;
   std::vector<chassis::NamedService> services;

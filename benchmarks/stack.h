@@ -21,8 +21,7 @@ struct Stack {
 };
 
 /// Rig `variant` at time_scale 0 (devices report the time they would take, the run does not wait
-/// for it), every designation scanning (no reuse), on 127.0.0.1 at a free port; the arm's paths
-/// blended through their corners unless `stop_at_corners`.
-std::unique_ptr<Stack> MakeStack(const std::string& variant, bool stop_at_corners = false);
+/// for it), every designation scanning (no reuse), on 127.0.0.1 at a free port.
+std::unique_ptr<Stack> MakeStack(const std::string& variant);
 
 }  // namespace designate::bench
