@@ -99,29 +99,44 @@ void SampleBlend(const Eigen::VectorXd& corner, const Eigen::VectorXd& v_in,
   }
 }
 
-// The run's trajectory from `t0_s` (when it starts at rest at its first corner). Returns the
-// index of an interior corner whose blend meets something, or 0 when every blend is free.
+// The run's trajectory from `t0_s` (when it starts at rest at its first corner): every blend's
+// samples, the end blends' along their segments. The run's points are then checked as a
+// polyline, chords and straight parts alike, by the function CheckPath uses: a chord along a
+// segment checks other states of it than the planner did, and the padded geometry may touch at
+// one of those. Returns an interior corner to stop at (the one whose blend is nearest in time to
+// the first invalid chord), or 0 when the run is free. A run of one segment whose samples fail is
+// sent as the planner's segment alone, its two corners.
 size_t SampleRun(const std::vector<Eigen::VectorXd>& corners, size_t first, const RunTiming& run,
                  double t0_s, const CollisionChecker& checker, const BlendOptions& options,
                  TimedPath* out) {
   const size_t m = run.T.size();
   const Eigen::VectorXd rest = Eigen::VectorXd::Zero(corners[first].size());
-  double center_s = t0_s + 0.5 * run.blend[0];
+  const size_t run_start = out->waypoints.size() - 1;  // the run's first corner, at rest.
+  std::vector<double> centers_s(m + 1);
+  centers_s[0] = t0_s + 0.5 * run.blend[0];
+  for (size_t i = 1; i <= m; ++i) centers_s[i] = centers_s[i - 1] + run.T[i - 1];
   for (size_t i = 0; i <= m; ++i) {
-    const Eigen::VectorXd& v_in = i == 0 ? rest : run.v[i - 1];
-    const Eigen::VectorXd& v_out = i == m ? rest : run.v[i];
-    const size_t start = out->waypoints.size();
-    SampleBlend(corners[first + i], v_in, v_out, run.blend[i], center_s, options.max_chord_error,
-                out);
-    // An end blend stays on its segment, which was checked; an interior one leaves it.
-    if (i > 0 && i < m) {
-      const std::vector<Eigen::VectorXd> blend(out->waypoints.begin() + (start > 0 ? start - 1 : 0),
-                                               out->waypoints.end());
-      if (FindInvalidWaypoint(checker, blend, options.max_step_m)) return first + i;
-    }
-    if (i < m) center_s += run.T[i];
+    SampleBlend(corners[first + i], i == 0 ? rest : run.v[i - 1], i == m ? rest : run.v[i],
+                run.blend[i], centers_s[i], options.max_chord_error, out);
   }
-  return 0;
+  const std::vector<Eigen::VectorXd> polyline(out->waypoints.begin() + run_start,
+                                              out->waypoints.end());
+  const auto invalid = FindInvalidWaypoint(checker, polyline, options.max_step_m);
+  if (!invalid) return 0;
+  if (m == 1) {
+    const double end_s = out->times_s.back();
+    out->waypoints.resize(run_start + 1);
+    out->times_s.resize(run_start + 1);
+    out->velocities.resize(run_start + 1);
+    Append(out, corners[first + 1], end_s, rest);
+    return 0;
+  }
+  const double t = out->times_s[run_start + invalid->first];
+  size_t nearest = 1;
+  for (size_t i = 2; i < m; ++i) {
+    if (std::abs(centers_s[i] - t) < std::abs(centers_s[nearest] - t)) nearest = i;
+  }
+  return first + nearest;
 }
 
 }  // namespace

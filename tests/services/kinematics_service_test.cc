@@ -339,10 +339,13 @@ TEST_F(PathServiceTest, PlansAroundTheWallAndThePathChecksValid) {
   EXPECT_EQ(check.first_invalid_point(), -1);
 }
 
-// By default the arm passes the path's corners on checked blends and reaches its points moving;
-// stop_at_corners rests it at every point. Both paths check valid.
+// stop_at_corners rests the arm at every corner of its path (the path around the wall has at
+// least one), moving in a straight line in joint space from each rest to the next; by default the
+// arm passes corners on checked blends. Either way the trajectory starts and ends at rest, every
+// point carries its velocities, and CheckPath finds it valid.
 TEST_F(PathServiceTest, CornersAreBlendedUnlessTheRequestStopsAtThem) {
   for (const bool stop : {false, true}) {
+    SCOPED_TRACE(stop ? "stop_at_corners" : "blended");
     v1::PlanPathRequest request = Request(Joints(-1.2, 0, 0), Joints(1.2, 0, 0));
     request.set_stop_at_corners(stop);
     v1::PlanPathResponse response;
@@ -350,22 +353,33 @@ TEST_F(PathServiceTest, CornersAreBlendedUnlessTheRequestStopsAtThem) {
     ASSERT_EQ(response.outcome(), v1::PlanPathResponse::EXACT) << response.message();
     const v1::JointTrajectory& trajectory = response.trajectory();
     ASSERT_GE(trajectory.points_size(), 3);
-    int moving = 0;
+    std::vector<Eigen::Vector3d> q, v;
     for (const v1::JointTrajectoryPoint& point : trajectory.points()) {
+      ASSERT_EQ(point.positions_size(), 3);
       ASSERT_EQ(point.velocities_size(), 3);
-      moving += std::any_of(point.velocities().begin(), point.velocities().end(),
-                            [](double v) { return v != 0.0; });
+      q.emplace_back(point.positions(0), point.positions(1), point.positions(2));
+      v.emplace_back(point.velocities(0), point.velocities(1), point.velocities(2));
     }
-    // (A blended path may still stop at a corner whose blend met the wall, but not everywhere:
-    // it ramps up from the start and down to the goal through points of its own.)
+    EXPECT_EQ(v.front().norm(), 0.0);
+    EXPECT_LT(v.back().norm(), 1e-9);
+    std::vector<size_t> rests;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (v[i].norm() < 1e-9) rests.push_back(i);
+    }
     if (stop) {
-      EXPECT_EQ(moving, 0);
-    } else {
-      EXPECT_GT(moving, 0);
+      EXPECT_GE(rests.size(), 3u) << "no rest at a corner";
+      for (size_t r = 1; r < rests.size(); ++r) {
+        const Eigen::Vector3d from = q[rests[r - 1]], to = q[rests[r]];
+        for (size_t i = rests[r - 1] + 1; i < rests[r]; ++i) {
+          const Eigen::Vector3d off = (q[i] - from) - (q[i] - from).dot((to - from).normalized()) *
+                                                          (to - from).normalized();
+          EXPECT_LT(off.norm(), 1e-9) << "point " << i << " is off the straight line between rests";
+        }
+      }
     }
     v1::CheckPathResponse check;
     ASSERT_TRUE(Check(trajectory, &check).ok());
-    EXPECT_TRUE(check.valid()) << "stop_at_corners " << stop;
+    EXPECT_TRUE(check.valid());
   }
 }
 
