@@ -280,8 +280,7 @@ void PrintSolvable(const std::vector<Solvable>& rows, const std::vector<std::str
                    double long_budget_s, Scenes kind) {
   std::printf(
       "\nScenes every planner failed at 5 s, given %.0f s more with each of RRTConnect, PRM and "
-      "SBL "
-      "until one finds a path; success over the scenes known to have a path (%s)\n\n",
+      "SBL until one finds a path; success over the scenes known to have a path (%s)\n\n",
       long_budget_s, kind == Scenes::kRandom ? "found by some planner" : "all: the witness's");
   std::printf("| robot    | scenes | failed by all | path in 3 x %.0f s | known to have a path |",
               long_budget_s);

@@ -71,6 +71,13 @@ std::optional<RunTiming> TimeRun(const ArmKinematics& arm,
   return std::nullopt;
 }
 
+// Drops the points after the first `size`.
+void Truncate(TimedPath* path, size_t size) {
+  path->waypoints.resize(size);
+  path->times_s.resize(size);
+  path->velocities.resize(size);
+}
+
 void Append(TimedPath* path, const Eigen::VectorXd& q, double t, const Eigen::VectorXd& v) {
   if (!path->times_s.empty() && t <= path->times_s.back() + kSameTimeS) return;
   path->waypoints.push_back(q);
@@ -125,9 +132,7 @@ size_t SampleRun(const std::vector<Eigen::VectorXd>& corners, size_t first, cons
   if (!invalid) return 0;
   if (m == 1) {
     const double end_s = out->times_s.back();
-    out->waypoints.resize(run_start + 1);
-    out->times_s.resize(run_start + 1);
-    out->velocities.resize(run_start + 1);
+    Truncate(out, run_start + 1);
     Append(out, corners[first + 1], end_s, rest);
     return 0;
   }
@@ -158,17 +163,17 @@ BlendedPath BlendCorners(const ArmKinematics& arm, const CollisionChecker& check
     const size_t first = stops[run], last = stops[run + 1];
     const std::optional<RunTiming> timing =
         TimeRun(arm, corners, first, last, options.acceleration_limit);
-    TimedPath sampled = result.path;
+    const size_t kept = result.path.waypoints.size();  // up to the run's first corner.
     // A run with no timing stops at its first interior corner (and so, run by run, at all).
-    const size_t blocked = timing ? SampleRun(corners, first, *timing, sampled.times_s.back(),
-                                              checker, options, &sampled)
+    const size_t blocked = timing ? SampleRun(corners, first, *timing, result.path.times_s.back(),
+                                              checker, options, &result.path)
                                   : first + 1;
     if (blocked != 0) {  // stop there, and time this run again as two.
+      Truncate(&result.path, kept);
       stops.insert(stops.begin() + static_cast<std::ptrdiff_t>(run) + 1, blocked);
       ++result.stops;
       continue;
     }
-    result.path = std::move(sampled);
     ++run;
   }
   return result;

@@ -7,11 +7,12 @@
 // velocities are joined by a parabolic blend, the same blend duration for every joint, so the blend
 // is a quadratic Bezier curve in joint space that cuts the corner inside the triangle of its two
 // segments. The blend is sent as samples whose chords stay within `max_chord_error` of the curve,
-// and the chords are checked for collision as densely as the planner checks its segments: the
-// trajectory the arm follows point to point is the trajectory that was checked. Where a corner's
-// blend meets something, the arm stops at that corner instead, and the runs on either side are
-// blended on their own. The start and the goal are at rest; every joint stays within its velocity
-// limit, `acceleration_limit` and the corners' convex hull (so within its position limits).
+// and each run of blends is checked whole, point to point, as densely as the planner checks its
+// segments: the trajectory the arm follows point to point is the trajectory that was checked. Where
+// a corner's blend meets something, the arm stops at that corner instead, and the runs on either
+// side are blended on their own. The start and the goal are at rest; every joint stays within its
+// velocity limit, `acceleration_limit` and the corners' convex hull (so within its position
+// limits).
 
 #include <Eigen/Core>
 #include <vector>
