@@ -137,3 +137,25 @@ std::string PeerCertificateSubject(const grpc::ServerContext& context) {
 }
 
 }  // namespace designate::wire
+
+// Sanitizer builds only. LeakSanitizer reads this at exit. Now and then, under load, a TLS
+// handshake runs on one of gRPC's executor threads, not on the caller's. OpenSSL then gives that
+// thread its own random generators and error queue, and nothing frees them before the process
+// ends: LeakSanitizer reports about 10 kB. It happened in 1 to 3 of 100 designate-cli calls over
+// mutual TLS on a loaded machine, and it failed the TLS test in CI. Our code never calls OpenSSL
+// itself; it reaches OpenSSL only through gRPC. So an allocation made inside libcrypto is
+// gRPC's and OpenSSL's to free. Our own leaks, a leaked channel included, are made in our code
+// or in libgrpc, and are still reported. Only a binary that links this file (every one that
+// speaks TLS) gets this suppression.
+#if defined(__SANITIZE_ADDRESS__)
+#define DESIGNATE_LEAK_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DESIGNATE_LEAK_SANITIZER 1
+#endif
+#endif
+#ifdef DESIGNATE_LEAK_SANITIZER
+extern "C" __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
+  return "leak:libcrypto.so\n";
+}
+#endif
