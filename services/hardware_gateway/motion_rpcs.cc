@@ -54,6 +54,31 @@ absl::Status CheckAngle(const char* name, double value) {
   return absl::InvalidArgumentError(absl::StrCat(name, " is not finite (", value, ")"));
 }
 
+// The tilts a sensor takes from an explicit window must lie within the PTU's limits: the whole
+// window for a swept sensor, the centre for a pointed one (it points there and takes one frame: the
+// orchestrator sends it a window a milliradian wide round a tilt that may sit on a limit), none
+// for a sensor the PTU does not carry (the window does not move it).
+absl::Status CheckTiltsUsed(const hardware::ScanWindow& window, geometry::SensorKind kind,
+                            const hardware::PanTilt& ptu) {
+  const robot_model::JointLimits limits = ptu.tilt_limits();
+  const auto outside = [&](double tilt) {
+    return tilt < limits.lower - 1e-9 || tilt > limits.upper + 1e-9;
+  };
+  const std::string joint = absl::StrCat("the tilt limits [", limits.lower, ", ", limits.upper,
+                                         "] of joint '", ptu.tilt_joint(), "'");
+  if (kind == geometry::SensorKind::kSwept2d &&
+      (outside(window.tilt_min) || outside(window.tilt_max))) {
+    return absl::InvalidArgumentError(absl::StrCat("the tilt window [", window.tilt_min, ", ",
+                                                   window.tilt_max, "] rad leaves ", joint));
+  }
+  const double centre = 0.5 * (window.tilt_min + window.tilt_max);
+  if (kind == geometry::SensorKind::kPointed3d && outside(centre)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "tilt_center ", centre, " rad (where the pointed sensor looks) leaves ", joint));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<Eigen::Vector3d> HardwareGatewayService::PointInWorld(const v1::PointStamped& point,
@@ -149,13 +174,7 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
   const hardware::ScanWindow window{request.pan(), request.tilt_center() - request.tilt_range() / 2,
                                     request.tilt_center() + request.tilt_range() / 2};
   if (ptu != nullptr) {
-    const robot_model::JointLimits limits = ptu->tilt_limits();
-    if (window.tilt_min < limits.lower - 1e-9 || window.tilt_max > limits.upper + 1e-9) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("the tilt window [", window.tilt_min, ", ", window.tilt_max,
-                       "] rad leaves the tilt limits [", limits.lower, ", ", limits.upper,
-                       "] of joint '", ptu->tilt_joint(), "'"));
-    }
+    if (absl::Status s = CheckTiltsUsed(window, sensor.kind(), *ptu); !s.ok()) return s;
   }
   return window;
 }

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
+#include "libs/robot_model/urdf_parser.h"
 #include "services/chassis/server.h"
 
 namespace designate {
@@ -18,10 +19,11 @@ using ::testing::HasSubstr;
 
 class GatewayServiceTest : public ::testing::Test {
  protected:
-  void StartServer(double time_scale) {
+  // `extra`: more keys of the hardware_gateway section, e.g. ", variant: rgbd_ptu".
+  void StartServer(double time_scale, const std::string& extra = "") {
     chassis::ChassisConfig config;
     config.document =
-        YAML::Load("hardware_gateway: {time_scale: " + std::to_string(time_scale) + "}");
+        YAML::Load("hardware_gateway: {time_scale: " + std::to_string(time_scale) + extra + "}");
     std::vector<chassis::NamedService> services;
     absl::StatusOr<chassis::NamedService> gateway =
         gateway_service::BuildHardwareGatewayService(config);
@@ -300,6 +302,39 @@ TEST_F(GatewayServiceTest, AnEmptyScanSweepsTheDefaultWindowLineByLine) {
   const grpc::Status status = Scan(outside);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("leaves the tilt limits"));
+}
+
+// A depth camera on the PTU points at its window's centre and takes one frame, so only the centre
+// must lie within the tilt limits. The orchestrator sends it a window a milliradian wide round the
+// tilt it planned, and that tilt sits on the limit when the object lies beyond it.
+TEST_F(GatewayServiceTest, APointedSensorsWindowIsCheckedAtTheTiltItLooksAt) {
+  StartServer(0.0, ", variant: rgbd_ptu");
+  grpc::ClientContext describe;
+  v1::RobotDescription description;
+  ASSERT_TRUE(stub_->GetRobotDescription(&describe, {}, &description).ok());
+  ASSERT_EQ(description.ptu_joint_names_size(), 2);
+  absl::StatusOr<robot_model::RobotModel> model = robot_model::ParseUrdf(description.urdf());
+  ASSERT_TRUE(model.ok()) << model.status();
+  const std::string& tilt_joint = description.ptu_joint_names(1);
+  const double upper = model->joint(*model->FindJoint(tilt_joint)).limits.upper;
+
+  v1::ScanRequest at_limit;
+  at_limit.set_tilt_center(upper);
+  at_limit.set_tilt_range(1e-3);
+  std::vector<v1::ScanChunk> chunks;
+  const grpc::Status taken = Scan(at_limit, &chunks);
+  ASSERT_TRUE(taken.ok()) << taken.error_message();
+  ASSERT_FALSE(chunks.empty());
+  EXPECT_TRUE(chunks.back().last());
+  EXPECT_NEAR(Joint(tilt_joint), upper, 1e-6);
+
+  v1::ScanRequest beyond = at_limit;
+  beyond.set_tilt_center(upper + 0.01);
+  const grpc::Status refused = Scan(beyond);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused.error_message(), HasSubstr("tilt_center"));
+  EXPECT_THAT(refused.error_message(), HasSubstr("leaves the tilt limits"));
+  EXPECT_THAT(refused.error_message(), HasSubstr(tilt_joint));
 }
 
 TEST_F(GatewayServiceTest, TrajectoriesRunToTheGoalAndBadOnesMoveNothing) {
