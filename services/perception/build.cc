@@ -119,7 +119,9 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
   s->map.max_points_per_voxel = static_cast<uint32_t>(*per_voxel);
   s->map.max_points = static_cast<uint64_t>(max_points);
   s->max_cloud_points = static_cast<uint64_t>(max_cloud);
-  if (node.Has("self_filter")) s->self_filter = node.node()["self_filter"].as<bool>();
+  absl::StatusOr<bool> self_filter = node.Bool("self_filter", s->self_filter);
+  if (!self_filter.ok()) return self_filter.status();
+  s->self_filter = *self_filter;
   for (const auto& [key, value] :
        {std::pair{"map_frame", &s->map_frame}, std::pair{"pan_joint", &s->pan_joint},
         std::pair{"tilt_joint", &s->tilt_joint}, std::pair{"sensor_frame", &s->sensor_frame}}) {

@@ -233,6 +233,21 @@ TEST(OrchestratorSettingsTest, StopAtCornersIsTrueOrFalseAndABadValueNamesTheKey
   EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("stop_at_corners"));
 }
 
+TEST(PerceptionSettingsTest, SelfFilterIsTrueOrFalseAndABadValueNamesTheKey) {
+  for (const char* value : {"true", "false"}) {
+    EXPECT_TRUE(
+        perception_service::BuildPerceptionService(
+            YAML::Load(std::string("perception: {self_filter: ") + value + "}"), "", nullptr)
+            .ok())
+        << value;
+  }
+  absl::StatusOr<chassis::NamedService> bad = perception_service::BuildPerceptionService(
+      YAML::Load("perception: {self_filter: maybe}"), "", nullptr);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("self_filter"));
+}
+
 TEST(RunningServerTest, BadOptionsAreInvalidArguments) {
   EXPECT_EQ(chassis::RunningServer::Start({.listen_address = "localhost"}, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
