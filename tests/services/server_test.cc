@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "client/probe.h"
 #include "designate/v1/kinematics.grpc.pb.h"
@@ -216,36 +217,32 @@ TEST(RunningServerTest, AStaleSocketIsReplacedAndAnythingElseIsLeftAlone) {
   EXPECT_THAT(std::string(nowhere.status().message()), ::testing::HasSubstr("missing-dir"));
 }
 
-TEST(OrchestratorSettingsTest, StopAtCornersIsTrueOrFalseAndABadValueNamesTheKey) {
-  for (const char* value : {"true", "false"}) {
-    EXPECT_TRUE(
-        orchestrator_service::BuildOrchestratorService(
-            YAML::Load(std::string("orchestrator: {audit_db: ':memory:', stop_at_corners: ") +
-                       value + "}"),
-            "", TestPeers())
-            .ok())
-        << value;
-  }
-  absl::StatusOr<chassis::NamedService> bad = orchestrator_service::BuildOrchestratorService(
-      YAML::Load("orchestrator: {audit_db: ':memory:', stop_at_corners: maybe}"), "", TestPeers());
-  ASSERT_FALSE(bad.ok());
+// A boolean setting: true and false build the service, and any other value is INVALID_ARGUMENT
+// naming the key. `build` builds the service with the setting at the value given.
+void ExpectTrueOrFalse(
+    const std::string& key,
+    const std::function<absl::StatusOr<chassis::NamedService>(const std::string&)>& build) {
+  for (const char* value : {"true", "false"})
+    EXPECT_TRUE(build(value).ok()) << key << ": " << value;
+  absl::StatusOr<chassis::NamedService> bad = build("maybe");
+  ASSERT_FALSE(bad.ok()) << key;
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("stop_at_corners"));
+  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr(key));
+}
+
+TEST(OrchestratorSettingsTest, StopAtCornersIsTrueOrFalseAndABadValueNamesTheKey) {
+  ExpectTrueOrFalse("stop_at_corners", [](const std::string& value) {
+    return orchestrator_service::BuildOrchestratorService(
+        YAML::Load("orchestrator: {audit_db: ':memory:', stop_at_corners: " + value + "}"), "",
+        TestPeers());
+  });
 }
 
 TEST(PerceptionSettingsTest, SelfFilterIsTrueOrFalseAndABadValueNamesTheKey) {
-  for (const char* value : {"true", "false"}) {
-    EXPECT_TRUE(
-        perception_service::BuildPerceptionService(
-            YAML::Load(std::string("perception: {self_filter: ") + value + "}"), "", nullptr)
-            .ok())
-        << value;
-  }
-  absl::StatusOr<chassis::NamedService> bad = perception_service::BuildPerceptionService(
-      YAML::Load("perception: {self_filter: maybe}"), "", nullptr);
-  ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("self_filter"));
+  ExpectTrueOrFalse("self_filter", [](const std::string& value) {
+    return perception_service::BuildPerceptionService(
+        YAML::Load("perception: {self_filter: " + value + "}"), "", nullptr);
+  });
 }
 
 TEST(RunningServerTest, BadOptionsAreInvalidArguments) {
