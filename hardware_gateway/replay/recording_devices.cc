@@ -52,13 +52,9 @@ absl::StatusOr<Common> ReadCommon(const config::ConfigNode& node, RigContext& co
       !s.ok()) {
     return s;
   }
-  if (node.Has("loop")) {
-    try {
-      options.loop = node.node()["loop"].as<bool>();
-    } catch (const YAML::Exception&) {
-      return node.Error("loop", "must be true or false");
-    }
-  }
+  absl::StatusOr<bool> loop = node.Bool("loop", options.loop);
+  if (!loop.ok()) return loop.status();
+  options.loop = *loop;
   absl::StatusOr<int> link = context.model->FindLink(*frame_id);
   if (!link.ok())
     return node.Error("frame_id", absl::StrCat("'", *frame_id, "' is not a link of the URDF"));

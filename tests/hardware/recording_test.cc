@@ -275,6 +275,10 @@ TEST(RecordingTest, BadRecordingsEndTheStartNamingFileAndKey) {
   absl::Status zero = testing::RigError(RecordingRig(dir + "/tum", info + ", depth_scale: 0"));
   EXPECT_EQ(zero.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(zero.message()), HasSubstr("depth_scale"));
+  // loop is true or false.
+  absl::Status loop = testing::RigError(RecordingRig(dir + "/tum", info + ", loop: maybe"));
+  EXPECT_EQ(loop.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(loop.message()), HasSubstr("loop: must be true or false"));
   // No camera_info for TUM.
   EXPECT_THAT(std::string(testing::RigError(RecordingRig(dir + "/tum")).message()),
               HasSubstr("needs camera_info_file"));
