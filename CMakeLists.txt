@@ -16,6 +16,7 @@ option(DESIGNATE_SANITIZE "Build with address and undefined-behaviour sanitizers
 option(DESIGNATE_BUILD_TESTS "Build the tests" ON)
 option(DESIGNATE_BUILD_BENCHMARKS "Build benchmarks/ (no test runs them)" ON)
 option(DESIGNATE_FUZZ "Build tests/fuzz as libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
+option(DESIGNATE_TSAN "Build with ThreadSanitizer (clang; tests/tsan.sh)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -39,6 +40,13 @@ if(DESIGNATE_SANITIZE)
   # allocated for Eigen-aligned containers (point clouds, voxel centre lists), and vice versa.
   # Keep the release build's allocation scheme so both sides agree.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
+if(DESIGNATE_TSAN)
+  # Our code only: Debian's libraries are not instrumented, so a race inside them goes unseen,
+  # and our own locks are std::mutex underneath (libs/common/mutex.h), which TSan follows.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 if(DESIGNATE_FUZZ)

@@ -1,6 +1,6 @@
 # The client library: channels (plaintext or mutual TLS), reflection and health probes. With the
 # API (designate_proto) and the wire conversions, it is all a client needs; clients never include
-# services/ (tests/layout_test.sh checks).
+# services/ (tests/layout/layout_test.sh checks).
 designate_library(designate_client
   SOURCES channel.cc probe.cc fleet.cc
   PUBLIC_DEPS designate_wire gRPC::grpc++ absl::status absl::statusor

@@ -7,8 +7,10 @@
 set -euo pipefail
 
 packages=(
-  # toolchain
-  build-essential cmake pkg-config ccache git ca-certificates openssl clang-format
+  # toolchain; clang-14 for the thread-safety check (tests/layout/thread_safety_test.sh), with
+  # its runtimes for the fuzzers and ThreadSanitizer (tests/fuzz/run.sh, tests/tsan.sh)
+  build-essential cmake pkg-config ccache git ca-certificates openssl clang-format clang-14
+  libclang-rt-14-dev
   # RPC
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libabsl-dev
   # maths, perception, kinematics

@@ -15,14 +15,14 @@ const char* StateName(DeviceHealth::State state) {
 }
 
 void HealthRecorder::SetState(DeviceHealth::State state, std::string detail) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   health_.state = state;
   health_.detail = std::move(detail);
   if (state == DeviceHealth::State::kDown) last_tick_ns_ = 0;
 }
 
 void HealthRecorder::Tick(int64_t stamp_ns) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (last_tick_ns_ > 0 && stamp_ns > last_tick_ns_) {
     const double period = (stamp_ns - last_tick_ns_) * 1e-9;
     // An exponential mean over about 20 items: steady, yet it follows a change within a second.
@@ -33,19 +33,19 @@ void HealthRecorder::Tick(int64_t stamp_ns) {
 }
 
 void HealthRecorder::Count(const std::string& counter, int64_t by) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   health_.counters[counter] += by;
 }
 
 void HealthRecorder::Error(const std::string& what, int64_t stamp_ns, const std::string& counter) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   health_.last_error = what;
   health_.last_error_ns = stamp_ns;
   if (!counter.empty()) health_.counters[counter] += 1;
 }
 
 DeviceHealth HealthRecorder::Snapshot() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   DeviceHealth out = health_;
   if (out.state == DeviceHealth::State::kDown) out.rate_hz = 0;
   return out;

@@ -6,8 +6,10 @@
 
 #include <cstdint>
 #include <map>
-#include <mutex>
 #include <string>
+
+#include "absl/base/thread_annotations.h"
+#include "libs/common/mutex.h"
 
 namespace designate::hardware {
 
@@ -34,10 +36,11 @@ class HealthRecorder {
   DeviceHealth Snapshot() const;
 
  private:
-  mutable std::mutex mutex_;
-  DeviceHealth health_{.state = DeviceHealth::State::kDown, .detail = "not connected yet"};
-  int64_t last_tick_ns_ = 0;
-  double mean_period_s_ = 0.0;
+  mutable Mutex mutex_;
+  DeviceHealth health_ ABSL_GUARDED_BY(mutex_){.state = DeviceHealth::State::kDown,
+                                               .detail = "not connected yet"};
+  int64_t last_tick_ns_ ABSL_GUARDED_BY(mutex_) = 0;
+  double mean_period_s_ ABSL_GUARDED_BY(mutex_) = 0.0;
 };
 
 }  // namespace designate::hardware

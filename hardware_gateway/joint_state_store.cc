@@ -17,7 +17,7 @@ JointStateStore::JointStateStore(std::vector<std::string> names, Eigen::VectorXd
 }
 
 JointSnapshot JointStateStore::Get() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   // Joints hold until written again, so the latest state holds now: a still arm's state is
   // stamped now, not at its last change (a frame stamped after that change must find it).
   return {names_, positions_, velocities_, std::max(stamp_ns_, clock_->NowNs())};
@@ -33,7 +33,7 @@ absl::StatusOr<int> JointStateStore::Index(absl::string_view name) const {
 void JointStateStore::Set(const std::vector<int>& indices, const Eigen::VectorXd& positions,
                           const Eigen::VectorXd& velocities) {
   const int64_t now = clock_->NowNs();
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   for (size_t i = 0; i < indices.size(); ++i) {
     positions_[indices[i]] = positions[i];
     velocities_[indices[i]] = velocities[i];
@@ -45,7 +45,7 @@ void JointStateStore::Set(const std::vector<int>& indices, const Eigen::VectorXd
 }
 
 absl::StatusOr<JointSnapshot> JointStateStore::At(int64_t stamp_ns) const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (stamp_ns < history_.front().stamp_ns) {
     return absl::OutOfRangeError(absl::StrCat("time ", stamp_ns, " ns is ",
                                               (history_.front().stamp_ns - stamp_ns) * 1e-9,
@@ -66,24 +66,24 @@ absl::StatusOr<JointSnapshot> JointStateStore::At(int64_t stamp_ns) const {
 }
 
 void MotionGate::Stop(const std::string& reason) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   stopped_ = true;
   reason_ = reason.empty() ? "no reason given" : reason;
 }
 
 void MotionGate::Resume() {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   stopped_ = false;
   reason_.clear();
 }
 
 bool MotionGate::stopped() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   return stopped_;
 }
 
 absl::Status MotionGate::CheckMotionAllowed() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (!stopped_) return absl::OkStatus();
   return absl::FailedPreconditionError(
       absl::StrCat("motion is stopped (", reason_, "); call Resume before moving"));

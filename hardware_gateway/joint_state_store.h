@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "hardware_gateway/device_clock.h"
+#include "libs/common/mutex.h"
 
 namespace designate::hardware {
 
@@ -51,15 +53,16 @@ class JointStateStore {
  private:
   const std::vector<std::string> names_;
   const DeviceClock* clock_;
-  mutable std::mutex mutex_;
-  Eigen::VectorXd positions_;
-  Eigen::VectorXd velocities_;
-  int64_t stamp_ns_;
+  mutable Mutex mutex_;
+  Eigen::VectorXd positions_ ABSL_GUARDED_BY(mutex_);
+  Eigen::VectorXd velocities_ ABSL_GUARDED_BY(mutex_);
+  int64_t stamp_ns_ ABSL_GUARDED_BY(mutex_);
   struct Written {
     int64_t stamp_ns;
     Eigen::VectorXd positions, velocities;
   };
-  std::deque<Written> history_;  // oldest first; the last is the current state.
+  std::deque<Written> history_
+      ABSL_GUARDED_BY(mutex_);  // oldest first; the last is the current state.
 };
 
 /// The rig-wide emergency stop: once stopped, every motion halts at its next control period and
@@ -73,9 +76,9 @@ class MotionGate {
   absl::Status CheckMotionAllowed() const;
 
  private:
-  mutable std::mutex mutex_;
-  bool stopped_ = false;
-  std::string reason_;
+  mutable Mutex mutex_;
+  bool stopped_ ABSL_GUARDED_BY(mutex_) = false;
+  std::string reason_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace designate::hardware

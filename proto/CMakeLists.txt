@@ -16,9 +16,11 @@ designate_proto_library(designate_probe_proto
   PROTOS designate/probe/reflection_probe.proto)
 
 # The wire helpers services and clients share: designate.v1 messages to and from the libraries'
-# types, absl::Status to and from grpc::Status (the one mapping), and TLS credentials.
+# types (convert: geometry; enums: every enum, both ways; pipeline: the orchestration library's
+# types), absl::Status to and from grpc::Status (the one mapping), and TLS credentials.
 designate_library(designate_wire
-  SOURCES wire/status.cc wire/convert.cc wire/camera_info.cc wire/tls.cc wire/description_hash.cc
-          wire/limits.cc
-  PUBLIC_DEPS designate_proto designate_geometry designate_camera gRPC::grpc++ absl::status absl::statusor
+  SOURCES wire/status.cc wire/convert.cc wire/enums.cc wire/pipeline.cc wire/camera_info.cc wire/tls.cc
+          wire/description_hash.cc wire/limits.cc
+  PUBLIC_DEPS designate_proto designate_geometry designate_camera designate_orchestration gRPC::grpc++
+              absl::status absl::statusor
   DEPS absl::strings absl::str_format)

@@ -2,7 +2,8 @@
 # README command 2: set up, build, run every test, end with ctest's summary.
 #   ./tests/run.sh
 # Environment: DESIGNATE_BUILD_DIR (default build), DESIGNATE_SANITIZE=1 to first run the tests
-# in a separate address/undefined-behaviour sanitizer build (CI does).
+# in a separate address/undefined-behaviour sanitizer build (CI does). That build keeps assert()
+# and Eigen's own checks on (no NDEBUG); DESIGNATE_CHECK is on in every build.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -25,7 +26,7 @@ if [[ ${DESIGNATE_SANITIZE:-0} == 1 ]]; then
   mkdir -p build-asan
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     build_and_test build-asan -DDESIGNATE_SANITIZE=ON -DDESIGNATE_BUILD_BENCHMARKS=OFF \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1"
   echo "== tests in the release build =="
 fi
 

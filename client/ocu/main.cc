@@ -10,12 +10,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <mutex>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -24,6 +25,7 @@
 #include "client/ocu/runner.h"
 #include "client/ocu/session.h"
 #include "client/ocu/view.h"
+#include "libs/common/mutex.h"
 
 namespace {
 
@@ -53,16 +55,27 @@ enum class Ended { kQuit, kNextRobot };
 
 constexpr char kWindow[] = "designate-ocu";
 
-struct Clicks {
-  std::mutex mutex;
-  std::vector<cv::Point2d> points;  // window pixels.
+// Clicks on the window, from OpenCV's mouse callback to the window loop.
+class Clicks {
+ public:
+  void Add(cv::Point2d p_window) ABSL_LOCKS_EXCLUDED(mutex_) {
+    MutexLock lock(&mutex_);
+    points_.push_back(p_window);
+  }
+  std::vector<cv::Point2d> Take() ABSL_LOCKS_EXCLUDED(mutex_) {
+    MutexLock lock(&mutex_);
+    return std::exchange(points_, {});
+  }
+
+ private:
+  Mutex mutex_;
+  std::vector<cv::Point2d> points_ ABSL_GUARDED_BY(mutex_);  // window pixels.
 };
 
 void OnMouse(int event, int x, int y, int, void* data) {
   if (event != cv::EVENT_LBUTTONDOWN) return;
   auto* clicks = static_cast<Clicks*>(data);
-  std::lock_guard<std::mutex> lock(clicks->mutex);
-  clicks->points.emplace_back(x, y);
+  clicks->Add(cv::Point2d(x, y));
 }
 
 std::string DefaultClientId() {
@@ -161,12 +174,7 @@ class Ocu {
   }
 
  private:
-  std::vector<cv::Point2d> TakeClicks() {
-    std::lock_guard<std::mutex> lock(clicks_.mutex);
-    std::vector<cv::Point2d> out;
-    out.swap(clicks_.points);
-    return out;
-  }
+  std::vector<cv::Point2d> TakeClicks() { return clicks_.Take(); }
 
   // Applies queued designation progress and draws the window.
   void Refresh() {

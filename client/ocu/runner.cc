@@ -20,7 +20,7 @@ FrameFeed::FrameFeed(std::shared_ptr<v1::Orchestrator::Stub> stub, std::string c
 FrameFeed::~FrameFeed() {
   done_ = true;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     if (context_ != nullptr) context_->TryCancel();
   }
   thread_.join();
@@ -35,7 +35,7 @@ DeviceWatch::~DeviceWatch() {
 }
 
 std::optional<v1::GetDiagnosticsResponse> DeviceWatch::Latest() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return latest_;
 }
 
@@ -52,7 +52,7 @@ ReachWatch::~ReachWatch() {
 }
 
 void ReachWatch::SetCamera(std::string camera_id) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   camera_id_ = std::move(camera_id);
   latest_.reset();
 }
@@ -60,12 +60,12 @@ void ReachWatch::SetCamera(std::string camera_id) {
 void ReachWatch::SetEnabled(bool enabled) {
   enabled_ = enabled;
   if (enabled) return;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   latest_.reset();
 }
 
 std::optional<v1::ReachView> ReachWatch::Latest() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return latest_;
 }
 
@@ -74,14 +74,14 @@ void ReachWatch::Run() {
     if (enabled_) {
       v1::GetReachViewRequest request;
       {
-        std::lock_guard<std::mutex> lock(mutex_);
+        MutexLock lock(&mutex_);
         request.set_camera_id(camera_id_);
       }
       grpc::ClientContext context;
       context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
       v1::ReachView view;
       const grpc::Status s = stub_->GetReachView(&context, request, &view);
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       // A failed answer keeps no stale shading: the robot may have moved since.
       if (s.ok() && enabled_ && view.camera_id() == camera_id_) {
         latest_ = std::move(view);
@@ -101,7 +101,7 @@ void DeviceWatch::Run() {
     v1::GetDiagnosticsResponse diagnostics;
     const grpc::Status s = stub_->GetDiagnostics(&context, {}, &diagnostics);
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       // An unreachable orchestrator shows as no video already; keep the last word on devices.
       if (s.ok()) latest_ = std::move(diagnostics);
     }
@@ -111,12 +111,12 @@ void DeviceWatch::Run() {
 }
 
 std::optional<v1::Frame> FrameFeed::Latest() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return latest_;
 }
 
 absl::Status FrameFeed::status() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return status_;
 }
 
@@ -127,20 +127,20 @@ void FrameFeed::Run() {
   while (!done_) {
     grpc::ClientContext context;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       if (done_) break;
       context_ = &context;
     }
     auto reader = stub_->StreamFrames(&context, request);
     v1::Frame frame;
     while (reader->Read(&frame)) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       latest_ = frame;
       status_ = absl::OkStatus();
     }
     const grpc::Status finished = reader->Finish();
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       context_ = nullptr;
       status_ = finished.ok() ? absl::UnavailableError("the frame stream ended") : ToAbsl(finished);
     }
@@ -162,7 +162,7 @@ FleetWatch::~FleetWatch() {
 }
 
 std::string FleetWatch::Line(const std::string& current) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::string line;
   for (size_t i = 0; i < robots_.size(); ++i) {
     if (states_[i].empty()) return "";
@@ -190,7 +190,7 @@ void FleetWatch::Run() {
         if (activity.stopped()) absl::StrAppend(&state, ", STOPPED");
         if (activity.arm_moving() || activity.base_moving()) absl::StrAppend(&state, ", moving");
       }
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       states_[i] = std::move(state);
     }
     for (double waited = 0; !done_ && waited < period_s_; waited += 0.05)
@@ -204,14 +204,14 @@ WatchFeed::WatchFeed(std::shared_ptr<v1::Orchestrator::Stub> stub)
 WatchFeed::~WatchFeed() {
   done_ = true;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     if (context_ != nullptr) context_->TryCancel();
   }
   thread_.join();
 }
 
 std::deque<v1::WatchEvent> WatchFeed::Drain() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::deque<v1::WatchEvent> out;
   out.swap(events_);
   return out;
@@ -222,20 +222,20 @@ void WatchFeed::Run() {
   while (!done_) {
     grpc::ClientContext context;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       if (done_) break;
       context_ = &context;
     }
     auto reader = stub_->WatchDesignations(&context, {});
     v1::WatchEvent event;
     while (reader->Read(&event)) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       events_.push_back(event);
       if (events_.size() > kKept) events_.pop_front();
     }
     reader->Finish();
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       context_ = nullptr;
     }
     for (int i = 0; i < 20 && !done_; ++i)
@@ -262,21 +262,21 @@ absl::Status DesignationRunner::Start(const v1::DesignateRequest& request) {
   auto context = std::make_unique<grpc::ClientContext>();
   context->set_deadline(std::chrono::system_clock::now() +
                         std::chrono::milliseconds(static_cast<int64_t>(deadline_s_ * 1000)));
+  grpc::ClientContext* raw = context.get();  // lives until the next Start joins this thread.
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     context_ = std::move(context);
   }
   running_ = true;
-  grpc::ClientContext* raw = context_.get();
   thread_ = std::thread([this, request, raw] {
     auto reader = stub_->Designate(raw, request);
     v1::DesignateEvent event;
     while (reader->Read(&event)) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       updates_.emplace_back(event);
     }
     const absl::Status finished = ToAbsl(reader->Finish());
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     updates_.emplace_back(finished);
     running_ = false;
   });
@@ -284,12 +284,12 @@ absl::Status DesignationRunner::Start(const v1::DesignateRequest& request) {
 }
 
 void DesignationRunner::Cancel() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (running_ && context_ != nullptr) context_->TryCancel();
 }
 
 std::deque<DesignationRunner::Update> DesignationRunner::Drain() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::deque<Update> out;
   out.swap(updates_);
   return out;

@@ -10,15 +10,16 @@
 #include <atomic>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 #include <variant>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
+#include "libs/common/mutex.h"
 
 namespace designate::ocu {
 
@@ -43,10 +44,10 @@ class FrameFeed {
   std::shared_ptr<v1::Orchestrator::Stub> stub_;
   const std::string camera_id_;
   const double max_rate_hz_;
-  mutable std::mutex mutex_;
-  std::optional<v1::Frame> latest_;
-  absl::Status status_ = absl::UnavailableError("no frame yet");
-  grpc::ClientContext* context_ = nullptr;  // the running stream's, under mutex_.
+  mutable Mutex mutex_;
+  std::optional<v1::Frame> latest_ ABSL_GUARDED_BY(mutex_);
+  absl::Status status_ ABSL_GUARDED_BY(mutex_) = absl::UnavailableError("no frame yet");
+  grpc::ClientContext* context_ ABSL_GUARDED_BY(mutex_) = nullptr;  // the running stream's.
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
@@ -66,8 +67,8 @@ class DeviceWatch {
 
   std::shared_ptr<v1::Orchestrator::Stub> stub_;
   const double period_s_;
-  mutable std::mutex mutex_;
-  std::optional<v1::GetDiagnosticsResponse> latest_;
+  mutable Mutex mutex_;
+  std::optional<v1::GetDiagnosticsResponse> latest_ ABSL_GUARDED_BY(mutex_);
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
@@ -92,9 +93,9 @@ class ReachWatch {
 
   std::shared_ptr<v1::Orchestrator::Stub> stub_;
   const double period_s_;
-  mutable std::mutex mutex_;
-  std::string camera_id_;
-  std::optional<v1::ReachView> latest_;
+  mutable Mutex mutex_;
+  std::string camera_id_ ABSL_GUARDED_BY(mutex_);
+  std::optional<v1::ReachView> latest_ ABSL_GUARDED_BY(mutex_);
   std::atomic<bool> enabled_{true};
   std::atomic<bool> done_{false};
   std::thread thread_;
@@ -117,9 +118,9 @@ class WatchFeed {
   void Run();
 
   std::shared_ptr<v1::Orchestrator::Stub> stub_;
-  std::mutex mutex_;
-  std::deque<v1::WatchEvent> events_;
-  grpc::ClientContext* context_ = nullptr;  // the running stream's, under mutex_.
+  Mutex mutex_;
+  std::deque<v1::WatchEvent> events_ ABSL_GUARDED_BY(mutex_);
+  grpc::ClientContext* context_ ABSL_GUARDED_BY(mutex_) = nullptr;  // the running stream's.
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
@@ -146,8 +147,8 @@ class FleetWatch {
 
   const std::vector<Robot> robots_;
   const double period_s_;
-  mutable std::mutex mutex_;
-  std::vector<std::string> states_;  // one per robot, "" until asked.
+  mutable Mutex mutex_;
+  std::vector<std::string> states_ ABSL_GUARDED_BY(mutex_);  // one per robot, "" until asked.
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
@@ -174,9 +175,9 @@ class DesignationRunner {
 
   std::shared_ptr<v1::Orchestrator::Stub> stub_;
   const double deadline_s_;
-  std::mutex mutex_;
-  std::deque<Update> updates_;
-  std::unique_ptr<grpc::ClientContext> context_;
+  Mutex mutex_;
+  std::deque<Update> updates_ ABSL_GUARDED_BY(mutex_);
+  std::unique_ptr<grpc::ClientContext> context_ ABSL_GUARDED_BY(mutex_);
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

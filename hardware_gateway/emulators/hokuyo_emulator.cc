@@ -55,12 +55,12 @@ HokuyoEmulator::HokuyoEmulator(HokuyoSpec spec, HokuyoClock clock, ShapeSet worl
       rng_(seed) {}
 
 void HokuyoEmulator::SetFaults(const HokuyoFaults& faults) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   faults_ = faults;
 }
 
 std::deque<HokuyoEmulator::TrueStamp> HokuyoEmulator::true_stamps() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   return true_stamps_;
 }
 
@@ -71,7 +71,7 @@ uint32_t HokuyoEmulator::SensorMs(int64_t host_ns) const {
 }
 
 double HokuyoEmulator::DelayMs() {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   double d = clock_.latency_ms;
   if (clock_.jitter_ms > 0) d += std::exponential_distribution<double>(1 / clock_.jitter_ms)(rng_);
   if (std::uniform_real_distribution<double>(0, 1)(rng_) < clock_.spike_rate) d += clock_.spike_ms;
@@ -82,7 +82,7 @@ std::string HokuyoEmulator::Reply(const std::string& command, std::optional<Requ
                                   bool* stopped) {
   using scip2::FormatReply;
   const std::string code = command.substr(0, 2);
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (command == "SCIP2.0") return FormatReply(command, "00", {});
   if (code == "VV") {
     return FormatReply(command, "00",
@@ -157,7 +157,7 @@ std::string HokuyoEmulator::ScanMessage(const Request& m, const std::string& ech
             world_.Cast(X_WS.translation(), d_W, 1e-3, spec_.dmax_mm * 1e-3)) {
       double r;
       {
-        std::lock_guard lock(mutex_);
+        MutexLock lock(&mutex_);
         r = hit->distance + noise(rng_);
       }
       mm = static_cast<uint32_t>(std::clamp(std::lround(r * 1000), static_cast<long>(spec_.dmin_mm),
@@ -176,7 +176,7 @@ std::optional<std::string> HokuyoEmulator::NextScan(const Request& r, int remain
   HokuyoFaults faults;
   double u_garbage, u_sum;
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     faults = faults_;
     u_garbage = std::uniform_real_distribution<double>(0, 1)(rng_);
     u_sum = std::uniform_real_distribution<double>(0, 1)(rng_);
@@ -186,7 +186,7 @@ std::optional<std::string> HokuyoEmulator::NextScan(const Request& r, int remain
       absl::StrCat(r.request, remaining > 0 ? absl::StrFormat("%02d", remaining - 1) : "00", r.tag);
   if (!faults.error_status.empty()) return scip2::FormatReply(echo, faults.error_status, {});
   if (u_garbage < faults.garbage_rate) {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     std::string garbage(std::uniform_int_distribution<size_t>(1, 300)(rng_), '\0');
     for (char& ch : garbage)
       ch = static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng_));
@@ -201,14 +201,14 @@ std::optional<std::string> HokuyoEmulator::NextScan(const Request& r, int remain
     if (lines.size() > 4 && !lines[3].empty()) lines[3].back() ^= 1;
     message = absl::StrJoin(lines, "\n");
   }
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   true_stamps_.push_back({host_ns, raw});
   while (true_stamps_.size() > 4000) true_stamps_.pop_front();
   return message;
 }
 
 bool HokuyoEmulator::DropNow(int64_t session_scans) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (faults_.drop_after_scans < 0 || session_scans < faults_.drop_after_scans) return false;
   faults_.drop_after_scans = -1;  // once.
   return true;

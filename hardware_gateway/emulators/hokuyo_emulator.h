@@ -19,7 +19,9 @@
 #include <random>
 #include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "hardware_gateway/sim/shapes.h"
+#include "libs/common/mutex.h"
 
 namespace designate::hardware::emulator {
 
@@ -101,11 +103,12 @@ class HokuyoEmulator {
   const PoseSource pose_;
   const int64_t epoch_ns_;
 
-  mutable std::mutex mutex_;
-  std::mt19937_64 rng_;
-  HokuyoFaults faults_;
-  bool laser_on_ = false, time_mode_ = false;
-  std::deque<TrueStamp> true_stamps_;
+  mutable Mutex mutex_;
+  std::mt19937_64 rng_ ABSL_GUARDED_BY(mutex_);
+  HokuyoFaults faults_ ABSL_GUARDED_BY(mutex_);
+  bool laser_on_ ABSL_GUARDED_BY(mutex_) = false;
+  bool time_mode_ ABSL_GUARDED_BY(mutex_) = false;
+  std::deque<TrueStamp> true_stamps_ ABSL_GUARDED_BY(mutex_);
   std::atomic<int64_t> scans_sent_{0};
 };
 

@@ -43,7 +43,7 @@ PtuEmulator::PtuEmulator(PtuAxisSpec pan, PtuAxisSpec tilt, uint64_t seed)
 }
 
 void PtuEmulator::SetFaults(const PtuFaults& faults) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   faults_ = faults;
   session_commands_ = 0;
 }
@@ -60,7 +60,7 @@ void PtuEmulator::AdvanceLocked() {
 }
 
 void PtuEmulator::Angles(double* pan_rad, double* tilt_rad) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   AdvanceLocked();
   const double k = M_PI / (180.0 * 3600.0);
   *pan_rad = axes_[0].position * axes_[0].spec.arc_seconds_per_step * k;
@@ -68,7 +68,7 @@ void PtuEmulator::Angles(double* pan_rad, double* tilt_rad) {
 }
 
 std::string PtuEmulator::Execute(const std::string& raw, bool* await) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   AdvanceLocked();
   const std::string token = absl::AsciiStrToUpper(raw);
   size_t letters = 0;
@@ -82,11 +82,12 @@ std::string PtuEmulator::Execute(const std::string& raw, bool* await) {
   if (faults_.refusal_rate > 0 &&
       std::uniform_real_distribution<double>(0, 1)(rng_) < faults_.refusal_rate)
     return "! Fault injected by the emulator";
-  const auto query = [&](const std::string& words, double v) {
+  const bool verbose = verbose_;
+  const auto query = [verbose](const std::string& words, double v) {
     const std::string number = std::abs(v - std::round(v)) < 1e-9
                                    ? absl::StrCat(static_cast<int64_t>(std::llround(v)))
                                    : absl::StrCat(v);
-    return verbose_ ? absl::StrCat("* ", words, " ", number) : absl::StrCat("* ", number);
+    return verbose ? absl::StrCat("* ", words, " ", number) : absl::StrCat("* ", number);
   };
   if (cmd.size() == 2 && (cmd[0] == 'P' || cmd[0] == 'T')) {
     Axis& axis = axes_[cmd[0] == 'P' ? 0 : 1];
@@ -165,7 +166,7 @@ std::string PtuEmulator::Execute(const std::string& raw, bool* await) {
 
 void PtuEmulator::Serve(int fd, const std::atomic<bool>& stop) {
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     session_commands_ = 0;
     echo_ = verbose_ = true;  // every connection starts as a unit powered up.
   }
@@ -183,13 +184,13 @@ void PtuEmulator::Serve(int fd, const std::atomic<bool>& stop) {
       PtuFaults faults;
       bool echo;
       {
-        std::lock_guard lock(mutex_);
+        MutexLock lock(&mutex_);
         count = ++session_commands_;
         faults = faults_;
         echo = echo_;
       }
       if (faults.drop_after_commands >= 0 && count > faults.drop_after_commands) {
-        std::lock_guard lock(mutex_);
+        MutexLock lock(&mutex_);
         faults_.drop_after_commands = -1;  // once.
         return;
       }
@@ -199,7 +200,7 @@ void PtuEmulator::Serve(int fd, const std::atomic<bool>& stop) {
       if (await) {
         for (;;) {
           {
-            std::lock_guard lock(mutex_);
+            MutexLock lock(&mutex_);
             AdvanceLocked();
             if (axes_[0].Reached() && axes_[1].Reached()) break;
           }

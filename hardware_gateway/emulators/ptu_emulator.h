@@ -9,9 +9,11 @@
 
 #include <atomic>
 #include <chrono>
-#include <mutex>
 #include <random>
 #include <string>
+
+#include "absl/base/thread_annotations.h"
+#include "libs/common/mutex.h"
 
 namespace designate::hardware::emulator {
 
@@ -52,18 +54,20 @@ class PtuEmulator {
     bool Reached() const { return std::abs(position - target) < 0.5 && std::abs(velocity) < 1e-6; }
   };
 
-  void AdvanceLocked();
+  void AdvanceLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   /// The reply to one command token, without CR LF; empty for A (answered when motion ends).
   std::string Execute(const std::string& token, bool* await);
 
-  std::mutex mutex_;
-  Axis axes_[2];
-  bool echo_ = true, verbose_ = true, slaved_ = false;
-  PtuFaults faults_;
-  std::mt19937_64 rng_;
-  std::chrono::steady_clock::time_point last_;
+  Mutex mutex_;
+  Axis axes_[2] ABSL_GUARDED_BY(mutex_);
+  bool echo_ ABSL_GUARDED_BY(mutex_) = true;
+  bool verbose_ ABSL_GUARDED_BY(mutex_) = true;
+  bool slaved_ ABSL_GUARDED_BY(mutex_) = false;
+  PtuFaults faults_ ABSL_GUARDED_BY(mutex_);
+  std::mt19937_64 rng_ ABSL_GUARDED_BY(mutex_);
+  std::chrono::steady_clock::time_point last_ ABSL_GUARDED_BY(mutex_);
   std::atomic<int64_t> commands_{0};
-  int64_t session_commands_ = 0;
+  int64_t session_commands_ ABSL_GUARDED_BY(mutex_) = 0;
 };
 
 }  // namespace designate::hardware::emulator

@@ -392,7 +392,11 @@ class FlirPtu final : public PanTilt {
   MotionGate* gate_;
   HealthRecorder health_;
 
-  mutable std::mutex limits_;  // axes_ and unit_: set on connect, read by any thread.
+  // axes_ and unit_ are written on connect under io_ and limits_ both, and read under either
+  // (a move holds io_; Limits() takes limits_ alone). Clang's analysis cannot say "guarded by
+  // either", so these two stay std::mutex, unannotated; every other lock in the project is
+  // annotated (tests/layout/thread_safety_test.sh).
+  mutable std::mutex limits_;
   PanTiltAxis axes_[2];
   UnitAxis unit_[2];
 

@@ -18,11 +18,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <deque>
 #include <mutex>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "hardware_gateway/driver_registry.h"
@@ -32,6 +32,7 @@
 #include "hardware_gateway/real/scip2_protocol.h"
 #include "hardware_gateway/real/sensor_clock.h"
 #include "hardware_gateway/sensor_config.h"
+#include "libs/common/mutex.h"
 #include "libs/config/config_node.h"
 
 namespace designate::hardware {
@@ -69,9 +70,10 @@ class HokuyoScip2 final : public RangeSensor {
         pan_tilt_(context.pan_tilt) {
     reader_ = std::thread([this] { ReaderLoop(); });
     // The field of view is the sensor's own when it answers in time; else a UTM-30LX's.
-    std::unique_lock lock(mutex_);
-    identified_.wait_for(lock, SteadySeconds(options_.timeout_s + 0.5),
-                         [&] { return info_.has_value(); });
+    MutexLock lock(&mutex_);
+    const auto identified = [this]()
+                                ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) { return info_.has_value(); };
+    mutex_.AwaitWithTimeout(identified, SteadySeconds(options_.timeout_s + 0.5));
     const scip2::SensorInfo info = info_.value_or(DefaultInfo());
     view_ = {.axes = geometry::FieldOfView::Axes::kForwardX,
              .horizontal_min_rad = info.StepAngle(info.first_step),
@@ -103,9 +105,11 @@ class HokuyoScip2 final : public RangeSensor {
     double scan_period = 0.025;
     uint64_t generation = 0;
     {
-      std::unique_lock lock(mutex_);
-      arrived_.wait_for(lock, SteadySeconds(options_.timeout_s),
-                        [&] { return streaming_ || !sensor_fault_.empty(); });
+      MutexLock lock(&mutex_);
+      const auto streaming_or_fault = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) {
+        return streaming_ || !sensor_fault_.empty();
+      };
+      mutex_.AwaitWithTimeout(streaming_or_fault, SteadySeconds(options_.timeout_s));
       if (!sensor_fault_.empty())
         return absl::UnavailableError(absl::StrCat(Name(), " reports ", sensor_fault_));
       if (!streaming_) {
@@ -149,11 +153,16 @@ class HokuyoScip2 final : public RangeSensor {
     const Steady::time_point give_up = Steady::now() + SteadySeconds(options_.timeout_s);
     for (;;) {
       if (!deliver_until(end_ns)) return failure;
-      std::unique_lock lock(mutex_);
-      if (newest_stamp_ns_ >= end_ns) break;
-      arrived_.wait_until(lock, give_up,
-                          [&] { return newest_stamp_ns_ >= end_ns || generation_ != generation; });
-      lock.unlock();
+      {
+        MutexLock lock(&mutex_);
+        if (newest_stamp_ns_ >= end_ns) break;
+        const auto arrived_or_lost = [this, end_ns,
+                                      generation]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) {
+          return newest_stamp_ns_ >= end_ns || generation_ != generation;
+        };
+        mutex_.AwaitWithTimeout(arrived_or_lost,
+                                std::max(give_up - Steady::now(), Steady::duration::zero()));
+      }
       if (absl::Status s = Check(generation); !s.ok()) return s;
       if (Steady::now() >= give_up) break;
     }
@@ -175,7 +184,7 @@ class HokuyoScip2 final : public RangeSensor {
 
   /// OK while the connection this sweep began on streams.
   absl::Status Check(uint64_t generation) {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     if (generation_ != generation) {
       return absl::UnavailableError(
           absl::StrCat(Name(), " lost its connection mid-sweep: ", last_error_));
@@ -192,7 +201,7 @@ class HokuyoScip2 final : public RangeSensor {
 
   /// The queued scans stamped in [from, until]; older ones are dropped.
   std::vector<TimedScan> Take(int64_t from_ns, int64_t until_ns) {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     std::vector<TimedScan> out;
     while (!queue_.empty() && queue_.front().stamp_ns <= until_ns) {
       if (queue_.front().stamp_ns >= from_ns) out.push_back(std::move(queue_.front()));
@@ -210,13 +219,12 @@ class HokuyoScip2 final : public RangeSensor {
       absl::Status s = Session(&streamed);
       if (stop_) break;
       {
-        std::lock_guard lock(mutex_);
+        MutexLock lock(&mutex_);
         if (streaming_) ++generation_;
         streaming_ = false;
         last_error_ = std::string(s.message());
         sensor_fault_.clear();
       }
-      arrived_.notify_all();
       health_.SetState(DeviceHealth::State::kDown, std::string(s.message()));
       // A silent sensor (at any point) is a timeout; a session that streamed and then failed,
       // a disconnect; one that never got to stream, a failed connection attempt.
@@ -308,10 +316,9 @@ class HokuyoScip2 final : public RangeSensor {
     health_.SetState(DeviceHealth::State::kOk, detail);
     {
       // After the health: whoever waits for the identification sees it connected.
-      std::lock_guard lock(mutex_);
+      MutexLock lock(&mutex_);
       info_ = *info;
     }
-    identified_.notify_all();
     return Stream(stream, *info, clock, detail, connected);
   }
 
@@ -358,10 +365,9 @@ class HokuyoScip2 final : public RangeSensor {
         health_.Error(what, arrival, "sensor_errors");
         health_.SetState(DeviceHealth::State::kDegraded, what);
         {
-          std::lock_guard lock(mutex_);
+          MutexLock lock(&mutex_);
           sensor_fault_ = what;
         }
-        arrived_.notify_all();
         continue;
       }
       absl::StatusOr<scip2::ScanData> scan = scip2::DecodeScan(*reply);
@@ -391,7 +397,7 @@ class HokuyoScip2 final : public RangeSensor {
       health_.Tick(timed.stamp_ns);  // the sensor's own cadence, not the arrivals' jitter.
       health_.Count("scans");
       {
-        std::lock_guard lock(mutex_);
+        MutexLock lock(&mutex_);
         if (!sensor_fault_.empty()) health_.SetState(DeviceHealth::State::kOk, detail);
         sensor_fault_.clear();
         streaming_ = true;
@@ -400,7 +406,6 @@ class HokuyoScip2 final : public RangeSensor {
         queue_.push_back(std::move(timed));
         while (queue_.size() > 400) queue_.pop_front();  // 10 s at 40 Hz.
       }
-      arrived_.notify_all();
     }
     (void)stream.Write("QT\n");
     return absl::CancelledError("stopping");
@@ -416,16 +421,18 @@ class HokuyoScip2 final : public RangeSensor {
   PanTilt* pan_tilt_;
   geometry::FieldOfView view_;
   HealthRecorder health_;
-  std::mutex sweeping_;
+  std::mutex sweeping_;  // guards no data: one scan at a time (try_lock refuses a second).
 
-  std::mutex mutex_;  // everything below, shared with the reader thread.
-  std::condition_variable identified_, arrived_;
-  std::optional<scip2::SensorInfo> info_;
-  bool streaming_ = false;
-  uint64_t generation_ = 0;  // +1 at every lost connection.
-  std::string last_error_, sensor_fault_;
-  int64_t last_arrival_ns_ = 0, newest_stamp_ns_ = 0;
-  std::deque<TimedScan> queue_;
+  // Shared with the reader thread; waiters Await conditions on it (no condition variables).
+  Mutex mutex_;
+  std::optional<scip2::SensorInfo> info_ ABSL_GUARDED_BY(mutex_);
+  bool streaming_ ABSL_GUARDED_BY(mutex_) = false;
+  uint64_t generation_ ABSL_GUARDED_BY(mutex_) = 0;  // +1 at every lost connection.
+  std::string last_error_ ABSL_GUARDED_BY(mutex_);
+  std::string sensor_fault_ ABSL_GUARDED_BY(mutex_);
+  int64_t last_arrival_ns_ ABSL_GUARDED_BY(mutex_) = 0;
+  int64_t newest_stamp_ns_ ABSL_GUARDED_BY(mutex_) = 0;
+  std::deque<TimedScan> queue_ ABSL_GUARDED_BY(mutex_);
 
   bool ever_streamed_ = false;  // the reader thread's own.
   std::atomic<bool> stop_{false};

@@ -15,11 +15,13 @@
 #include <opencv2/videoio.hpp>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "hardware_gateway/driver_registry.h"
 #include "hardware_gateway/real/reconnect.h"
 #include "libs/camera/camera_info_yaml.h"
+#include "libs/common/mutex.h"
 #include "libs/config/config_node.h"
 
 namespace designate::hardware {
@@ -64,7 +66,7 @@ class OpenCvCamera final : public Camera {
   DeviceHealth Health() const override { return health_.Snapshot(); }
 
   absl::StatusOr<CameraImage> Capture() override {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     const double age = (clock_->NowNs() - stamp_ns_) * 1e-9;
     if (frame_.empty() || age > options_.timeout_s) {
       return absl::UnavailableError(absl::StrCat(
@@ -84,7 +86,7 @@ class OpenCvCamera final : public Camera {
  private:
   void Fail(const std::string& what, const char* counter) {
     {
-      std::lock_guard lock(mutex_);
+      MutexLock lock(&mutex_);
       last_error_ = what;
     }
     health_.Error(what, clock_->NowNs(), counter);
@@ -153,7 +155,7 @@ class OpenCvCamera final : public Camera {
       if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
       const int64_t stamp = clock_->NowNs();
       {
-        std::lock_guard lock(mutex_);
+        MutexLock lock(&mutex_);
         frame.copyTo(frame_);
         stamp_ns_ = stamp;
         ++sequence_;
@@ -176,11 +178,13 @@ class OpenCvCamera final : public Camera {
   DeviceClock* clock_;
   HealthRecorder health_;
 
-  std::mutex mutex_;
-  cv::Mat frame_;
-  int64_t stamp_ns_ = 0;
-  uint64_t sequence_ = 0, encoded_sequence_ = 0;
-  std::string jpeg_, last_error_;
+  Mutex mutex_;  // the latest frame, shared with the reader thread.
+  cv::Mat frame_ ABSL_GUARDED_BY(mutex_);
+  int64_t stamp_ns_ ABSL_GUARDED_BY(mutex_) = 0;
+  uint64_t sequence_ ABSL_GUARDED_BY(mutex_) = 0;
+  uint64_t encoded_sequence_ ABSL_GUARDED_BY(mutex_) = 0;
+  std::string jpeg_ ABSL_GUARDED_BY(mutex_);
+  std::string last_error_ ABSL_GUARDED_BY(mutex_);
 
   std::atomic<bool> stop_{false};
   bool finished_ = false;  // the reader thread's own: a file without loop has played.

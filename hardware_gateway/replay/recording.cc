@@ -355,13 +355,13 @@ absl::StatusOr<std::shared_ptr<const RecordedFrame>> Recording::Load(size_t k) c
   if (k >= frames_.size())
     return absl::OutOfRangeError(absl::StrCat("frame ", k, " of ", frames_.size()));
   {
-    std::lock_guard lock(cache_mutex_);
+    MutexLock lock(&cache_mutex_);
     if (cached_index_ == k) return cached_;
   }
   absl::StatusOr<RecordedFrame> frame = Decode(k);
   if (!frame.ok()) return frame.status();
   auto shared = std::make_shared<const RecordedFrame>(*std::move(frame));
-  std::lock_guard lock(cache_mutex_);
+  MutexLock lock(&cache_mutex_);
   cached_index_ = k;
   cached_ = shared;
   return shared;

@@ -31,8 +31,10 @@
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "libs/camera/camera_model.h"
+#include "libs/common/mutex.h"
 
 namespace designate::hardware {
 
@@ -108,9 +110,9 @@ class Recording {
   std::optional<camera::CameraCalibration> calibration_;
   std::vector<Eigen::Vector3f> rays_;  // TUM: each pixel's ray with z = 1.
 
-  mutable std::mutex cache_mutex_;
-  mutable size_t cached_index_ = SIZE_MAX;
-  mutable std::shared_ptr<const RecordedFrame> cached_;
+  mutable Mutex cache_mutex_;
+  mutable size_t cached_index_ ABSL_GUARDED_BY(cache_mutex_) = SIZE_MAX;
+  mutable std::shared_ptr<const RecordedFrame> cached_ ABSL_GUARDED_BY(cache_mutex_);
 };
 
 /// The pinhole fit of an organised cloud (x, y, z per pixel, row-major, NaN for none): K's fx,

@@ -153,7 +153,7 @@ class RecordingRangeSensor final : public RangeSensor {
   const robot_model::RobotModel* model_;
   JointStateStore* joints_;
   DeviceClock* clock_;
-  std::mutex sweeping_;
+  std::mutex sweeping_;  // guards no data: one scan at a time (try_lock refuses a second).
 };
 
 /// The camera's frustum through its outer pixel edges (undistorted approximation), without a

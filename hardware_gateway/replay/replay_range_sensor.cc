@@ -71,7 +71,7 @@ class ReplayRangeSensor final : public RangeSensor {
   const robot_model::RobotModel* model_;
   JointStateStore* joints_;
   DeviceClock* clock_;
-  std::mutex sweeping_;
+  std::mutex sweeping_;  // guards no data: one scan at a time (try_lock refuses a second).
 };
 
 absl::StatusOr<std::vector<Eigen::Vector3f>> LoadPcd(const std::string& path) {

@@ -216,7 +216,7 @@ class SimArm final : public Manipulator {
   DeviceClock* clock_;
   JointStateStore* store_;
   MotionGate* gate_;
-  std::mutex motion_;
+  std::mutex motion_;  // guards no data: one motion at a time (try_lock refuses a second).
   std::atomic<bool> moving_{false};
 };
 

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <mutex>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
 #include "hardware_gateway/driver_registry.h"
+#include "libs/common/mutex.h"
 #include "libs/config/config_node.h"
 
 namespace designate::hardware {
@@ -53,7 +55,7 @@ class SimBase final : public MobileBase {
     state.stamp_ns = joints.stamp_ns;
     state.pose = {joints.positions[indices_[0]], joints.positions[indices_[1]],
                   joints.positions[indices_[2]]};
-    std::lock_guard lock(state_mutex_);
+    MutexLock lock(&state_mutex_);
     state.forward_mps = forward_mps_;
     state.yaw_rate_rps = yaw_rate_rps_;
     state.covariance = covariance_;
@@ -161,7 +163,7 @@ class SimBase final : public MobileBase {
                 Eigen::Vector3d(now.forward_mps * c, now.forward_mps * s, now.yaw_rate_rps));
     const double ds = std::hypot(now.pose.x - previous.x, now.pose.y - previous.y);
     const double dyaw = std::abs(std::remainder(now.pose.yaw - previous.yaw, 2 * M_PI));
-    std::lock_guard lock(state_mutex_);
+    MutexLock lock(&state_mutex_);
     forward_mps_ = now.forward_mps;
     yaw_rate_rps_ = now.yaw_rate_rps;
     const double var_xy = std::pow(options_.sigma_per_m * ds, 2);
@@ -171,7 +173,7 @@ class SimBase final : public MobileBase {
   }
 
   void SetMoving(bool moving, double v, double w) {
-    std::lock_guard lock(state_mutex_);
+    MutexLock lock(&state_mutex_);
     moving_ = moving;
     forward_mps_ = v;
     yaw_rate_rps_ = w;
@@ -184,11 +186,12 @@ class SimBase final : public MobileBase {
   DeviceClock* clock_;
   JointStateStore* store_;
   MotionGate* gate_;
-  std::mutex motion_;
-  mutable std::mutex state_mutex_;
-  double forward_mps_ = 0, yaw_rate_rps_ = 0;
-  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
-  bool moving_ = false;
+  std::mutex motion_;  // guards no data: one drive at a time (try_lock refuses a second).
+  mutable Mutex state_mutex_;
+  double forward_mps_ ABSL_GUARDED_BY(state_mutex_) = 0;
+  double yaw_rate_rps_ ABSL_GUARDED_BY(state_mutex_) = 0;
+  Eigen::Matrix3d covariance_ ABSL_GUARDED_BY(state_mutex_) = Eigen::Matrix3d::Zero();
+  bool moving_ ABSL_GUARDED_BY(state_mutex_) = false;
 };
 
 absl::StatusOr<std::vector<Eigen::Vector2d>> ReadFootprint(const config::ConfigNode& node) {

@@ -89,7 +89,7 @@ class SimFrameSensor final : public RangeSensor {
   PanTilt* pan_tilt_;
   MotionGate* gate_;
   DeviceClock* clock_;
-  std::mutex sweeping_;
+  std::mutex sweeping_;  // guards no data: one scan at a time (try_lock refuses a second).
   std::atomic<uint64_t> frames_{0};
 };
 

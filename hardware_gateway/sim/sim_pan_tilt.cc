@@ -85,7 +85,7 @@ class SimPanTilt final : public PanTilt {
   DeviceClock* clock_;
   JointStateStore* joints_;
   MotionGate* gate_;
-  std::mutex motion_;
+  std::mutex motion_;  // guards no data: one motion at a time (try_lock refuses a second).
 };
 
 absl::StatusOr<std::unique_ptr<PanTilt>> MakeSimPanTilt(const config::ConfigNode& node,

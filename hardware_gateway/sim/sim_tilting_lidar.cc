@@ -83,7 +83,7 @@ class SimTiltingLidar final : public RangeSensor {
   SimWorld* world_;
   PanTilt* pan_tilt_;
   MotionGate* gate_;
-  std::mutex sweeping_;
+  std::mutex sweeping_;  // guards no data: one scan at a time (try_lock refuses a second).
   std::atomic<uint64_t> line_counter_{0};
 };
 

@@ -242,12 +242,11 @@ bool SameStates(const ob::SpaceInformation& si, const og::PathGeometric& a,
 /// starts at a state between two checked ones, and the pieces it leaves of the old segments are
 /// then sampled afresh, where the padded geometry may touch.
 /// True when the path left has passed `passes` (so it need not be checked again).
-bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double budget_s,
+bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path,
+              const ob::PlannerTerminationCondition& ptc,
               const std::function<bool(const og::PathGeometric&)>& passes) {
   constexpr double kWorthwhileGain = 0.01;
   constexpr int kMaxRounds = 10;
-  if (budget_s <= 0) return false;
-  const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(budget_s);
   og::PathSimplifier simplifier(si);
   double length = path->length();
   bool checked = false;
@@ -266,6 +265,14 @@ bool Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric* path, double
     length = shorter;
   }
   return checked;
+}
+
+/// OMPL's condition for a search or a simplification: `budget_s` spent, or the caller cancelled.
+ob::PlannerTerminationCondition Until(double budget_s, const PlanTermination& termination) {
+  const ob::PlannerTerminationCondition timed = ob::timedPlannerTerminationCondition(budget_s);
+  if (!termination.cancelled) return timed;
+  return ob::plannerOrTerminationCondition(
+      timed, ob::PlannerTerminationCondition(termination.cancelled, PlanTermination::kCancelPollS));
 }
 
 /// The path q_start, via..., q_goal in OMPL's terms.
@@ -352,9 +359,12 @@ namespace {
 constexpr double kRepeatTolerance = 1e-9;
 }  // namespace
 
-static absl::StatusOr<PlanResult> PlanPathUnguarded(
-    const ArmKinematics& arm, const CollisionChecker& checker, const Eigen::VectorXd& q_start,
-    const Eigen::VectorXd& q_goal, const PlannerOptions& options, Clock::time_point deadline) {
+static absl::StatusOr<PlanResult> PlanPathUnguarded(const ArmKinematics& arm,
+                                                    const CollisionChecker& checker,
+                                                    const Eigen::VectorXd& q_start,
+                                                    const Eigen::VectorXd& q_goal,
+                                                    const PlannerOptions& options,
+                                                    const PlanTermination& termination) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
   const int n = arm.num_joints();
   if (q_start.size() != n || q_goal.size() != n || !q_start.allFinite() || !q_goal.allFinite()) {
@@ -377,11 +387,13 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     result.message = absl::StrCat("goal is not valid: ", contact->Describe());
     return result;
   }
-  const double budget_s = std::min(options.max_planning_time_s,
-                                   std::chrono::duration<double>(deadline - Clock::now()).count());
+  const double budget_s =
+      std::min(options.max_planning_time_s,
+               std::chrono::duration<double>(termination.deadline - Clock::now()).count());
   const Clock::time_point started = Clock::now();
   result.deadline_bound = budget_s < options.max_planning_time_s;
-  if (budget_s <= 0) {
+  result.cancelled = termination.Cancelled();
+  if (budget_s <= 0 || result.cancelled) {
     result.outcome = PlanOutcome::kTimeout;
     return result;
   }
@@ -402,9 +414,10 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
     if (result.via_hint >= 0) {
       setup->getProblemDefinition()->addSolutionPath(hinted);
     } else {
-      const ob::PlannerStatus status = setup->solve(budget_s);
-      if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-        result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION
+      const ob::PlannerStatus status = setup->solve(Until(budget_s, termination));
+      result.cancelled = termination.Cancelled();
+      if (status != ob::PlannerStatus::EXACT_SOLUTION || result.cancelled) {
+        result.outcome = status == ob::PlannerStatus::APPROXIMATE_SOLUTION && !result.cancelled
                              ? PlanOutcome::kApproximate
                              : PlanOutcome::kTimeout;
         result.message =
@@ -418,7 +431,13 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
       auto passes = [&](const og::PathGeometric& candidate) {
         return free_segments.PathIsFree(candidate);
       };
-      checked = Simplify(si, &path, budget_s - SecondsSince(started), passes);
+      checked = Simplify(si, &path, Until(budget_s - SecondsSince(started), termination), passes);
+      if (termination.Cancelled()) {
+        result.outcome = PlanOutcome::kTimeout;
+        result.cancelled = true;
+        result.planning_time_s = SecondsSince(started);
+        return result;
+      }
     }
     for (const ob::State* state : path.getStates()) {
       waypoints.push_back(ToEigen(state, n));
@@ -453,9 +472,11 @@ static absl::StatusOr<PlanResult> PlanPathUnguarded(
 
 absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
                                     const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
-                                    const PlannerOptions& options, Clock::time_point deadline) {
-  return geometry::Guarded(
-      "OMPL", [&] { return PlanPathUnguarded(arm, checker, q_start, q_goal, options, deadline); });
+                                    const PlannerOptions& options,
+                                    const PlanTermination& termination) {
+  return geometry::Guarded("OMPL", [&] {
+    return PlanPathUnguarded(arm, checker, q_start, q_goal, options, termination);
+  });
 }
 
 }  // namespace designate::kinematics

@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,14 +83,26 @@ struct PlanResult {
   /// The caller's deadline, not max_planning_time_s, bounded the search (so a timeout or an
   /// approximate outcome says the deadline passed, not that the budget was too short).
   bool deadline_bound = false;
+  bool cancelled = false;  // PlanTermination::cancelled stopped it.
+};
+
+/// When a search gives up besides its budget, in OMPL's PlannerTerminationCondition style: the
+/// caller's deadline, or as soon as `cancelled` answers true (polled from another thread every
+/// kCancelPollS during the search and between simplification rounds; it must be thread-safe).
+struct PlanTermination {
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  std::function<bool()> cancelled;  // empty: never cancelled.
+  static constexpr double kCancelPollS = 0.01;
+  bool Cancelled() const { return cancelled && cancelled(); }
 };
 
 /// INVALID_ARGUMENT for bad options, an unknown planner name, joint vectors of the wrong size, or
-/// a max_step_m more than twice the checker's padding.
-absl::StatusOr<PlanResult> PlanPath(
-    const ArmKinematics& arm, const CollisionChecker& checker, const Eigen::VectorXd& q_start,
-    const Eigen::VectorXd& q_goal, const PlannerOptions& options,
-    std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
+/// a max_step_m more than twice the checker's padding. A cancelled search answers kTimeout with
+/// `cancelled` set.
+absl::StatusOr<PlanResult> PlanPath(const ArmKinematics& arm, const CollisionChecker& checker,
+                                    const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                                    const PlannerOptions& options,
+                                    const PlanTermination& termination = {});
 
 /// The first waypoint index whose segment (from the previous waypoint) or state is invalid, with
 /// what collided; nullopt when the whole path is valid at `max_step_m`.

@@ -17,14 +17,14 @@ bool Same(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::Vector
 void ViaMemory::Remember(const std::vector<Eigen::VectorXd>& path) {
   if (path.size() < 3 || capacity_ == 0) return;
   std::vector<Eigen::VectorXd> via(path.begin() + 1, path.end() - 1);
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::erase_if(newest_first_, [&](const auto& kept) { return Same(kept, via); });
   newest_first_.insert(newest_first_.begin(), std::move(via));
   if (newest_first_.size() > capacity_) newest_first_.resize(capacity_);
 }
 
 std::vector<std::vector<Eigen::VectorXd>> ViaMemory::Hints() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return newest_first_;
 }
 

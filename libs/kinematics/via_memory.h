@@ -10,8 +10,10 @@
 
 #include <Eigen/Core>
 #include <cstddef>
-#include <mutex>
 #include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "libs/common/mutex.h"
 
 namespace designate::kinematics {
 
@@ -29,8 +31,8 @@ class ViaMemory {
 
  private:
   std::size_t capacity_;
-  mutable std::mutex mutex_;
-  std::vector<std::vector<Eigen::VectorXd>> newest_first_;
+  mutable Mutex mutex_;
+  std::vector<std::vector<Eigen::VectorXd>> newest_first_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace designate::kinematics

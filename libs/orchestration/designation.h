@@ -32,15 +32,17 @@
 
 #include <cstdint>
 #include <functional>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
-#include "libs/geometry/spec_defaults.h"
+#include "libs/common/mutex.h"
 #include "libs/orchestration/approach.h"
+#include "libs/orchestration/designation_options.h"
 #include "libs/orchestration/ports.h"
+#include "libs/orchestration/write_failures.h"
 #include "libs/robot_model/transform_buffer.h"
 
 namespace designate::orchestration {
@@ -61,39 +63,9 @@ enum class Stage {
 /// "RAY", "ESTIMATE", ... as the API names them.
 const char* StageName(Stage stage);
 
-struct DesignationOptions {
-  double standoff_m = kDefaultStandoffM;  // when the request gives none.
-  double reuse_age_s = 30.0;              // a sweep this fresh may be reused; 0: always sweep.
-  double plan_time_s = 5.0;               // the planner's budget per solution tried.
-  bool stop_at_corners = false;           // the arm rests at every corner of its path.
-  double allowed_zone_extra_m = 0.12;  // the hand may touch map voxels this far past the standoff.
-  int max_solutions_tried = 3;         // IK solutions PLAN tries, nearest first.
-  double min_sweep_range_rad = 0.02;   // a window of nearly one line still sweeps several.
-  double min_confidence = 0.2;         // REFINE refuses a POI it is less sure of (0..1).
-  double max_incidence_deg = 75;       // and one on a surface the ray grazes more (0..90),
-  double max_passed_m = 0.3;           // or found this far past the first points on the ray.
-  double stream_wait_s =
-      3.0;                   // how long SCAN waits for a continuous sensor's frame after the click.
-  ApproachOptions approach;  // where a mobile base may stand (approach.h).
-  /// INVALID_ARGUMENT naming the first option out of range.
-  absl::Status Validate() const;
-};
-
 /// The arm's joints out of every joint (`all`), in the arm's order; names `all` lacks are left
 /// out (kinematics names them).
 JointState ArmJoints(const JointState& all, const std::vector<std::string>& arm_joint_names);
-
-/// The largest standoff a request may ask for, m: far beyond any arm's reach.
-inline constexpr double kMaxStandoffM = 10.0;
-
-struct DesignationRequest {
-  std::string camera_id;  // empty: the first camera.
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  int64_t frame_stamp_ns = 0;  // the clicked frame's; 0: now.
-  double standoff_m = 0;       // 0: the options' default.
-  bool execute = false;
-  bool allow_base_motion = false;  // with execute: the base may drive (APPROACH).
-};
 
 /// What the pipeline knows of the robot; the history is fed by the caller (and by the pipeline
 /// with every joint state it reads) and must outlive the designation.
@@ -105,6 +77,8 @@ struct RobotContext {
   std::vector<RangeSensorInfo> sensors;
   RobotBounds bounds;
   robot_model::TransformBuffer* history = nullptr;  // not owned.
+  /// Where a joint state the history refused is counted (not owned; null: not counted).
+  WriteFailures* write_failures = nullptr;
   /// The frame perception's map is in (empty: B). With a base, its odometry frame.
   std::string map_frame;
   std::optional<MobileBaseInfo> base;  // empty: the arm base never moves.
@@ -133,14 +107,51 @@ struct ApproachPlan {
   std::vector<Eigen::Vector3d> outline_B, route_B;
 };
 
-/// The last sweep or frame that went into the map, shared by the designations of one robot: one
-/// at a time, and a designation may reuse another's. Thread-safe through `mutex`.
-struct SweepMemory {
-  std::mutex mutex;  // held while a designation aims and sweeps.
-  bool valid = false;
-  std::string sensor_id;
-  double pan = 0, tilt_min = 0, tilt_max = 0;  // radians (a frame sensor: where the PTU was).
-  int64_t stamp_ns = 0;                        // robot clock; the data was taken after this.
+/// The last sweep or frame that went into the map, shared by the designations of one robot. A
+/// designation takes a Turn for its AIM and SCAN: one at a time (the 3D sensors are one robot's),
+/// and the next may reuse what the last one took. Thread-safe.
+class SweepMemory {
+ public:
+  struct Sweep {
+    std::string sensor_id;
+    double pan = 0, tilt_min = 0, tilt_max = 0;  // radians (a frame sensor: where the PTU was).
+    int64_t stamp_ns = 0;                        // robot clock; the data was taken after this.
+  };
+
+  /// The memory held for one AIM and SCAN; other designations wait for it.
+  class ABSL_SCOPED_LOCKABLE Turn {
+   public:
+    explicit Turn(SweepMemory* memory) ABSL_EXCLUSIVE_LOCK_FUNCTION(memory->mutex_)
+        : memory_(memory) {
+      memory_->mutex_.Lock();
+    }
+    ~Turn() ABSL_UNLOCK_FUNCTION() { memory_->mutex_.Unlock(); }
+    Turn(const Turn&) = delete;
+    Turn& operator=(const Turn&) = delete;
+    // A Turn holds the lock for its whole life, which clang's analysis cannot see from here.
+    const std::optional<Sweep>& last() const ABSL_NO_THREAD_SAFETY_ANALYSIS {
+      return memory_->last_;
+    }
+    void Remember(Sweep sweep) ABSL_NO_THREAD_SAFETY_ANALYSIS { memory_->last_ = std::move(sweep); }
+
+   private:
+    SweepMemory* memory_;
+  };
+
+  /// Forgets the last sweep (the sensor points elsewhere now); waits for a turn under way.
+  void Forget() ABSL_LOCKS_EXCLUDED(mutex_) {
+    MutexLock lock(&mutex_);
+    last_.reset();
+  }
+  /// The last sweep, for a caller that holds no turn.
+  std::optional<Sweep> last() const ABSL_LOCKS_EXCLUDED(mutex_) {
+    MutexLock lock(&mutex_);
+    return last_;
+  }
+
+ private:
+  mutable Mutex mutex_;
+  std::optional<Sweep> last_ ABSL_GUARDED_BY(mutex_);
 };
 
 struct StageTime {
@@ -185,10 +196,6 @@ struct DesignationPorts {
   Perception* perception = nullptr;
   Kinematics* kinematics = nullptr;
 };
-
-/// INVALID_ARGUMENT naming the value for a request (standoff, pixel) or options that cannot run;
-/// RunDesignation checks it first, and a caller may check it before it sets anything up.
-absl::Status ValidateRequest(const DesignationRequest& request, const DesignationOptions& options);
 
 /// Runs one designation and fills `result` as far as it gets. `emit` receives every event, in
 /// order, from the calling thread; `cancelled` is polled. INVALID_ARGUMENT for a bad request

@@ -32,7 +32,9 @@
 
 namespace designate::orchestration {
 
-/// True once the designation should stop (the client went away or cancelled).
+/// True once the designation should stop (the client went away, cancelled, or a Stop came).
+/// Ports may poll it from a thread of their own while they wait on a device or a peer, so it
+/// must be thread-safe.
 using CancelFn = std::function<bool()>;
 
 struct JointState {
@@ -63,7 +65,7 @@ struct CameraView {
   camera::CameraCalibration calibration;
 };
 
-/// A ray in frame_id: origin p_BoO_B and unit direction.
+/// A ray in frame_id (F): origin p_FoO_F and unit direction, both in F.
 struct Ray {
   std::string frame_id;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -84,9 +86,11 @@ struct RobotBounds {
 enum class EstimateSource { kSphere, kGround, kReachFallback };
 const char* EstimateSourceName(EstimateSource source);
 
-/// SPEC step 4: the POI estimate along the ray, and the ray's segment inside the sphere.
+/// SPEC step 4: the POI estimate along the ray, and the ray's segment inside the sphere. F is
+/// the frame named by frame_id: the ray's.
 struct PoiEstimate {
-  Eigen::Vector3d p_BoPoi_B = Eigen::Vector3d::Zero();
+  std::string frame_id;
+  Eigen::Vector3d p_FoPoi_F = Eigen::Vector3d::Zero();
   double distance_m = 0;  // along the ray.
   EstimateSource source = EstimateSource::kSphere;
   bool segment_valid = false;
@@ -123,12 +127,16 @@ struct MobileBaseInfo {
   std::vector<Eigen::Vector2d> footprint;  // in base_link, m.
   geometry::BaseLimits limits;
   double max_drive_m = 0;
+  /// INVALID_ARGUMENT saying what is missing: both frames, three joints, a footprint of three or
+  /// more finite corners, positive finite limits and drive.
+  absl::Status Validate() const;
 };
 
-/// The point a ray cast found.
+/// The point a ray cast found. F is the frame named by frame_id: the cast ray's (perception's
+/// map frame), or B once the pipeline has re-expressed it there.
 struct Hit {
   std::string frame_id;
-  Eigen::Vector3d p_BoPoi_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_FoPoi_F = Eigen::Vector3d::Zero();
   double distance_m = 0;  // along the ray.
   double confidence = 0;  // 0..1 (refined mode).
   // Refined mode: whether a surface was fitted (else the paper point), and the fit's quality.
@@ -265,7 +273,9 @@ class Kinematics {
   /// Every IK solution of X_BG, nearest to `current` first; OUT_OF_RANGE when there is none.
   virtual absl::StatusOr<IkSolutions> SolveIk(const Eigen::Isometry3d& X_BG,
                                               const JointState& current) = 0;
-  virtual absl::StatusOr<PathPlan> PlanPath(const PathRequest& request) = 0;
+  /// A collision-checked path; the search stops (CANCELLED) soon after `cancelled` is true.
+  virtual absl::StatusOr<PathPlan> PlanPath(const PathRequest& request,
+                                            const CancelFn& cancelled) = 0;
 };
 
 }  // namespace designate::orchestration

@@ -38,7 +38,7 @@ absl::StatusOr<std::optional<Eigen::Vector3d>> Surface(const Ray& ray_B, const R
   if (!cast.ok()) return cast.status();
   if (cast->hit) {
     ++*on_map;
-    return std::optional<Eigen::Vector3d>(X_BM * cast->hit->p_BoPoi_B);
+    return std::optional<Eigen::Vector3d>(X_BM * cast->hit->p_FoPoi_F);
   }
   const Eigen::Vector3d& n = bounds.ground_normal_B;
   const double along = n.dot(ray_B.direction);

@@ -12,7 +12,8 @@
 // It answers what the PCL octree it replaced answered (the leaf voxels a ray crosses, the points
 // in a voxel or near a point), at 2-3 times PCL's insertion rate, in about 11 bytes a point.
 //
-// Ray casting (SPEC step 8, ray_cast.h) reads the map through Cast(). PCL stays inside the .cc.
+// Ray casting (SPEC step 8, ray_cast.h) reads the map through VisitCrossedVoxels and PointsNear;
+// no PCL type is used here.
 //
 // Thread safety: const methods only read, so several threads may cast rays at once; a non-const
 // method (Insert, Clear, IndexAt) needs exclusive access. The service serialises access.

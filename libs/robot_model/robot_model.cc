@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "libs/common/check.h"
 #include "libs/geometry/rigid_transform.h"
 
 namespace designate::robot_model {
@@ -341,6 +342,8 @@ absl::Status RobotModel::SetNamedPositions(const std::vector<std::string>& names
 }
 
 double RobotModel::JointPosition(int joint_index, const Eigen::VectorXd& q) const {
+  DESIGNATE_CHECK(joint_index >= 0 && joint_index < static_cast<int>(joints_.size()),
+                  "no such joint index");
   const Joint& joint = joints_[joint_index];
   if (!joint.is_movable()) return 0.0;
   if (joint.mimic) {
@@ -369,6 +372,7 @@ Eigen::Isometry3d RobotModel::CalcJointTransform(int joint_index, const Eigen::V
 }
 
 std::vector<Eigen::Isometry3d> RobotModel::CalcLinkPoses(const Eigen::VectorXd& q) const {
+  DESIGNATE_CHECK(q.size() == num_positions(), "q must have num_positions() entries");
   std::vector<Eigen::Isometry3d> X_RL(links_.size(), Eigen::Isometry3d::Identity());
   for (int j : topological_joints_) {
     const Joint& joint = joints_[j];
@@ -378,6 +382,9 @@ std::vector<Eigen::Isometry3d> RobotModel::CalcLinkPoses(const Eigen::VectorXd& 
 }
 
 Eigen::Isometry3d RobotModel::CalcLinkPose(int link_index, const Eigen::VectorXd& q) const {
+  DESIGNATE_CHECK(link_index >= 0 && link_index < static_cast<int>(links_.size()),
+                  "no such link index");
+  DESIGNATE_CHECK(q.size() == num_positions(), "q must have num_positions() entries");
   Eigen::Isometry3d X_RL = Eigen::Isometry3d::Identity();
   for (int j : JointsFromRoot(link_index)) X_RL = X_RL * CalcJointTransform(j, q);
   return X_RL;

@@ -130,10 +130,11 @@ class RobotModel {
   /// X_PC(q) of one joint: its child link frame in its parent link frame.
   Eigen::Isometry3d CalcJointTransform(int joint_index, const Eigen::VectorXd& q) const;
 
-  /// X_RL for every link L (R = root link frame), indexed like links(). q must be valid.
+  /// X_RL for every link L (R = root link frame), indexed like links(). q must have
+  /// num_positions() entries (checked in every build: a wrong size aborts).
   std::vector<Eigen::Isometry3d> CalcLinkPoses(const Eigen::VectorXd& q) const;
 
-  /// X_RL of one link.
+  /// X_RL of one link; the link index and q's size are checked as CalcLinkPoses checks q.
   Eigen::Isometry3d CalcLinkPose(int link_index, const Eigen::VectorXd& q) const;
 
   /// X_AB: frame of link B in the frame of link A.

@@ -53,7 +53,7 @@ absl::Status TransformBuffer::AddStaticTransform(absl::string_view parent, absl:
   if (parent == child) {
     return absl::InvalidArgumentError(absl::StrCat("frame '", child, "' cannot be its own parent"));
   }
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const std::string child_name(child), parent_name(parent);
   auto it = frames_.find(child_name);
   if (it != frames_.end() && it->second) {
@@ -88,7 +88,7 @@ absl::Status TransformBuffer::AddJointState(int64_t stamp_ns, const std::vector<
     return absl::InvalidArgumentError(
         absl::StrCat("joint state stamp must be positive nanoseconds, got ", stamp_ns));
   }
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (!WouldKeepLocked(stamp_ns)) {
     // Older than anything the buffer keeps: the source's clock went back (a restarted device
     // layer, a replay started over). What is kept is on the old clock: start again from here.
@@ -105,7 +105,7 @@ absl::Status TransformBuffer::AddJointState(int64_t stamp_ns, const std::vector<
 }
 
 bool TransformBuffer::WouldKeep(int64_t stamp_ns) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return WouldKeepLocked(stamp_ns);
 }
 
@@ -114,7 +114,7 @@ bool TransformBuffer::WouldKeepLocked(int64_t stamp_ns) const {
 }
 
 absl::StatusOr<Eigen::VectorXd> TransformBuffer::PositionsAt(int64_t stamp_ns) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return PositionsAtLocked(stamp_ns);
 }
 
@@ -156,7 +156,7 @@ Eigen::VectorXd TransformBuffer::Interpolate(const Eigen::VectorXd& q0, const Ei
 absl::StatusOr<Eigen::Isometry3d> TransformBuffer::LookupTransform(absl::string_view frame_a,
                                                                    absl::string_view frame_b,
                                                                    int64_t stamp_ns) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   for (absl::string_view frame : {frame_a, frame_b}) {
     if (!frames_.contains(std::string(frame))) {
       return absl::NotFoundError(absl::StrCat("unknown frame '", frame, "'"));
@@ -216,12 +216,12 @@ bool TransformBuffer::CrossesMovableJointLocked(const std::string& frame,
 }
 
 bool TransformBuffer::HasFrame(absl::string_view frame) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return frames_.contains(std::string(frame));
 }
 
 std::optional<std::pair<int64_t, int64_t>> TransformBuffer::HistoryRange() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (states_.empty()) return std::nullopt;
   return std::make_pair(states_.begin()->first, states_.rbegin()->first);
 }

@@ -26,9 +26,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "libs/common/mutex.h"
 #include "libs/robot_model/robot_model.h"
 
 namespace designate::robot_model {
@@ -95,20 +97,25 @@ class TransformBuffer {
   };
 
   TransformBuffer(RobotModel model, TransformBufferOptions options);
-  bool WouldKeepLocked(int64_t stamp_ns) const;
-  std::vector<std::string> AncestryLocked(const std::string& frame) const;
-  absl::StatusOr<Eigen::VectorXd> PositionsAtLocked(int64_t stamp_ns) const;
+  bool WouldKeepLocked(int64_t stamp_ns) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  std::vector<std::string> AncestryLocked(const std::string& frame) const
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  absl::StatusOr<Eigen::VectorXd> PositionsAtLocked(int64_t stamp_ns) const
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   Eigen::Isometry3d PoseInAncestorLocked(const std::string& frame, const std::string& ancestor,
-                                         const Eigen::VectorXd& q) const;
-  bool CrossesMovableJointLocked(const std::string& frame, const std::string& ancestor) const;
+                                         const Eigen::VectorXd& q) const
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  bool CrossesMovableJointLocked(const std::string& frame, const std::string& ancestor) const
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   Eigen::VectorXd Interpolate(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1,
                               double alpha) const;
 
   const RobotModel model_;
   const TransformBufferOptions options_;
-  mutable std::mutex mutex_;
-  std::unordered_map<std::string, std::optional<ParentEdge>> frames_;  // frame -> edge up.
-  std::map<int64_t, Eigen::VectorXd> states_;                          // stamp -> q.
+  mutable Mutex mutex_;
+  std::unordered_map<std::string, std::optional<ParentEdge>> frames_
+      ABSL_GUARDED_BY(mutex_);                                         // frame -> edge up.
+  std::map<int64_t, Eigen::VectorXd> states_ ABSL_GUARDED_BY(mutex_);  // stamp -> q.
 };
 
 }  // namespace designate::robot_model

@@ -98,6 +98,10 @@ void ToProto(const Eigen::Isometry3d& X, v1::Transform* out) {
 
 absl::StatusOr<geometry::FieldOfView> FromProto(const v1::FieldOfView& view,
                                                 absl::string_view field) {
+  if (!v1::FieldOfView::Axes_IsValid(view.axes())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, " axes ", view.axes(), " is not an axes convention designate.v1 defines"));
+  }
   const geometry::FieldOfView out{.axes = view.axes() == v1::FieldOfView::FORWARD_X
                                               ? geometry::FieldOfView::Axes::kForwardX
                                               : geometry::FieldOfView::Axes::kOptical,
@@ -126,33 +130,6 @@ void ToProto(const geometry::FieldOfView& view, v1::FieldOfView* out) {
   out->set_vertical_max_rad(view.vertical_max_rad);
   out->set_min_range_m(view.min_range_m);
   out->set_max_range_m(view.max_range_m);
-}
-
-geometry::SensorKind FromProto(v1::RangeSensorInfo::Kind kind) {
-  switch (kind) {
-    case v1::RangeSensorInfo::FIXED_3D:
-      return geometry::SensorKind::kFixed3d;
-    case v1::RangeSensorInfo::POINTED_3D:
-      return geometry::SensorKind::kPointed3d;
-    case v1::RangeSensorInfo::CONTINUOUS_3D:
-      return geometry::SensorKind::kContinuous3d;
-    default:
-      return geometry::SensorKind::kSwept2d;
-  }
-}
-
-v1::RangeSensorInfo::Kind ToProto(geometry::SensorKind kind) {
-  switch (kind) {
-    case geometry::SensorKind::kFixed3d:
-      return v1::RangeSensorInfo::FIXED_3D;
-    case geometry::SensorKind::kPointed3d:
-      return v1::RangeSensorInfo::POINTED_3D;
-    case geometry::SensorKind::kContinuous3d:
-      return v1::RangeSensorInfo::CONTINUOUS_3D;
-    case geometry::SensorKind::kSwept2d:
-      break;
-  }
-  return v1::RangeSensorInfo::SWEPT_2D;
 }
 
 }  // namespace designate::wire

@@ -37,8 +37,5 @@ void ToProto(const Eigen::Isometry3d& X, v1::Transform* out);
 absl::StatusOr<geometry::FieldOfView> FromProto(const v1::FieldOfView& view,
                                                 absl::string_view field);
 void ToProto(const geometry::FieldOfView& view, v1::FieldOfView* out);
-/// KIND_UNSPECIFIED is SWEPT_2D.
-geometry::SensorKind FromProto(v1::RangeSensorInfo::Kind kind);
-v1::RangeSensorInfo::Kind ToProto(geometry::SensorKind kind);
 
 }  // namespace designate::wire

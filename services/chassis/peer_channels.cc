@@ -48,7 +48,7 @@ void PeerChannels::WaitForConnected(Peer peer,
                                     std::chrono::system_clock::time_point deadline) const {
   std::shared_ptr<grpc::Channel> channel;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     if (!networked_) return;  // in-process channels have no connectivity state.
     channel = channels_[static_cast<int>(peer)];
   }
@@ -57,13 +57,18 @@ void PeerChannels::WaitForConnected(Peer peer,
 }
 
 void PeerChannels::SetAll(std::shared_ptr<grpc::Channel> channel) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   networked_ = false;
   for (auto& slot : channels_) slot = channel;
 }
 
+void PeerChannels::Set(Peer peer, std::shared_ptr<grpc::Channel> channel) {
+  MutexLock lock(&mutex_);
+  channels_[static_cast<int>(peer)] = std::move(channel);
+}
+
 absl::StatusOr<std::shared_ptr<grpc::Channel>> PeerChannels::Get(Peer peer) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const auto& channel = channels_[static_cast<int>(peer)];
   if (!channel) return absl::UnavailableError(absl::StrCat(PeerName(peer), ": not connected yet"));
   return channel;

@@ -13,7 +13,9 @@
 #include <mutex>
 #include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "libs/common/mutex.h"
 #include "services/chassis/config.h"
 
 namespace designate::chassis {
@@ -30,6 +32,8 @@ class PeerChannels {
 
   /// Points every peer at one channel (the all-in-one server's in-process channel).
   void SetAll(std::shared_ptr<grpc::Channel> channel);
+  /// Points one peer at `channel` (a test's stand-in for one service, the others left as set).
+  void Set(Peer peer, std::shared_ptr<grpc::Channel> channel);
 
   /// The peer's channel; UNAVAILABLE naming the peer when none is set yet.
   absl::StatusOr<std::shared_ptr<grpc::Channel>> Get(Peer peer) const;
@@ -39,9 +43,10 @@ class PeerChannels {
   void WaitForConnected(Peer peer, std::chrono::system_clock::time_point deadline) const;
 
  private:
-  mutable std::mutex mutex_;
-  std::shared_ptr<grpc::Channel> channels_[3];
-  bool networked_ = false;  // false for the all-in-one's in-process channel.
+  mutable Mutex mutex_;
+  std::shared_ptr<grpc::Channel> channels_[3] ABSL_GUARDED_BY(mutex_);
+  bool networked_ ABSL_GUARDED_BY(mutex_) =
+      false;  // false for the all-in-one's in-process channel.
 };
 
 }  // namespace designate::chassis

@@ -4,31 +4,37 @@ namespace designate::chassis {
 
 RelayCancel::RelayCancel(grpc::ServerContext* downstream, grpc::ClientContext* upstream,
                          std::chrono::milliseconds poll)
-    : downstream_(downstream), upstream_(upstream), watcher_([this, poll] { Watch(poll); }) {}
+    : RelayCancel([downstream] { return downstream->IsCancelled(); }, upstream, poll) {}
+
+RelayCancel::RelayCancel(std::function<bool()> cancelled, grpc::ClientContext* upstream,
+                         std::chrono::milliseconds poll)
+    : cancelled_(std::move(cancelled)),
+      upstream_(upstream),
+      watcher_([this, poll] { Watch(poll); }) {}
 
 RelayCancel::~RelayCancel() {
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     done_ = true;
   }
-  wake_.notify_all();
   watcher_.join();
 }
 
 bool RelayCancel::client_gone() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   return client_gone_;
 }
 
 void RelayCancel::Watch(std::chrono::milliseconds poll) {
-  std::unique_lock lock(mutex_);
+  MutexLock lock(&mutex_);
   while (!done_) {
-    if (downstream_->IsCancelled()) {
+    if (cancelled_()) {
       client_gone_ = true;
       upstream_->TryCancel();
       return;
     }
-    wake_.wait_for(lock, poll, [this] { return done_; });
+    const auto done = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) { return done_; };
+    mutex_.AwaitWithTimeout(done, poll);
   }
 }
 

@@ -21,7 +21,7 @@ absl::StatusOr<std::unique_ptr<StreamLimiter::Slot>> StreamLimiter::Acquire(
 
 absl::StatusOr<std::unique_ptr<StreamLimiter::Slot>> StreamLimiter::Acquire(
     const std::string& client, const std::string& what) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (open_[client] >= per_client_) {
     return absl::ResourceExhaustedError(absl::StrCat(what, ": client '", client, "' holds ",
                                                      open_[client], " streams, the limit of ",
@@ -37,7 +37,7 @@ absl::StatusOr<std::unique_ptr<StreamLimiter::Slot>> StreamLimiter::Acquire(
 }
 
 void StreamLimiter::Release(const std::string& client) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (--open_[client] == 0) open_.erase(client);
   --total_open_;
 }

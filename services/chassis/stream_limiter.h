@@ -15,7 +15,9 @@
 #include <mutex>
 #include <string>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "libs/common/mutex.h"
 
 namespace designate::chassis {
 
@@ -48,9 +50,9 @@ class StreamLimiter {
  private:
   void Release(const std::string& client);
   const size_t per_client_, total_;
-  std::mutex mutex_;
-  std::map<std::string, size_t> open_;
-  size_t total_open_ = 0;
+  Mutex mutex_;
+  std::map<std::string, size_t> open_ ABSL_GUARDED_BY(mutex_);
+  size_t total_open_ ABSL_GUARDED_BY(mutex_) = 0;
 };
 
 }  // namespace designate::chassis

@@ -8,6 +8,7 @@
 #include "proto/wire/camera_info.h"
 #include "proto/wire/convert.h"
 #include "proto/wire/description_hash.h"
+#include "proto/wire/enums.h"
 #include "proto/wire/status.h"
 #include "services/hardware_gateway/proto_convert.h"
 
@@ -34,9 +35,9 @@ HardwareGatewayService::HardwareGatewayService(std::unique_ptr<hardware::Rig> ri
     : rig_(std::move(rig)) {}
 HardwareGatewayService::~HardwareGatewayService() = default;
 
-grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*,
-                                                         const v1::GetRobotDescriptionRequest*,
-                                                         v1::RobotDescription* response) {
+grpc::Status HardwareGatewayService::GetRobotDescription(
+    grpc::ServerContext*, const v1::GetRobotDescriptionRequest* request,
+    v1::RobotDescription* response) {
   const hardware::RigDescription& d = rig_->description();
   response->set_urdf(d.urdf);
   response->set_arm_base_link(d.arm_base_link);
@@ -83,7 +84,9 @@ grpc::Status HardwareGatewayService::GetRobotDescription(grpc::ServerContext*,
   wire::ToProto(Eigen::Vector3d(X_BW * d.p_WGround_W), response->mutable_ground_point());
   wire::ToProto(Eigen::Vector3d(X_BW.linear() * d.n_Ground_W), response->mutable_ground_normal());
   FillBaseInfo(response);
-  response->set_content_hash(wire::ContentHash(*response));
+  const std::string hash = wire::ContentHash(*response);
+  if (request->hash_only()) response->Clear();
+  response->set_content_hash(hash);
   return grpc::Status::OK;
 }
 

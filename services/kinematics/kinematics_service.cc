@@ -78,7 +78,7 @@ absl::StatusOr<std::pair<kinematics::IkRequest, kinematics::IkOptions>> ToIk(
 KinematicsService::KinematicsService(std::unique_ptr<LoadedArm> arm) : arm_(std::move(arm)) {}
 
 absl::StatusOr<std::shared_ptr<const LoadedArm>> KinematicsService::arm() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (!arm_) return absl::FailedPreconditionError("no robot loaded: call LoadRobot first");
   return arm_;
 }
@@ -93,7 +93,7 @@ grpc::Status KinematicsService::LoadRobot(grpc::ServerContext*, const v1::LoadRo
   response->set_link_count(static_cast<uint32_t>(arm.model.links().size()));
   FillWorkspace(arm, response->mutable_workspace());
   response->set_ik_method(arm.solver.closed_form_summary());
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   arm_ = *std::move(loaded);
   return grpc::Status::OK;
 }

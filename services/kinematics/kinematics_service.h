@@ -11,7 +11,9 @@
 #include <memory>
 #include <mutex>
 
+#include "absl/base/thread_annotations.h"
 #include "designate/v1/kinematics.grpc.pb.h"
+#include "libs/common/mutex.h"
 #include "services/kinematics/loaded_arm.h"
 
 namespace designate::kinematics_service {
@@ -40,8 +42,8 @@ class KinematicsService final : public v1::Kinematics::Service {
   /// The loaded arm, or FAILED_PRECONDITION when there is none.
   absl::StatusOr<std::shared_ptr<const LoadedArm>> arm() const;
 
-  mutable std::mutex mutex_;
-  std::shared_ptr<const LoadedArm> arm_;
+  mutable Mutex mutex_;
+  std::shared_ptr<const LoadedArm> arm_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace designate::kinematics_service

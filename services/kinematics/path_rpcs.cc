@@ -2,6 +2,7 @@
 #include "absl/strings/str_cat.h"
 #include "libs/kinematics/path_planner.h"
 #include "proto/wire/convert.h"
+#include "proto/wire/enums.h"
 #include "proto/wire/status.h"
 #include "services/kinematics/kinematics_service.h"
 
@@ -67,22 +68,6 @@ void FillTrajectory(const LoadedArm& arm, const kinematics::TimedPath& path,
   }
 }
 
-v1::PlanPathResponse::Outcome OutcomeToProto(kinematics::PlanOutcome outcome) {
-  switch (outcome) {
-    case kinematics::PlanOutcome::kExact:
-      return v1::PlanPathResponse::EXACT;
-    case kinematics::PlanOutcome::kApproximate:
-      return v1::PlanPathResponse::APPROXIMATE;
-    case kinematics::PlanOutcome::kTimeout:
-      return v1::PlanPathResponse::TIMEOUT;
-    case kinematics::PlanOutcome::kInvalidStart:
-      return v1::PlanPathResponse::INVALID_START;
-    case kinematics::PlanOutcome::kInvalidGoal:
-      return v1::PlanPathResponse::INVALID_GOAL;
-  }
-  return v1::PlanPathResponse::OUTCOME_UNSPECIFIED;
-}
-
 absl::StatusOr<std::vector<Eigen::VectorXd>> Waypoints(const LoadedArm& arm,
                                                        const v1::JointTrajectory& trajectory) {
   std::vector<Eigen::VectorXd> waypoints;
@@ -141,9 +126,17 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
     options.max_planning_time_s = request->max_planning_time_s();
   options.via_hints = arm.via_memory->Hints();
   options.blend_corners = !request->stop_at_corners();
-  absl::StatusOr<kinematics::PlanResult> result = kinematics::PlanPath(
-      arm.solver.arm(), **checker, *start, *goal, options, SteadyDeadline(*context));
+  // The client's deadline, and its cancellation (a Stop, an OCU gone) polled during the search.
+  const kinematics::PlanTermination termination{
+      .deadline = SteadyDeadline(*context),
+      .cancelled = [context] { return context->IsCancelled(); }};
+  absl::StatusOr<kinematics::PlanResult> result =
+      kinematics::PlanPath(arm.solver.arm(), **checker, *start, *goal, options, termination);
   if (!result.ok()) return ToGrpcStatus(result.status());
+  if (result->cancelled) {
+    return ToGrpcStatus(absl::CancelledError(
+        absl::StrCat("the call was cancelled after ", result->planning_time_s, " s of planning")));
+  }
   if (result->outcome == kinematics::PlanOutcome::kExact) {
     arm.via_memory->Remember(result->corners);
   }
@@ -162,7 +155,7 @@ grpc::Status KinematicsService::PlanPath(grpc::ServerContext* context,
   // Every other planner outcome is an answer the caller branches on (the orchestrator tries the
   // next IK solution on INVALID_GOAL or TIMEOUT): a trajectory comes only with EXACT, and an
   // approximate path is never returned.
-  response->set_outcome(OutcomeToProto(result->outcome));
+  response->set_outcome(wire::ToProto(result->outcome));
   if (result->outcome == kinematics::PlanOutcome::kExact) {
     FillTrajectory(arm, result->path, response->mutable_trajectory());
   }

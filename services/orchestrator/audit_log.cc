@@ -70,7 +70,7 @@ absl::Status AuditLog::Exec(const char* sql) const {
 }
 
 absl::Status AuditLog::Start(const AuditRecord& r) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   Statement st(db_, "INSERT INTO designations VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   st.Text(1, r.designation_id);
   st.Text(2, r.client_id);
@@ -86,7 +86,7 @@ absl::Status AuditLog::Start(const AuditRecord& r) {
 }
 
 absl::Status AuditLog::Finish(const AuditRecord& r) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   Statement st(db_,
                "UPDATE designations SET finished_ns = ?2, outcome = ?3, message = ?4, result = ?5 "
                "WHERE id = ?1");
@@ -102,7 +102,7 @@ absl::Status AuditLog::Finish(const AuditRecord& r) {
 
 absl::StatusOr<std::vector<AuditRecord>> AuditLog::List(int limit,
                                                         const std::string& client_id) const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   Statement st(
       db_,
       client_id.empty()

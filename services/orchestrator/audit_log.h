@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "libs/common/mutex.h"
 
 struct sqlite3;
 
@@ -42,8 +44,8 @@ class AuditLog {
  private:
   explicit AuditLog(sqlite3* db) : db_(db) {}
   absl::Status Exec(const char* sql) const;
-  mutable std::mutex mutex_;
-  sqlite3* db_;
+  mutable Mutex mutex_;
+  sqlite3* const db_;  // its statements run under mutex_ (SQLite's connection is not shared).
 };
 
 }  // namespace designate::orchestrator_service

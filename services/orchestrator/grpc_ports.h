@@ -1,10 +1,14 @@
 #pragma once
 
 // The orchestration library's three ports (libs/orchestration/ports.h) over gRPC stubs of the
-// hardware gateway, perception and kinematics: each call converts to the wire, sets a deadline,
+// hardware gateway (grpc_devices.cc), perception (grpc_perception.cc) and kinematics
+// (grpc_kinematics.cc): each call converts to the wire (proto/wire/pipeline.h), sets a deadline,
 // and turns the answer (or a failed call, through wire::FromGrpcStatus, naming the peer) back.
+// A call that can take long (a scan, a move, a drive, planning) is cancelled on the wire within
+// kCancelPoll once the designation is cancelled, even while it waits for the peer.
 // One set of ports serves one designation, from one thread.
 
+#include <chrono>
 #include <memory>
 
 #include "designate/v1/hardware_gateway.grpc.pb.h"
@@ -21,10 +25,14 @@ struct CallTimeouts {
   double plan_slack_s = 10.0;  // PlanPath's deadline is its planning time plus this.
 };
 
-/// Each port borrows its stub, which must outlive it.
 /// Sets `context`'s deadline `seconds` from now: every call the orchestrator makes to a peer.
 void SetDeadline(grpc::ClientContext* context, double seconds);
 
+/// How often a long call to a peer asks whether its designation was cancelled
+/// (chassis::RelayCancel watches it).
+inline constexpr std::chrono::milliseconds kCancelPoll{10};
+
+/// Each port borrows its stub, which must outlive it.
 std::unique_ptr<orchestration::Devices> MakeGrpcDevices(v1::HardwareGateway::Stub* gateway,
                                                         CallTimeouts timeouts);
 std::unique_ptr<orchestration::Perception> MakeGrpcPerception(v1::Perception::Stub* perception,
@@ -34,17 +42,5 @@ std::unique_ptr<orchestration::Kinematics> MakeGrpcKinematics(v1::Kinematics::St
 
 /// The frame perception's map is in (GetMapInfo).
 absl::StatusOr<std::string> MapFrameOf(v1::Perception::Stub* perception, CallTimeouts timeouts);
-
-// Conversions the adapter shares with the ports.
-orchestration::JointState FromProto(const v1::JointState& joints);
-void ToProto(const orchestration::JointState& joints, v1::JointState* out);
-orchestration::Trajectory FromProto(const v1::JointTrajectory& trajectory);
-void ToProto(const orchestration::Trajectory& trajectory, v1::JointTrajectory* out);
-void ToProto(const orchestration::Ray& ray, v1::Ray* out);
-void ToProto(const orchestration::RangeSensorInfo& sensor, v1::RangeSensorInfo* out);
-/// FAILED_PRECONDITION when the gateway describes a base the pipeline cannot drive.
-absl::StatusOr<orchestration::MobileBaseInfo> BaseFromProto(const v1::MobileBaseInfo& base);
-/// INVALID_ARGUMENT naming the sensor when its mount or view is malformed.
-absl::StatusOr<orchestration::RangeSensorInfo> FromProto(const v1::RangeSensorInfo& sensor);
 
 }  // namespace designate::orchestrator_service

@@ -9,6 +9,7 @@
 #include "libs/config/config_node.h"
 #include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/limits.h"
+#include "proto/wire/pipeline.h"
 #include "proto/wire/status.h"
 #include "proto/wire/tls.h"
 #include "services/chassis/relay_cancel.h"
@@ -35,10 +36,11 @@ OrchestratorService::OrchestratorService(const chassis::PeerChannels* peers,
 OrchestratorService::~OrchestratorService() { StopBackgroundWork(); }
 
 void OrchestratorService::StopBackgroundWork() {
-  std::lock_guard session_lock(session_mutex_);  // no new session (and state thread) from here on.
+  sessions_.Shutdown();  // no new session (and state thread) from here on.
+  MutexLock follower(&follower_mutex_);
   shutting_down_ = true;
   {
-    std::lock_guard lock(state_context_mutex_);
+    MutexLock lock(&state_context_mutex_);
     if (state_context_ != nullptr) state_context_->TryCancel();
   }
   if (state_thread_.joinable()) state_thread_.join();
@@ -77,7 +79,7 @@ absl::Status OrchestratorService::StartSession(Session* session) {
   }
   for (const v1::DeviceInfo& device : session->description.devices()) {
     if (device.kind() != v1::DeviceInfo::RANGE_SENSOR || !device.has_range_sensor()) continue;
-    absl::StatusOr<orchestration::RangeSensorInfo> sensor = FromProto(device.range_sensor());
+    absl::StatusOr<orchestration::RangeSensorInfo> sensor = wire::FromProto(device.range_sensor());
     if (!sensor.ok()) {
       return absl::FailedPreconditionError(
           absl::StrCat("gateway: the robot description: ", sensor.status().message()));
@@ -85,8 +87,11 @@ absl::Status OrchestratorService::StartSession(Session* session) {
     session->sensors.push_back(*std::move(sensor));
   }
   if (session->description.has_base()) {
-    absl::StatusOr<orchestration::MobileBaseInfo> base = BaseFromProto(session->description.base());
-    if (!base.ok()) return base.status();
+    absl::StatusOr<orchestration::MobileBaseInfo> base =
+        wire::FromProto(session->description.base());
+    if (!base.ok()) {
+      return absl::Status(base.status().code(), absl::StrCat("gateway: ", base.status().message()));
+    }
     session->base = *std::move(base);
   }
   {
@@ -122,8 +127,10 @@ absl::StatusOr<std::string> OrchestratorService::GatewayDescriptionHash() const 
   if (!gateway.ok()) return gateway.status();
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
+  v1::GetRobotDescriptionRequest request;
+  request.set_hash_only(true);  // not the URDF and every device, once per designation.
   v1::RobotDescription description;
-  if (grpc::Status s = (*gateway)->GetRobotDescription(&context, {}, &description); !s.ok())
+  if (grpc::Status s = (*gateway)->GetRobotDescription(&context, request, &description); !s.ok())
     return wire::FromGrpcStatus(s, "gateway");
   return description.content_hash();
 }
@@ -140,38 +147,34 @@ absl::StatusOr<bool> OrchestratorService::KinematicsHoldsTheArm(const Session& s
   return workspace.SerializeAsString() == session.workspace.SerializeAsString();
 }
 
-absl::StatusOr<std::shared_ptr<Session>> OrchestratorService::GetSession() {
-  std::lock_guard lock(session_mutex_);
-  if (shutting_down_) return absl::UnavailableError("the orchestrator is shutting down");
-  if (session_) {
-    // The gateway is the robot's source of truth: a changed description (another robot, a new
-    // config) starts a new session, which loads the new arm into kinematics.
-    absl::StatusOr<std::string> hash = GatewayDescriptionHash();
-    if (!hash.ok()) return hash.status();
-    if (*hash == session_->description.content_hash()) {
-      // A kinematics service restarted between designations has no arm (or another client's):
-      // load the session's again rather than fail every GOAL after it.
-      absl::StatusOr<bool> kept = KinematicsHoldsTheArm(*session_);
-      if (!kept.ok()) return kept.status();
-      if (*kept) {
-        // A gateway restarted between designations ended the state stream: follow it again.
-        if (!following_) FollowInBackground(session_);
-        return session_;
-      }
-      spdlog::warn("kinematics lost the robot's arm (restarted?): loading it again");
-    }
-  }
-  auto session = std::make_shared<Session>();
-  if (absl::Status s = StartSession(session.get()); !s.ok()) return s;
-  session_ = session;
-  FollowInBackground(session);
-  return session;
+orchestration::SessionKeeper<Session>::Hooks OrchestratorService::SessionHooks() {
+  return {
+      .hash_of = [](const Session& session) { return session.description.content_hash(); },
+      .description_hash = [this] { return GatewayDescriptionHash(); },
+      .holds_arm = [this](const Session& session) -> absl::StatusOr<bool> {
+        absl::StatusOr<bool> held = KinematicsHoldsTheArm(session);
+        if (held.ok() && !*held) {
+          spdlog::warn("kinematics lost the robot's arm (restarted?): loading it again");
+        }
+        return held;
+      },
+      .start = [this]() -> absl::StatusOr<std::shared_ptr<Session>> {
+        auto session = std::make_shared<Session>();
+        if (absl::Status s = StartSession(session.get()); !s.ok()) return s;
+        return session;
+      },
+      .following = [this] { return following_.load(); },
+      .follow =
+          [this](std::shared_ptr<Session> session) { FollowInBackground(std::move(session)); },
+  };
 }
 
 void OrchestratorService::FollowInBackground(std::shared_ptr<Session> session) {
+  MutexLock follower(&follower_mutex_);
+  if (shutting_down_) return;
   if (state_thread_.joinable()) {
     {
-      std::lock_guard context_lock(state_context_mutex_);
+      MutexLock context_lock(&state_context_mutex_);
       if (state_context_ != nullptr) state_context_->TryCancel();
     }
     state_thread_.join();
@@ -183,11 +186,6 @@ void OrchestratorService::FollowInBackground(std::shared_ptr<Session> session) {
   });
 }
 
-void OrchestratorService::DropSession() {
-  std::lock_guard lock(session_mutex_);
-  session_.reset();
-}
-
 // Feeds the session's joint history from the gateway's state stream until shutdown, the session
 // is replaced, or the stream breaks.
 void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
@@ -195,7 +193,7 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
   if (!gateway.ok()) return;
   grpc::ClientContext context;
   {
-    std::lock_guard lock(state_context_mutex_);
+    MutexLock lock(&state_context_mutex_);
     if (shutting_down_) return;
     state_context_ = &context;
   }
@@ -206,8 +204,12 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
   v1::RobotState state;
   while (!shutting_down_ && reader->Read(&state)) {
     const auto& j = state.joints();
-    (void)session->history->AddJointState(j.header().stamp_ns(), {j.name().begin(), j.name().end()},
-                                          {j.position().begin(), j.position().end()});
+    if (absl::Status added = session->history->AddJointState(
+            j.header().stamp_ns(), {j.name().begin(), j.name().end()},
+            {j.position().begin(), j.position().end()});
+        !added.ok()) {
+      write_failures_.Record("joint_history_rejected", added, j.header().stamp_ns());
+    }
     watchers_.SetMotion(state.stopped(), state.arm_moving(), state.ptu_moving(),
                         state.base_moving());
   }
@@ -220,27 +222,8 @@ void OrchestratorService::FollowRobotState(std::shared_ptr<Session> session) {
         "designation",
         s.error_message());
   }
-  std::lock_guard lock(state_context_mutex_);
+  MutexLock lock(&state_context_mutex_);
   state_context_ = nullptr;
-}
-
-absl::Status OrchestratorService::TakeArm(const std::string& client) {
-  std::lock_guard lock(arm_mutex_);
-  if (!arm_holder_.empty()) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("the arm is held by client '", arm_holder_,
-                     "' until its designation ends; plan-only requests still run"));
-  }
-  arm_holder_ = client;
-  watchers_.SetController(client);
-  return absl::OkStatus();
-}
-
-void OrchestratorService::ReleaseArm(const std::string& client) {
-  std::lock_guard lock(arm_mutex_);
-  if (arm_holder_ != client) return;
-  arm_holder_.clear();
-  watchers_.SetController("");
 }
 
 grpc::Status OrchestratorService::ListCameras(grpc::ServerContext*,
@@ -262,7 +245,29 @@ grpc::Status OrchestratorService::GetDiagnostics(grpc::ServerContext*,
   grpc::ClientContext context;
   SetDeadline(&context, settings_.call_timeout_s);
   grpc::Status s = (*gateway)->GetDiagnostics(&context, *request, response);
-  return s.ok() ? s : wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
+  if (!s.ok()) return wire::ToGrpcStatus(wire::FromGrpcStatus(s, "gateway"));
+  AddOwnDiagnostics(response);
+  return grpc::Status::OK;
+}
+
+// The orchestrator as a device of its own: what it could not write (docs/orchestrator.md
+// "Diagnostics").
+void OrchestratorService::AddOwnDiagnostics(v1::GetDiagnosticsResponse* response) const {
+  const orchestration::WriteFailures::Snapshot failures = write_failures_.Get();
+  v1::DeviceDiagnostics* own = response->add_devices();
+  own->set_id("orchestrator");
+  own->set_kind("service");
+  own->set_driver("orchestrator");
+  own->set_state(failures.counts.empty() ? v1::DeviceDiagnostics::OK
+                                         : v1::DeviceDiagnostics::DEGRADED);
+  own->set_detail(failures.counts.empty() ? "every audit row and joint state written"
+                                          : "some writes failed: see counters and last_error");
+  for (const char* kind : {"audit_write_failures", "joint_history_rejected"}) {
+    const auto it = failures.counts.find(kind);
+    (*own->mutable_counters())[kind] = it == failures.counts.end() ? 0 : it->second;
+  }
+  own->set_last_error(failures.last_error);
+  own->set_last_error_stamp_ns(failures.last_error_stamp_ns);
 }
 
 grpc::Status OrchestratorService::GetFrame(grpc::ServerContext*, const v1::GetFrameRequest* request,
@@ -321,7 +326,10 @@ std::string ClientOf(const grpc::ServerContext& context, const std::string& clai
 grpc::Status OrchestratorService::Stop(grpc::ServerContext* server_context,
                                        const v1::StopRequest* request, v1::StopResponse*) {
   // Stop is never refused for its text: a client that sends a bad reason still stops the arm,
-  // and the text is cut and cleaned before it reaches the log.
+  // and the text is cut and cleaned before it reaches the log. Every running designation is
+  // cancelled first (its calls to the peers are cancelled within kCancelPoll), whether or
+  // not the gateway can be reached.
+  stops_.fetch_add(1);
   auto gateway = Gateway();
   if (!gateway.ok()) return wire::ToGrpcStatus(gateway.status());
   grpc::ClientContext context;

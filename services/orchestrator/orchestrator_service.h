@@ -8,6 +8,8 @@
 // history fed by the gateway's state stream) is set up on first use and again after a peer
 // failure, so peers may start in any order.
 
+#include <spdlog/spdlog.h>
+
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -15,11 +17,15 @@
 #include <string>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "designate/v1/hardware_gateway.grpc.pb.h"
 #include "designate/v1/kinematics.grpc.pb.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
+#include "libs/common/mutex.h"
+#include "libs/orchestration/arm_lease.h"
 #include "libs/orchestration/designation.h"
+#include "libs/orchestration/session_keeper.h"
 #include "libs/robot_model/transform_buffer.h"
 #include "services/chassis/peer_channels.h"
 #include "services/chassis/server.h"
@@ -49,7 +55,6 @@ struct Session {
   std::optional<orchestration::MobileBaseInfo> base;    // from the description's base.
   v1::Workspace workspace;
   std::unique_ptr<robot_model::TransformBuffer> history;
-  std::map<std::string, v1::CameraInfo> cameras;
 };
 
 /// Who is asking: the subject of the client's verified certificate when the call came over mutual
@@ -110,12 +115,15 @@ class OrchestratorService final : public v1::Orchestrator::Service {
   /// so a designation right after a peer comes back finds it; a peer still down fails fast after.
   void WaitForPeers(std::chrono::milliseconds patience) const;
 
-  /// The session, set up now if it is not (or was dropped after a peer failure).
-  absl::StatusOr<std::shared_ptr<Session>> GetSession();
-  void DropSession();
+  /// The session, set up now if it is not (or was dropped after a peer failure); when it is kept
+  /// and when it starts again is SessionKeeper's policy (libs/orchestration/session_keeper.h).
+  absl::StatusOr<std::shared_ptr<Session>> GetSession() { return sessions_.Get(); }
+  void DropSession() { sessions_.Drop(); }
 
  private:
   absl::Status StartSession(Session* session);
+  void AddOwnDiagnostics(v1::GetDiagnosticsResponse* response) const;
+  orchestration::SessionKeeper<Session>::Hooks SessionHooks();
   /// The content hash of the gateway's robot description now.
   absl::StatusOr<std::string> GatewayDescriptionHash() const;
   /// The session's robot and the peers as the pipeline's ports, for one call.
@@ -140,30 +148,36 @@ class OrchestratorService final : public v1::Orchestrator::Service {
                            grpc::ServerWriter<v1::DesignateEvent>* writer,
                            v1::DesignateResult* result);
   void FollowRobotState(std::shared_ptr<Session> session);
-  /// (Re)starts the thread that runs FollowRobotState; the caller holds session_mutex_.
-  void FollowInBackground(std::shared_ptr<Session> session);
-  /// Takes the arm for `client` (execute); FAILED_PRECONDITION naming the holder otherwise.
-  absl::Status TakeArm(const std::string& client);
-  void ReleaseArm(const std::string& client);
+  /// (Re)starts the thread that runs FollowRobotState (not after StopBackgroundWork).
+  void FollowInBackground(std::shared_ptr<Session> session) ABSL_LOCKS_EXCLUDED(follower_mutex_);
 
   const chassis::PeerChannels* peers_;
   OrchestratorSettings settings_;
   std::unique_ptr<AuditLog> audit_;
-  std::mutex session_mutex_;
-  std::shared_ptr<Session> session_;
   std::atomic<bool> shutting_down_{false};
-  std::thread state_thread_;
+  Mutex follower_mutex_;
+  std::thread state_thread_ ABSL_GUARDED_BY(follower_mutex_);
   std::atomic<bool> following_{false};  // the state thread is reading the gateway's stream.
-  std::mutex state_context_mutex_;
-  grpc::ClientContext* state_context_ = nullptr;
+  Mutex state_context_mutex_;
+  grpc::ClientContext* state_context_ ABSL_GUARDED_BY(state_context_mutex_) = nullptr;
   orchestration::SweepMemory sweeps_;  // the last sweep, shared by every designation.
-  std::mutex arm_mutex_;
-  std::string arm_holder_;
   std::atomic<uint64_t> counter_{0};
+  // Counts Stops: a designation begun before the latest Stop is cancelled, whatever stage it is in.
+  std::atomic<uint64_t> stops_{0};
   // Frame streams and designations held open at once (docs/limits.md): a client that opens many
   // is refused before it starves the others.
   chassis::StreamLimiter streams_{kMaxStreamsPerClient, kMaxStreams};
   WatchHub watchers_;  // observers of every designation (WatchDesignations).
+  // Audit rows and joint states that could not be written: logged, counted, in GetDiagnostics.
+  orchestration::WriteFailures write_failures_{
+      [](absl::string_view kind, const absl::Status& status, int64_t count) {
+        spdlog::warn("orchestrator: {} ({} so far): {}", std::string(kind), count,
+                     std::string(status.message()));
+      }};
+  // Who may move the arm (one executing client at a time); watchers see the holder.
+  orchestration::ArmLeases arm_leases_{
+      [this](const std::string& holder) { watchers_.SetController(holder); }};
+  orchestration::SessionKeeper<Session> sessions_{SessionHooks()};
 };
 
 /// The service from the config's `orchestrator` section. UNAVAILABLE when the audit log cannot

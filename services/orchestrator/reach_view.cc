@@ -3,6 +3,7 @@
 #include "libs/orchestration/reach_view.h"
 
 #include "absl/strings/str_cat.h"
+#include "proto/wire/enums.h"
 #include "proto/wire/limits.h"
 #include "proto/wire/status.h"
 #include "services/orchestrator/orchestrator_service.h"
@@ -11,20 +12,6 @@ namespace designate::orchestrator_service {
 namespace {
 
 constexpr uint32_t kDefaultColumns = 32, kDefaultRows = 24;
-
-v1::Reach ToProto(orchestration::Reach reach) {
-  switch (reach) {
-    case orchestration::Reach::kNoSurface:
-      return v1::REACH_NO_SURFACE;
-    case orchestration::Reach::kNow:
-      return v1::REACH_NOW;
-    case orchestration::Reach::kAfterApproach:
-      return v1::REACH_AFTER_APPROACH;
-    case orchestration::Reach::kBeyond:
-      return v1::REACH_BEYOND;
-  }
-  return v1::REACH_UNSPECIFIED;
-}
 
 // The request's grid and standoff, checked (the unsigned counts before they become ints).
 absl::StatusOr<orchestration::ReachViewOptions> OptionsOf(const v1::GetReachViewRequest& request) {
@@ -71,7 +58,7 @@ grpc::Status OrchestratorService::GetReachView(grpc::ServerContext* context,
   response->set_columns(static_cast<uint32_t>(view->columns));
   response->set_rows(static_cast<uint32_t>(view->rows));
   response->set_stamp_ns(view->stamp_ns);
-  for (orchestration::Reach reach : view->cells) response->add_cells(ToProto(reach));
+  for (orchestration::Reach reach : view->cells) response->add_cells(wire::ToProto(reach));
   response->set_cells_on_map(static_cast<uint32_t>(view->cells_on_map));
   response->set_reachable_now(static_cast<uint32_t>(view->reachable_now));
   response->set_after_approach(static_cast<uint32_t>(view->after_approach));

@@ -8,7 +8,7 @@ WatchHub::WatchHub(WatchHubOptions options) : options_(options) {}
 
 void WatchHub::Begin(const std::string& designation_id, const std::string& client_id,
                      const v1::DesignateRequest& request, int64_t started_ns) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   running_[designation_id] =
       Running{.client_id = client_id, .request = request, .started_ns = started_ns};
   v1::WatchEvent event;
@@ -20,7 +20,7 @@ void WatchHub::Begin(const std::string& designation_id, const std::string& clien
 }
 
 void WatchHub::Publish(const std::string& designation_id, const v1::DesignateEvent& event) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   const auto it = running_.find(designation_id);
   if (it == running_.end()) return;
   Running& running = it->second;
@@ -34,7 +34,7 @@ void WatchHub::Publish(const std::string& designation_id, const v1::DesignateEve
 }
 
 void WatchHub::End(const std::string& designation_id, const absl::Status& status) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   const auto it = running_.find(designation_id);
   if (it == running_.end()) return;
   v1::WatchEvent out;
@@ -48,7 +48,7 @@ void WatchHub::End(const std::string& designation_id, const absl::Status& status
 }
 
 void WatchHub::SetMotion(bool stopped, bool arm_moving, bool ptu_moving, bool base_moving) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (motion_.stopped() == stopped && motion_.arm_moving() == arm_moving &&
       motion_.ptu_moving() == ptu_moving && motion_.base_moving() == base_moving) {
     return;
@@ -61,14 +61,14 @@ void WatchHub::SetMotion(bool stopped, bool arm_moving, bool ptu_moving, bool ba
 }
 
 void WatchHub::SetController(const std::string& client_id) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (motion_.controlling_client() == client_id) return;
   motion_.set_controlling_client(client_id);
   BroadcastActivity();
 }
 
 v1::Activity WatchHub::activity() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   return ActivityLocked();
 }
 
@@ -99,7 +99,6 @@ void WatchHub::Broadcast(const v1::WatchEvent& event) {
     } else {
       observer->queue.push_back(event);
     }
-    observer->wake.notify_one();
   }
 }
 
@@ -111,7 +110,7 @@ void WatchHub::BroadcastActivity() {
 
 absl::StatusOr<std::unique_ptr<WatchHub::Subscription>> WatchHub::Subscribe(
     const std::string& client_id) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   if (observers_.size() >= options_.max_observers) {
     return absl::ResourceExhaustedError(absl::StrCat(
         "the robot has ", observers_.size(), " observers, the limit of ", options_.max_observers));
@@ -141,16 +140,17 @@ absl::StatusOr<std::unique_ptr<WatchHub::Subscription>> WatchHub::Subscribe(
 }
 
 void WatchHub::Unsubscribe(const std::shared_ptr<Observer>& observer) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   observers_.erase(observer);
 }
 
 WatchHub::Subscription::~Subscription() { hub_->Unsubscribe(observer_); }
 
 std::optional<v1::WatchEvent> WatchHub::Subscription::Next(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(hub_->mutex_);
-  observer_->wake.wait_for(lock, timeout,
-                           [&] { return !observer_->queue.empty() || observer_->fell_behind; });
+  MutexLock lock(&hub_->mutex_);
+  const Observer& observer = *observer_;
+  const auto queued = [&observer]() { return !observer.queue.empty() || observer.fell_behind; };
+  hub_->mutex_.AwaitWithTimeout(queued, timeout);  // the hub's unlock after a Broadcast wakes it.
   if (observer_->fell_behind || observer_->queue.empty()) return std::nullopt;
   v1::WatchEvent event = std::move(observer_->queue.front());
   observer_->queue.pop_front();
@@ -158,7 +158,7 @@ std::optional<v1::WatchEvent> WatchHub::Subscription::Next(std::chrono::millisec
 }
 
 bool WatchHub::Subscription::fell_behind() const {
-  std::lock_guard lock(hub_->mutex_);
+  MutexLock lock(&hub_->mutex_);
   return observer_->fell_behind;
 }
 

@@ -10,7 +10,6 @@
 // of memory and no designation time. Thread safe.
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -21,9 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "designate/v1/orchestrator.pb.h"
+#include "libs/common/mutex.h"
 
 namespace designate::orchestrator_service {
 
@@ -60,7 +61,6 @@ class WatchHub {
     std::string client_filter;
     std::deque<v1::WatchEvent> queue;
     bool fell_behind = false;
-    std::condition_variable wake;
   };
   struct Running {
     std::string client_id;
@@ -70,16 +70,16 @@ class WatchHub {
     std::vector<v1::DesignateEvent> events;  // the first options_.events_kept.
   };
 
-  void Broadcast(const v1::WatchEvent& event);  // under mutex_.
-  void BroadcastActivity();                     // under mutex_.
-  v1::Activity ActivityLocked() const;
-  void Unsubscribe(const std::shared_ptr<Observer>& observer);
+  void Broadcast(const v1::WatchEvent& event) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  void BroadcastActivity() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  v1::Activity ActivityLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  void Unsubscribe(const std::shared_ptr<Observer>& observer) ABSL_LOCKS_EXCLUDED(mutex_);
 
   const WatchHubOptions options_;
-  mutable std::mutex mutex_;
-  std::map<std::string, Running> running_;  // by designation id.
-  std::set<std::shared_ptr<Observer>> observers_;
-  v1::Activity motion_;  // controlling_client and the motion flags.
+  mutable Mutex mutex_;
+  std::map<std::string, Running> running_ ABSL_GUARDED_BY(mutex_);  // by designation id.
+  std::set<std::shared_ptr<Observer>> observers_ ABSL_GUARDED_BY(mutex_);
+  v1::Activity motion_ ABSL_GUARDED_BY(mutex_);  // controlling_client and the motion flags.
 };
 
 /// One observer's end: the events queued for it, in order. Unsubscribes when destroyed.

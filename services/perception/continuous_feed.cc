@@ -18,21 +18,20 @@ ContinuousFeed::ContinuousFeed(const chassis::PeerChannels* peers, std::string s
 
 ContinuousFeed::~ContinuousFeed() {
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     stopping_ = true;
     if (context_ != nullptr) context_->TryCancel();
   }
-  stop_.notify_all();
   thread_.join();
 }
 
 uint64_t ContinuousFeed::frames() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   return frames_;
 }
 
 absl::Status ContinuousFeed::last_error() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   return last_error_;
 }
 
@@ -42,7 +41,7 @@ absl::Status ContinuousFeed::StreamOnce() {
   auto stub = v1::HardwareGateway::NewStub(*channel);
   grpc::ClientContext context;
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     if (stopping_) return absl::OkStatus();
     context_ = &context;
   }
@@ -60,14 +59,14 @@ absl::Status ContinuousFeed::StreamOnce() {
     }
     if (!frame.empty()) inserted = insert_(frame);
     frame.clear();
-    std::lock_guard lock(mutex_);
+    MutexLock lock(&mutex_);
     if (inserted.ok())
       ++frames_;
     else
       last_error_ = inserted;
   }
   const grpc::Status finished = reader->Finish();
-  std::lock_guard lock(mutex_);
+  MutexLock lock(&mutex_);
   context_ = nullptr;
   if (stopping_) return absl::OkStatus();
   return finished.ok() ? absl::UnavailableError("the gateway ended the stream")
@@ -77,11 +76,12 @@ absl::Status ContinuousFeed::StreamOnce() {
 void ContinuousFeed::Run() {
   for (;;) {
     const absl::Status status = StreamOnce();
-    std::unique_lock lock(mutex_);
+    MutexLock lock(&mutex_);
     if (stopping_) return;
     last_error_ = absl::Status(
         status.code(), absl::StrCat("the stream of '", sensor_id_, "': ", status.message()));
-    stop_.wait_for(lock, retry_period_, [&] { return stopping_; });
+    const auto stopping = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_) { return stopping_; };
+    mutex_.AwaitWithTimeout(stopping, retry_period_);
     if (stopping_) return;
   }
 }

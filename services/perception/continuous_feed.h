@@ -7,15 +7,15 @@
 #include <grpcpp/client_context.h>
 
 #include <chrono>
-#include <condition_variable>
 #include <functional>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "designate/v1/common.pb.h"
+#include "libs/common/mutex.h"
 #include "services/chassis/peer_channels.h"
 
 namespace designate::perception_service {
@@ -43,12 +43,11 @@ class ContinuousFeed {
   const double rate_hz_;
   InsertFrame insert_;
   const std::chrono::milliseconds retry_period_;
-  mutable std::mutex mutex_;
-  std::condition_variable stop_;
-  bool stopping_ = false;
-  grpc::ClientContext* context_ = nullptr;  // the stream now open, to cancel.
-  uint64_t frames_ = 0;
-  absl::Status last_error_;
+  mutable Mutex mutex_;
+  bool stopping_ ABSL_GUARDED_BY(mutex_) = false;
+  grpc::ClientContext* context_ ABSL_GUARDED_BY(mutex_) = nullptr;  // the stream open, to cancel.
+  uint64_t frames_ ABSL_GUARDED_BY(mutex_) = 0;
+  absl::Status last_error_ ABSL_GUARDED_BY(mutex_);
   std::thread thread_;  // last: starts once the rest is ready.
 };
 

@@ -1,21 +1,23 @@
 #pragma once
 
 // Keeps a service's copy of the robot description in step with the hardware gateway, the one
-// source of truth: fetches GetRobotDescription at start (retrying until the gateway answers) and
-// again every `poll_period`, and hands each description whose content hash changed to `apply`.
+// source of truth: fetches GetRobotDescription at start (retrying until the gateway answers), then
+// asks for its content hash alone every `poll_period` and fetches the whole description again
+// only when the hash changed, handing each new description to `apply`.
 //
 // Thread safety: status() and WaitUntilApplied() may be called from any thread; `apply` runs on
 // the follower's own thread. The destructor stops and joins it.
 
 #include <chrono>
-#include <condition_variable>
 #include <functional>
-#include <mutex>
 #include <string>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
-#include "designate/v1/hardware_gateway.pb.h"
+#include "absl/status/statusor.h"
+#include "designate/v1/hardware_gateway.grpc.pb.h"
+#include "libs/common/mutex.h"
 #include "services/chassis/peer_channels.h"
 
 namespace designate::perception_service {
@@ -49,16 +51,18 @@ class DescriptionFollower {
   void Run();
   absl::Status FetchAndApply();
 
+  /// The gateway's description hash (hash_only: the URDF does not cross the wire for it).
+  absl::StatusOr<std::string> GatewayHash(v1::HardwareGateway::Stub& gateway) const;
+
   const chassis::PeerChannels* peers_;
   Apply apply_;
   FollowerOptions options_;
-  mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
-  bool stopping_ = false;
-  bool applied_ = false;
-  std::string hash_;
-  absl::Status last_error_ = absl::UnavailableError("not asked yet");
-  std::mutex join_mutex_;
+  mutable Mutex mutex_;  // waiters Await applied_ or stopping_.
+  bool stopping_ ABSL_GUARDED_BY(mutex_) = false;
+  bool applied_ ABSL_GUARDED_BY(mutex_) = false;
+  std::string hash_ ABSL_GUARDED_BY(mutex_);
+  absl::Status last_error_ ABSL_GUARDED_BY(mutex_) = absl::UnavailableError("not asked yet");
+  Mutex join_mutex_;    // one Stop joins the thread at a time.
   std::thread thread_;  // last: starts after every member above is ready.
 };
 

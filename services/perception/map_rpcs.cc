@@ -97,7 +97,7 @@ absl::Status PerceptionService::InsertChunks(const NextChunk& next,
                                                    " points but the layout says width ",
                                                    layout.width(), " x height ", layout.height()));
   }
-  std::lock_guard lock(map_mutex_);
+  MutexLock lock(&map_mutex_);
   absl::StatusOr<perception::CloudBatchSummary> summary =
       batch.Commit(*map_, stamp_ns != 0 ? stamp_ns : NowNs());
   if (!summary.ok()) return summary.status();
@@ -112,15 +112,17 @@ absl::Status PerceptionService::InsertChunks(const NextChunk& next,
 grpc::Status PerceptionService::InsertCloud(grpc::ServerContext*,
                                             grpc::ServerReader<v1::PointCloudChunk>* reader,
                                             v1::InsertCloudResponse* response) {
-  auto robot = LockRobot();
-  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
+  if (absl::Status s = AwaitRobot(); !s.ok()) return wire::ToGrpcStatus(s);
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return wire::ToGrpcStatus(s);
   return wire::ToGrpcStatus(
       InsertChunks([reader](v1::PointCloudChunk* chunk) { return reader->Read(chunk); }, response));
 }
 
 absl::Status PerceptionService::InsertFrame(const std::vector<v1::PointCloudChunk>& frame) {
-  auto robot = LockRobot();
-  if (!robot.ok()) return robot.status();
+  if (absl::Status s = AwaitRobot(); !s.ok()) return s;
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return s;
   size_t at = 0;
   v1::InsertCloudResponse ignored;
   return InsertChunks(
@@ -138,7 +140,7 @@ absl::StatusOr<perception::CastResult> PerceptionService::Cast(const Eigen::Vect
                                                                uint32_t min_points,
                                                                double resolution) {
   if (absl::Status s = CheckCastOptions(mode, min_points, resolution); !s.ok()) return s;
-  std::lock_guard lock(map_mutex_);
+  MutexLock lock(&map_mutex_);
   if (resolution != 0) {  // index once at that resolution, not once per cast.
     if (absl::Status s = map_->IndexAt(resolution); !s.ok()) return s;
   }
@@ -186,8 +188,9 @@ void PerceptionService::FillCast(const perception::CastResult& result,
 
 grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayRequest* request,
                                         v1::CastRayResponse* response) {
-  auto robot = LockRobot();
-  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
+  if (absl::Status s = AwaitRobot(); !s.ok()) return wire::ToGrpcStatus(s);
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return wire::ToGrpcStatus(s);
   const std::string& frame = request->ray().header().frame_id();
   if (!frame.empty() && frame != map_frame_) {
     return wire::ToGrpcStatus(absl::NotFoundError(
@@ -204,8 +207,9 @@ grpc::Status PerceptionService::CastRay(grpc::ServerContext*, const v1::CastRayR
 
 grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineRequest* request,
                                        v1::CastRayResponse* response) {
-  auto robot = LockRobot();
-  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
+  if (absl::Status s = AwaitRobot(); !s.ok()) return wire::ToGrpcStatus(s);
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return wire::ToGrpcStatus(s);
   absl::StatusOr<Eigen::Vector3d> ray_C =
       RayThroughPixel(request->has_camera_info() ? &request->camera_info() : nullptr,
                       request->camera_id(), request->pixel());
@@ -229,16 +233,17 @@ grpc::Status PerceptionService::Refine(grpc::ServerContext*, const v1::RefineReq
 
 grpc::Status PerceptionService::ClearMap(grpc::ServerContext*, const v1::ClearMapRequest*,
                                          v1::ClearMapResponse*) {
-  std::lock_guard lock(map_mutex_);
+  MutexLock lock(&map_mutex_);
   map_->Clear();
   return grpc::Status::OK;
 }
 
 grpc::Status PerceptionService::GetMapInfo(grpc::ServerContext*, const v1::GetMapInfoRequest*,
                                            v1::MapInfo* info) {
-  auto robot = LockRobot();
-  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
-  std::lock_guard lock(map_mutex_);
+  if (absl::Status s = AwaitRobot(); !s.ok()) return wire::ToGrpcStatus(s);
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return wire::ToGrpcStatus(s);
+  MutexLock lock(&map_mutex_);
   FillMapInfo(info);
   return grpc::Status::OK;
 }
@@ -246,8 +251,9 @@ grpc::Status PerceptionService::GetMapInfo(grpc::ServerContext*, const v1::GetMa
 grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
                                                   const v1::GetOccupiedVoxelsRequest* request,
                                                   v1::VoxelSet* voxels) {
-  auto robot = LockRobot();
-  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
+  if (absl::Status s = AwaitRobot(); !s.ok()) return wire::ToGrpcStatus(s);
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return wire::ToGrpcStatus(s);
   if (absl::Status s = wire::CheckAtMost(request->min_points(), "min_points", kMaxMinPoints);
       !s.ok()) {
     return wire::ToGrpcStatus(s);
@@ -260,7 +266,7 @@ grpc::Status PerceptionService::GetOccupiedVoxels(grpc::ServerContext*,
     return wire::ToGrpcStatus(absl::InvalidArgumentError(
         absl::StrCat("within.radius must be finite and >= 0 (0: the whole map), got ", radius_m)));
   }
-  std::lock_guard lock(map_mutex_);
+  MutexLock lock(&map_mutex_);
   const double resolution_m = map_->options().resolution_m;
   voxels->set_frame_id(map_frame_);
   voxels->set_resolution_m(resolution_m);

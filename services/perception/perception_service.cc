@@ -11,6 +11,7 @@
 #include "libs/robot_model/urdf_parser.h"
 #include "proto/wire/camera_info.h"
 #include "proto/wire/convert.h"
+#include "proto/wire/enums.h"
 #include "proto/wire/status.h"
 
 namespace designate::perception_service {
@@ -37,18 +38,6 @@ absl::StatusOr<perception::PoiEstimateInput> ToInput(const v1::EstimatePoiReques
   }
   input.sphere_radius = request.workspace().radius();
   return input;
-}
-
-v1::EstimatePoiResponse::Source ToProto(perception::PoiEstimate::Source source) {
-  switch (source) {
-    case perception::PoiEstimate::Source::kSphere:
-      return v1::EstimatePoiResponse::SPHERE;
-    case perception::PoiEstimate::Source::kGround:
-      return v1::EstimatePoiResponse::GROUND;
-    case perception::PoiEstimate::Source::kReachFallback:
-      return v1::EstimatePoiResponse::REACH_FALLBACK;
-  }
-  return v1::EstimatePoiResponse::SOURCE_UNSPECIFIED;
 }
 
 absl::Status CheckCameraInfo(const v1::CameraInfo& info) {
@@ -131,20 +120,21 @@ absl::Status PerceptionService::UseRobot(const v1::RobotDescription& described,
     if (!created.ok()) return created.status();
     filter = std::make_unique<perception::SelfFilter>(*std::move(created));
   }
-  std::unique_lock robot(robot_mutex_);
-  const bool changed = model_ != nullptr;
-  model_ = std::move(model);
-  map_frame_ = map_frame;
-  map_link_ = *map_link;
-  pan_joint_ = pan;
-  tilt_joint_ = tilt;
-  sensor_frame_ = pick(settings_.sensor_frame, sensor_frame);
-  self_filter_ = std::move(filter);
-  if (changed) {  // points seen with another robot (or in another frame) are not this map's.
-    std::lock_guard lock(map_mutex_);
-    map_->Clear();
-  }
-  robot.unlock();  // a feed inserting a frame takes the robot lock shared.
+  {
+    WriterMutexLock robot(&robot_mutex_);
+    const bool changed = model_ != nullptr;
+    model_ = std::move(model);
+    map_frame_ = map_frame;
+    map_link_ = *map_link;
+    pan_joint_ = pan;
+    tilt_joint_ = tilt;
+    sensor_frame_ = pick(settings_.sensor_frame, sensor_frame);
+    self_filter_ = std::move(filter);
+    if (changed) {  // points seen with another robot (or in another frame) are not this map's.
+      MutexLock lock(&map_mutex_);
+      map_->Clear();
+    }
+  }  // unlocked: a feed inserting a frame takes the robot lock shared.
   FollowStreams(described);
   return absl::OkStatus();
 }
@@ -157,7 +147,7 @@ void PerceptionService::FollowStreams(const v1::RobotDescription& described) {
         device.range_sensor().kind() == v1::RangeSensorInfo::CONTINUOUS_3D)
       ids.push_back(device.range_sensor().id());
   }
-  std::lock_guard lock(feeds_mutex_);
+  MutexLock lock(&feeds_mutex_);
   if (stopping_) return;
   std::vector<std::string> running;
   for (const auto& feed : feeds_) running.push_back(feed->sensor_id());
@@ -169,28 +159,26 @@ void PerceptionService::FollowStreams(const v1::RobotDescription& described) {
         [this](const std::vector<v1::PointCloudChunk>& frame) { return InsertFrame(frame); }));
   }
   if (!ids.empty() && settings_.map.max_scan_age_s == 0) {
-    std::lock_guard map_lock(map_mutex_);
+    MutexLock map_lock(&map_mutex_);
     map_->SetMaxScanAge(settings_.rolling_window_s);
   }
 }
 
-absl::StatusOr<std::shared_lock<std::shared_mutex>> PerceptionService::LockRobot() const {
-  if (follower_ != nullptr) {
-    if (absl::Status s = follower_->WaitUntilApplied(settings_.description_patience); !s.ok())
-      return s;
-  } else if (!fixed_robot_error_.ok()) {
-    return fixed_robot_error_;
-  }
-  std::shared_lock robot(robot_mutex_);
+absl::Status PerceptionService::AwaitRobot() const {
+  if (follower_ != nullptr) return follower_->WaitUntilApplied(settings_.description_patience);
+  return fixed_robot_error_;
+}
+
+absl::Status PerceptionService::RobotReady() const {
   if (model_ == nullptr) return absl::UnavailableError("perception has no robot description");
-  return robot;
+  return absl::OkStatus();
 }
 
 PerceptionService::~PerceptionService() { StopBackgroundWork(); }
 
 void PerceptionService::StopBackgroundWork() {
   {  // the feeds first: they insert through the robot (and the follower) still alive.
-    std::lock_guard lock(feeds_mutex_);
+    MutexLock lock(&feeds_mutex_);
     stopping_ = true;
     feeds_.clear();
   }
@@ -297,7 +285,7 @@ grpc::Status PerceptionService::EstimatePoi(grpc::ServerContext*,
   if (!estimate.ok()) return wire::ToGrpcStatus(estimate.status());
   wire::ToProto(estimate->point, response->mutable_poi());
   response->set_distance_m(estimate->s);
-  response->set_source(ToProto(estimate->source));
+  response->set_source(wire::ToProto(estimate->source));
   response->set_segment_valid(estimate->segment_valid);
   response->set_segment_near_m(estimate->segment_near);
   response->set_segment_far_m(estimate->segment_far);
@@ -375,17 +363,19 @@ grpc::Status PerceptionService::PlanScan(grpc::ServerContext*, const v1::PlanSca
     return wire::ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
         "margin_m ", request->margin_m(), " is not within [0, ", kMaxScanMarginM, "] m")));
   }
-  auto robot = LockRobot();
-  if (!robot.ok()) return wire::ToGrpcStatus(robot.status());
+  if (absl::Status s = AwaitRobot(); !s.ok()) return wire::ToGrpcStatus(s);
+  ReaderMutexLock robot(&robot_mutex_);
+  if (absl::Status s = RobotReady(); !s.ok()) return wire::ToGrpcStatus(s);
   absl::StatusOr<Eigen::VectorXd> q = PositionsFrom(request->joint_state());
   if (!q.ok()) return wire::ToGrpcStatus(q.status());
   absl::StatusOr<ScanSegment> segment = SegmentOf(*request, map_frame_);
   if (!segment.ok()) return wire::ToGrpcStatus(segment.status());
-  const v1::RangeSensorInfo& sensor = request->sensor();
-  const absl::Status planned =
-      request->has_sensor() && wire::FromProto(sensor.kind()) != geometry::SensorKind::kSwept2d
-          ? PlanFrame(*request, *q, *segment, response)
-          : PlanSweep(*request, *q, *segment, response);
+  absl::StatusOr<geometry::SensorKind> kind =
+      wire::FromProto(request->sensor().kind(), "sensor.kind");
+  if (!kind.ok()) return wire::ToGrpcStatus(kind.status());
+  const absl::Status planned = request->has_sensor() && *kind != geometry::SensorKind::kSwept2d
+                                   ? PlanFrame(*request, *q, *segment, response)
+                                   : PlanSweep(*request, *q, *segment, response);
   return wire::ToGrpcStatus(planned);
 }
 
@@ -436,9 +426,11 @@ absl::Status PerceptionService::PlanFrame(const v1::PlanScanRequest& request,
   if (!X_LS.ok()) return X_LS.status();
   absl::StatusOr<geometry::FieldOfView> view = wire::FromProto(sensor.view(), "sensor.view");
   if (!view.ok()) return view.status();
+  absl::StatusOr<geometry::SensorKind> kind = wire::FromProto(sensor.kind(), "sensor.kind");
+  if (!kind.ok()) return kind.status();
   perception::FrameSensorRequest frame{.q = q,
                                        .sensor_id = name,
-                                       .kind = wire::FromProto(sensor.kind()),
+                                       .kind = *kind,
                                        .mount_link = *mount,
                                        .X_LS = *X_LS,
                                        .view = *view,

@@ -1,13 +1,11 @@
 #pragma once
 
 // gRPC adapter for perception (designate.v1.Perception) over libs/perception: pixel to ray, POI
-// estimate, scan window, the octree map with the robot self-filter, and ray casting. The map is
+// estimate, scan window, the voxel map (libs/perception/voxel_map.h, a hashed grid) with the robot self-filter, and ray casting. The map is
 // kept in the map frame M (a link of the robot's URDF, the arm base by default). Map RPCs are
 // in map_rpcs.cc; configuration in build.cc.
 
 #include <memory>
-#include <mutex>
-#include <shared_mutex>
 #include <string>
 #include <utility>
 
@@ -90,55 +88,71 @@ class PerceptionService final : public v1::Perception::Service {
   /// the robot changes. INVALID_ARGUMENT naming the key when an override is not in it.
   absl::Status UseRobot(const v1::RobotDescription& described,
                         std::unique_ptr<robot_model::RobotModel> model);
-  /// Holds the robot steady for one RPC; UNAVAILABLE until it is described.
-  absl::StatusOr<std::shared_lock<std::shared_mutex>> LockRobot() const;
+  /// Waits (settings.description_patience) for the robot to be described; UNAVAILABLE until it
+  /// is. An RPC then holds the robot steady with a reader lock on robot_mutex_ and asks
+  /// RobotReady() under it.
+  absl::Status AwaitRobot() const ABSL_LOCKS_EXCLUDED(robot_mutex_);
+  absl::Status RobotReady() const ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   absl::StatusOr<camera::CameraModel> CameraFor(const v1::CameraInfo* info,
                                                 const std::string& camera_id) const;
   /// The unit ray in the optical frame through `pixel` of the camera CameraFor finds.
   absl::StatusOr<Eigen::Vector3d> RayThroughPixel(const v1::CameraInfo* info,
                                                   const std::string& camera_id,
                                                   const v1::Pixel& pixel) const;
-  absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const;
+  absl::StatusOr<Eigen::VectorXd> PositionsFrom(const v1::JointState& state) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   /// PlanScan by sensor kind, and the PTU's pan and tilt entries of q it uses.
   absl::Status PlanSweep(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
-                         const ScanSegment& segment, v1::PlanScanResponse* response) const;
+                         const ScanSegment& segment, v1::PlanScanResponse* response) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   absl::Status PlanFrame(const v1::PlanScanRequest& request, const Eigen::VectorXd& q,
-                         const ScanSegment& segment, v1::PlanScanResponse* response) const;
-  absl::StatusOr<std::pair<int, int>> PtuIndices(const v1::PlanScanRequest& request) const;
+                         const ScanSegment& segment, v1::PlanScanResponse* response) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
+  absl::StatusOr<std::pair<int, int>> PtuIndices(const v1::PlanScanRequest& request) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   /// InsertCloud's work, as a status, over chunks `next` hands out until it returns false.
   using NextChunk = std::function<bool(v1::PointCloudChunk*)>;
-  absl::Status InsertChunks(const NextChunk& next, v1::InsertCloudResponse* response);
+  absl::Status InsertChunks(const NextChunk& next, v1::InsertCloudResponse* response)
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   /// One frame of a continuous_3d sensor's stream (ContinuousFeed) into the map.
   absl::Status InsertFrame(const std::vector<v1::PointCloudChunk>& frame);
   /// A feed for each continuous_3d sensor of the description (the ones running stay).
   void FollowStreams(const v1::RobotDescription& described);
   absl::StatusOr<Eigen::Isometry3d> PoseInMap(const v1::TransformStamped& X,
-                                              const Eigen::VectorXd& q, const char* field) const;
+                                              const Eigen::VectorXd& q, const char* field) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   absl::StatusOr<perception::CastResult> Cast(const Eigen::Vector3d& o_M,
                                               const Eigen::Vector3d& d_M,
                                               v1::CastRayRequest::Mode mode, uint32_t min_points,
-                                              double resolution);
-  void FillMapInfo(v1::MapInfo* info) const;
-  void FillCast(const perception::CastResult& result, v1::CastRayResponse* response) const;
+                                              double resolution) ABSL_LOCKS_EXCLUDED(map_mutex_);
+  void FillMapInfo(v1::MapInfo* info) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(map_mutex_)
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
+  void FillCast(const perception::CastResult& result, v1::CastRayResponse* response) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
   grpc::Status AnswerCast(const absl::StatusOr<perception::CastResult>& result,
-                          v1::CastRayResponse* response) const;
+                          v1::CastRayResponse* response) const
+      ABSL_SHARED_LOCKS_REQUIRED(robot_mutex_);
 
   PerceptionSettings settings_;
   const chassis::PeerChannels* gateway_;
   // The robot: replaced as a whole under a unique lock; RPCs read it under a shared one (taken
   // before map_mutex_).
-  mutable std::shared_mutex robot_mutex_;
-  std::unique_ptr<robot_model::RobotModel> model_;
-  std::string map_frame_, pan_joint_, tilt_joint_, sensor_frame_;
-  int map_link_ = -1;
-  std::unique_ptr<perception::SelfFilter> self_filter_;
-  absl::Status fixed_robot_error_;
-  mutable std::mutex map_mutex_;
-  std::unique_ptr<perception::VoxelMap> map_;
-  std::mutex feeds_mutex_;
-  bool stopping_ = false;                               // set by the destructor: no new feed.
-  std::vector<std::unique_ptr<ContinuousFeed>> feeds_;  // stopped before the map goes.
-  std::unique_ptr<DescriptionFollower> follower_;       // last: stopped first.
+  mutable SharedMutex robot_mutex_ ABSL_ACQUIRED_BEFORE(map_mutex_);
+  std::unique_ptr<robot_model::RobotModel> model_ ABSL_GUARDED_BY(robot_mutex_);
+  std::string map_frame_ ABSL_GUARDED_BY(robot_mutex_);
+  std::string pan_joint_ ABSL_GUARDED_BY(robot_mutex_);
+  std::string tilt_joint_ ABSL_GUARDED_BY(robot_mutex_);
+  std::string sensor_frame_ ABSL_GUARDED_BY(robot_mutex_);
+  int map_link_ ABSL_GUARDED_BY(robot_mutex_) = -1;
+  std::unique_ptr<perception::SelfFilter> self_filter_ ABSL_GUARDED_BY(robot_mutex_);
+  absl::Status fixed_robot_error_;  // set at construction only.
+  mutable Mutex map_mutex_;
+  std::unique_ptr<perception::VoxelMap> map_ ABSL_PT_GUARDED_BY(map_mutex_);  // set once.
+  Mutex feeds_mutex_ ABSL_ACQUIRED_AFTER(robot_mutex_);
+  bool stopping_ ABSL_GUARDED_BY(feeds_mutex_) = false;  // set by the destructor: no new feed.
+  // Stopped before the map goes.
+  std::vector<std::unique_ptr<ContinuousFeed>> feeds_ ABSL_GUARDED_BY(feeds_mutex_);
+  std::unique_ptr<DescriptionFollower> follower_;  // last: stopped first.
 };
 
 /// The service from the config's `perception` section (none: the built-in rig's URDF, the arm

@@ -44,6 +44,8 @@ struct RigCase {
   std::string name;
   std::function<absl::StatusOr<Fixture>()> make;
 };
+// gtest (and ctest's list) print a case by its name, not as bytes.
+void PrintTo(const RigCase& c, std::ostream* os) { *os << c.name; }
 
 absl::StatusOr<Fixture> Build(const std::string& yaml, const std::string& base_dir = "") {
   Fixture f;

@@ -203,14 +203,15 @@ TEST(SensorClock, MapsWithinAMillisecondDespiteDriftJitterAndSpikes) {
 }
 
 TEST(JointHistory, InterpolatesBetweenWritesAndHoldsAfterTheLast) {
-  DeviceClock clock(1.0);
+  DeviceClock clock = DeviceClock::Manual(1'000'000'000'000);
   const int64_t t0 = clock.NowNs();
-  JointStateStore store({"a", "b"}, Eigen::Vector2d(0, 0), &clock);  // written now.
-  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  JointStateStore store({"a", "b"}, Eigen::Vector2d(0, 0), &clock);  // written at t0.
+  clock.Step(0.005);
   store.Set({0}, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Zero(1));
   const int64_t t1 = clock.NowNs();
+  ASSERT_EQ(t1 - t0, 5'000'000);
   const int64_t mid = t0 + (t1 - t0) / 2;
-  EXPECT_NEAR(store.At(mid)->positions[0], 0.5, 0.01);
+  EXPECT_DOUBLE_EQ(store.At(mid)->positions[0], 0.5);
   EXPECT_DOUBLE_EQ(store.At(t1 + 1'000'000'000)->positions[0], 1.0);
   EXPECT_EQ(store.At(t0 - 1).status().code(), absl::StatusCode::kOutOfRange);
 }
@@ -218,13 +219,13 @@ TEST(JointHistory, InterpolatesBetweenWritesAndHoldsAfterTheLast) {
 // A still robot's state holds now: its stamp follows the clock, not the last write, so a frame
 // captured after the arm stopped finds the arm in the history (the wrist camera's click).
 TEST(JointHistory, TheLatestStateIsStampedNow) {
-  DeviceClock clock(1.0);
+  DeviceClock clock = DeviceClock::Manual(1'000'000'000'000);
   JointStateStore store({"a"}, Eigen::VectorXd::Zero(1), &clock);
   store.Set({0}, Eigen::VectorXd::Constant(1, 0.5), Eigen::VectorXd::Zero(1));
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const int64_t before = clock.NowNs();
+  const int64_t written = clock.NowNs();
+  clock.Step(0.02);
   const JointSnapshot now = store.Get();
-  EXPECT_GE(now.stamp_ns, before);
+  EXPECT_EQ(now.stamp_ns, written + 20'000'000);
   EXPECT_DOUBLE_EQ(now.positions[0], 0.5);
 }
 

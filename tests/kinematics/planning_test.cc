@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdio>
+
 #include "libs/kinematics/path_planner.h"
 #include "libs/kinematics/via_memory.h"
 #include "libs/robot_model/urdf_parser.h"
@@ -306,9 +309,36 @@ TEST(PathPlannerTest, BadOptionsAndAPastDeadline) {
           PlanPath(planar.arm, *checker, Q(-1, 0, 0), Q(1, 0, 0), coarse).status().message()),
       HasSubstr("twice the collision padding"));
   absl::StatusOr<PlanResult> late = PlanPath(planar.arm, *checker, Q(-1.2, 0, 0), Q(1.2, 0, 0), {},
-                                             std::chrono::steady_clock::now());
+                                             {.deadline = std::chrono::steady_clock::now()});
   ASSERT_TRUE(late.ok());
   EXPECT_EQ(late->outcome, PlanOutcome::kTimeout);
+}
+
+// Cancellation ends a search the budget would not end for a minute: the wall leaves no path, so
+// only the budget, the deadline or the cancellation can end it. The predicate answers true from
+// its third call on: the first is PlanPath's own before the search, the rest OMPL's polls during
+// it, so the cancellation comes mid-search whatever the machine's speed.
+TEST(PathPlannerTest, ACancelledSearchEndsAsCancelled) {
+  const Planar planar;
+  // A wall along +x from the base out beyond the reach: the first link cannot pass angle 0 and
+  // its limits keep it from going round (the service test's NoPathTest scene).
+  Environment no_path;
+  no_path.resolution_m = 0.05;
+  for (double x = 0.125; x < 1.2; x += 0.05) no_path.voxel_centers_B.emplace_back(x, 0.0, 0.15);
+  PlannerOptions options;
+  options.max_planning_time_s = 60;
+  std::atomic<int> polls{0};
+  const PlanTermination termination{.cancelled = [&polls] { return ++polls >= 3; }};
+  absl::StatusOr<PlanResult> result = PlanPath(planar.arm, *planar.Checker(no_path), Q(-1.2, 0, 0),
+                                               Q(1.2, 0, 0), options, termination);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_TRUE(result->cancelled);
+  EXPECT_EQ(result->outcome, PlanOutcome::kTimeout);
+  EXPECT_TRUE(result->path.waypoints.empty());
+  EXPECT_GE(polls.load(), 3);
+  EXPECT_LT(result->planning_time_s, options.max_planning_time_s);
+  std::printf("[ measured ] cancelled search ended after %.3f s (polled every %.0f ms)\n",
+              result->planning_time_s, 1e3 * PlanTermination::kCancelPollS);
 }
 
 TEST(PathPlannerTest, StartAtTheGoalGivesOneWaypointAndIncreasingTimes) {

@@ -62,11 +62,11 @@ TEST_F(DesignationTest, PlanOnlyRunsEveryStageInOrderAndMovesNothing) {
   // The camera pose is the one at the frame's stamp: the mount's 0.5 m up the base.
   EXPECT_TRUE(result_.X_BC.translation().isApprox(Eigen::Vector3d(0, 0, 0.5)));
   ASSERT_TRUE(result_.refined.has_value());
-  EXPECT_TRUE(result_.refined->p_BoPoi_B.isApprox(Eigen::Vector3d(0.75, 0, 0.5)));
+  EXPECT_TRUE(result_.refined->p_FoPoi_F.isApprox(Eigen::Vector3d(0.75, 0, 0.5)));
   EXPECT_DOUBLE_EQ(kinematics_.goal_standoff_m, kDefaultStandoffM);
   // IK starts from the arm's joints only, and the zone the hand may touch is around the POI.
   EXPECT_THAT(kinematics_.ik_current.names, ElementsAre("shoulder", "elbow"));
-  EXPECT_TRUE(kinematics_.last_request.allowed_zone_center_B.isApprox(result_.refined->p_BoPoi_B));
+  EXPECT_TRUE(kinematics_.last_request.allowed_zone_center_B.isApprox(result_.refined->p_FoPoi_F));
   EXPECT_DOUBLE_EQ(kinematics_.last_request.allowed_zone_radius_m,
                    kDefaultStandoffM + options_.allowed_zone_extra_m);
   EXPECT_EQ(result_.path.points.size(), 2u);
@@ -206,6 +206,10 @@ TEST_F(DesignationTest, NoIkSolutionIsOutOfRange) {
 }
 
 class CancelTest : public DesignationTest, public ::testing::WithParamInterface<Stage> {};
+}  // namespace
+// gtest prints a stage by its name (in this namespace, where it looks for PrintTo).
+void PrintTo(Stage stage, std::ostream* os) { *os << StageName(stage); }
+namespace {
 
 TEST_P(CancelTest, CancellingDuringAStageEndsTheDesignationThere) {
   cancel_at_ = GetParam();
@@ -421,12 +425,13 @@ TEST_F(DesignationTest, AFrameIsReusedOnlyWhenTakenAfterTheClickedFrame) {
   ASSERT_TRUE(Run().ok());
   ASSERT_EQ(log_.Count("Scan"), 1);
   // A click on a frame captured before the last frame was taken: that frame serves.
-  request_.frame_stamp_ns = sweeps_.stamp_ns;
+  ASSERT_TRUE(sweeps_.last().has_value());
+  request_.frame_stamp_ns = sweeps_.last()->stamp_ns;
   ASSERT_TRUE(Run().ok());
   EXPECT_EQ(log_.Count("Scan"), 1);
   EXPECT_FALSE(result_.swept);
   // A click on a newer frame (the object may have moved since): a new frame.
-  request_.frame_stamp_ns = sweeps_.stamp_ns + 1;
+  request_.frame_stamp_ns = sweeps_.last()->stamp_ns + 1;
   ASSERT_TRUE(Run().ok());
   EXPECT_EQ(log_.Count("Scan"), 2);
   EXPECT_TRUE(result_.swept);

@@ -161,7 +161,8 @@ class FakePerception final : public Perception, FakeCalls {
   }
   absl::StatusOr<PoiEstimate> EstimatePoi(const Ray& ray, const RobotBounds&) override {
     if (absl::Status s = Called("EstimatePoi"); !s.ok()) return s;
-    return PoiEstimate{.p_BoPoi_B = ray.origin + 0.8 * ray.direction,
+    return PoiEstimate{.frame_id = ray.frame_id,
+                       .p_FoPoi_F = ray.origin + 0.8 * ray.direction,
                        .distance_m = 0.8,
                        .source = estimate_source,
                        .segment_valid = true,
@@ -183,7 +184,7 @@ class FakePerception final : public Perception, FakeCalls {
     const bool hit = mode == CastMode::kPaper ? paper_hits : refined_hits;
     if (!hit) return CastOutcome{.miss_reason = "nothing along the ray holds 5 points"};
     return CastOutcome{.hit = Hit{.frame_id = ray.frame_id,
-                                  .p_BoPoi_B = ray.origin + refined_distance_m * ray.direction,
+                                  .p_FoPoi_F = ray.origin + refined_distance_m * ray.direction,
                                   .distance_m = refined_distance_m,
                                   .confidence = refined_confidence,
                                   .refined = refined_fitted,
@@ -244,7 +245,7 @@ class FakeKinematics final : public Kinematics, FakeCalls {
     }
     return out;
   }
-  absl::StatusOr<PathPlan> PlanPath(const PathRequest& request) override {
+  absl::StatusOr<PathPlan> PlanPath(const PathRequest& request, const CancelFn&) override {
     if (absl::Status s = Called("PlanPath"); !s.ok()) return s;
     planned_goals.push_back(static_cast<int>(request.goal.positions[0]));
     last_request = request;

@@ -2,7 +2,7 @@ designate_test(services_test
   SOURCES server_test.cc kinematics_service_test.cc perception_service_test.cc chassis_test.cc
           gateway_service_test.cc perception_map_test.cc designate_test.cc sim_truth.cc
           perception_description_test.cc emulated_rig_test.cc audit_log_test.cc
-          stream_limiter_test.cc approach_test.cc watch_test.cc
+          stream_limiter_test.cc approach_test.cc watch_test.cc stop_test.cc
   DEPS designate_emulators designate_gateway_service designate_perception_service designate_kinematics_service
        designate_orchestrator_service designate_client designate_hardware_drivers designate_wire)
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "absl/strings/match.h"
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
 #include "proto/wire/convert.h"
@@ -275,8 +276,8 @@ TEST_F(ApproachTest, StopAndALostClientStopTheBaseDuringTheDrive) {
         0.011);
     EXPECT_GT(later.pose().x(), 0.0);  // it had started.
     designation.join();
-    EXPECT_EQ(status.error_code(),
-              by_stop ? grpc::StatusCode::ABORTED : grpc::StatusCode::CANCELLED)
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
+    EXPECT_EQ(absl::StrContains(status.error_message(), "(by a Stop)"), by_stop)
         << status.error_message();
   }
 }

@@ -208,6 +208,7 @@ struct SensorCase {
   bool ground;  // the ground is sampled densely enough to designate (a 32-beam lidar's rings on
                 // it lie 5 cm apart at 1.3 m: REFINE refuses it, "click again").
 };
+void PrintTo(const SensorCase& c, std::ostream* os) { *os << c.variant; }
 
 class DesignateBySensorTest : public DesignateTest,
                               public ::testing::WithParamInterface<SensorCase> {
@@ -263,6 +264,28 @@ INSTANTIATE_TEST_SUITE_P(
 // A rig with two 3D sensors (the lidar on the PTU and a depth camera on the mast): the
 // designation takes the one that sees the segment at the least device time, and Scan reaches each
 // by id.
+// GetDiagnostics over the orchestrator lists the gateway's devices and the orchestrator itself,
+// with the count of every write it could not make (none here).
+TEST_F(DesignateTest, TheOrchestratorReportsItsFailedWritesInDiagnostics) {
+  v1::DesignateRequest request;
+  request.set_camera_id("mast_camera");
+  *request.mutable_pixel() = ClickOn(Eigen::Vector3d(1.05, 0.35, 0.12)).pixel;
+  std::vector<v1::DesignateEvent> events;
+  ASSERT_TRUE(Designate(request, &events).ok()) << Said(events);
+  grpc::ClientContext context;
+  v1::GetDiagnosticsResponse diagnostics;
+  ASSERT_TRUE(stub_->GetDiagnostics(&context, {}, &diagnostics).ok());
+  const v1::DeviceDiagnostics* own = nullptr;
+  for (const v1::DeviceDiagnostics& d : diagnostics.devices()) {
+    if (d.id() == "orchestrator") own = &d;
+  }
+  ASSERT_NE(own, nullptr);
+  EXPECT_EQ(own->state(), v1::DeviceDiagnostics::OK) << own->last_error();
+  EXPECT_EQ(own->counters().at("audit_write_failures"), 0);
+  EXPECT_EQ(own->counters().at("joint_history_rejected"), 0);
+  EXPECT_GT(diagnostics.devices_size(), 1);  // the gateway's devices too.
+}
+
 TEST_F(DesignateTest, ARigWithTwoSensorsUsesTheCheaperOne) {
   Start(0.0,
         "range_sensor: [{id: lidar, driver: sim, frame_id: lidar_link}, {id: depth_camera, "
@@ -653,8 +676,11 @@ TEST_P(StopBySensorTest, StopFromAnyClientHaltsARunningExecution) {
   v1::StopResponse stopped;
   ASSERT_TRUE(stub_->Stop(&stop_context, stop, &stopped).ok());
   a.join();
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::ABORTED) << status.error_message();
-  EXPECT_THAT(status.error_message(), HasSubstr("MOVE: gateway: arm 'arm' stopped by Stop"));
+  // The orchestrator cancels the designation first (its call to the gateway with it), and the
+  // gateway latches the Stop.
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("MOVE: the designation was cancelled; the arm "
+                                                "stopped (by a Stop)"));
   EXPECT_TRUE(State().stopped());
   const Eigen::VectorXd halted = Q(State());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
