@@ -17,7 +17,7 @@ designate_library(designate_assets
 
 # The device interfaces, rig building and the pure simulation models.
 designate_library(designate_hardware
-  SOURCES device_clock.cc joint_state_store.cc rig.cc scan_lines.cc sensor_config.cc
+  SOURCES aiming.cc device_clock.cc joint_state_store.cc rig.cc scan_lines.cc sensor_config.cc
           sim/shapes.cc sim/scene.cc sim/sim_world.cc sim/lidar_model.cc sim/depth_models.cc
           sim/renderer.cc replay/pcd_header.cc replay/recording.cc device_health.cc pan_tilt_axis.cc
           real/byte_stream.cc real/endpoint_config.cc real/scip2_protocol.cc real/ptu_protocol.cc

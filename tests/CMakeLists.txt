@@ -17,6 +17,8 @@ target_include_directories(designate_test_support INTERFACE "${PROJECT_SOURCE_DI
 target_compile_definitions(designate_test_support INTERFACE
   DESIGNATE_SHARED_DIR="${DESIGNATE_SHARED_DIR}")
 
+add_subdirectory(geometry)
+add_subdirectory(config)
 add_subdirectory(robot_model)
 add_subdirectory(services)
 add_subdirectory(orchestration)

@@ -57,41 +57,10 @@ absl::Status DesignationRun::Approach(double standoff_m, const absl::Status& fro
         here, "no base pose within ", base.max_drive_m,
         " m brings the POI into the arm's workspace sphere (it is too high or too low)"));
   }
-  Search search;
-  std::vector<int8_t> reachable(candidates.size(), -1);
-  std::vector<Eigen::Vector3d> looked_at_O;  // unseen ground the sensor was aimed at.
-  int blind_said = 0;                        // blind cells the events have told of.
-  for (int look = 0;; ++look) {
-    absl::StatusOr<GroundMap> ground = GroundNow(*now);
-    if (!ground.ok()) return ground.status();
-    if (const int blind = ground->AcceptBlind(looked_at_O, *now, Footprint()); blind > blind_said) {
-      blind_said = blind;
-      Emit(Stage::kApproach,
-           absl::StrFormat("%d cells of %.2f m of ground beside the robot count as seen: %s cannot "
-                           "see them from here (approach.blind_zone_m %.2f m)",
-                           blind, options_.approach.cell_m, sensor_ ? sensor_->id : "the sensor",
-                           options_.approach.blind_zone_m));
-    }
-    absl::StatusOr<Search> found =
-        SearchApproach(*ground, *now, candidates, *X_BaseB, standoff_m, &reachable);
-    if (!found.ok()) return found.status();
-    search = *std::move(found);
-    if (search.chosen || !search.refusal || look >= options_.approach.max_looks) break;
-    // Where would a look open a way? The best route if the unseen ground were only ground.
-    absl::StatusOr<Search> hoped = SearchApproach(ground->Optimistic(looked_at_O), *now, candidates,
-                                                  *X_BaseB, standoff_m, &reachable);
-    if (!hoped.ok()) return hoped.status();
-    if (!hoped->chosen) break;  // obstacles alone block every way: no look can help.
-    const std::vector<Eigen::Vector3d> unseen = ground->Unseen(*now, *hoped->chosen, Footprint());
-    if (unseen.empty()) break;
-    if (absl::Status looked = LookAtUnseen(unseen, *X_OB, &timer); !looked.ok()) return looked;
-    looked_at_O.insert(looked_at_O.end(), unseen.begin(), unseen.end());
-    // A look takes seconds of device time, and the joint history keeps a bounded window: the
-    // next lookups use the joints now (the base and the arm have not moved; the PTU has).
-    absl::StatusOr<JointState> joints = JointsNow(Stage::kApproach);
-    if (!joints.ok()) return joints.status();
-    now_ = *std::move(joints);
-  }
+  absl::StatusOr<Search> searched =
+      SearchWithLooks(*now, candidates, *X_OB, *X_BaseB, standoff_m, &timer);
+  if (!searched.ok()) return searched.status();
+  const Search& search = *searched;
   if (search.chosen) return DriveOrSuggest(*now, *search.chosen, here, &timer);
   if (search.refusal) {
     return absl::FailedPreconditionError(absl::StrCat(
@@ -104,6 +73,49 @@ absl::Status DesignationRun::Approach(double standoff_m, const absl::Status& fro
   }
   return absl::OutOfRangeError(absl::StrCat(here, "the arm has no IK solution from any of ",
                                             search.ik_checks, " base poses tried"));
+}
+
+// The search of Approach, and the looks at unseen ground between its rounds (above).
+absl::StatusOr<DesignationRun::Search> DesignationRun::SearchWithLooks(
+    const geometry::Pose2d& now, const std::vector<ApproachCandidate>& candidates,
+    const Eigen::Isometry3d& X_OB, const Eigen::Isometry3d& X_BaseB, double standoff_m,
+    StageTimer* timer) {
+  Search search;
+  std::vector<int8_t> reachable(candidates.size(), -1);
+  std::vector<Eigen::Vector3d> looked_at_O;  // unseen ground the sensor was aimed at.
+  int blind_said = 0;                        // blind cells the events have told of.
+  for (int look = 0;; ++look) {
+    absl::StatusOr<GroundMap> ground = GroundNow(now);
+    if (!ground.ok()) return ground.status();
+    if (const int blind = ground->AcceptBlind(looked_at_O, now, Footprint()); blind > blind_said) {
+      blind_said = blind;
+      Emit(Stage::kApproach,
+           absl::StrFormat("%d cells of %.2f m of ground beside the robot count as seen: %s cannot "
+                           "see them from here (approach.blind_zone_m %.2f m)",
+                           blind, options_.approach.cell_m, sensor_ ? sensor_->id : "the sensor",
+                           options_.approach.blind_zone_m));
+    }
+    absl::StatusOr<Search> found =
+        SearchApproach(*ground, now, candidates, X_BaseB, standoff_m, &reachable);
+    if (!found.ok()) return found.status();
+    search = *std::move(found);
+    if (search.chosen || !search.refusal || look >= options_.approach.max_looks) break;
+    // Where would a look open a way? The best route if the unseen ground were only ground.
+    absl::StatusOr<Search> hoped = SearchApproach(ground->Optimistic(looked_at_O), now, candidates,
+                                                  X_BaseB, standoff_m, &reachable);
+    if (!hoped.ok()) return hoped.status();
+    if (!hoped->chosen) break;  // obstacles alone block every way: no look can help.
+    const std::vector<Eigen::Vector3d> unseen = ground->Unseen(now, *hoped->chosen, Footprint());
+    if (unseen.empty()) break;
+    if (absl::Status looked = LookAtUnseen(unseen, X_OB, timer); !looked.ok()) return looked;
+    looked_at_O.insert(looked_at_O.end(), unseen.begin(), unseen.end());
+    // A look takes seconds of device time, and the joint history keeps a bounded window: the
+    // next lookups use the joints now (the base and the arm have not moved; the PTU has).
+    absl::StatusOr<JointState> joints = JointsNow(Stage::kApproach);
+    if (!joints.ok()) return joints.status();
+    now_ = *std::move(joints);
+  }
+  return search;
 }
 
 // Candidates in drive-time order, each whose IK the arm has: the straight drive when the map

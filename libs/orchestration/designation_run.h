@@ -125,6 +125,11 @@ class DesignationRun {
                                         const std::vector<ApproachCandidate>& candidates,
                                         const Eigen::Isometry3d& X_BaseB, double standoff_m,
                                         std::vector<int8_t>* reachable);
+  absl::StatusOr<Search> SearchWithLooks(const geometry::Pose2d& now,
+                                         const std::vector<ApproachCandidate>& candidates,
+                                         const Eigen::Isometry3d& X_OB,
+                                         const Eigen::Isometry3d& X_BaseB, double standoff_m,
+                                         StageTimer* timer);
   absl::Status DriveOrSuggest(const geometry::Pose2d& now, const ApproachRoute& route,
                               const std::string& here, StageTimer* timer);
   absl::StatusOr<bool> ReachableFrom(const geometry::Pose2d& pose, const Eigen::Isometry3d& X_BaseB,

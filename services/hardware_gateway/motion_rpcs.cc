@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "libs/robot_model/look_at.h"
+#include "hardware_gateway/aiming.h"
 #include "proto/wire/convert.h"
 #include "proto/wire/status.h"
 #include "services/hardware_gateway/gateway_service.h"
@@ -21,62 +21,9 @@ grpc::Status NoDevice(const char* what) {
   return wire::ToGrpcStatus(absl::NotFoundError(absl::StrCat("this rig has no ", what)));
 }
 
-// The link the PTU aims: the mount link of the sensor it carries when it has one in the URDF,
-// else the tilt joint's child link (its +x).
-int AimedLink(const hardware::Rig& rig) {
-  const robot_model::RobotModel& model = rig.model();
-  const hardware::RangeSensor* sensor = rig.PointedSensor();
-  if (sensor != nullptr && model.HasLink(sensor->mount_link())) {
-    return *model.FindLink(sensor->mount_link());
-  }
-  return model.joint(*model.FindJoint(rig.pan_tilt()->tilt_joint())).child_link;
-}
-
-// The aimed frame in AimedLink: the sensor's view centre (its boresight) on +x.
-Eigen::Isometry3d AimedFrame(const hardware::Rig& rig) {
-  const hardware::RangeSensor* sensor = rig.PointedSensor();
-  if (sensor == nullptr || !rig.model().HasLink(sensor->mount_link()))
-    return Eigen::Isometry3d::Identity();
-  return robot_model::BoresightFrame(sensor->X_LS(), sensor->view().Boresight());
-}
-
-absl::StatusOr<robot_model::LookAtAngles> LookAt(const hardware::Rig& rig,
-                                                 const Eigen::Vector3d& p_W) {
-  const hardware::JointStateStore& joints = rig.joints();
-  const int pan = *joints.Index(rig.pan_tilt()->pan_joint());
-  const int tilt = *joints.Index(rig.pan_tilt()->tilt_joint());
-  return robot_model::SolveLookAt(rig.model(), joints.Get().positions, pan, tilt, AimedLink(rig),
-                                  p_W, AimedFrame(rig));
-}
-
 absl::Status CheckAngle(const char* name, double value) {
   if (std::isfinite(value)) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat(name, " is not finite (", value, ")"));
-}
-
-// The tilts a sensor takes from an explicit window must lie within the PTU's limits: the whole
-// window for a swept sensor, the centre for a pointed one (it points there and takes one frame: the
-// orchestrator sends it a window a milliradian wide round a tilt that may sit on a limit), none
-// for a sensor the PTU does not carry (the window does not move it).
-absl::Status CheckTiltsUsed(const hardware::ScanWindow& window, geometry::SensorKind kind,
-                            const hardware::PanTilt& ptu) {
-  const robot_model::JointLimits limits = ptu.tilt_limits();
-  const auto outside = [&](double tilt) {
-    return tilt < limits.lower - 1e-9 || tilt > limits.upper + 1e-9;
-  };
-  const std::string joint = absl::StrCat("the tilt limits [", limits.lower, ", ", limits.upper,
-                                         "] of joint '", ptu.tilt_joint(), "'");
-  if (kind == geometry::SensorKind::kSwept2d &&
-      (outside(window.tilt_min) || outside(window.tilt_max))) {
-    return absl::InvalidArgumentError(absl::StrCat("the tilt window [", window.tilt_min, ", ",
-                                                   window.tilt_max, "] rad leaves ", joint));
-  }
-  const double centre = 0.5 * (window.tilt_min + window.tilt_max);
-  if (kind == geometry::SensorKind::kPointed3d && outside(centre)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "tilt_center ", centre, " rad (where the pointed sensor looks) leaves ", joint));
-  }
-  return absl::OkStatus();
 }
 
 }  // namespace
@@ -109,7 +56,7 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
   } else if (request->has_look_at()) {
     absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request->look_at(), "look_at");
     if (!p_W.ok()) return wire::ToGrpcStatus(p_W.status());
-    absl::StatusOr<robot_model::LookAtAngles> angles = LookAt(*rig_, *p_W);
+    absl::StatusOr<robot_model::LookAtAngles> angles = hardware::LookAtPoint(*rig_, *p_W);
     if (!angles.ok()) return wire::ToGrpcStatus(angles.status());
     pan = angles->pan;
     tilt = angles->tilt;
@@ -134,32 +81,9 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
     if (ptu == nullptr)
       return absl::FailedPreconditionError("use_look_at needs a pan-tilt unit; this rig has none");
     const double extent = request.extent_m() == 0 ? kDefaultExtentM : request.extent_m();
-    if (!std::isfinite(extent) || extent < 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("extent_m must be >= 0, got ", request.extent_m()));
-    }
     absl::StatusOr<Eigen::Vector3d> p_W = PointInWorld(request.look_at(), "look_at");
     if (!p_W.ok()) return p_W.status();
-    absl::StatusOr<robot_model::LookAtAngles> angles = LookAt(*rig_, *p_W);
-    if (!angles.ok()) return angles.status();
-    const Eigen::Vector3d p_WS =
-        (rig_->model().CalcLinkPose(AimedLink(*rig_), rig_->joints().Get().positions) *
-         AimedFrame(*rig_))
-            .translation();
-    const double half = std::atan2(extent / 2, (*p_W - p_WS).norm());
-    const robot_model::JointLimits limits = ptu->tilt_limits();
-    // A point beyond a tilt limit (the ground right beside the robot, below the lowest tilt) gets
-    // the same sweep moved inside the limits: the nearest the sensor sees of it.
-    double low = angles->tilt - half, high = angles->tilt + half;
-    if (high > limits.upper) {
-      low -= high - limits.upper;
-      high = limits.upper;
-    }
-    if (low < limits.lower) {
-      high = std::min(limits.upper, high + limits.lower - low);
-      low = limits.lower;
-    }
-    return hardware::ScanWindow{angles->pan, low, high};
+    return hardware::LookAtWindow(*rig_, *p_W, extent);
   }
   if (request.tilt_range() == 0) return sensor.DefaultWindow();
   for (const auto& [name, value] :
@@ -174,7 +98,7 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
   const hardware::ScanWindow window{request.pan(), request.tilt_center() - request.tilt_range() / 2,
                                     request.tilt_center() + request.tilt_range() / 2};
   if (ptu != nullptr) {
-    if (absl::Status s = CheckTiltsUsed(window, sensor.kind(), *ptu); !s.ok()) return s;
+    if (absl::Status s = hardware::CheckTiltsUsed(window, sensor.kind(), *ptu); !s.ok()) return s;
   }
   return window;
 }

@@ -1,9 +1,9 @@
 #pragma once
 
 // gRPC adapter for perception (designate.v1.Perception) over libs/perception: pixel to ray, POI
-// estimate, scan window, the voxel map (libs/perception/voxel_map.h, a hashed grid) with the robot self-filter, and ray casting. The map is
-// kept in the map frame M (a link of the robot's URDF, the arm base by default). Map RPCs are
-// in map_rpcs.cc; configuration in build.cc.
+// estimate, scan window, the voxel map (libs/perception/voxel_map.h, a hashed grid) with the robot
+// self-filter, and ray casting. The map is kept in the map frame M (a link of the robot's URDF, the
+// arm base by default). Map RPCs are in map_rpcs.cc; configuration in build.cc.
 
 #include <memory>
 #include <string>

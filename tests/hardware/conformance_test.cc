@@ -21,6 +21,7 @@
 
 #include "hardware_gateway/emulators/emulated_rig.h"
 #include "hardware_gateway/rig.h"
+#include "tests/support/wait.h"
 
 namespace designate::hardware {
 namespace {
@@ -163,10 +164,8 @@ TEST_P(ConformanceTest, CamerasDeliverCalibratedFramesWithStampsThatNeverGoBack)
   for (const auto& camera : rig().cameras()) {
     EXPECT_TRUE(rig().model().HasLink(camera->frame_id())) << camera->id();
     absl::StatusOr<CameraImage> first = camera->Capture();
-    for (int i = 0; i < 50 && !first.ok(); ++i) {  // a real camera's first frame may be coming.
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      first = camera->Capture();
-    }
+    testing::WaitFor(  // a real camera's first frame may be coming.
+        [&] { return (first = camera->Capture()).ok(); }, std::chrono::seconds(5));
     ASSERT_TRUE(first.ok()) << camera->id() << ": " << first.status();
     EXPECT_EQ(first->width, camera->calibration().width) << camera->id();
     EXPECT_EQ(first->height, camera->calibration().height) << camera->id();
@@ -241,8 +240,12 @@ TEST_P(ConformanceTest, StopHaltsThePanTiltUnitWithinAControlPeriod) {
   ASSERT_TRUE(ptu->MoveTo(pan.lower + 0.05, ptu->State().tilt).ok());
   absl::StatusOr<double> moved;
   Steady::time_point stopped_at;
+  const double start_pan = ptu->State().pan;
   std::thread mover([&] { moved = ptu->MoveTo(pan.upper - 0.05, ptu->State().tilt); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Under way: the pan has left where it started (every driver reports its position; not every
+  // one a moving flag while it goes).
+  EXPECT_TRUE(testing::WaitFor([&] { return ptu->State().pan > start_pan + 0.02; }))
+      << "the move never began";
   stopped_at = Steady::now();
   rig().gate().Stop("conformance");
   mover.join();
@@ -285,7 +288,7 @@ TEST_P(ConformanceTest, StopHaltsTheArmWithinAControlPeriodAndOneTrajectoryRunsA
   absl::Status executed;
   std::thread mover(
       [&] { executed = arm->Execute(slow, [](const ArmProgress&) { return true; }); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_TRUE(testing::WaitFor([&] { return arm->moving(); })) << "the first move never began";
   absl::Status second = arm->Execute(slow, [](const ArmProgress&) { return true; });
   EXPECT_EQ(second.code(), absl::StatusCode::kAborted) << second;
   EXPECT_THAT(std::string(second.message()), HasSubstr(arm->id()));

@@ -16,6 +16,7 @@
 #include "hardware_gateway/driver_registry.h"
 #include "hardware_gateway/emulators/emulated_rig.h"
 #include "hardware_gateway/rig.h"
+#include "tests/support/wait.h"
 
 namespace designate::hardware {
 namespace {
@@ -173,10 +174,8 @@ TEST_F(RealDevicesTest, AStalledLidarIsDeadlineExceededWithinItsTimeout) {
   EXPECT_LT(took, 4.0);
   emulated_->lidar().SetFaults({});
   absl::StatusOr<std::vector<ScanLine>> lines;
-  for (int i = 0; i < 10 && !lines.ok(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    lines = Sweep();
-  }
+  testing::WaitFor([&] { return (lines = Sweep()).ok(); }, std::chrono::seconds(10),
+                   std::chrono::milliseconds(50));
   EXPECT_TRUE(lines.ok()) << lines.status();
 }
 
@@ -207,7 +206,12 @@ TEST_F(RealDevicesTest, StopHaltsThePtuWithinAControlPeriod) {
   PanTilt* ptu = rig_->pan_tilt();
   ASSERT_TRUE(ptu->MoveTo(-1.0, 0.3).ok());
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // Once the unit is on its way (its emulator's pan has left the start), Stop.
+    testing::WaitFor([&] {
+      double pan = 0, tilt = 0;
+      emulated_->ptu().Angles(&pan, &tilt);
+      return pan > -0.9;
+    });
     rig_->gate().Stop("test");
   });
   const auto start = std::chrono::steady_clock::now();
@@ -232,17 +236,17 @@ TEST_F(RealDevicesTest, AnIdlePtuThatGoesAwayShowsDownWithoutACommand) {
   emulator::PtuFaults faults;
   faults.drop_after_commands = 0;  // the idle poll's next query finds the connection gone.
   emulated_->ptu().SetFaults(faults);
-  DeviceHealth health = rig_->pan_tilt()->Health();
-  for (int i = 0; i < 40 && health.state == DeviceHealth::State::kOk; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  DeviceHealth health;
+  testing::WaitFor([&] {
     health = rig_->pan_tilt()->Health();
-  }
+    return health.state != DeviceHealth::State::kOk;
+  });
   EXPECT_EQ(health.state, DeviceHealth::State::kDown) << health.detail;
   // The drop was once: a later poll reconnects, still without a command.
-  for (int i = 0; i < 60 && health.state != DeviceHealth::State::kOk; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  testing::WaitFor([&] {
     health = rig_->pan_tilt()->Health();
-  }
+    return health.state == DeviceHealth::State::kOk;
+  });
   EXPECT_EQ(health.state, DeviceHealth::State::kOk) << health.detail;
   EXPECT_GE(health.counters["reconnects"], 1);
 }
@@ -345,10 +349,7 @@ TEST_F(OpenCvCameraTest, AVideoFileLoopsWithFreshStampsAndGetFrameNeverWaits) {
   ASSERT_NE(rig, nullptr);
   Camera* camera = rig->cameras().front().get();
   absl::StatusOr<CameraImage> image;
-  for (int i = 0; i < 50 && !image.ok(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    image = camera->Capture();
-  }
+  testing::WaitFor([&] { return (image = camera->Capture()).ok(); }, std::chrono::seconds(5));
   ASSERT_TRUE(image.ok()) << image.status();
   EXPECT_EQ(image->width, 64);
   int64_t last = image->stamp_ns;

@@ -17,6 +17,7 @@
 #include "proto/wire/convert.h"
 #include "tests/services/in_process_stack.h"
 #include "tests/services/sim_truth.h"
+#include "tests/support/wait.h"
 
 namespace designate {
 namespace {
@@ -253,11 +254,9 @@ TEST_F(ApproachTest, StopAndALostClientStopTheBaseDuringTheDrive) {
       }
       status = reader->Finish();
     });
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (!Base().moving() && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    ASSERT_TRUE(Base().moving()) << "the base never started";
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ASSERT_TRUE(testing::WaitFor([&] { return Base().moving(); })) << "the base never started";
+    // Under way: a few centimetres driven.
+    ASSERT_TRUE(testing::WaitFor([&] { return Base().pose().x() > 0.02; }));
     if (by_stop) {
       grpc::ClientContext stop_context;
       v1::StopRequest stop;

@@ -17,6 +17,7 @@
 #include "proto/wire/convert.h"
 #include "tests/services/in_process_stack.h"
 #include "tests/services/sim_truth.h"
+#include "tests/support/wait.h"
 
 namespace designate {
 namespace {
@@ -376,8 +377,8 @@ TEST_F(DesignateTest, AStreamingLidarFeedsARollingMapThatDesignates) {
     EXPECT_TRUE(perception->GetMapInfo(&context, {}, &info).ok());
     return info;
   };
-  for (int i = 0; i < 300 && map_info().scans() < 2; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(testing::WaitFor([&] { return map_info().scans() >= 2; }, std::chrono::seconds(15)));
+  // Long enough for the stream to add many more frames than the window keeps.
   std::this_thread::sleep_for(std::chrono::seconds(5));
   const v1::MapInfo info = map_info();
   EXPECT_GE(info.scans(), 2u);
@@ -667,9 +668,8 @@ TEST_P(StopBySensorTest, StopFromAnyClientHaltsARunningExecution) {
     }
     status = reader->Finish();
   });
-  for (int i = 0; i < 6000 && !moving; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_TRUE(moving) << "the execution never started moving";
+  ASSERT_TRUE(testing::WaitFor([&] { return moving.load(); }, std::chrono::seconds(60)))
+      << "the execution never started moving";
   grpc::ClientContext stop_context;
   v1::StopRequest stop;
   stop.set_client_id("ocu-z");
