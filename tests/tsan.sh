@@ -3,14 +3,14 @@
 # stop, approach and watch tests), hardware (drivers, emulators, the conformance suite) and
 # orchestration (the session keeper, leases). Builds them with Debian's clang-14 into build-tsan
 # and runs each; any data race TSan reports fails it (halt_on_error). Prints one line per suite.
-#   tests/tsan.sh [GTEST_FILTER]
+#   tests/tsan.sh [GTEST_FILTER]        (DESIGNATE_TSAN_SUITES="a_test b_test" for fewer suites)
 # Not part of ./tests/run.sh: a cold build and run take long on two cores (docs/status.md says
 # how long); run it after changing anything threads share.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 dir="$root/build-tsan"
 filter=${1:-*}
-suites=(orchestration_test services_test hardware_test real_devices_test conformance_test)
+read -r -a suites <<< "${DESIGNATE_TSAN_SUITES:-orchestration_test services_test hardware_test real_devices_test conformance_test}"
 if [[ ! -f $dir/CMakeCache.txt ]]; then
   mkdir -p "$dir"
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$dir" -DDESIGNATE_TSAN=ON \

@@ -15,7 +15,7 @@ namespace designate::orchestration::internal {
 // AIM and SCAN, one sweep at a time: a designation waits for another's sweep, then may reuse it.
 absl::Status DesignationRun::Acquire() {
   SweepMemory::Turn turn(sweeps_);
-  ScanWindow window;
+  ScanPlan window;
   bool reuse = false;
   bool streaming = false;
   {
@@ -44,7 +44,7 @@ namespace {
 
 // Device work a plan needs, least first: a streaming sensor that sees the segment, a frame
 // sensor that does, one to point, a sweep (which points too, then tilts through the window).
-int Cost(const RangeSensorInfo& sensor, const ScanWindow& window) {
+int Cost(const RangeSensorInfo& sensor, const ScanPlan& window) {
   if (sensor.kind == geometry::SensorKind::kContinuous3d) return 0;  // its data comes anyway.
   if (sensor.kind == geometry::SensorKind::kSwept2d) return 3;
   return window.aim ? 2 : 1;
@@ -54,14 +54,14 @@ int Cost(const RangeSensorInfo& sensor, const ScanWindow& window) {
 
 // Plans every sensor and keeps the cheapest that can cover the segment; when none can, the
 // first one's refusal (FAILED_PRECONDITION "outside depth_camera's view") names every sensor.
-absl::Status DesignationRun::ChooseSensor(ScanWindow* window) {
+absl::Status DesignationRun::ChooseSensor(ScanPlan* window) {
   const std::vector<RangeSensorInfo> sensors =
       robot_.sensors.empty() ? std::vector<RangeSensorInfo>{RangeSensorInfo{}} : robot_.sensors;
   absl::Status refused;
   std::string reasons;
   int best = -1;
   for (size_t k = 0; k < sensors.size(); ++k) {
-    absl::StatusOr<ScanWindow> planned = ports_.perception->PlanScan(
+    absl::StatusOr<ScanPlan> planned = ports_.perception->PlanScan(
         InMap(ray_B_), InMap(estimate_B_), now_, sensors[k], robot_.ptu_joint_names);
     if (!planned.ok()) {
       if (refused.ok()) refused = planned.status();
@@ -86,7 +86,7 @@ absl::Status DesignationRun::ChooseSensor(ScanWindow* window) {
 // and the map (which a restart or ClearMap may have emptied since) has a hit along the ray. A hit
 // from a sweep aimed elsewhere is not enough: it may be a grazed edge in front of the object. A
 // frame sensor's data must also be newer than the clicked frame (the object may have moved).
-absl::StatusOr<bool> DesignationRun::CanReuse(const ScanWindow& window,
+absl::StatusOr<bool> DesignationRun::CanReuse(const ScanPlan& window,
                                               const SweepMemory::Turn& turn) {
   const std::optional<SweepMemory::Sweep>& last = turn.last();
   if (options_.reuse_age_s <= 0 || !last || last->sensor_id != sensor_->id) return false;
@@ -110,7 +110,7 @@ absl::StatusOr<bool> DesignationRun::CanReuse(const ScanWindow& window,
   return true;
 }
 
-absl::Status DesignationRun::Aim(const ScanWindow& window, StageTimer* timer) {
+absl::Status DesignationRun::Aim(const ScanPlan& window, StageTimer* timer) {
   const std::string& name = sensor_->id.empty() ? std::string("the 3D sensor") : sensor_->id;
   if (!window.aim) {
     Emit(Stage::kAim, absl::StrCat("skipped: ", window.message));
@@ -159,10 +159,10 @@ absl::Status DesignationRun::AwaitStream() {
   }
 }
 
-absl::Status DesignationRun::Scan(const ScanWindow& window, SweepMemory::Turn* turn) {
+absl::Status DesignationRun::Scan(const ScanPlan& window, SweepMemory::Turn* turn) {
   StageTimer timer(Stage::kScan, result_);
   const bool frame_sensor = sensor_->kind != geometry::SensorKind::kSwept2d;
-  ScanWindow swept = window;
+  ScanPlan swept = window;
   // A frame sensor's window is a point (where the PTU is to be); a swept one's at least a few
   // lines.
   constexpr double kFrameWindowRad = 1e-3;
@@ -188,7 +188,7 @@ absl::Status DesignationRun::Scan(const ScanWindow& window, SweepMemory::Turn* t
   return Cancelled(Stage::kScan);
 }
 
-absl::StatusOr<InsertSummary> DesignationRun::ScanIntoMap(Stage stage, const ScanWindow& window,
+absl::StatusOr<InsertSummary> DesignationRun::ScanIntoMap(Stage stage, const ScanPlan& window,
                                                           StageTimer* timer) {
   absl::StatusOr<std::unique_ptr<MapWriter>> map = ports_.perception->BeginInsert();
   if (!map.ok()) return AtStage(stage, map.status());
@@ -212,7 +212,7 @@ absl::Status DesignationRun::LookAtUnseen(const std::vector<Eigen::Vector3d>& un
   centre /= static_cast<double>(unseen_O.size());
   double extent = options_.approach.cell_m;
   for (const Eigen::Vector3d& p : unseen_O) extent = std::max(extent, 2 * (p - centre).norm());
-  ScanWindow window{.look_at_B = X_OB.inverse() * centre, .extent_m = extent};
+  ScanPlan window{.look_at_B = X_OB.inverse() * centre, .extent_m = extent};
   absl::StatusOr<InsertSummary> inserted = ScanIntoMap(Stage::kApproach, window, timer);
   if (!inserted.ok()) return inserted.status();
   ForgetSweep();  // the sensor now points elsewhere.

@@ -78,15 +78,14 @@ class DesignationRun {
 
   // --- acquisition.cc: AIM and SCAN.
   absl::Status Acquire();
-  absl::Status ChooseSensor(ScanWindow* window);
-  absl::StatusOr<bool> CanReuse(const ScanWindow& window, const SweepMemory::Turn& turn);
-  absl::Status Aim(const ScanWindow& window, StageTimer* timer);
-  absl::Status Scan(const ScanWindow& window, SweepMemory::Turn* turn);
+  absl::Status ChooseSensor(ScanPlan* window);
+  absl::StatusOr<bool> CanReuse(const ScanPlan& window, const SweepMemory::Turn& turn);
+  absl::Status Aim(const ScanPlan& window, StageTimer* timer);
+  absl::Status Scan(const ScanPlan& window, SweepMemory::Turn* turn);
   absl::Status AwaitStream();
   /// The chosen sensor's data over `window` into the map: device time into `timer`, CANCELLED
   /// (at `stage`) once cancelled, else the first error of the scan or the insertion.
-  absl::StatusOr<InsertSummary> ScanIntoMap(Stage stage, const ScanWindow& window,
-                                            StageTimer* timer);
+  absl::StatusOr<InsertSummary> ScanIntoMap(Stage stage, const ScanPlan& window, StageTimer* timer);
   /// One look of the 3D sensor at the unseen ground (O) along a drive, into the map.
   absl::Status LookAtUnseen(const std::vector<Eigen::Vector3d>& unseen_O,
                             const Eigen::Isometry3d& X_OB, StageTimer* timer);

@@ -107,9 +107,10 @@ struct RangeSensorInfo {
   geometry::FieldOfView view;
 };
 
-/// How to cover the ray with one sensor (radians): where to point it and, for a swept sensor,
-/// the tilt range to sweep.
-struct ScanWindow {
+/// How to cover the ray with one sensor (radians): where to point it, whether to, and for a swept
+/// sensor the tilt range to sweep, with what was decided. (Perception's ScanWindow and the
+/// gateway's ScanWindow are the tilt interval itself, at a pan: what a sweep covers.)
+struct ScanPlan {
   double pan = 0, tilt_center = 0, tilt_range = 0;
   bool clamped = false;       // the window was cut at a tilt limit.
   bool aim = true;            // false: the sensor sees the segment where it is.
@@ -222,7 +223,7 @@ class Devices {
   virtual absl::StatusOr<int64_t> Aim(double pan, double tilt) = 0;
   /// Takes the sensor `sensor_id`'s data over `window` (a sweep, or one frame) into `map`, chunk
   /// by chunk; the device time it took (ns). Stops early once `cancelled` is true.
-  virtual absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const ScanWindow& window,
+  virtual absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const ScanPlan& window,
                                        MapWriter& map, const CancelFn& cancelled) = 0;
   /// Moves the arm along `trajectory`, calling `progress` with the fraction done; true when the
   /// end was reached. Stops the arm once `cancelled` is true.
@@ -252,9 +253,9 @@ class Perception {
   virtual absl::StatusOr<PoiEstimate> EstimatePoi(const Ray& ray, const RobotBounds& bounds) = 0;
   /// How `sensor` covers the ray's reachable segment from the joints `now` (ptu_joint_names:
   /// pan, tilt; empty without a PTU). FAILED_PRECONDITION when it cannot (outside its view).
-  virtual absl::StatusOr<ScanWindow> PlanScan(const Ray& ray, const PoiEstimate& estimate,
-                                              const JointState& now, const RangeSensorInfo& sensor,
-                                              const std::vector<std::string>& ptu_joint_names) = 0;
+  virtual absl::StatusOr<ScanPlan> PlanScan(const Ray& ray, const PoiEstimate& estimate,
+                                            const JointState& now, const RangeSensorInfo& sensor,
+                                            const std::vector<std::string>& ptu_joint_names) = 0;
   virtual absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) = 0;
   virtual absl::StatusOr<std::unique_ptr<MapWriter>> BeginInsert() = 0;
   virtual absl::StatusOr<VoxelSet> GetOccupiedVoxels(const MapRegion& within) = 0;

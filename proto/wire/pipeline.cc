@@ -139,13 +139,13 @@ void ToProto(const orchestration::PoiEstimate& estimate, v1::EstimatePoiResponse
   out->set_segment_far_m(estimate.segment_far_m);
 }
 
-orchestration::ScanWindow FromProto(const v1::PlanScanResponse& window) {
-  return orchestration::ScanWindow{.pan = window.pan(),
-                                   .tilt_center = window.tilt_center(),
-                                   .tilt_range = window.tilt_range(),
-                                   .clamped = window.clamped(),
-                                   .aim = window.aim(),
-                                   .message = window.message()};
+orchestration::ScanPlan FromProto(const v1::PlanScanResponse& window) {
+  return orchestration::ScanPlan{.pan = window.pan(),
+                                 .tilt_center = window.tilt_center(),
+                                 .tilt_range = window.tilt_range(),
+                                 .clamped = window.clamped(),
+                                 .aim = window.aim(),
+                                 .message = window.message()};
 }
 
 orchestration::CastOutcome FromProto(const v1::CastRayResponse& cast) {

@@ -33,7 +33,7 @@ absl::StatusOr<orchestration::MobileBaseInfo> FromProto(const v1::MobileBaseInfo
 absl::StatusOr<orchestration::PoiEstimate> FromProto(const v1::EstimatePoiResponse& estimate,
                                                      const std::string& frame_id);
 void ToProto(const orchestration::PoiEstimate& estimate, v1::EstimatePoiResponse* out);
-orchestration::ScanWindow FromProto(const v1::PlanScanResponse& window);
+orchestration::ScanPlan FromProto(const v1::PlanScanResponse& window);
 orchestration::CastOutcome FromProto(const v1::CastRayResponse& cast);
 orchestration::VoxelSet FromProto(const v1::VoxelSet& voxels);
 void ToProto(const orchestration::VoxelSet& voxels, v1::VoxelSet* out);

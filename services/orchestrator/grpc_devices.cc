@@ -55,8 +55,7 @@ class GrpcDevices final : public orchestration::Devices {
     return aimed.device_time_ns();
   }
 
-  absl::StatusOr<int64_t> Scan(const std::string& sensor_id,
-                               const orchestration::ScanWindow& window,
+  absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const orchestration::ScanPlan& window,
                                orchestration::MapWriter& map, const CancelFn& cancelled) override {
     grpc::ClientContext c;
     SetDeadline(&c, timeouts_.scan_s);

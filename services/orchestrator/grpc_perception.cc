@@ -90,7 +90,7 @@ class GrpcPerception final : public orchestration::Perception {
     return estimate;
   }
 
-  absl::StatusOr<orchestration::ScanWindow> PlanScan(
+  absl::StatusOr<orchestration::ScanPlan> PlanScan(
       const orchestration::Ray& ray, const orchestration::PoiEstimate& estimate,
       const orchestration::JointState& now, const orchestration::RangeSensorInfo& sensor,
       const std::vector<std::string>& ptu_joint_names) override {

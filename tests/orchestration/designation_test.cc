@@ -380,7 +380,7 @@ TEST_F(DesignationTest, OfSeveralSensorsTheOneNeedingLeastDeviceWorkIsUsed) {
   robot_.sensors = {Sensor("lidar", geometry::SensorKind::kSwept2d),
                     Sensor("ptu_rgbd", geometry::SensorKind::kPointed3d),
                     Sensor("depth_camera", geometry::SensorKind::kFixed3d)};
-  perception_.plans["ptu_rgbd"] = ScanWindow{.pan = 0.4, .tilt_center = 0.1, .aim = true};
+  perception_.plans["ptu_rgbd"] = ScanPlan{.pan = 0.4, .tilt_center = 0.1, .aim = true};
   perception_.plans["depth_camera"] =
       absl::FailedPreconditionError("the object is outside depth_camera's view");
   ASSERT_TRUE(Run().ok());
@@ -399,7 +399,7 @@ TEST_F(DesignationTest, OfSeveralSensorsTheOneNeedingLeastDeviceWorkIsUsed) {
 TEST_F(DesignationTest, AStreamingSensorIsNeverScannedTheMapNeedsAFrameAfterTheClick) {
   robot_.sensors = {Sensor("lidar", geometry::SensorKind::kSwept2d),
                     Sensor("lidar3d", geometry::SensorKind::kContinuous3d)};
-  perception_.plans["lidar3d"] = ScanWindow{.aim = false, .message = "sees the segment"};
+  perception_.plans["lidar3d"] = ScanPlan{.aim = false, .message = "sees the segment"};
   // The click is "now" (no stamp): the joints read at RAY, 1 ms after devices_.stamp_ns.
   perception_.newest_scan_stamp_ns = devices_.stamp_ns + 51'000'000;  // 50 ms after the click.
   const absl::Status streamed = Run();

@@ -116,8 +116,8 @@ class FakeDevices final : public Devices, FakeCalls {
     aimed_tilt = tilt;
     return aim_device_ns;
   }
-  absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const ScanWindow& window,
-                               MapWriter& map, const CancelFn& cancelled) override {
+  absl::StatusOr<int64_t> Scan(const std::string& sensor_id, const ScanPlan& window, MapWriter& map,
+                               const CancelFn& cancelled) override {
     if (absl::Status s = Called("Scan"); !s.ok()) return s;
     scanned_sensor = sensor_id;
     scanned_range = window.tilt_range;
@@ -169,14 +169,14 @@ class FakePerception final : public Perception, FakeCalls {
                        .segment_near_m = 0.2,
                        .segment_far_m = 1.1};
   }
-  absl::StatusOr<ScanWindow> PlanScan(const Ray&, const PoiEstimate&, const JointState&,
-                                      const RangeSensorInfo& sensor,
-                                      const std::vector<std::string>& ptu_joint_names) override {
+  absl::StatusOr<ScanPlan> PlanScan(const Ray&, const PoiEstimate&, const JointState&,
+                                    const RangeSensorInfo& sensor,
+                                    const std::vector<std::string>& ptu_joint_names) override {
     if (absl::Status s = Called("PlanScan"); !s.ok()) return s;
     planned_sensors.push_back(sensor.id);
     planned_ptu_joints = ptu_joint_names;
     const auto it = plans.find(sensor.id);
-    return it == plans.end() ? absl::StatusOr<ScanWindow>(window) : it->second;
+    return it == plans.end() ? absl::StatusOr<ScanPlan>(window) : it->second;
   }
   absl::StatusOr<CastOutcome> CastRay(const Ray& ray, CastMode mode) override {
     if (absl::Status s = Called(mode == CastMode::kPaper ? "CastPaper" : "CastRefined"); !s.ok())
@@ -210,8 +210,8 @@ class FakePerception final : public Perception, FakeCalls {
   std::vector<MapRegion> voxels_within;  // each GetOccupiedVoxels call's region.
   EstimateSource estimate_source = EstimateSource::kSphere;
   int64_t newest_scan_stamp_ns = 0;  // what the map's newest scan says (a continuous feed).
-  ScanWindow window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};
-  std::map<std::string, absl::StatusOr<ScanWindow>> plans;  // by sensor id; others: window.
+  ScanPlan window{.pan = 0.3, .tilt_center = 0.5, .tilt_range = 0.2};
+  std::map<std::string, absl::StatusOr<ScanPlan>> plans;  // by sensor id; others: window.
   std::vector<std::string> planned_sensors, planned_ptu_joints;
   bool paper_hits = true, refined_hits = true;
   bool refined_fitted = true;  // the refined hit came from a fitted surface.

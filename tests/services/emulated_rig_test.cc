@@ -14,6 +14,7 @@
 #include "libs/robot_model/urdf_parser.h"
 #include "tests/services/in_process_stack.h"
 #include "tests/services/sim_truth.h"
+#include "tests/support/wait.h"
 
 namespace designate {
 namespace {
@@ -125,11 +126,13 @@ TEST_F(EmulatedRigTest, BadSumsAtTwoPercentAreCountedAndTheSweepStillDesignates)
   testing::Click click;
   grpc::Status s = DesignateBox(&events, &click);
   EXPECT_TRUE(s.ok()) << s.error_message();
-  // A sweep and the streaming around it: a few hundred scans, so a few bad ones.
-  std::this_thread::sleep_for(std::chrono::seconds(3));
-  const auto counters = Diagnostics("lidar").counters();
-  ASSERT_TRUE(counters.contains("checksum_errors"));
-  EXPECT_GT(counters.at("checksum_errors"), 0);
+  // A sweep and the streaming around it: a few hundred scans, so a few bad ones (at 40 Hz, 2% of
+  // scans is one every 1.25 s on average: wait for the first).
+  const auto counted = [&] {
+    const auto counters = Diagnostics("lidar").counters();
+    return counters.contains("checksum_errors") && counters.at("checksum_errors") > 0;
+  };
+  EXPECT_TRUE(testing::WaitFor(counted, std::chrono::seconds(30), std::chrono::milliseconds(50)));
 }
 
 TEST_F(EmulatedRigTest, AStalledLidarIsDeadlineExceededNamingIt) {
@@ -144,11 +147,13 @@ TEST_F(EmulatedRigTest, AStalledLidarIsDeadlineExceededNamingIt) {
       << s.error_message();
   EXPECT_THAT(s.error_message(), HasSubstr("lidar 'lidar'"));
   // The reader gives up on the silent connection within its own timeout and reports it down.
-  v1::DeviceDiagnostics lidar = Diagnostics("lidar");
-  for (int i = 0; i < 40 && lidar.state() == v1::DeviceDiagnostics::OK; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    lidar = Diagnostics("lidar");
-  }
+  v1::DeviceDiagnostics lidar;
+  testing::WaitFor(
+      [&] {
+        lidar = Diagnostics("lidar");
+        return lidar.state() != v1::DeviceDiagnostics::OK;
+      },
+      std::chrono::seconds(10), std::chrono::milliseconds(50));
   EXPECT_EQ(lidar.state(), v1::DeviceDiagnostics::DOWN) << lidar.detail();
   EXPECT_GE(lidar.counters().at("timeouts"), 1);
 }
