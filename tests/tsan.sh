@@ -25,9 +25,9 @@ status=0
 for suite in "${suites[@]}"; do
   log="$dir/$suite.tsan.log"
   t0=$SECONDS
-  # second_deadlock_stack: both stacks of a lock-order inversion. The tests find their data
-  # beside the checkout as ctest would run them (from the build's test folder).
-  if (cd "$dir" && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+  # second_deadlock_stack: both stacks of a lock-order inversion; tests/tsan.supp: reports
+  # wholly inside other projects' libraries.
+  if (cd "$dir" && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/tsan.supp" \
         "$dir/bin/$suite" --gtest_filter="$filter" > "$log" 2>&1); then
     echo "tsan: $suite clean ($(grep -c '^\[       OK \]' "$log") tests, $((SECONDS - t0)) s)"
   else
