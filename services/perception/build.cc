@@ -2,6 +2,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "hardware_gateway/assets.h"
@@ -57,31 +59,29 @@ absl::StatusOr<std::unique_ptr<robot_model::RobotModel>> FixedRobot(
   return std::make_unique<robot_model::RobotModel>(*std::move(model));
 }
 
-absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s) {
-  if (!node.node() || node.node().IsNull()) return absl::OkStatus();
-  if (absl::Status st = node.CheckKeys({"urdf_file",
-                                        "map_frame",
-                                        "resolution_m",
-                                        "half_extent_m",
-                                        "max_points",
-                                        "max_cloud_points",
-                                        "max_scan_age_s",
-                                        "self_filter",
-                                        "self_filter_padding_m",
-                                        "mesh_capsule_radius_m",
-                                        "pan_joint",
-                                        "tilt_joint",
-                                        "sensor_frame",
-                                        "scan_margin_m",
-                                        "max_unseen_near_m",
-                                        "description_wait_s",
-                                        "description_poll_s",
-                                        "stream_rate_hz",
-                                        "rolling_window_s",
-                                        "max_points_per_voxel"});
-      !st.ok()) {
-    return st;
-  }
+const std::vector<std::string> kSettingsKeys = {"urdf_file",
+                                                "map_frame",
+                                                "resolution_m",
+                                                "half_extent_m",
+                                                "max_points",
+                                                "max_cloud_points",
+                                                "max_scan_age_s",
+                                                "self_filter",
+                                                "self_filter_padding_m",
+                                                "mesh_capsule_radius_m",
+                                                "pan_joint",
+                                                "tilt_joint",
+                                                "sensor_frame",
+                                                "scan_margin_m",
+                                                "max_unseen_near_m",
+                                                "description_wait_s",
+                                                "description_poll_s",
+                                                "stream_rate_hz",
+                                                "rolling_window_s",
+                                                "max_points_per_voxel"};
+
+// The positive sizes and margins, and the counts read as numbers.
+absl::Status ReadSizes(const config::ConfigNode& node, PerceptionSettings* s) {
   struct Number {
     const char* key;
     double* value;
@@ -102,23 +102,29 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
     if (!v.ok()) return v.status();
     *n.value = *v;
   }
-  for (const auto& [key, value] : {std::pair{"description_wait_s", &s->description_patience},
-                                   std::pair{"description_poll_s", &s->description_poll}}) {
-    absl::StatusOr<double> seconds = node.InRange(key, value->count() / 1e3, 0.01, 3600);
-    if (!seconds.ok()) return seconds.status();
-    *value = std::chrono::milliseconds(static_cast<int64_t>(*seconds * 1e3));
-  }
-  if (absl::Status st = node.ReadInRange({{"stream_rate_hz", &s->stream_rate_hz, 0.01, 100},
-                                          {"rolling_window_s", &s->rolling_window_s, 0.01, 3600}});
-      !st.ok()) {
-    return st;
-  }
   absl::StatusOr<double> per_voxel =
       node.InRange("max_points_per_voxel", s->map.max_points_per_voxel, 0, 1e6);
   if (!per_voxel.ok()) return per_voxel.status();
   s->map.max_points_per_voxel = static_cast<uint32_t>(*per_voxel);
   s->map.max_points = static_cast<uint64_t>(max_points);
   s->max_cloud_points = static_cast<uint64_t>(max_cloud);
+  return absl::OkStatus();
+}
+
+// How long and how often: the description's patience and poll, the stream's rate and window.
+absl::Status ReadTimings(const config::ConfigNode& node, PerceptionSettings* s) {
+  for (const auto& [key, value] : {std::pair{"description_wait_s", &s->description_patience},
+                                   std::pair{"description_poll_s", &s->description_poll}}) {
+    absl::StatusOr<double> seconds = node.InRange(key, value->count() / 1e3, 0.01, 3600);
+    if (!seconds.ok()) return seconds.status();
+    *value = std::chrono::milliseconds(static_cast<int64_t>(*seconds * 1e3));
+  }
+  return node.ReadInRange({{"stream_rate_hz", &s->stream_rate_hz, 0.01, 100},
+                           {"rolling_window_s", &s->rolling_window_s, 0.01, 3600}});
+}
+
+// The robot's names the map uses, and whether to filter the robot out.
+absl::Status ReadNames(const config::ConfigNode& node, PerceptionSettings* s) {
   absl::StatusOr<bool> self_filter = node.Bool("self_filter", s->self_filter);
   if (!self_filter.ok()) return self_filter.status();
   s->self_filter = *self_filter;
@@ -128,6 +134,16 @@ absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s)
     absl::StatusOr<std::string> v = node.String(key, *value);
     if (!v.ok()) return v.status();
     *value = *v;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ReadSettings(const config::ConfigNode& node, PerceptionSettings* s) {
+  if (!node.node() || node.node().IsNull()) return absl::OkStatus();
+  for (const auto read :
+       {+[](const config::ConfigNode&n, PerceptionSettings*) { return n.CheckKeys(kSettingsKeys); },
+        &ReadSizes, &ReadTimings, &ReadNames}) {
+    if (absl::Status st = read(node, s); !st.ok()) return st;
   }
   return absl::OkStatus();
 }

@@ -405,5 +405,27 @@ TEST_F(PerceptionMapTest, PlanScanCoversTheRaysSegmentInsideTheSphere) {
             grpc::StatusCode::NOT_FOUND);
 }
 
+// The `perception` section: a good one builds; every bad value is INVALID_ARGUMENT naming its key.
+TEST(PerceptionConfigTest, EveryBadValueNamesItsKey) {
+  ASSERT_TRUE(perception_service::BuildPerceptionService(
+                  YAML::Load("perception: {resolution_m: 0.05, self_filter: false, "
+                             "description_wait_s: 2, stream_rate_hz: 5, map_frame: arm_base_link}"),
+                  "", nullptr)
+                  .ok());
+  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"{resolution: 1}", "unknown key 'resolution'"},
+           {"{resolution_m: -1}", "perception.resolution_m"},
+           {"{max_points_per_voxel: 2e6}", "perception.max_points_per_voxel"},
+           {"{description_wait_s: 0}", "perception.description_wait_s"},
+           {"{stream_rate_hz: 1000}", "perception.stream_rate_hz"},
+           {"{self_filter: maybe}", "perception.self_filter"},
+           {"{pan_joint: [a]}", "perception.pan_joint"}}) {
+    absl::StatusOr<chassis::NamedService> built =
+        perception_service::BuildPerceptionService(YAML::Load("perception: " + yaml), "", nullptr);
+    EXPECT_EQ(built.status().code(), absl::StatusCode::kInvalidArgument) << yaml;
+    EXPECT_THAT(std::string(built.status().message()), HasSubstr(key)) << yaml;
+  }
+}
+
 }  // namespace
 }  // namespace designate
