@@ -111,6 +111,21 @@ class StopTest : public ::testing::Test {
       context_.TryCancel();
       designation_.join();
     }
+    if (stand_in_ != nullptr && server_ != nullptr) peers_.SetAll(server_->InProcessChannel());
+  }
+
+  // Points the orchestrator's kinematics peer at a PlanningNeverEnds that forwards the rest to
+  // the real service; `planner` is the stand-in, owned by its server.
+  void StartStandInPlanner(PlanningNeverEnds** planner) {
+    auto owned = std::make_unique<PlanningNeverEnds>(server_->InProcessChannel());
+    *planner = owned.get();
+    std::vector<chassis::NamedService> services;
+    services.push_back({.full_name = "designate.v1.Kinematics", .service = std::move(owned)});
+    absl::StatusOr<std::unique_ptr<chassis::RunningServer>> started =
+        chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
+    ASSERT_TRUE(started.ok()) << started.status();
+    stand_in_ = *std::move(started);
+    peers_.Set(chassis::Peer::kKinematics, stand_in_->InProcessChannel());
   }
   void Start(const std::string& gateway_keys) {
     chassis::ChassisConfig config;
@@ -160,6 +175,7 @@ class StopTest : public ::testing::Test {
 
   chassis::PeerChannels peers_;
   std::unique_ptr<chassis::RunningServer> server_;
+  std::unique_ptr<chassis::RunningServer> stand_in_;  // the stand-in planner's, when started.
   std::unique_ptr<v1::Orchestrator::Stub> stub_;
   std::unique_ptr<v1::HardwareGateway::Stub> gateway_;
   std::unique_ptr<robot_model::RobotModel> model_;
@@ -171,21 +187,14 @@ class StopTest : public ::testing::Test {
 
 TEST_F(StopTest, StopDuringPlanReachesThePlanningCall) {
   Start("time_scale: 0");
-  auto owned = std::make_unique<PlanningNeverEnds>(server_->InProcessChannel());
-  PlanningNeverEnds* kinematics = owned.get();
-  std::vector<chassis::NamedService> services;
-  services.push_back({.full_name = "designate.v1.Kinematics", .service = std::move(owned)});
-  absl::StatusOr<std::unique_ptr<chassis::RunningServer>> stand_in =
-      chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
-  ASSERT_TRUE(stand_in.ok()) << stand_in.status();
-  peers_.Set(chassis::Peer::kKinematics, (*stand_in)->InProcessChannel());
+  PlanningNeverEnds* kinematics = nullptr;
+  ASSERT_NO_FATAL_FAILURE(StartStandInPlanner(&kinematics));
   DesignateInBackground([](const v1::DesignateEvent&) {});
   ASSERT_TRUE(kinematics->AwaitPlanning(std::chrono::seconds(60))) << "PLAN never began";
   const Clock::time_point sent = SendStop();
   ExpectCancelledAfter(sent, "PLAN");
   EXPECT_TRUE(kinematics->AwaitCancelled(std::chrono::seconds(30)))
       << "the planning call itself was not cancelled";
-  peers_.SetAll(server_->InProcessChannel());
 }
 
 TEST_F(StopTest, StopDuringARealTimeSweepEndsTheScan) {
@@ -211,14 +220,8 @@ TEST_F(StopTest, StopDuringARealTimeSweepEndsTheScan) {
 // Cancelling the designating call (an OCU gone) ends PLAN the same way, without a Stop.
 TEST_F(StopTest, ACancelledCallDuringPlanEndsIt) {
   Start("time_scale: 0");
-  auto owned = std::make_unique<PlanningNeverEnds>(server_->InProcessChannel());
-  PlanningNeverEnds* kinematics = owned.get();
-  std::vector<chassis::NamedService> services;
-  services.push_back({.full_name = "designate.v1.Kinematics", .service = std::move(owned)});
-  absl::StatusOr<std::unique_ptr<chassis::RunningServer>> stand_in =
-      chassis::RunningServer::Start({.listen_address = "127.0.0.1:0"}, std::move(services));
-  ASSERT_TRUE(stand_in.ok()) << stand_in.status();
-  peers_.Set(chassis::Peer::kKinematics, (*stand_in)->InProcessChannel());
+  PlanningNeverEnds* kinematics = nullptr;
+  ASSERT_NO_FATAL_FAILURE(StartStandInPlanner(&kinematics));
   DesignateInBackground([](const v1::DesignateEvent&) {});
   ASSERT_TRUE(kinematics->AwaitPlanning(std::chrono::seconds(60))) << "PLAN never began";
   context_.TryCancel();
@@ -227,7 +230,6 @@ TEST_F(StopTest, ACancelledCallDuringPlanEndsIt) {
   // The orchestrator cancels its own call to the planner once its client has gone.
   EXPECT_TRUE(kinematics->AwaitCancelled(std::chrono::seconds(30)))
       << "the planning call was left running";
-  peers_.SetAll(server_->InProcessChannel());
 }
 
 }  // namespace
