@@ -228,9 +228,9 @@ TEST_P(ConformanceTest, ThePanTiltUnitHonoursItsLimitsAndNamesTheJoint) {
   const double target =
       std::clamp(before.tilt + 0.1, ptu->tilt_limits().lower, ptu->tilt_limits().upper);
   ASSERT_TRUE(ptu->MoveTo(before.pan, target).ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // MoveTo returns once the target is reached; a unit may report its last state a step later.
+  EXPECT_TRUE(testing::WaitFor([&] { return !ptu->State().moving; }, std::chrono::seconds(5)));
   EXPECT_NEAR(ptu->State().tilt, target, 0.005);
-  EXPECT_FALSE(ptu->State().moving);
 }
 
 TEST_P(ConformanceTest, StopHaltsThePanTiltUnitWithinAControlPeriod) {

@@ -74,10 +74,15 @@ TEST_F(RealDevicesTest, TheUrdfsLimitIsReachableThoughTheUnitRoundsItToSteps) {
   const double urdf_upper = rig_->model().joint(*rig_->model().FindJoint("ptu_tilt")).limits.upper;
   EXPECT_EQ(ptu->tilt_limits().upper, urdf_upper);
   ASSERT_TRUE(ptu->MoveTo(0.0, urdf_upper).ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // done is within a step: settle.
-  double pan = 0, tilt = 0;
-  emulated_->ptu().Angles(&pan, &tilt);
+  // Done is within a step: the emulated axis settles inside the last step below the limit.
   const double step = 185.1428 * M_PI / (180 * 3600);
+  double pan = 0, tilt = 0;
+  testing::WaitFor(
+      [&] {
+        emulated_->ptu().Angles(&pan, &tilt);
+        return tilt > urdf_upper - step && tilt <= urdf_upper;
+      },
+      std::chrono::seconds(5));
   EXPECT_LE(tilt, urdf_upper);
   EXPECT_GT(tilt, urdf_upper - step);
 }
