@@ -12,16 +12,10 @@ designate_library(designate_client_annotate
   PUBLIC_DEPS designate_proto absl::statusor opencv_core
   DEPS designate_wire designate_camera absl::str_format opencv_imgproc opencv_imgcodecs)
 target_include_directories(designate_client_annotate PUBLIC ${OpenCV_INCLUDE_DIRS})
-# The recorder's organised-cloud maths and PCD writer (designate-cli record).
-designate_library(designate_client_record
-  SOURCES record/organise.cc
-  PUBLIC_DEPS designate_camera absl::status absl::statusor opencv_core Eigen3::Eigen
-  DEPS absl::strings)
-target_include_directories(designate_client_record PUBLIC ${OpenCV_INCLUDE_DIRS})
 designate_executable(designate-cli
   SOURCES cli/main.cc cli/kinematics_commands.cc cli/gateway_commands.cc cli/orchestrator_commands.cc
           cli/record_command.cc cli/fleet_commands.cc
-  DEPS designate_client designate_client_annotate designate_client_record designate_camera
+  DEPS designate_client designate_client_annotate designate_organised_pcd designate_camera
        designate_robot_model designate_wire designate_proto CLI11::CLI11)
 # designate-ocu: the session state machine is a library of its own so it is tested without a window.
 designate_library(designate_ocu_session

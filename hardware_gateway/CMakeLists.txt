@@ -15,6 +15,14 @@ designate_library(designate_assets
   SOURCES "${CMAKE_CURRENT_BINARY_DIR}/assets_data.cc"
   PUBLIC_DEPS absl::strings)
 
+# The organised colour PCD writer (designate-cli record writes what replay/recording.cc reads):
+# a library of its own, so the CLI links OpenCV's core and not the device layer or PCL.
+designate_library(designate_organised_pcd
+  SOURCES replay/organised_pcd.cc
+  PUBLIC_DEPS designate_camera absl::status absl::statusor opencv_core Eigen3::Eigen
+  DEPS absl::strings)
+target_include_directories(designate_organised_pcd PUBLIC ${OpenCV_INCLUDE_DIRS})
+
 # The device interfaces, rig building and the pure simulation models.
 designate_library(designate_hardware
   SOURCES aiming.cc device_clock.cc joint_state_store.cc rig.cc scan_lines.cc sensor_config.cc

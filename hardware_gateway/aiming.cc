@@ -36,8 +36,8 @@ absl::StatusOr<robot_model::LookAtAngles> LookAtPoint(const Rig& rig, const Eige
                                   p_W, AimedFrame(rig));
 }
 
-absl::StatusOr<ScanWindow> LookAtWindow(const Rig& rig, const Eigen::Vector3d& p_W,
-                                        double extent_m) {
+absl::StatusOr<SweepWindow> LookAtWindow(const Rig& rig, const Eigen::Vector3d& p_W,
+                                         double extent_m) {
   if (!std::isfinite(extent_m) || extent_m < 0) {
     return absl::InvalidArgumentError(absl::StrCat("extent_m must be >= 0, got ", extent_m));
   }
@@ -57,10 +57,10 @@ absl::StatusOr<ScanWindow> LookAtWindow(const Rig& rig, const Eigen::Vector3d& p
     high = std::min(limits.upper, high + limits.lower - low);
     low = limits.lower;
   }
-  return ScanWindow{angles->pan, low, high};
+  return SweepWindow{angles->pan, low, high};
 }
 
-absl::Status CheckTiltsUsed(const ScanWindow& window, geometry::SensorKind kind,
+absl::Status CheckTiltsUsed(const SweepWindow& window, geometry::SensorKind kind,
                             const PanTilt& ptu) {
   const robot_model::JointLimits limits = ptu.tilt_limits();
   const auto outside = [&](double tilt) {

@@ -22,15 +22,15 @@ absl::StatusOr<robot_model::LookAtAngles> LookAtPoint(const Rig& rig, const Eige
 /// The sweep that covers `extent_m` around p_W as the sensor sees it, moved inside the tilt
 /// limits when it would leave them (a point below the lowest tilt gets the nearest sweep the
 /// sensor can make of it). INVALID_ARGUMENT for a negative or non-finite extent.
-absl::StatusOr<ScanWindow> LookAtWindow(const Rig& rig, const Eigen::Vector3d& p_W,
-                                        double extent_m);
+absl::StatusOr<SweepWindow> LookAtWindow(const Rig& rig, const Eigen::Vector3d& p_W,
+                                         double extent_m);
 
 /// The tilts a sensor takes from an explicit window must lie within the PTU's limits: the whole
 /// window for a swept sensor, the centre for a pointed one (it points there and takes one frame:
 /// the orchestrator sends a window a milliradian wide round a tilt that may sit on a limit), none
 /// for a sensor the PTU does not carry (the window does not move it). INVALID_ARGUMENT naming
 /// the limits and the joint.
-absl::Status CheckTiltsUsed(const ScanWindow& window, geometry::SensorKind kind,
+absl::Status CheckTiltsUsed(const SweepWindow& window, geometry::SensorKind kind,
                             const PanTilt& ptu);
 
 }  // namespace designate::hardware

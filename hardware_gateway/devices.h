@@ -59,8 +59,10 @@ class Camera {
   virtual DeviceHealth Health() const { return {.detail = "no connection to watch"}; }
 };
 
-/// The part of a pan-tilt range a sweep covers.
-struct ScanWindow {
+/// What one Sweep covers: the part of the pan-tilt range at a pan, and the earliest time its
+/// frame may start. (perception::ScanWindow is the planned window, with whether it was clamped at
+/// a tilt limit; this is the command a sensor is given.)
+struct SweepWindow {
   double pan = 0.0;       // rad.
   double tilt_min = 0.0;  // rad.
   double tilt_max = 0.0;  // rad.
@@ -93,14 +95,14 @@ class RangeSensor {
   virtual Eigen::Isometry3d X_LS() const { return Eigen::Isometry3d::Identity(); }
   /// What one frame sees from S (a swept 2D scanner: one line's fan).
   virtual const geometry::FieldOfView& view() const = 0;
-  virtual ScanWindow DefaultWindow() const = 0;
+  virtual SweepWindow DefaultWindow() const = 0;
   /// kSwept2d: sweeps the PTU over `window`; kPointed3d: points the PTU at the window's centre,
   /// then takes one frame; kFixed3d and kContinuous3d: take one frame that starts now (at
   /// window.not_before_ns), whatever the window. The gateway streams a kContinuous3d sensor by
   /// calling Sweep again and again.
   /// Hands each line (a frame comes in several) to `on_line` as it is taken; a false return ends
   /// the sweep early (CANCELLED). Returns the device time the sweep took, in seconds.
-  virtual absl::StatusOr<double> Sweep(const ScanWindow& window,
+  virtual absl::StatusOr<double> Sweep(const SweepWindow& window,
                                        const std::function<bool(ScanLine)>& on_line) = 0;
   /// Connection state, measured rate, error counters (GetDiagnostics). A device without a
   /// connection (simulated, replayed) is always ok.

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "client/record/organise.h"
 #include "designate/v1/hardware_gateway.grpc.pb.h"
+#include "hardware_gateway/replay/organised_pcd.h"
 #include "libs/camera/camera_info_yaml.h"
 #include "libs/camera/image_codec_cv.h"
 #include "libs/robot_model/urdf_parser.h"
@@ -101,10 +101,10 @@ int RunRecord(const Common& common, const RecordFlags& flags) {
     }
   }
   if (grpc::Status s = reader->Finish(); !s.ok()) return Fail(s, "Scan");
-  absl::StatusOr<record::OrganisedCloud> cloud =
-      record::OrganiseInCamera(*camera, p_CP_C, camera::DecodeImage(frame.jpeg()));
+  absl::StatusOr<hardware::OrganisedCloud> cloud =
+      hardware::OrganiseInCamera(*camera, p_CP_C, camera::DecodeImage(frame.jpeg()));
   if (!cloud.ok()) return Fail("record: " + std::string(cloud.status().message()));
-  if (absl::Status s = record::WriteColourPcd(flags.output, *cloud); !s.ok())
+  if (absl::Status s = hardware::WriteColourPcd(flags.output, *cloud); !s.ok())
     return Fail(std::string(s.message()));
   const std::string yaml = std::filesystem::path(flags.output).replace_extension(".yaml").string();
   std::ofstream(yaml) << camera::FormatCameraInfoYaml(

@@ -47,7 +47,7 @@ struct HokuyoOptions {
   double timeout_s = 1.0;
   double reconnect_max_s = 5.0;
   int sync_exchanges = 10;
-  ScanWindow default_window;
+  SweepWindow default_window;
 };
 
 struct TimedScan {
@@ -93,10 +93,10 @@ class HokuyoScip2 final : public RangeSensor {
   const std::string& frame_id() const override { return frame_id_; }
   geometry::SensorKind kind() const override { return geometry::SensorKind::kSwept2d; }
   const geometry::FieldOfView& view() const override { return view_; }
-  ScanWindow DefaultWindow() const override { return options_.default_window; }
+  SweepWindow DefaultWindow() const override { return options_.default_window; }
   DeviceHealth Health() const override { return health_.Snapshot(); }
 
-  absl::StatusOr<double> Sweep(const ScanWindow& window,
+  absl::StatusOr<double> Sweep(const SweepWindow& window,
                                const std::function<bool(ScanLine)>& on_line) override {
     std::unique_lock busy(sweeping_, std::try_to_lock);
     if (!busy.owns_lock())

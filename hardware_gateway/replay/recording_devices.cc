@@ -114,9 +114,9 @@ class RecordingRangeSensor final : public RangeSensor {
   const std::string& frame_id() const override { return common_.frame_id; }
   geometry::SensorKind kind() const override { return geometry::SensorKind::kFixed3d; }
   const geometry::FieldOfView& view() const override { return view_; }
-  ScanWindow DefaultWindow() const override { return {}; }
+  SweepWindow DefaultWindow() const override { return {}; }
 
-  absl::StatusOr<double> Sweep(const ScanWindow& window,
+  absl::StatusOr<double> Sweep(const SweepWindow& window,
                                const std::function<bool(ScanLine)>& on_line) override {
     std::unique_lock busy(sweeping_, std::try_to_lock);
     if (!busy.owns_lock())

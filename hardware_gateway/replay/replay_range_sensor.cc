@@ -44,9 +44,9 @@ class ReplayRangeSensor final : public RangeSensor {
   std::string mount_link() const override { return model_->link(pose_link_).name; }
   Eigen::Isometry3d X_LS() const override { return X_FS_; }
   const geometry::FieldOfView& view() const override { return view_; }
-  ScanWindow DefaultWindow() const override { return {}; }
+  SweepWindow DefaultWindow() const override { return {}; }
 
-  absl::StatusOr<double> Sweep(const ScanWindow&,
+  absl::StatusOr<double> Sweep(const SweepWindow&,
                                const std::function<bool(ScanLine)>& on_line) override {
     std::unique_lock busy(sweeping_, std::try_to_lock);
     if (!busy.owns_lock())

@@ -31,7 +31,7 @@ struct FrameSensorSpec {
   geometry::SensorKind kind = geometry::SensorKind::kFixed3d;
   geometry::FieldOfView view;
   double rate_hz = 30;
-  ScanWindow default_window;
+  SweepWindow default_window;
 };
 
 class SimFrameSensor final : public RangeSensor {
@@ -49,9 +49,9 @@ class SimFrameSensor final : public RangeSensor {
   const std::string& frame_id() const override { return spec_.frame_id; }
   geometry::SensorKind kind() const override { return spec_.kind; }
   const geometry::FieldOfView& view() const override { return spec_.view; }
-  ScanWindow DefaultWindow() const override { return spec_.default_window; }
+  SweepWindow DefaultWindow() const override { return spec_.default_window; }
 
-  absl::StatusOr<double> Sweep(const ScanWindow& window,
+  absl::StatusOr<double> Sweep(const SweepWindow& window,
                                const std::function<bool(ScanLine)>& on_line) override {
     std::unique_lock busy(sweeping_, std::try_to_lock);
     if (!busy.owns_lock())

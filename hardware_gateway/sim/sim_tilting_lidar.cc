@@ -18,7 +18,7 @@ namespace {
 class SimTiltingLidar final : public RangeSensor {
  public:
   SimTiltingLidar(std::string id, std::string frame_id, int sensor_link, LidarOptions options,
-                  double scan_speed, ScanWindow default_window, uint64_t seed, SimWorld* world,
+                  double scan_speed, SweepWindow default_window, uint64_t seed, SimWorld* world,
                   PanTilt* pan_tilt, RigContext& context)
       : id_(std::move(id)),
         frame_id_(std::move(frame_id)),
@@ -44,9 +44,9 @@ class SimTiltingLidar final : public RangeSensor {
   const std::string& frame_id() const override { return frame_id_; }
   geometry::SensorKind kind() const override { return geometry::SensorKind::kSwept2d; }
   const geometry::FieldOfView& view() const override { return view_; }
-  ScanWindow DefaultWindow() const override { return default_window_; }
+  SweepWindow DefaultWindow() const override { return default_window_; }
 
-  absl::StatusOr<double> Sweep(const ScanWindow& window,
+  absl::StatusOr<double> Sweep(const SweepWindow& window,
                                const std::function<bool(ScanLine)>& on_line) override {
     std::unique_lock busy(sweeping_, std::try_to_lock);
     if (!busy.owns_lock())
@@ -78,7 +78,7 @@ class SimTiltingLidar final : public RangeSensor {
   LidarOptions options_;
   geometry::FieldOfView view_;
   double scan_speed_;
-  ScanWindow default_window_;
+  SweepWindow default_window_;
   uint64_t seed_;
   SimWorld* world_;
   PanTilt* pan_tilt_;
@@ -137,7 +137,7 @@ absl::StatusOr<std::unique_ptr<RangeSensor>> MakeSimTiltingLidar(const config::C
   if (absl::Status s = ReadOptions(node, &options); !s.ok()) return s;
   absl::StatusOr<SimWorld*> world = context.World();
   if (!world.ok()) return world.status();
-  const ScanWindow window{*pan, *center - *range / 2, *center + *range / 2};
+  const SweepWindow window{*pan, *center - *range / 2, *center + *range / 2};
   return std::make_unique<SimTiltingLidar>(mount->id, mount->frame_id, mount->link, options, *speed,
                                            window, context.seed, *world, context.pan_tilt, context);
 }

@@ -7,6 +7,22 @@
 
 namespace designate::orchestration {
 
+absl::Status RangeSensorInfo::Validate() const {
+  if (id.empty() || frame_id.empty() || mount_link.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("needs an id, a frame and a mount link, has '",
+                                                   id, "', '", frame_id, "', '", mount_link, "'"));
+  }
+  const Eigen::Matrix3d R = X_LS.linear();
+  if (!X_LS.matrix().allFinite() || !(R.transpose() * R).isIdentity(1e-6) || R.determinant() < 0) {
+    return absl::InvalidArgumentError("its mount is not a finite rigid transform");
+  }
+  if (kind != geometry::SensorKind::kSwept2d && !view.Valid()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("its field of view is not valid: ", view.Describe()));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status MobileBaseInfo::Validate() const {
   if (odom_frame.empty() || base_link.empty()) {
     return absl::InvalidArgumentError("needs its odometry frame and its base link");

@@ -105,11 +105,16 @@ struct RangeSensorInfo {
   std::string mount_link;  // the URDF link that frame is fixed to.
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
   geometry::FieldOfView view;
+
+  /// INVALID_ARGUMENT naming the field: an empty id, frame or mount link, a mount that is not a
+  /// finite rigid transform, or (for every kind but swept_2d, whose view is its sweep) a field of
+  /// view that is not FieldOfView::Valid().
+  absl::Status Validate() const;
 };
 
 /// How to cover the ray with one sensor (radians): where to point it, whether to, and for a swept
-/// sensor the tilt range to sweep, with what was decided. (Perception's ScanWindow and the
-/// gateway's ScanWindow are the tilt interval itself, at a pan: what a sweep covers.)
+/// sensor the tilt range to sweep, with what was decided. (Perception's ScanWindow is the planned
+/// tilt interval at a pan; the gateway's SweepWindow is what one sweep is told to cover.)
 struct ScanPlan {
   double pan = 0, tilt_center = 0, tilt_range = 0;
   bool clamped = false;       // the window was cut at a tilt limit.

@@ -89,10 +89,15 @@ absl::StatusOr<orchestration::RangeSensorInfo> FromProto(const v1::RangeSensorIn
                                      .frame_id = sensor.frame_id(),
                                      .mount_link = sensor.mount_link(),
                                      .X_LS = *X_LS};
-  if (out.kind == geometry::SensorKind::kSwept2d && !sensor.has_view()) return out;
-  absl::StatusOr<geometry::FieldOfView> view = FromProto(sensor.view(), field + " view");
-  if (!view.ok()) return view.status();
-  out.view = *view;
+  // A swept 2D sensor's view is its sweep: it may come without one.
+  if (out.kind != geometry::SensorKind::kSwept2d || sensor.has_view()) {
+    absl::StatusOr<geometry::FieldOfView> view = FromProto(sensor.view(), field + " view");
+    if (!view.ok()) return view.status();
+    out.view = *view;
+  }
+  if (absl::Status s = out.Validate(); !s.ok()) {
+    return absl::FailedPreconditionError(absl::StrCat(field, ": ", s.message()));
+  }
   return out;
 }
 

@@ -56,11 +56,12 @@ class HardwareGatewayService final : public v1::HardwareGateway::Service {
   void FillBaseInfo(v1::RobotDescription* description) const;
   absl::StatusOr<Eigen::Vector3d> PointInWorld(const v1::PointStamped& point,
                                                const char* field) const;
-  absl::StatusOr<hardware::ScanWindow> WindowFor(const v1::ScanRequest& request,
-                                                 const hardware::RangeSensor& sensor) const;
+  absl::StatusOr<hardware::SweepWindow> WindowFor(const v1::ScanRequest& request,
+                                                  const hardware::RangeSensor& sensor) const;
   /// One Sweep of `sensor`, each line written as a ScanChunk; the sweep's device time.
   absl::StatusOr<double> SweepInto(hardware::RangeSensor& sensor,
-                                   const hardware::ScanWindow& window, grpc::ServerContext* context,
+                                   const hardware::SweepWindow& window,
+                                   grpc::ServerContext* context,
                                    grpc::ServerWriter<v1::ScanChunk>* writer) const;
 
   std::unique_ptr<hardware::Rig> rig_;

@@ -61,7 +61,7 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
     pan = angles->pan;
     tilt = angles->tilt;
   } else if (rig_->PointedSensor() != nullptr) {  // empty request: the default scan pose.
-    const hardware::ScanWindow window = rig_->PointedSensor()->DefaultWindow();
+    const hardware::SweepWindow window = rig_->PointedSensor()->DefaultWindow();
     pan = window.pan;
     tilt = (window.tilt_min + window.tilt_max) / 2;
   }
@@ -74,7 +74,7 @@ grpc::Status HardwareGatewayService::Aim(grpc::ServerContext*, const v1::AimRequ
   return grpc::Status::OK;
 }
 
-absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
+absl::StatusOr<hardware::SweepWindow> HardwareGatewayService::WindowFor(
     const v1::ScanRequest& request, const hardware::RangeSensor& sensor) const {
   hardware::PanTilt* ptu = rig_->pan_tilt();
   if (request.use_look_at()) {
@@ -95,8 +95,9 @@ absl::StatusOr<hardware::ScanWindow> HardwareGatewayService::WindowFor(
     return absl::InvalidArgumentError(
         absl::StrCat("tilt_range must be > 0 (0: the default window), got ", request.tilt_range()));
   }
-  const hardware::ScanWindow window{request.pan(), request.tilt_center() - request.tilt_range() / 2,
-                                    request.tilt_center() + request.tilt_range() / 2};
+  const hardware::SweepWindow window{request.pan(),
+                                     request.tilt_center() - request.tilt_range() / 2,
+                                     request.tilt_center() + request.tilt_range() / 2};
   if (ptu != nullptr) {
     if (absl::Status s = hardware::CheckTiltsUsed(window, sensor.kind(), *ptu); !s.ok()) return s;
   }
@@ -110,7 +111,7 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
   if (!found.ok()) return wire::ToGrpcStatus(found.status());
   hardware::RangeSensor* sensor = *found;
   if (absl::Status s = rig_->gate().CheckMotionAllowed(); !s.ok()) return wire::ToGrpcStatus(s);
-  absl::StatusOr<hardware::ScanWindow> window = WindowFor(*request, *sensor);
+  absl::StatusOr<hardware::SweepWindow> window = WindowFor(*request, *sensor);
   if (!window.ok()) return wire::ToGrpcStatus(window.status());
   if (request->not_before_ns() < 0) {
     return wire::ToGrpcStatus(absl::InvalidArgumentError(
@@ -127,8 +128,8 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
 }
 
 absl::StatusOr<double> HardwareGatewayService::SweepInto(
-    hardware::RangeSensor& sensor, const hardware::ScanWindow& window, grpc::ServerContext* context,
-    grpc::ServerWriter<v1::ScanChunk>* writer) const {
+    hardware::RangeSensor& sensor, const hardware::SweepWindow& window,
+    grpc::ServerContext* context, grpc::ServerWriter<v1::ScanChunk>* writer) const {
   const std::string world_frame = rig_->model().link(rig_->model().root_link()).name;
   bool first = true;
   return sensor.Sweep(window, [&](hardware::ScanLine line) {

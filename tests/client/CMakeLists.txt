@@ -5,8 +5,6 @@ designate_test(ocu_session_test SOURCES ocu_session_test.cc
 add_test(NAME ocu_window_test
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/ocu_window_test.sh" "${CMAKE_BINARY_DIR}/bin")
 set_tests_properties(ocu_window_test PROPERTIES TIMEOUT 300)
-designate_test(record_test SOURCES record_test.cc
-  DEPS designate_client_record designate_hardware opencv_core)
 # A fleet file with two robots on loopback (one over mutual TLS) and one down.
 add_test(NAME fleet_test
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh" "${CMAKE_BINARY_DIR}/bin" "${PROJECT_SOURCE_DIR}/deploy")

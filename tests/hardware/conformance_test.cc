@@ -144,7 +144,7 @@ class ConformanceTest : public ::testing::TestWithParam<RigCase> {
 
   /// A short sweep of `sensor`: its default window, a swept one cut to 0.15 rad of tilt.
   absl::StatusOr<std::vector<ScanLine>> ShortSweep(RangeSensor& sensor) {
-    ScanWindow window = sensor.DefaultWindow();
+    SweepWindow window = sensor.DefaultWindow();
     if (sensor.kind() == geometry::SensorKind::kSwept2d)
       window.tilt_max = std::min(window.tilt_max, window.tilt_min + 0.15);
     std::vector<ScanLine> lines;

@@ -91,7 +91,7 @@ std::string RecordingRig(const std::string& recording, const std::string& extra 
 
 std::vector<Eigen::Vector3f> ScanAt(Rig& rig, int64_t not_before_ns, int64_t* stamp_ns = nullptr) {
   std::vector<Eigen::Vector3f> points;
-  ScanWindow window;
+  SweepWindow window;
   window.not_before_ns = not_before_ns;
   absl::StatusOr<double> done = rig.range_sensor()->Sweep(window, [&](ScanLine line) {
     if (stamp_ns) *stamp_ns = line.stamp_ns;
@@ -210,7 +210,7 @@ TEST(RecordingTest, AClickOnFrameKIsAnsweredFromCloudK) {
   int64_t stamp = 0;
   ScanAt(*rig, 0, &stamp);
   EXPECT_GE(stamp, before);
-  ScanWindow far;
+  SweepWindow far;
   far.not_before_ns = before + 60'000'000'000;
   absl::Status ahead = rig->range_sensor()->Sweep(far, [](ScanLine) { return true; }).status();
   EXPECT_EQ(ahead.code(), absl::StatusCode::kInvalidArgument);

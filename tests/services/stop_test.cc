@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -20,6 +21,7 @@
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "tests/services/in_process_stack.h"
 #include "tests/services/sim_truth.h"
+#include "tests/support/wait.h"
 
 namespace designate {
 namespace {
@@ -213,6 +215,18 @@ TEST_F(StopTest, StopDuringARealTimeSweepEndsTheScan) {
     ASSERT_TRUE(scanning.wait_for(lock, std::chrono::seconds(60), [&] { return in_scan; }))
         << "AIM never ended";
   }
+  // AIM's event comes before its own cancellation check: wait until the sweep has the tilt
+  // moving away from where AIM left it, so that the Stop lands in SCAN.
+  const auto tilt = [&] {
+    const v1::RobotState state = testing::StateOf(*gateway_);
+    for (int i = 0; i < state.joints().name_size(); ++i) {
+      if (state.joints().name(i) == "ptu_tilt") return state.joints().position(i);
+    }
+    return 0.0;
+  };
+  const double aimed = tilt();
+  ASSERT_TRUE(testing::WaitFor([&] { return std::abs(tilt() - aimed) > 1e-3; }))
+      << "the sweep never moved the tilt";
   const Clock::time_point sent = SendStop();
   ExpectCancelledAfter(sent, "SCAN");
 }

@@ -1,4 +1,4 @@
-#include "client/record/organise.h"
+#include "hardware_gateway/replay/organised_pcd.h"
 
 #include <cmath>
 #include <cstring>
@@ -7,7 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 
-namespace designate::record {
+namespace designate::hardware {
 
 absl::StatusOr<OrganisedCloud> OrganiseInCamera(const camera::CameraModel& camera,
                                                 const std::vector<Eigen::Vector3f>& p_CP_C,
@@ -62,4 +62,4 @@ absl::Status WriteColourPcd(const std::string& path, const OrganisedCloud& cloud
   return absl::OkStatus();
 }
 
-}  // namespace designate::record
+}  // namespace designate::hardware

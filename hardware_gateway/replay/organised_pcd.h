@@ -2,7 +2,7 @@
 
 // A recorded scene as an organised colour cloud: a 3D sensor's points projected into a camera's
 // image, so one file holds what the camera saw and where each pixel's surface is (the layout
-// the "recording" driver replays, hardware_gateway/replay/recording.h).
+// the "recording" driver replays, recording.h beside it). designate-cli record writes it.
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -13,7 +13,7 @@
 #include "absl/status/statusor.h"
 #include "libs/camera/camera_model.h"
 
-namespace designate::record {
+namespace designate::hardware {
 
 struct OrganisedCloud {
   int width = 0, height = 0;
@@ -32,4 +32,4 @@ absl::StatusOr<OrganisedCloud> OrganiseInCamera(const camera::CameraModel& camer
 /// Writes a binary PCD v0.7 (fields x y z rgb, WIDTH x HEIGHT organised, NaN for no point).
 absl::Status WriteColourPcd(const std::string& path, const OrganisedCloud& cloud);
 
-}  // namespace designate::record
+}  // namespace designate::hardware

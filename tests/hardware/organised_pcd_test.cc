@@ -1,14 +1,15 @@
 // designate-cli record's maths: a 3D sensor's points organised in a camera's image, written as a
 // PCD the recording driver reads back as the same camera and the same points.
+#include "hardware_gateway/replay/organised_pcd.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "client/record/organise.h"
 #include "hardware_gateway/replay/recording.h"
 
-namespace designate::record {
+namespace designate::hardware {
 namespace {
 
 camera::CameraModel Pinhole(int width, int height) {
@@ -20,7 +21,7 @@ camera::CameraModel Pinhole(int width, int height) {
   return *camera::CameraModel::Create(c);
 }
 
-TEST(OrganiseTest, EachPixelKeepsTheNearestPointThatLandsInIt) {
+TEST(OrganisedPcdTest, EachPixelKeepsTheNearestPointThatLandsInIt) {
   const camera::CameraModel camera = Pinhole(40, 30);
   const cv::Mat image(30, 40, CV_8UC3, cv::Scalar(1, 2, 3));
   const Eigen::Vector3f near(0, 0, 1), far(0, 0, 3), behind(0, 0, -1), outside(5, 0, 1);
@@ -35,7 +36,7 @@ TEST(OrganiseTest, EachPixelKeepsTheNearestPointThatLandsInIt) {
             absl::StatusCode::kInvalidArgument);
 }
 
-TEST(OrganiseTest, AWrittenRecordingReplaysAsTheSameCameraAndPoints) {
+TEST(OrganisedPcdTest, AWrittenRecordingReplaysAsTheSameCameraAndPoints) {
   const int width = 64, height = 48;
   const camera::CameraModel camera = Pinhole(width, height);
   std::mt19937 rng(5);
@@ -70,4 +71,4 @@ TEST(OrganiseTest, AWrittenRecordingReplaysAsTheSameCameraAndPoints) {
 }
 
 }  // namespace
-}  // namespace designate::record
+}  // namespace designate::hardware
