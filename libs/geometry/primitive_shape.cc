@@ -77,4 +77,28 @@ double PrimitiveShape::BoundingRadius() const {
   return 0.0;
 }
 
+std::optional<double> PrimitiveShape::RayEntry(const Eigen::Vector3d& p_GoO_G,
+                                               const Eigen::Vector3d& u_G,
+                                               double max_distance_m) const {
+  if (!p_GoO_G.allFinite() || !u_G.allFinite() || SignedDistance(p_GoO_G) <= 0) {
+    return std::nullopt;
+  }
+  // Only the part of the ray inside the bounding sphere can meet the shape.
+  const double r = BoundingRadius();
+  const double b = p_GoO_G.dot(u_G);
+  const double discriminant = b * b - (p_GoO_G.squaredNorm() - r * r);
+  if (discriminant < 0) return std::nullopt;
+  const double root = std::sqrt(discriminant);
+  const double end = std::min(-b + root, max_distance_m);
+  constexpr double kSurfaceM = 1e-5;
+  constexpr int kMaxSteps = 1000;
+  double t = std::max(0.0, -b - root);
+  for (int step = 0; step < kMaxSteps && t <= end; ++step) {
+    const double d = SignedDistance(p_GoO_G + t * u_G);
+    if (d < kSurfaceM) return t;
+    t += d;  // the exact distance: no surface is nearer than d in any direction.
+  }
+  return std::nullopt;
+}
+
 }  // namespace designate::geometry

@@ -123,7 +123,10 @@ absl::Status DesignationRun::Aim(const ScanPlan& window, StageTimer* timer) {
   if (sensor_->kind == geometry::SensorKind::kSwept2d) {
     Emit(Stage::kAim,
          absl::StrCat("aimed ", name, ": pan ", window.pan, " rad, tilt ", window.tilt_center,
-                      " rad; sweeping ", window.tilt_range, " rad"));
+                      " rad; sweeping ", window.tilt_range, " rad",
+                      window.clamped ? " (the window is cut at a tilt limit: the sweep may not "
+                                       "cover all of the ray's segment)"
+                                     : ""));
   } else {
     Emit(Stage::kAim, absl::StrCat("pointed ", name, " at the estimate: pan ", window.pan,
                                    " rad, tilt ", window.tilt_center, " rad"));

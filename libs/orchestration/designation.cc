@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "libs/orchestration/designation_run.h"
+#include "libs/robot_model/self_ray.h"
 
 namespace designate::orchestration {
 namespace internal {
@@ -64,31 +65,34 @@ absl::StatusOr<JointState> DesignationRun::JointsNow(Stage stage) {
   return now;
 }
 
-// X_BC at `stamp_ns` from the joint history. A frame captured before the history begins (the
-
-// at its stamp from the device layer's own history, which goes into ours.
-absl::StatusOr<Eigen::Isometry3d> DesignationRun::CameraPoseAt(const std::string& frame_id,
-                                                               int64_t stamp_ns) {
-  absl::StatusOr<Eigen::Isometry3d> X_BC =
-      robot_.history->LookupTransform(robot_.base_frame, frame_id, stamp_ns);
-  if (X_BC.ok() || !absl::IsOutOfRange(X_BC.status())) return X_BC;
+// The robot's joints at `stamp_ns` from the joint history. A frame captured before the history
+// begins (the first click after the orchestrator starts) takes its joints at its stamp from the
+// device layer's own history, which goes into ours. The same rule for every camera, whether or
+// not a joint moves it: a stamp neither history covers is refused, since where the robot (its
+// base above all) stood then is not known.
+absl::StatusOr<Eigen::VectorXd> DesignationRun::PositionsAt(int64_t stamp_ns) {
+  absl::StatusOr<Eigen::VectorXd> q = robot_.history->PositionsAt(stamp_ns);
+  if (q.ok() || !absl::IsOutOfRange(q.status())) return q;
   const std::optional<std::pair<int64_t, int64_t>> range = robot_.history->HistoryRange();
   if (!range || stamp_ns > range->second || !robot_.history->WouldKeep(stamp_ns)) {
-    return X_BC;  // after the newest state, or older than the history could keep.
+    return q;  // after the newest state, or older than the history could keep.
   }
   absl::StatusOr<JointState> then = ports_.devices->GetJointState(stamp_ns);
   if (!then.ok()) {
     return absl::Status(
-        X_BC.status().code(),
-        absl::StrCat(X_BC.status().message(), "; the devices' history: ", then.status().message()));
+        q.status().code(),
+        absl::StrCat(q.status().message(), "; the devices' history: ", then.status().message()));
   }
   if (absl::Status s = robot_.history->AddJointState(then->stamp_ns, then->names, then->positions);
       !s.ok()) {
-    return X_BC.status();
+    return q.status();
   }
-  return robot_.history->LookupTransform(robot_.base_frame, frame_id, stamp_ns);
+  return robot_.history->PositionsAt(stamp_ns);
 }
 
+// RAY: the pixel's ray as the camera saw it at the frame's stamp, re-expressed in B as it stands
+// now (with a base, B may have driven since: X_BnowBthen = X_MBnow^-1 X_MBthen), after a check
+// that it does not first meet the robot itself as it stood then.
 absl::Status DesignationRun::Ray() {
   StageTimer timer(Stage::kRay, result_);
   absl::StatusOr<CameraView> camera = ports_.devices->GetCamera(request_.camera_id);
@@ -102,21 +106,30 @@ absl::Status DesignationRun::Ray() {
                        "frame_stamp_ns ", request_.frame_stamp_ns, " is after the robot's clock (",
                        now_.stamp_ns, "): no frame was captured then")));
   }
-  const int64_t stamp = ClickStamp();
-  absl::StatusOr<Eigen::Isometry3d> X_BC = CameraPoseAt(camera->frame_id, stamp);
-  if (!X_BC.ok()) {
-    return AtStage(
-        Stage::kRay,
-        absl::Status(X_BC.status().code(), absl::StrCat("camera pose at the frame's capture time ",
-                                                        stamp, ": ", X_BC.status().message())));
-  }
-  absl::StatusOr<orchestration::Ray> ray =
-      ports_.perception->PixelToRay(*camera, request_.pixel, *X_BC, robot_.base_frame);
-  if (!ray.ok()) return AtStage(Stage::kRay, ray.status());
-  ray_B_ = *std::move(ray);
   if (absl::Status s = UpdateMapPose(Stage::kRay); !s.ok()) return s;
+  const int64_t stamp = ClickStamp();
+  absl::StatusOr<Eigen::VectorXd> q_then = PositionsAt(stamp);
+  if (!q_then.ok()) {
+    return AtStage(Stage::kRay,
+                   absl::Status(q_then.status().code(),
+                                absl::StrCat("the robot's state at the frame's capture time ",
+                                             stamp, " is not known (click on a newer frame): ",
+                                             q_then.status().message())));
+  }
+  absl::StatusOr<Eigen::Isometry3d> X_BC =
+      Lookup(Stage::kRay, robot_.base_frame, camera->frame_id, stamp);  // B then.
+  if (!X_BC.ok()) return X_BC.status();
+  absl::StatusOr<orchestration::Ray> ray_Bthen =
+      ports_.perception->PixelToRay(*camera, request_.pixel, *X_BC, robot_.base_frame);
+  if (!ray_Bthen.ok()) return AtStage(Stage::kRay, ray_Bthen.status());
+  if (absl::Status s = RefuseSelfClick(*ray_Bthen, *q_then, stamp); !s.ok()) return s;
+  absl::StatusOr<Eigen::Isometry3d> X_BnowBthen = BaseNowFromBaseAt(stamp);
+  if (!X_BnowBthen.ok()) return X_BnowBthen.status();
+  ray_B_ = {.frame_id = robot_.base_frame,
+            .origin = *X_BnowBthen * ray_Bthen->origin,
+            .direction = X_BnowBthen->linear() * ray_Bthen->direction};
   result_->camera = *camera;
-  result_->X_BC = *X_BC;
+  result_->X_BC = *X_BnowBthen * *X_BC;
   result_->camera_stamp_ns = stamp;
   emit_(Event{.stage = Stage::kRay,
               .message = absl::StrCat(
@@ -124,6 +137,35 @@ absl::Status DesignationRun::Ray() {
                   " at pixel (", request_.pixel.x(), ", ", request_.pixel.y(), ")"),
               .ray = ray_B_});
   return Cancelled(Stage::kRay);
+}
+
+// FAILED_PRECONDITION naming the link when the ray meets the robot's own body (as it stood at
+// the frame's stamp) before anything else could be: the pixel shows the robot, and what lies
+// hidden behind it must not be designated instead.
+absl::Status DesignationRun::RefuseSelfClick(const orchestration::Ray& ray_B,
+                                             const Eigen::VectorXd& q, int64_t stamp_ns) {
+  const robot_model::RobotModel& model = robot_.history->model();
+  absl::StatusOr<Eigen::Isometry3d> X_RB =
+      Lookup(Stage::kRay, model.link(model.root_link()).name, robot_.base_frame, stamp_ns);
+  if (!X_RB.ok()) return X_RB.status();
+  const std::optional<robot_model::SelfRayHit> hit = robot_model::FirstSelfHit(
+      model, q, *X_RB * ray_B.origin, X_RB->linear() * ray_B.direction.normalized(),
+      {.padding_m = options_.self_click_padding_m});
+  if (!hit) return absl::OkStatus();
+  return AtStage(Stage::kRay, absl::FailedPreconditionError(absl::StrCat(
+                                  "the pixel (", request_.pixel.x(), ", ", request_.pixel.y(),
+                                  ") shows the robot's own ", hit->link_name, ", ",
+                                  std::round(hit->distance_m * 100) / 100,
+                                  " m from the camera: click on the object, not the robot")));
+}
+
+// X_BnowBthen: B at `stamp_ns` in B now. Identity without a base (B never moves).
+absl::StatusOr<Eigen::Isometry3d> DesignationRun::BaseNowFromBaseAt(int64_t stamp_ns) const {
+  if (MapFrame() == robot_.base_frame) return Eigen::Isometry3d::Identity();
+  absl::StatusOr<Eigen::Isometry3d> X_MBthen =
+      Lookup(Stage::kRay, MapFrame(), robot_.base_frame, stamp_ns);
+  if (!X_MBthen.ok()) return X_MBthen.status();
+  return X_MB_.inverse() * *X_MBthen;
 }
 
 absl::Status DesignationRun::Estimate() {

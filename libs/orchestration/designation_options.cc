@@ -24,7 +24,9 @@ absl::Status DesignationOptions::Validate() const {
         Check{"max_incidence_deg", max_incidence_deg,
               max_incidence_deg >= 0 && max_incidence_deg <= 90},
         Check{"max_passed_m", max_passed_m, max_passed_m >= 0},
-        Check{"stream_wait_s", stream_wait_s, stream_wait_s > 0}}) {
+        Check{"stream_wait_s", stream_wait_s, stream_wait_s > 0},
+        Check{"self_click_padding_m", self_click_padding_m,
+              self_click_padding_m >= 0 && self_click_padding_m <= 0.2}}) {
     if (!std::isfinite(c.value) || !c.ok) {
       return absl::InvalidArgumentError(
           absl::StrCat("designation option ", c.name, " is out of range: ", c.value));

@@ -26,8 +26,9 @@ struct DesignationOptions {
   double max_incidence_deg = 75;       // and one on a surface the ray grazes more (0..90),
   double max_passed_m = 0.3;           // or found this far past the first points on the ray.
   double stream_wait_s =
-      3.0;                   // how long SCAN waits for a continuous sensor's frame after the click.
-  ApproachOptions approach;  // where a mobile base may stand (approach.h).
+      3.0;  // how long SCAN waits for a continuous sensor's frame after the click.
+  double self_click_padding_m = 0.0;  // RAY refuses a ray meeting the robot grown by this much.
+  ApproachOptions approach;           // where a mobile base may stand (approach.h).
   /// REFINE's thresholds (refine_verdict.h).
   RefineLimits refine_limits() const {
     return {.min_confidence = min_confidence,

@@ -54,7 +54,11 @@ class DesignationRun {
   absl::Status Cancelled(Stage stage) const;
   /// The joints now, into the history too (the camera pose at a stamp is looked up there).
   absl::StatusOr<JointState> JointsNow(Stage stage);
-  absl::StatusOr<Eigen::Isometry3d> CameraPoseAt(const std::string& frame_id, int64_t stamp_ns);
+  /// Every joint at the stamp (the model's q), from our history or the devices'.
+  absl::StatusOr<Eigen::VectorXd> PositionsAt(int64_t stamp_ns);
+  absl::Status RefuseSelfClick(const orchestration::Ray& ray_B, const Eigen::VectorXd& q,
+                               int64_t stamp_ns);
+  absl::StatusOr<Eigen::Isometry3d> BaseNowFromBaseAt(int64_t stamp_ns) const;
   /// The stamp the map's data must be newer than: the clicked frame's, or after a drive.
   int64_t ClickStamp() const {
     return std::max(data_after_ns_,

@@ -53,10 +53,11 @@ absl::Status ReadApproach(const config::ConfigNode& node, orchestration::Approac
 
 absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* settings) {
   orchestration::DesignationOptions& pipeline = settings->pipeline;
-  if (absl::Status s = node.CheckKeys(
-          {"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s", "scan_timeout_s",
-           "plan_time_s", "allowed_zone_extra_m", "max_solutions_tried", "min_confidence",
-           "max_incidence_deg", "max_passed_m", "stream_wait_s", "stop_at_corners", "approach"});
+  if (absl::Status s = node.CheckKeys({"audit_db", "reuse_age_s", "standoff_m", "call_timeout_s",
+                                       "scan_timeout_s", "plan_time_s", "allowed_zone_extra_m",
+                                       "max_solutions_tried", "min_confidence", "max_incidence_deg",
+                                       "max_passed_m", "stream_wait_s", "stop_at_corners",
+                                       "self_click_padding_m", "approach"});
       !s.ok()) {
     return s;
   }
@@ -76,7 +77,8 @@ absl::Status ReadSettings(const config::ConfigNode& node, OrchestratorSettings* 
                           Number{"plan_time_s", &pipeline.plan_time_s, false},
                           Number{"allowed_zone_extra_m", &pipeline.allowed_zone_extra_m, true},
                           Number{"max_passed_m", &pipeline.max_passed_m, true},
-                          Number{"stream_wait_s", &pipeline.stream_wait_s, false}}) {
+                          Number{"stream_wait_s", &pipeline.stream_wait_s, false},
+                          Number{"self_click_padding_m", &pipeline.self_click_padding_m, true}}) {
     absl::StatusOr<double> v = node.Positive(n.key, *n.value, n.allow_zero);
     if (!v.ok()) return v.status();
     *n.value = *v;

@@ -315,8 +315,111 @@ TEST_F(DesignationTest, AStaleFrameStampIsOutOfRangeAtRay) {
   const absl::Status status = Run();
   EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
   EXPECT_THAT(std::string(status.message()),
-              StartsWith("RAY: camera pose at the frame's capture time 1"));
+              StartsWith("RAY: the robot's state at the frame's capture time 1 is not known"));
   EXPECT_EQ(log_.Count("GetJointStateAt"), 0);  // what the devices kept could not be kept here.
+}
+
+// One rule for every camera: a camera that no joint moves (fixed to the base) is refused a stamp
+// the history does not cover as a moving one is, since where the robot stood then is unknown.
+TEST_F(DesignationTest, AStaleStampIsRefusedForACameraNoJointMoves) {
+  ASSERT_TRUE(
+      history_->AddStaticTransform("base", "fixed_camera", Eigen::Isometry3d::Identity()).ok());
+  devices_.camera_frame = "fixed_camera";
+  devices_.stamp_ns = 200'000'000'000;
+  ASSERT_TRUE(Run().ok());  // now: fine.
+  request_.frame_stamp_ns = 1;
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("is not known"));
+  EXPECT_THAT(EventStages(), ElementsAre());  // nothing got past RAY.
+}
+
+// The two-link arm on a cart: odom -> base by x, y and yaw joints.
+constexpr char kCartUrdf[] = R"(<robot name="cart">
+  <link name="odom"/><link name="x_link"/><link name="y_link"/>
+  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
+  <joint name="base_x" type="prismatic"><parent link="odom"/><child link="x_link"/>
+    <axis xyz="1 0 0"/><limit lower="-100" upper="100" effort="1" velocity="1"/></joint>
+  <joint name="base_y" type="prismatic"><parent link="x_link"/><child link="y_link"/>
+    <axis xyz="0 1 0"/><limit lower="-100" upper="100" effort="1" velocity="1"/></joint>
+  <joint name="base_yaw" type="continuous"><parent link="y_link"/><child link="base"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
+    <origin xyz="0 0 0.5"/></joint>
+</robot>)";
+
+// A click on a frame captured before the base drove is the ray the camera saw then, where it
+// stood then, re-expressed in the arm base frame B as it stands now.
+TEST_F(DesignationTest, AFrameFromBeforeADriveIsTheRayTheCameraSawThen) {
+  history_ =
+      *robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kCartUrdf), {.history_s = 60});
+  robot_.history = history_.get();
+  robot_.map_frame = "odom";
+  devices_.stamp_ns = 10'000'000'000;
+  const int64_t before = devices_.stamp_ns - 2'000'000'000;
+  ASSERT_TRUE(history_
+                  ->AddJointState(before, {"base_x", "base_y", "base_yaw", "shoulder", "elbow"},
+                                  {0, 0, 0, 0.1, 0.2})
+                  .ok());
+  // Then the cart drove 1 m along odom's x and turned to face odom's +y.
+  ASSERT_TRUE(history_
+                  ->AddJointState(devices_.stamp_ns - 1'000'000'000,
+                                  {"base_x", "base_y", "base_yaw"}, {1.0, 0, M_PI / 2})
+                  .ok());
+  request_.frame_stamp_ns = before;
+  ASSERT_TRUE(Run().ok());
+  // The camera stood at (0, 0, 0.5) in odom looking along odom's +x (the fake ray is B's +x):
+  // from B now, at (1, 0) facing +y, that is (0, 1, 0.5) looking along -y.
+  EXPECT_TRUE(result_.X_BC.translation().isApprox(Eigen::Vector3d(0, 1, 0.5), 1e-9))
+      << result_.X_BC.translation().transpose();
+  ASSERT_NE(events_.front().ray, std::nullopt);
+  EXPECT_TRUE(events_.front().ray->origin.isApprox(Eigen::Vector3d(0, 1, 0.5), 1e-9));
+  EXPECT_TRUE(events_.front().ray->direction.isApprox(Eigen::Vector3d(0, -1, 0), 1e-9));
+
+  // A click on the latest frame is the camera where it is now.
+  request_.frame_stamp_ns = 0;
+  ASSERT_TRUE(Run().ok());
+  EXPECT_TRUE(result_.X_BC.translation().isApprox(Eigen::Vector3d(0, 0, 0.5), 1e-9));
+  EXPECT_TRUE(events_.front().ray->direction.isApprox(Eigen::Vector3d(1, 0, 0), 1e-9));
+}
+
+// A pixel showing the robot's own body is refused at RAY naming the link, before any device
+// moves; the ray misses the body once the arm has turned it away.
+TEST_F(DesignationTest, AClickOnTheRobotItselfIsRefusedNamingTheLink) {
+  constexpr char kWithBody[] = R"(<robot name="two_link">
+    <link name="base"/><link name="upper"/><link name="camera"/>
+    <link name="fore"><collision><origin xyz="0.5 0 0.5"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+      <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="elbow" type="revolute"><parent link="base"/><child link="fore"/>
+      <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
+      <origin xyz="0 0 0.5"/></joint>
+  </robot>)";
+  history_ =
+      *robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kWithBody), {.history_s = 60});
+  robot_.history = history_.get();
+  // The fake devices hold the elbow at 0.2 rad: the box at 0.5 m turned 0.2 rad stands 4 cm off
+  // the ray along B's +x, so the ray passes it.
+  ASSERT_TRUE(Run().ok());
+  // A frame from when the elbow was at 0: the box stood on the ray, 0.45 m from the camera.
+  devices_.stamp_ns = 10'000'000'000;
+  ASSERT_TRUE(history_->AddJointState(devices_.stamp_ns - 1'000'000'000, {"elbow"}, {0.0}).ok());
+  ASSERT_TRUE(history_->AddJointState(devices_.stamp_ns - 900'000'000, {"elbow"}, {0.2}).ok());
+  request_.frame_stamp_ns = devices_.stamp_ns - 1'000'000'000;
+  log_.calls.clear();
+  const absl::Status status = Run();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()),
+              StartsWith("RAY: the pixel (320, 240) shows the robot's own fore, 0.45 m from the "
+                         "camera: click on the object, not the robot"));
+  EXPECT_EQ(log_.Count("Aim"), 0);
+  EXPECT_EQ(log_.Count("Scan"), 0);
+  EXPECT_EQ(log_.Count("EstimatePoi"), 0);
 }
 
 // A frame captured before the pipeline's history began (the orchestrator started after it): the

@@ -94,7 +94,7 @@ class FakeDevices final : public Devices, FakeCalls {
     if (absl::Status s = Called("GetCamera"); !s.ok()) return s;
     camera::CameraCalibration calibration{
         .width = 640, .height = 480, .K = {500, 0, 320, 0, 500, 240, 0, 0, 1}};
-    return CameraView{.camera_id = camera_id, .frame_id = "camera", .calibration = calibration};
+    return CameraView{.camera_id = camera_id, .frame_id = camera_frame, .calibration = calibration};
   }
   absl::StatusOr<JointState> GetJointState(int64_t at_ns) override {
     if (at_ns != 0) {  // the device layer's history: the shoulder at past_shoulder back to oldest.
@@ -137,6 +137,7 @@ class FakeDevices final : public Devices, FakeCalls {
     return true;
   }
 
+  std::string camera_frame = "camera";
   int64_t stamp_ns = 1'000'000'000;
   int64_t oldest_joint_stamp_ns = 0;  // the device layer's history begins here.
   double past_shoulder = 0.1;

@@ -329,6 +329,58 @@ TEST_F(ApproachTest, TheMapKeepsItsScansInPlaceThroughADrive) {
   EXPECT_LT((refined - click.truth_B).norm(), 0.02) << refined.transpose();
 }
 
+// A click on a frame captured before the base drove (an OCU sends the stamp of the frame it
+// shows): the ray is the one the camera saw then, from where the robot stood then, so the POI is
+// the clicked box, not whatever the old pixel shows from where the camera is now.
+TEST_F(ApproachTest, AClickOnAFrameFromBeforeADriveDesignatesWhatThatFrameShowed) {
+  const Eigen::Vector3d box_top_W(1.05, 0.35, 0.12);
+  const v1::DesignateRequest old_click = [&] {
+    v1::DesignateRequest request = Request(box_top_W, false, false);
+    grpc::ClientContext context;
+    v1::GetFrameRequest get;
+    get.set_camera_id("mast_camera");
+    v1::Frame frame;
+    EXPECT_TRUE(stub_->GetFrame(&context, get, &frame).ok());
+    request.set_frame_stamp_ns(frame.stamp_ns());
+    return request;
+  }();
+  {
+    grpc::ClientContext context;
+    v1::DriveBaseRequest drive;
+    drive.mutable_goal()->set_x(0.2);
+    drive.mutable_goal()->set_y(0.1);
+    drive.mutable_goal()->set_yaw(0.25);
+    auto reader = gateway_->DriveBase(&context, drive);
+    v1::BaseProgress progress;
+    while (reader->Read(&progress)) {
+    }
+    ASSERT_TRUE(reader->Finish().ok());
+  }
+  std::vector<v1::DesignateEvent> events;
+  const grpc::Status status = Designate(old_click, &events);
+  ASSERT_FALSE(events.empty()) << status.error_message();
+  ASSERT_EQ(events.front().stage(), v1::RAY);
+  // The box's top in the arm base frame as the cart stands now lies on the designated ray.
+  const Eigen::VectorXd q = testing::JointsOf(*model_, testing::StateOf(*gateway_));
+  const Eigen::Isometry3d X_BW =
+      model_->CalcLinkPose(*model_->FindLink("arm_base_link"), q).inverse();
+  const Eigen::Vector3d box_B = X_BW * box_top_W;
+  const v1::Ray& ray = events.front().ray();
+  const Eigen::Vector3d origin(ray.origin().x(), ray.origin().y(), ray.origin().z());
+  const Eigen::Vector3d along =
+      Eigen::Vector3d(ray.direction().x(), ray.direction().y(), ray.direction().z()).normalized();
+  const Eigen::Vector3d off = (box_B - origin) - (box_B - origin).dot(along) * along;
+  EXPECT_LT(off.norm(), 0.005) << "the ray passes " << off.norm() << " m from the box's top\n"
+                               << Said(events);
+  // And where REFINE answers, its POI is the box's top.
+  const v1::DesignateEvent* refine = Find(events, v1::REFINE);
+  if (refine != nullptr && refine->has_point()) {
+    const Eigen::Vector3d poi(refine->point().point().x(), refine->point().point().y(),
+                              refine->point().point().z());
+    EXPECT_LT((poi - box_B).norm(), 0.03) << poi.transpose() << "\n" << Said(events);
+  }
+}
+
 // A wall across the way: the approach is refused FAILED_PRECONDITION naming where the obstacle
 // is, and nothing moves.
 TEST_F(ApproachTest, AnApproachBlockedInTheMapIsRefusedNamingThePlace) {

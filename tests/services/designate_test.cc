@@ -13,7 +13,12 @@
 #include "designate/v1/orchestrator.grpc.pb.h"
 #include "designate/v1/perception.grpc.pb.h"
 #include "hardware_gateway/assets.h"
+#include "hardware_gateway/sim/scene.h"
+#include "hardware_gateway/sim/shapes.h"
+#include "libs/camera/camera_model.h"
+#include "libs/robot_model/self_ray.h"
 #include "libs/robot_model/urdf_parser.h"
+#include "proto/wire/camera_info.h"
 #include "proto/wire/convert.h"
 #include "tests/services/in_process_stack.h"
 #include "tests/services/sim_truth.h"
@@ -127,6 +132,10 @@ class DesignateTest : public ::testing::Test {
     std::vector<v1::DesignateEvent> events;
     const grpc::Status status = Designate(request, &events);
     EXPECT_THAT(status.error_message(), Not(HasSubstr("history"))) << status.error_message();
+    EXPECT_THAT(status.error_message(), Not(HasSubstr("not known"))) << status.error_message();
+    // With the arm stowed, the wrist camera's centre may show the robot itself: RAY found the
+    // camera's pose at the stamp to tell that.
+    if (absl::StrContains(status.error_message(), "shows the robot's own")) return;
     ASSERT_FALSE(events.empty()) << status.error_message();
     EXPECT_EQ(events.front().stage(), v1::RAY);
   }
@@ -412,6 +421,59 @@ TEST_F(DesignateTest, StreamScanRefusesWhatItCannotStream) {
 // The OCU sends the clicked frame's own stamp. A still arm's state used to carry the stamp of its
 // last change, so once the arm had been still for half a second the wrist camera's pose at the
 // frame's stamp was "outside the kept joint-state history" and the click failed at RAY.
+// A pixel showing the robot's own body is refused at RAY naming the link, before any device
+// moves (it used to be designated on whatever lay hidden behind the robot). The pixel is the
+// first on a 16-pixel grid of each camera's image whose ray meets a link of the robot nearer than
+// anything of the scene.
+TEST_F(DesignateTest, AClickOnTheRobotItselfIsRefusedNamingTheLink) {
+  const v1::RobotState before = State();
+  const Eigen::VectorXd q = Q(before);
+  const hardware::Scene scene = *hardware::LoadScene("objects_on_ground");
+  const hardware::ShapeSet world(scene.ground, scene.objects);
+  int refused = 0;
+  for (const std::string camera_id : {"mast_camera", "chassis_camera", "wrist_camera"}) {
+    grpc::ClientContext context;
+    v1::GetCameraInfoRequest get;
+    get.set_camera_id(camera_id);
+    v1::CameraInfo info;
+    ASSERT_TRUE(gateway_->GetCameraInfo(&context, get, &info).ok());
+    const camera::CameraModel camera = *wire::CameraModelFromProto(info);
+    const Eigen::Isometry3d X_WC =
+        model_->CalcLinkPose(*model_->FindLink(info.header().frame_id()), q);
+    std::optional<std::pair<Eigen::Vector2d, std::string>> on_robot;
+    for (int v = 8; v < camera.height() && !on_robot; v += 16) {
+      for (int u = 8; u < camera.width() && !on_robot; u += 16) {
+        const absl::StatusOr<Eigen::Vector3d> d_C = camera.PixelToRay(Eigen::Vector2d(u, v));
+        if (!d_C.ok()) continue;
+        const Eigen::Vector3d d_W = X_WC.linear() * d_C->normalized();
+        const std::optional<robot_model::SelfRayHit> robot =
+            robot_model::FirstSelfHit(*model_, q, X_WC.translation(), d_W);
+        if (!robot) continue;
+        const auto scene_hit = world.Cast(X_WC.translation(), d_W, 1e-4, 50);
+        if (scene_hit && scene_hit->distance < robot->distance_m) continue;
+        on_robot.emplace(Eigen::Vector2d(u, v), robot->link_name);
+      }
+    }
+    if (!on_robot) continue;  // this camera does not see the robot.
+    v1::DesignateRequest request;
+    request.set_camera_id(camera_id);
+    request.mutable_pixel()->set_u(on_robot->first.x());
+    request.mutable_pixel()->set_v(on_robot->first.y());
+    request.set_execute(true);
+    std::vector<v1::DesignateEvent> events;
+    const grpc::Status status = Designate(request, &events);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION)
+        << camera_id << ": " << status.error_message();
+    EXPECT_THAT(status.error_message(),
+                HasSubstr("shows the robot's own " + on_robot->second + ","))
+        << camera_id;
+    for (const v1::DesignateEvent& e : events) EXPECT_EQ(e.stage(), v1::RAY) << e.message();
+    ++refused;
+  }
+  EXPECT_GT(refused, 0) << "no camera of the rig sees the robot";
+  EXPECT_THAT(State().joints().position(), ElementsAreArray(before.joints().position()));
+}
+
 TEST_F(DesignateTest, AWristCameraFrameStampedAfterTheArmStoppedFindsItsPose) {
   v1::DesignateRequest outside;  // starts the orchestrator's session (and its joint history).
   outside.set_camera_id("wrist_camera");
