@@ -27,12 +27,13 @@ absl::Status EndEffectorSpec::Validate() const {
 }
 
 absl::Status GoalPoseOptions::Validate() const {
-  if (!std::isfinite(standoff_m) || standoff_m < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("standoff_m must be >= 0, got ", standoff_m));
-  }
-  if (!std::isfinite(vertical_offset_m)) {
+  if (!std::isfinite(standoff_m) || standoff_m < 0 || standoff_m > kMaxOffsetM) {
     return absl::InvalidArgumentError(
-        absl::StrCat("vertical_offset_m is not finite: ", vertical_offset_m));
+        absl::StrCat("standoff_m must be in [0, ", kMaxOffsetM, "] m, got ", standoff_m));
+  }
+  if (!std::isfinite(vertical_offset_m) || std::abs(vertical_offset_m) > kMaxOffsetM) {
+    return absl::InvalidArgumentError(absl::StrCat("vertical_offset_m must be finite and within +-",
+                                                   kMaxOffsetM, " m, got ", vertical_offset_m));
   }
   return absl::OkStatus();
 }

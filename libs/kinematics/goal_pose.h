@@ -32,6 +32,10 @@ struct EndEffectorSpec {
   absl::Status Validate() const;
 };
 
+/// The largest standoff or vertical offset a goal may ask for, m: far beyond any arm's reach
+/// (docs/limits.md), so that a goal 1e300 m away is refused rather than solved.
+inline constexpr double kMaxOffsetM = 10.0;
+
 struct GoalPoseOptions {
   double standoff_m = kDefaultStandoffM;  // 2 in, along -Z_E from the POI.
   double vertical_offset_m = 0.0;         // along +z_B.

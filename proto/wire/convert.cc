@@ -1,6 +1,7 @@
 #include "proto/wire/convert.h"
 
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "libs/geometry/rigid_transform.h"
@@ -130,6 +131,37 @@ void ToProto(const geometry::FieldOfView& view, v1::FieldOfView* out) {
   out->set_vertical_max_rad(view.vertical_max_rad);
   out->set_min_range_m(view.min_range_m);
   out->set_max_range_m(view.max_range_m);
+}
+
+absl::Status CheckTrajectoryValues(const v1::JointTrajectory& trajectory) {
+  const int n = trajectory.joint_names_size();
+  using Values = google::protobuf::RepeatedField<double>;
+  for (int p = 0; p < trajectory.points_size(); ++p) {
+    const v1::JointTrajectoryPoint& point = trajectory.points(p);
+    if (point.positions_size() != n) {
+      return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ",
+                                                     point.positions_size(), " positions for ", n,
+                                                     " joint names"));
+    }
+    for (const auto& [field, values] :
+         {std::pair<const char*, const Values*>{"positions", &point.positions()},
+          std::pair<const char*, const Values*>{"velocities", &point.velocities()},
+          std::pair<const char*, const Values*>{"accelerations", &point.accelerations()}}) {
+      if (!values->empty() && values->size() != n) {
+        return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ",
+                                                       values->size(), " ", field, " for ", n,
+                                                       " joint names (give none or one each)"));
+      }
+      for (int j = 0; j < values->size(); ++j) {
+        if (!std::isfinite(values->Get(j))) {
+          return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "].", field, "[",
+                                                         j, "] is not finite (", values->Get(j),
+                                                         ")"));
+        }
+      }
+    }
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace designate::wire

@@ -38,4 +38,10 @@ absl::StatusOr<geometry::FieldOfView> FromProto(const v1::FieldOfView& view,
                                                 absl::string_view field);
 void ToProto(const geometry::FieldOfView& view, v1::FieldOfView* out);
 
+/// OK when every point of `trajectory` has one position per joint name, velocities and
+/// accelerations empty or one per joint, and every value finite; INVALID_ARGUMENT naming the
+/// point and the field otherwise ("trajectory.points[3].velocities[0] is not finite (nan)").
+/// Times and joint names are the callers' to check (they know the arm).
+absl::Status CheckTrajectoryValues(const v1::JointTrajectory& trajectory);
+
 }  // namespace designate::wire

@@ -1,5 +1,8 @@
 // The gateway's mobile base RPCs: GetBaseState, DriveBase, DriveBaseVelocity, and the base's part
 // of the robot description.
+#include <cmath>
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 #include "proto/wire/status.h"
 #include "services/hardware_gateway/gateway_service.h"
@@ -62,6 +65,16 @@ grpc::Status HardwareGatewayService::DriveBase(grpc::ServerContext* context,
   hardware::MobileBase* base = rig_->base();
   if (base == nullptr) return NoBase();
   const hardware::Pose2d goal{request->goal().x(), request->goal().y(), request->goal().yaw()};
+  // docs/limits.md: a goal is within 1e4 m and 1e4 rad (any heading, turned the short way), so
+  // that no driver reduces an absurd angle to a heading nobody asked for.
+  constexpr double kMaxGoal = 1e4;
+  for (const auto& [field, value] : {std::pair{"goal.x", goal.x}, std::pair{"goal.y", goal.y},
+                                     std::pair{"goal.yaw", goal.yaw}}) {
+    if (!std::isfinite(value) || std::abs(value) > kMaxGoal) {
+      return wire::ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat(field, " must be finite and within +-1e4, got ", value)));
+    }
+  }
   // Every control period: progress to the client, and a stop once it has gone (the watchdog).
   const auto tick = [&](double fraction, const hardware::BaseState& state) {
     if (context->IsCancelled()) return false;

@@ -117,6 +117,16 @@ grpc::Status HardwareGatewayService::Scan(grpc::ServerContext* context,
     return wire::ToGrpcStatus(absl::InvalidArgumentError(
         absl::StrCat("not_before_ns must be >= 0 (0: now), got ", request->not_before_ns())));
   }
+  // A frame no sensor can take yet: refused before anything moves, as the proto says.
+  constexpr int64_t kMaxAheadNs = 5'000'000'000;
+  if (const int64_t now_ns = rig_->clock().NowNs();
+      request->not_before_ns() > now_ns && request->not_before_ns() - now_ns > kMaxAheadNs) {
+    return wire::ToGrpcStatus(
+        absl::InvalidArgumentError(absl::StrCat("not_before_ns ", request->not_before_ns(),
+                                                " is more than 5 s after the rig "
+                                                "clock (",
+                                                now_ns, ")")));
+  }
   window->not_before_ns = request->not_before_ns();
   absl::StatusOr<double> device_time = SweepInto(*sensor, *window, context, writer);
   if (!device_time.ok()) return wire::ToGrpcStatus(device_time.status());

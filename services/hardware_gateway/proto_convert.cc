@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "proto/wire/convert.h"
 
 namespace designate::gateway_service {
 
@@ -16,24 +17,11 @@ void ToJointState(const hardware::JointSnapshot& snapshot, v1::JointState* out) 
 }
 
 absl::StatusOr<hardware::ArmTrajectory> FromProto(const v1::JointTrajectory& trajectory) {
+  if (absl::Status s = wire::CheckTrajectoryValues(trajectory); !s.ok()) return s;
   hardware::ArmTrajectory out;
   out.joint_names.assign(trajectory.joint_names().begin(), trajectory.joint_names().end());
   const int n = trajectory.joint_names_size();
-  for (int p = 0; p < trajectory.points_size(); ++p) {
-    const v1::JointTrajectoryPoint& point = trajectory.points(p);
-    if (point.positions_size() != n) {
-      return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ",
-                                                     point.positions_size(), " positions for ", n,
-                                                     " joint names"));
-    }
-    for (const auto& [field, count] : {std::pair{"velocities", point.velocities_size()},
-                                       std::pair{"accelerations", point.accelerations_size()}}) {
-      if (count != 0 && count != n) {
-        return absl::InvalidArgumentError(absl::StrCat("trajectory.points[", p, "] has ", count,
-                                                       " ", field, " for ", n,
-                                                       " joint names (give none or one each)"));
-      }
-    }
+  for (const v1::JointTrajectoryPoint& point : trajectory.points()) {
     out.times_s.push_back(static_cast<double>(point.time_from_start_ns()) * 1e-9);
     out.positions.push_back(Eigen::Map<const Eigen::VectorXd>(point.positions().data(), n));
   }

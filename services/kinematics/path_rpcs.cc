@@ -70,6 +70,7 @@ void FillTrajectory(const LoadedArm& arm, const kinematics::TimedPath& path,
 
 absl::StatusOr<std::vector<Eigen::VectorXd>> Waypoints(const LoadedArm& arm,
                                                        const v1::JointTrajectory& trajectory) {
+  if (absl::Status s = wire::CheckTrajectoryValues(trajectory); !s.ok()) return s;
   std::vector<Eigen::VectorXd> waypoints;
   for (int i = 0; i < trajectory.points_size(); ++i) {
     const int64_t t_ns = trajectory.points(i).time_from_start_ns();
