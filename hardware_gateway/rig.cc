@@ -90,6 +90,13 @@ absl::Status ReadStaticTransforms(const config::ConfigNode& robot, RigDescriptio
     absl::StatusOr<Eigen::Vector3d> rpy = entry.Vector3("rpy", Eigen::Vector3d::Zero());
     if (!xyz.ok()) return xyz.status();
     if (!rpy.ok()) return rpy.status();
+    // docs/limits.md: lengths and angles within +-1e4 (m or rad), as the URDF's own.
+    for (const auto& [key, value] : {std::pair{"xyz", *xyz}, std::pair{"rpy", *rpy}}) {
+      if (value.cwiseAbs().maxCoeff() > 1e4) {
+        return entry.Error(key, absl::StrCat("(", value.x(), ", ", value.y(), ", ", value.z(),
+                                             ") is beyond +-1e4"));
+      }
+    }
     description->static_transforms.push_back(
         {*parent, *child, geometry::MakeTransform(*xyz, *rpy), *xyz, *rpy});
   }

@@ -187,7 +187,11 @@ absl::Status DesignationRun::Scan(const ScanPlan& window, SweepMemory::Turn* tur
        absl::StrCat(frame_sensor ? "took one frame of " : "swept ",
                     sensor_->id.empty() ? "the 3D sensor" : sensor_->id, ": ",
                     inserted->points_received, " points, ", inserted->points_inserted,
-                    " into the map, ", inserted->points_self_filtered, " on the robot itself"));
+                    " into the map, ", inserted->points_self_filtered, " on the robot itself",
+                    inserted->points_invalid + inserted->points_outside == 0
+                        ? std::string()
+                        : absl::StrCat(", ", inserted->points_invalid, " not finite, ",
+                                       inserted->points_outside, " beyond the map's bounds")));
   return Cancelled(Stage::kScan);
 }
 

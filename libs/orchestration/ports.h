@@ -165,6 +165,8 @@ using ScanChunk = std::any;
 
 struct InsertSummary {
   uint64_t points_received = 0, points_inserted = 0, points_self_filtered = 0;
+  uint64_t points_invalid = 0;  // NaN or infinite.
+  uint64_t points_outside = 0;  // beyond the map's bounds.
 };
 
 /// An insertion into perception's map, open until Finish.

@@ -25,6 +25,7 @@ absl::StatusOr<CloudBatchSummary> CloudBatch::Commit(VoxelMap& map, int64_t stam
   absl::StatusOr<uint64_t> outside = map.Insert(p_M_, stamp_ns);
   if (!outside.ok()) return outside.status();
   summary_.inserted = p_M_.size() - *outside;
+  summary_.outside = *outside;
   return summary_;
 }
 

@@ -28,6 +28,7 @@ struct CloudBatchSummary {
   uint64_t invalid = 0;        // NaN or infinite, dropped by the decoder.
   uint64_t self_filtered = 0;  // on the robot's own links.
   uint64_t inserted = 0;       // into the map (inside its bounds).
+  uint64_t outside = 0;        // beyond the map's bounds (VoxelMapOptions), dropped.
 };
 
 class CloudBatch {

@@ -38,7 +38,9 @@ class GrpcMapWriter final : public orchestration::MapWriter {
     if (grpc::Status s = writer_->Finish(); !s.ok()) return Answer(s);
     return orchestration::InsertSummary{.points_received = response_.points_received(),
                                         .points_inserted = response_.points_inserted(),
-                                        .points_self_filtered = response_.points_self_filtered()};
+                                        .points_self_filtered = response_.points_self_filtered(),
+                                        .points_invalid = response_.points_invalid(),
+                                        .points_outside = response_.points_outside_map()};
   }
 
  private:

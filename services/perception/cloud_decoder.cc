@@ -1,7 +1,10 @@
 #include "services/perception/cloud_decoder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <set>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 
@@ -51,8 +54,18 @@ absl::StatusOr<XyzDecoder> XyzDecoder::Create(const v1::PointCloud& layout) {
                                                    " is less than width ", layout.width(),
                                                    " x point_step ", layout.point_step()));
   }
+  if (layout.width() > 0 && static_cast<uint64_t>(layout.row_step()) >
+                                static_cast<uint64_t>(layout.width()) * layout.point_step()) {
+    decoder.width_ = layout.width();
+    decoder.padded_row_step_ = layout.row_step();
+  }
   bool found[3] = {false, false, false};
+  std::set<std::string> names;
   for (const v1::PointField& field : layout.fields()) {
+    if (!names.insert(field.name()).second) {
+      return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(),
+                                                     "' is named twice (which one is meant?)"));
+    }
     const uint32_t size = SizeOf(field.datatype());
     if (size == 0) {
       return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(),
@@ -76,6 +89,11 @@ absl::StatusOr<XyzDecoder> XyzDecoder::Create(const v1::PointCloud& layout) {
       return absl::InvalidArgumentError(
           absl::StrCat("cloud layout: field '", field.name(), "' must be FLOAT32 or FLOAT64"));
     }
+    if (field.count() > 1) {
+      return absl::InvalidArgumentError(absl::StrCat("cloud layout: field '", field.name(),
+                                                     "' must be one value (count 1), has count ",
+                                                     field.count()));
+    }
     decoder.xyz_[axis] = {field.offset(), field.datatype() == v1::PointField::FLOAT64};
     found[axis] = true;
   }
@@ -86,24 +104,33 @@ absl::StatusOr<XyzDecoder> XyzDecoder::Create(const v1::PointCloud& layout) {
 
 absl::Status XyzDecoder::Append(const std::string& data, std::vector<Eigen::Vector3f>* out,
                                 uint64_t* invalid) const {
-  if (data.size() % point_step_ != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "cloud data of ", data.size(), " bytes is not whole points of ", point_step_, " bytes"));
+  const uint64_t unit = padded_row_step_ != 0 ? padded_row_step_ : point_step_;
+  if (data.size() % unit != 0) {
+    return absl::InvalidArgumentError(
+        padded_row_step_ != 0
+            ? absl::StrCat("cloud data of ", data.size(), " bytes is not whole rows of ", unit,
+                           " bytes (row_step; each row holds width ", width_, " x point_step ",
+                           point_step_, " bytes and padding)")
+            : absl::StrCat("cloud data of ", data.size(), " bytes is not whole points of ", unit,
+                           " bytes"));
   }
-  const size_t n = data.size() / point_step_;
-  out->reserve(out->size() + n);
-  for (size_t i = 0; i < n; ++i) {
-    const char* point = data.data() + i * point_step_;
-    Eigen::Vector3f p;
-    for (int a = 0; a < 3; ++a) {
-      p[a] = xyz_[a].is_double
-                 ? static_cast<float>(Read<double>(point + xyz_[a].offset, big_endian_))
-                 : Read<float>(point + xyz_[a].offset, big_endian_);
-    }
-    if (p.allFinite()) {
-      out->push_back(p);
-    } else {
-      ++*invalid;
+  const size_t units = data.size() / unit;
+  const size_t per_unit = padded_row_step_ != 0 ? width_ : 1;
+  out->reserve(out->size() + units * per_unit);
+  for (size_t u = 0; u < units; ++u) {
+    for (size_t i = 0; i < per_unit; ++i) {
+      const char* point = data.data() + u * unit + i * point_step_;
+      Eigen::Vector3f p;
+      for (int a = 0; a < 3; ++a) {
+        p[a] = xyz_[a].is_double
+                   ? static_cast<float>(Read<double>(point + xyz_[a].offset, big_endian_))
+                   : Read<float>(point + xyz_[a].offset, big_endian_);
+      }
+      if (p.allFinite()) {
+        out->push_back(p);
+      } else {
+        ++*invalid;
+      }
     }
   }
   return absl::OkStatus();

@@ -87,7 +87,7 @@ absl::Status PerceptionService::InsertChunks(const NextChunk& next,
     if (absl::Status s = decoder->Append(chunk.data(), &p_S, &invalid); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat(where, ": ", s.message()));
     }
-    const uint64_t received = chunk.data().size() / decoder->point_step();
+    const uint64_t received = decoder->PointsIn(chunk.data().size());
     if (absl::Status s = batch.AddLine(*X_MS, *q, std::move(p_S), received, invalid); !s.ok())
       return s;
   } while (next(&chunk));
@@ -105,6 +105,7 @@ absl::Status PerceptionService::InsertChunks(const NextChunk& next,
   response->set_points_inserted(summary->inserted);
   response->set_points_self_filtered(summary->self_filtered);
   response->set_points_invalid(summary->invalid);
+  response->set_points_outside_map(summary->outside);
   FillMapInfo(response->mutable_map());
   return absl::OkStatus();
 }

@@ -348,6 +348,17 @@ TEST(StaticTransformsTest, AddFramesAndPlaceTheRobotInAWorldFrame) {
                                             "static_transforms: [{parent: nowhere, child: c}]}")
                               .message()),
               HasSubstr("static_transforms[0].parent: 'nowhere' is not a link"));
+  // Lengths and angles beyond +-1e4 (docs/limits.md), a root's new parent included.
+  for (const char* transform : {"{parent: base_link, child: c, xyz: [1e308, 0, 0]}",
+                                "{parent: world, child: base_link, xyz: [0, 0, 2e4]}",
+                                "{parent: base_link, child: c, rpy: [0, 1e300, 0]}"}) {
+    EXPECT_THAT(std::string(testing::RigError(std::string("robot: {arm_tip_link: arm_end_effector, "
+                                                          "static_transforms: [") +
+                                              transform + "]}")
+                                .message()),
+                HasSubstr("is beyond +-1e4"))
+        << transform;
+  }
   EXPECT_THAT(std::string(testing::RigError("robot: {arm_tip_link: arm_end_effector, "
                                             "static_transforms: [{parent: base_link, "
                                             "child: 'cam\"/><link name=\"x'}]}")

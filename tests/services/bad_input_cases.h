@@ -423,6 +423,23 @@ inline std::vector<BadInput> BadInputCases() {
        "fields { name: 'y' offset: 1 datatype: INT8 count: 1 } "
        "fields { name: 'z' offset: 2 datatype: INT8 count: 1 } }",
        kInvalid, "x"},
+      {"PercInsertFieldTwice", "Perception.InsertCloud",
+       Cloud("fields { name: 'z' offset: 0 datatype: FLOAT32 count: 1 }", twelve_zero_bytes),
+       kInvalid, "field 'z' is named twice"},
+      {"PercInsertXAsVector", "Perception.InsertCloud",
+       "layout { header { frame_id: 'lidar_link' } height: 1 width: 1 point_step: 12 row_step: 12 "
+       "fields { name: 'x' offset: 0 datatype: FLOAT32 count: 3 } "
+       "fields { name: 'y' offset: 4 datatype: FLOAT32 count: 1 } "
+       "fields { name: 'z' offset: 8 datatype: FLOAT32 count: 1 } } data: '" +
+           twelve_zero_bytes + "'",
+       kInvalid, "count 3"},
+      {"PercInsertPartialPaddedRow", "Perception.InsertCloud",
+       "layout { header { frame_id: 'lidar_link' } height: 1 width: 1 point_step: 12 row_step: 16 "
+       "fields { name: 'x' offset: 0 datatype: FLOAT32 count: 1 } "
+       "fields { name: 'y' offset: 4 datatype: FLOAT32 count: 1 } "
+       "fields { name: 'z' offset: 8 datatype: FLOAT32 count: 1 } } data: '" +
+           twelve_zero_bytes + "'",
+       kInvalid, "whole rows of 16"},
       {"PercInsertUnknownDatatype", "Perception.InsertCloud",
        Cloud("fields { name: 'w' offset: 0 datatype: 42 count: 1 }", twelve_zero_bytes), kInvalid,
        "42"},

@@ -156,6 +156,45 @@ TEST_F(PerceptionMapTest, PixelToRayFromACalibrationOrACameraTheGatewayKnows) {
   EXPECT_THAT(unknown.error_message(), HasSubstr("gateway"));
 }
 
+// PointCloud2 as drivers write it: rows padded past width x point_step are read row by row, a
+// field named twice is refused naming it, and every point dropped is counted with its reason.
+TEST_F(PerceptionMapTest, PaddedRowsAreReadAndEveryDroppedPointIsCounted) {
+  // Two rows of two points, 16 bytes a point (x y z and 4 bytes of intensity), each row padded
+  // to 40 bytes: the rows' last 8 bytes are not points.
+  v1::PointCloudChunk chunk = Layout("arm_base_link");
+  v1::PointCloud* layout = chunk.mutable_layout();
+  layout->set_point_step(16);
+  layout->set_width(2);
+  layout->set_height(2);
+  layout->set_row_step(40);
+  const std::vector<Eigen::Vector3f> points = {
+      {1.5f, 0.1f, 0.0f}, {1.5f, 0.2f, 0.0f}, {1.5f, 0.3f, 0.0f}, {1e30f, 0.0f, 0.0f}};
+  std::string data(80, '\x7f');  // padding that would read as a huge finite float.
+  for (int row = 0; row < 2; ++row) {
+    for (int i = 0; i < 2; ++i)
+      std::memcpy(&data[row * 40 + i * 16], points[row * 2 + i].data(), 12);
+  }
+  *chunk.mutable_data() = data;
+  v1::InsertCloudResponse inserted;
+  ASSERT_TRUE(Insert({chunk}, &inserted).ok());
+  EXPECT_EQ(inserted.points_received(), 4u);
+  EXPECT_EQ(inserted.points_inserted(), 3u);
+  EXPECT_EQ(inserted.points_outside_map(), 1u);  // 1e30 m out.
+  EXPECT_EQ(inserted.points_received(),
+            inserted.points_inserted() + inserted.points_self_filtered() +
+                inserted.points_invalid() + inserted.points_outside_map());
+  // Data that is not whole rows, and a field named twice.
+  v1::PointCloudChunk short_row = chunk;
+  short_row.mutable_data()->resize(72);
+  EXPECT_THAT(Insert({short_row}, &inserted).error_message(), HasSubstr("whole rows of 40"));
+  v1::PointCloudChunk twice = Layout("arm_base_link");
+  *twice.mutable_layout()->add_fields() = twice.layout().fields(0);  // x again.
+  Append({{1.5f, 0.0f, 0.0f}}, &twice);
+  const grpc::Status status = Insert({twice}, &inserted);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("field 'x' is named twice"));
+}
+
 TEST_F(PerceptionMapTest, InsertCastClearAndInfo) {
   v1::CastRayResponse hit;
   EXPECT_EQ(Cast(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), &hit).error_code(),
