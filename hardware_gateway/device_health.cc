@@ -1,5 +1,9 @@
 #include "hardware_gateway/device_health.h"
 
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
 namespace designate::hardware {
 
 const char* StateName(DeviceHealth::State state) {
@@ -23,6 +27,7 @@ void HealthRecorder::SetState(DeviceHealth::State state, std::string detail) {
 
 void HealthRecorder::Tick(int64_t stamp_ns) {
   MutexLock lock(&mutex_);
+  Record(false);
   if (last_tick_ns_ > 0 && stamp_ns > last_tick_ns_) {
     const double period = (stamp_ns - last_tick_ns_) * 1e-9;
     // An exponential mean over about 20 items: steady, yet it follows a change within a second.
@@ -44,9 +49,46 @@ void HealthRecorder::Error(const std::string& what, int64_t stamp_ns, const std:
   if (!counter.empty()) health_.counters[counter] += 1;
 }
 
+void HealthRecorder::Dropped(const std::string& what, int64_t stamp_ns,
+                             const std::string& counter) {
+  MutexLock lock(&mutex_);
+  health_.last_error = what;
+  health_.last_error_ns = stamp_ns;
+  health_.counters[counter] += 1;
+  last_drop_ = what;
+  Record(true);
+}
+
+void HealthRecorder::Record(bool dropped) {
+  recent_.push_back(dropped);
+  recent_dropped_ += dropped;
+  while (static_cast<int>(recent_.size()) > limits_.window) {
+    recent_dropped_ -= recent_.front();
+    recent_.pop_front();
+  }
+}
+
+DropCount HealthRecorder::Drops() const {
+  MutexLock lock(&mutex_);
+  return {.dropped = recent_dropped_,
+          .items = static_cast<int>(recent_.size()),
+          .last_error = last_drop_};
+}
+
 DeviceHealth HealthRecorder::Snapshot() const {
   MutexLock lock(&mutex_);
   DeviceHealth out = health_;
+  const DropCount drops{.dropped = recent_dropped_, .items = static_cast<int>(recent_.size())};
+  if (out.state != DeviceHealth::State::kDown && drops.items >= limits_.min_items &&
+      drops.share() >= limits_.degraded) {
+    const bool down = drops.share() >= limits_.down;
+    if (down || out.state == DeviceHealth::State::kOk) {
+      out.state = down ? DeviceHealth::State::kDown : DeviceHealth::State::kDegraded;
+      out.detail =
+          absl::StrCat("dropped ", drops.dropped, " of its last ", drops.items, " (",
+                       std::lround(100 * drops.share()), "%): ", last_drop_, "; ", out.detail);
+    }
+  }
   if (out.state == DeviceHealth::State::kDown) out.rate_hz = 0;
   return out;
 }

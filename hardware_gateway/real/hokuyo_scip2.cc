@@ -113,6 +113,7 @@ class HokuyoScip2 final : public RangeSensor {
       if (!sensor_fault_.empty())
         return absl::UnavailableError(absl::StrCat(Name(), " reports ", sensor_fault_));
       if (!streaming_) {
+        if (absl::Status dropping = Dropping(); !dropping.ok()) return dropping;
         return absl::UnavailableError(absl::StrCat(
             Name(), " is not streaming: ", last_error_.empty() ? "no scan yet" : last_error_));
       }
@@ -123,9 +124,11 @@ class HokuyoScip2 final : public RangeSensor {
     if (!approach.ok()) return approach.status();
     const int64_t start_ns = clock_->NowNs();
     absl::Status failure;
+    int delivered = 0;
     const auto deliver_until = [&](int64_t until_ns) {
       for (TimedScan& scan : Take(start_ns, until_ns)) {
         if (!failure.ok()) return false;
+        ++delivered;
         absl::StatusOr<JointSnapshot> joints = joints_->At(scan.stamp_ns);
         if (!joints.ok()) continue;  // older than the history: cannot be posed.
         ScanLine line;
@@ -167,6 +170,11 @@ class HokuyoScip2 final : public RangeSensor {
       if (Steady::now() >= give_up) break;
     }
     if (!deliver_until(end_ns)) return failure;
+    if (delivered == 0) {
+      // Nothing valid came in the whole sweep: say why, rather than hand on an empty scan.
+      if (absl::Status dropping = Dropping(); !dropping.ok()) return dropping;
+      return absl::UnavailableError(absl::StrCat(Name(), " delivered no scan during the sweep"));
+    }
     return *approach + *sweep;
   }
 
@@ -193,10 +201,20 @@ class HokuyoScip2 final : public RangeSensor {
       return absl::UnavailableError(absl::StrCat(Name(), " reports ", sensor_fault_));
     const double silent = (clock_->NowNs() - last_arrival_ns_) * 1e-9;
     if (silent > options_.timeout_s) {
+      if (absl::Status dropping = Dropping(); !dropping.ok()) return dropping;
       return absl::DeadlineExceededError(absl::StrFormat(
           "%s sent no scan for %.2f s (timeout_s %.2f)", Name(), silent, options_.timeout_s));
     }
     return absl::OkStatus();
+  }
+
+  /// UNAVAILABLE naming the share and the cause when the sensor sends scans but drops most.
+  absl::Status Dropping() const {
+    const DropCount drops = health_.Drops();
+    if (drops.dropped == 0 || drops.share() < 0.5) return absl::OkStatus();
+    return absl::UnavailableError(absl::StrCat(Name(), " sends scans but ", drops.dropped,
+                                               " of its last ", drops.items, " were dropped (",
+                                               drops.last_error, ")"));
   }
 
   /// The queued scans stamped in [from, until]; older ones are dropped.
@@ -348,11 +366,11 @@ class HokuyoScip2 final : public RangeSensor {
       const int64_t arrival = clock_->NowNs();
       if (!reply.ok()) {
         if (reply.status().code() == absl::StatusCode::kDataLoss) {
-          health_.Error(std::string(reply.status().message()), arrival, "checksum_errors");
+          health_.Dropped(std::string(reply.status().message()), arrival, "checksum_errors");
           continue;
         }
         if (reply.status().code() != absl::StatusCode::kInvalidArgument) return reply.status();
-        health_.Error(std::string(reply.status().message()), arrival, "protocol_errors");
+        health_.Dropped(std::string(reply.status().message()), arrival, "protocol_errors");
         if (++garbage_in_a_row >= 10)
           return absl::DataLossError("ten replies in a row were not SCIP");
         continue;
@@ -372,7 +390,7 @@ class HokuyoScip2 final : public RangeSensor {
       }
       absl::StatusOr<scip2::ScanData> scan = scip2::DecodeScan(*reply);
       if (!scan.ok()) {
-        health_.Error(std::string(scan.status().message()), arrival, "protocol_errors");
+        health_.Dropped(std::string(scan.status().message()), arrival, "protocol_errors");
         if (++garbage_in_a_row >= 10)
           return absl::DataLossError("ten scans in a row did not decode");
         continue;

@@ -150,7 +150,29 @@ TEST_F(RealDevicesTest, BadSumsDropLinesAndAreCounted) {
   absl::StatusOr<std::vector<ScanLine>> lines = Sweep();
   ASSERT_TRUE(lines.ok()) << lines.status();
   EXPECT_GE(lines->size(), 5u);
-  EXPECT_GT(rig_->range_sensor()->Health().counters["checksum_errors"], 0);
+  const DeviceHealth health = rig_->range_sensor()->Health();
+  EXPECT_GT(health.counters.at("checksum_errors"), 0);
+  // A fifth of its scans lost: still usable, but not OK, and the detail says the share.
+  EXPECT_EQ(health.state, DeviceHealth::State::kDegraded) << health.detail;
+  EXPECT_THAT(health.detail, HasSubstr("dropped"));
+}
+
+// A lidar whose every scan fails its checksum is connected and sending, yet delivers nothing: it
+// shows DOWN with the share it drops, and a sweep ends UNAVAILABLE naming it and the cause
+// instead of a timeout ("sent no scan") or an empty scan.
+TEST_F(RealDevicesTest, ALidarThatDropsEveryScanIsDownAndItsSweepSaysWhy) {
+  emulator::HokuyoFaults faults;
+  faults.checksum_error_rate = 1.0;
+  emulated_->lidar().SetFaults(faults);
+  ASSERT_TRUE(testing::WaitFor(
+      [&] { return rig_->range_sensor()->Health().state == DeviceHealth::State::kDown; },
+      std::chrono::seconds(10)))
+      << rig_->range_sensor()->Health().detail;
+  EXPECT_THAT(rig_->range_sensor()->Health().detail, HasSubstr("(100%)"));
+  const absl::Status s = Sweep().status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+  EXPECT_THAT(s.message(), HasSubstr("lidar 'lidar'"));
+  EXPECT_THAT(s.message(), HasSubstr("were dropped"));
 }
 
 TEST_F(RealDevicesTest, GarbageNeverCrashesTheDriver) {
