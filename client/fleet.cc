@@ -2,10 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -36,6 +38,20 @@ absl::StatusOr<std::string> Text(const YAML::Node& entry, const std::string& fie
   return text;
 }
 
+/// INVALID_ARGUMENT naming the first key of `map` that is not `allowed` (a misspelt "cert" must
+/// not leave a robot quietly without TLS).
+absl::Status OnlyKeys(const YAML::Node& map, const std::vector<std::string>& allowed,
+                      const std::string& where) {
+  for (const auto& entry : map) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "(not text)";
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ": unknown key '", key, "' (expected: ", absl::StrJoin(allowed, ", "), ")"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 std::string Resolve(const std::string& path, const std::string& base_dir) {
   if (path.empty() || std::filesystem::path(path).is_absolute() || base_dir.empty()) return path;
   return (std::filesystem::path(base_dir) / path).string();
@@ -45,6 +61,11 @@ absl::StatusOr<FleetRobot> RobotOf(const YAML::Node& entry, size_t index,
                                    const std::string& base_dir) {
   const std::string where = absl::StrCat("fleet entry ", index + 1);
   if (!entry.IsMap()) return absl::InvalidArgumentError(absl::StrCat(where, " is not a map"));
+  if (absl::Status s =
+          OnlyKeys(entry, {"name", "orchestrator", "ca", "cert", "key", "tls_name"}, where);
+      !s.ok()) {
+    return s;
+  }
   absl::StatusOr<std::string> name = Text(entry, "name", where, true);
   if (!name.ok()) return name.status();
   const std::string named = absl::StrCat(where, " ('", *name, "')");
@@ -79,6 +100,9 @@ absl::StatusOr<std::vector<FleetRobot>> ParseFleet(const std::string& yaml_text,
     document = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("the fleet file is not YAML: ", e.what()));
+  }
+  if (document.IsMap()) {
+    if (absl::Status s = OnlyKeys(document, {"robots"}, "the fleet file"); !s.ok()) return s;
   }
   const YAML::Node robots = document.IsMap() ? document["robots"] : YAML::Node();
   if (!robots || !robots.IsSequence() || robots.size() == 0)

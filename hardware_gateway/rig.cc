@@ -29,6 +29,20 @@ const std::vector<std::string> kTopKeys = {"time_scale", "seed",         "scene"
                                            "arm",        "cameras",      "base"};
 const std::vector<std::string> kVariants = {"lidar_ptu", "rgbd_mast", "rgbd_ptu", "lidar3d_mast"};
 
+/// Whether the user's `key` section is laid over the built-in one key by key (so that the
+/// built-in defaults hold for what it leaves out) rather than replacing it: when both are
+/// mappings describing the same thing: the robot and its end effector while the built-in robot
+/// is used (no urdf_file of the user's), a device section whose driver is the built-in one's.
+bool LaidOver(const std::string& key, const YAML::Node& builtin, const YAML::Node& user,
+              bool own_robot) {
+  if (!builtin || !builtin.IsMap() || !user.IsMap() || own_robot) return false;
+  if (key == "robot" || key == "end_effector") return true;
+  if (std::find(kDeviceKeys.begin(), kDeviceKeys.end(), key) == kDeviceKeys.end()) return false;
+  const YAML::Node driver = user["driver"];
+  return !driver || (driver.IsScalar() && builtin["driver"] && builtin["driver"].IsScalar() &&
+                     driver.Scalar() == builtin["driver"].Scalar());
+}
+
 /// The built-in rig, then the chosen variant's keys, then the user's laid over it (see BuildRig).
 absl::StatusOr<YAML::Node> MergedSection(const YAML::Node& section) {
   YAML::Node merged = YAML::Load(std::string(EmbeddedAsset("rigs/eod_rig.yaml")));
@@ -46,13 +60,20 @@ absl::StatusOr<YAML::Node> MergedSection(const YAML::Node& section) {
         YAML::Load(std::string(EmbeddedAsset(absl::StrCat("rigs/variants/", *variant, ".yaml"))));
     for (const auto& entry : overlay) merged[entry.first.as<std::string>()] = entry.second;
   }
-  if (user.Has("robot") && user.Child("robot").Has("urdf_file") &&
-      !section["robot"]["urdf_file"].as<std::string>().empty()) {
+  const bool own_robot = user.Has("robot") && user.Child("robot").Has("urdf_file") &&
+                         !section["robot"]["urdf_file"].as<std::string>().empty();
+  if (own_robot) {
     for (const std::string& key : kDeviceKeys) merged.remove(key);
   }
   for (const auto& entry : section) {
-    if (entry.first.as<std::string>() != "variant")
-      merged[entry.first.as<std::string>()] = entry.second;
+    const std::string key = entry.first.as<std::string>();
+    if (key == "variant") continue;
+    YAML::Node builtin = merged[key];
+    if (LaidOver(key, builtin, entry.second, own_robot)) {
+      for (const auto& field : entry.second) builtin[field.first.as<std::string>()] = field.second;
+    } else {
+      merged[key] = entry.second;
+    }
   }
   return merged;
 }

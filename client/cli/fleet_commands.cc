@@ -47,11 +47,18 @@ std::string RobotLine(const client::FleetRobot& robot, std::chrono::milliseconds
 }
 
 /// Every robot in the fleet, asked at once: an unreachable one shows as down after the timeout,
-/// the others as they answer. Exit 0 when every robot is up, 1 otherwise.
+/// the others as they answer. Exit 0 when every robot is up, 1 otherwise; 2 for a fleet file that
+/// cannot be read or is malformed (as with --robot), so that it is told apart from a robot down.
 int RunRobots(const Common& common) {
-  if (common.fleet.empty()) return Fail("robots needs --fleet FILE");
+  if (common.fleet.empty()) {
+    Fail("robots needs --fleet FILE");
+    return 2;
+  }
   absl::StatusOr<std::vector<client::FleetRobot>> fleet = client::LoadFleet(common.fleet);
-  if (!fleet.ok()) return Fail(std::string(fleet.status().message()));
+  if (!fleet.ok()) {
+    Fail(std::string(fleet.status().message()));
+    return 2;
+  }
   std::vector<std::future<std::string>> lines;
   for (const client::FleetRobot& robot : *fleet) {
     lines.push_back(std::async(std::launch::async, RobotLine, robot, common.Timeout()));

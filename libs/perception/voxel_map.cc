@@ -1,5 +1,7 @@
 #include "libs/perception/voxel_map.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -356,12 +358,28 @@ struct VoxelMap::Impl {
     });
   }
 
-  SecondIndex IndexedAt(double resolution_m) const {
+  /// The points indexed at `resolution_m`; RESOURCE_EXHAUSTED as soon as the index would take
+  /// more than `max_bytes` (a fine resolution makes a cell of nearly every point: some 70 bytes
+  /// each, so 5 M points would take a third of a gigabyte).
+  absl::StatusOr<SecondIndex> IndexedAt(double resolution_m, uint64_t max_bytes) const {
+    // A cell: its slot in the table (key, vector, control byte, spare room) and the vector's heap
+    // block; a point: its index in that block.
+    constexpr uint64_t kCellBytes = 72, kPointBytes = sizeof(int);
     SecondIndex index{.resolution = resolution_m};
+    uint64_t indexed = 0;
+    bool over = false;
     for (const auto& [key, voxel] : voxels) {
       ForEachIndex(voxel, [&](int i, const Eigen::Vector3f& p) {
+        if (over) return;
         index.cells[KeyOf(CellOf(p.cast<double>(), resolution_m))].push_back(i);
+        over = index.cells.size() * kCellBytes + ++indexed * kPointBytes > max_bytes;
       });
+      if (over) {
+        return absl::ResourceExhaustedError(absl::StrCat(
+            "indexing the map's ", points, " points at resolution_m ", resolution_m,
+            " would take over ", max_bytes >> 20,
+            " MiB (VoxelMapOptions.max_index_bytes): ", "cast at a coarser resolution"));
+      }
     }
     for (auto& [key, indices] : index.cells) {
       std::sort(indices.begin(), indices.end());
@@ -626,7 +644,11 @@ absl::Status VoxelMap::IndexAt(double resolution_m) {
   }
   if (resolution_m == options_.resolution_m) return absl::OkStatus();
   if (impl_->other.resolution == resolution_m) return absl::OkStatus();
-  impl_->other = impl_->IndexedAt(resolution_m);
+  impl_->other = SecondIndex{};  // the old ones memory goes before the new one is built,
+  malloc_trim(0);                // back to the system: a service asked for many resolutions.
+  absl::StatusOr<SecondIndex> index = impl_->IndexedAt(resolution_m, options_.max_index_bytes);
+  if (!index.ok()) return index.status();
+  impl_->other = *std::move(index);
   return absl::OkStatus();
 }
 
@@ -651,7 +673,11 @@ void VoxelMap::VisitCrossedVoxels(const Eigen::Vector3d& origin_M,
   SecondIndex temporary;  // for a resolution IndexAt did not prepare.
   const absl::flat_hash_map<Key, std::vector<int>>* other_cells = nullptr;
   if (other) {
-    if (m.other.resolution != resolution_m) temporary = m.IndexedAt(resolution_m);
+    if (m.other.resolution != resolution_m) {
+      // A library caller's cast at a resolution IndexAt did not build: no memory limit here (the
+      // service always calls IndexAt first).
+      temporary = *m.IndexedAt(resolution_m, std::numeric_limits<uint64_t>::max());
+    }
     other_cells = m.other.resolution == resolution_m ? &m.other.cells : &temporary.cells;
   }
   const Eigen::Vector3d d = direction_M.normalized();

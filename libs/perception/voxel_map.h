@@ -43,6 +43,8 @@ struct VoxelMapOptions {
   // A voxel keeps at most this many points, the newest scan's always (its older blocks go first):
   // a scene scanned again and again stays the same size. 0: no limit.
   uint32_t max_points_per_voxel = 256;
+  // IndexAt refuses a second index that would take more memory than this (docs/limits.md).
+  uint64_t max_index_bytes = uint64_t{256} << 20;
 };
 
 struct MapStats {
@@ -129,7 +131,9 @@ class VoxelMap {
                           const std::function<bool(CrossedVoxel&)>& visit) const;
 
   /// Keeps a second index of the points at `resolution_m`, for casts at that resolution (one at a
-  /// time: it replaces the previous; Insert and Clear drop it). INVALID_ARGUMENT for a resolution
+  /// time: it replaces the previous, whose memory goes first; Insert and Clear drop it).
+  /// RESOURCE_EXHAUSTED when it would take over options.max_index_bytes (the previous one is
+  /// gone then too). INVALID_ARGUMENT for a resolution
   /// that is not positive and finite, or so fine that the box is more than 2^20 voxels a side.
   absl::Status IndexAt(double resolution_m);
 

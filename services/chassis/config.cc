@@ -1,6 +1,9 @@
 #include "services/chassis/config.h"
 
 #include <filesystem>
+#include <string>
+#include <type_traits>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -30,8 +33,31 @@ absl::Status CheckKeys(const YAML::Node& section, const std::string& where,
 }
 
 template <typename T>
-void ReadIfPresent(const YAML::Node& section, const char* key, T* value) {
-  if (section[key]) *value = section[key].as<T>();
+const char* Kind() {
+  if constexpr (std::is_same_v<T, std::string>) {
+    return "text";
+  } else if constexpr (std::is_integral_v<T>) {
+    return "an integer";
+  } else {
+    return "a number";
+  }
+}
+
+/// `where`.`key` into `value` when present; INVALID_ARGUMENT naming the key and what it holds
+/// when it is not a T (never yaml-cpp's bare "bad conversion").
+template <typename T>
+absl::Status ReadIfPresent(const YAML::Node& section, const std::string& where, const char* key,
+                           T* value) {
+  const YAML::Node node = section[key];
+  if (!node) return absl::OkStatus();
+  T read{};
+  if (!node.IsScalar() || !YAML::convert<T>::decode(node, read)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(where, ".", key, " must be ", Kind<T>(), ", got ",
+                     node.IsScalar() ? absl::StrCat("'", node.Scalar(), "'") : "a list or map"));
+  }
+  *value = std::move(read);
+  return absl::OkStatus();
 }
 
 // A `tls` mapping: its three paths, loaded (relative ones beside the config file).
@@ -42,9 +68,10 @@ absl::StatusOr<wire::TlsPem> ReadTls(const YAML::Node& node, const std::string& 
   if (server_side) keys.push_back("allowed_clients");
   if (absl::Status s = CheckKeys(node, where, keys); !s.ok()) return s;
   wire::TlsFiles files;
-  ReadIfPresent(node, "cert", &files.cert);
-  ReadIfPresent(node, "key", &files.key);
-  ReadIfPresent(node, ca_key, &files.ca);
+  for (const auto& [key, value] : {std::pair{"cert", &files.cert}, std::pair{"key", &files.key},
+                                   std::pair{ca_key, &files.ca}}) {
+    if (absl::Status s = ReadIfPresent(node, where, key, value); !s.ok()) return s;
+  }
   absl::StatusOr<wire::TlsPem> pem = wire::LoadTls(files, where + ".", base_dir, ca_key);
   if (!pem.ok() || !server_side || !node["allowed_clients"]) return pem;
   const YAML::Node allowed = node["allowed_clients"];
@@ -77,16 +104,26 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
         !s.ok()) {
       return s;
     }
-    ReadIfPresent(server, "listen", &config->server.listen_address);
-    ReadIfPresent(server, "max_message_mb", &config->server.max_message_mb);
-    ReadIfPresent(server, "client_timeout_s", &config->server.client_timeout_s);
-    ReadIfPresent(server, "log_level", &config->log_level);
+    for (const auto& [key, value] : {std::pair{"listen", &config->server.listen_address},
+                                     std::pair{"log_level", &config->log_level},
+                                     std::pair{"internal_listen", &config->internal_listen}}) {
+      if (absl::Status s = ReadIfPresent(server, "server", key, value); !s.ok()) return s;
+    }
+    if (absl::Status s =
+            ReadIfPresent(server, "server", "max_message_mb", &config->server.max_message_mb);
+        !s.ok()) {
+      return s;
+    }
+    if (absl::Status s =
+            ReadIfPresent(server, "server", "client_timeout_s", &config->server.client_timeout_s);
+        !s.ok()) {
+      return s;
+    }
     if (const YAML::Node tls = server["tls"]) {
       absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "server.tls", "client_ca", base_dir);
       if (!pem.ok()) return pem.status();
       config->server.tls = *std::move(pem);
     }
-    ReadIfPresent(server, "internal_listen", &config->internal_listen);
     if (const YAML::Node tls = server["internal_tls"]) {
       absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "server.internal_tls", "client_ca", base_dir);
       if (!pem.ok()) return pem.status();
@@ -99,9 +136,11 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
         !s.ok()) {
       return s;
     }
-    ReadIfPresent(peers, "gateway", &config->peers.gateway);
-    ReadIfPresent(peers, "perception", &config->peers.perception);
-    ReadIfPresent(peers, "kinematics", &config->peers.kinematics);
+    for (const auto& [key, value] : {std::pair{"gateway", &config->peers.gateway},
+                                     std::pair{"perception", &config->peers.perception},
+                                     std::pair{"kinematics", &config->peers.kinematics}}) {
+      if (absl::Status s = ReadIfPresent(peers, "peers", key, value); !s.ok()) return s;
+    }
     if (const YAML::Node tls = peers["tls"]) {
       absl::StatusOr<wire::TlsPem> pem = ReadTls(tls, "peers.tls", "ca", base_dir);
       if (!pem.ok()) return pem.status();
@@ -115,6 +154,14 @@ absl::Status ReadSections(const YAML::Node& doc, const std::vector<std::string>&
 
 absl::Status ChassisConfig::Validate() const {
   if (absl::Status s = server.Validate(); !s.ok()) return s;
+  if (!internal_listen.empty()) {
+    // The same checks as server.listen, so that the same mistake on either exits alike (2).
+    ServerOptions internal = server;
+    internal.listen_address = internal_listen;
+    if (absl::Status s = internal.Validate(); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat("server.internal_listen: ", s.message()));
+    }
+  }
   if (server.listen_address.empty()) {
     return absl::InvalidArgumentError("server.listen is empty: the server needs a HOST:PORT");
   }

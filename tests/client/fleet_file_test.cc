@@ -49,6 +49,8 @@ TEST(FleetFileTest, MistakesAreNamed) {
       {"{robots: [{name: \"a\\nb\", orchestrator: 'x:1'}]}", "control character"},
       {"robots: [unclosed", "not YAML"},
       {"{robots: [7]}", "fleet entry 1 is not a map"},
+      {"{robots: [{name: a, orchestrator: 'x:1', cer: c}]}", "fleet entry 1: unknown key 'cer'"},
+      {"{robot: [{name: a, orchestrator: 'x:1'}]}", "the fleet file: unknown key 'robot'"},
   };
   for (const auto& c : cases) {
     absl::StatusOr<std::vector<FleetRobot>> fleet = ParseFleet(c.yaml, "");

@@ -66,7 +66,10 @@ printf 'robots:\n  - {name: alpha, orchestrator: "%s"}\n  - {name: alpha, orches
 [[ $rc -eq 2 ]] && grep -q "names robot 'alpha' twice (entries 1 and 2)" "$work/t.txt" || fail "a robot named twice: rc $rc, $(cat "$work/t.txt")"
 printf 'robots:\n  - {name: half, orchestrator: "%s", ca: certs/ca.pem}\n' "$beta" > "$work/half.yaml"
 "$bin/designate-cli" --fleet "$work/half.yaml" robots > "$work/h.txt" 2>&1; rc=$?
-[[ $rc -eq 1 ]] && grep -q "TLS needs all of ca, cert and key (or none), got 1" "$work/h.txt" || fail "TLS given in part: rc $rc, $(cat "$work/h.txt")"
+[[ $rc -eq 2 ]] && grep -q "TLS needs all of ca, cert and key (or none), got 1" "$work/h.txt" || fail "TLS given in part: rc $rc, $(cat "$work/h.txt")"
+printf 'robots:\n  - {name: typo, orchestrator: "%s", cer: certs/ocu.pem}\n' "$beta" > "$work/typo.yaml"
+"$bin/designate-cli" --fleet "$work/typo.yaml" robots > "$work/ty.txt" 2>&1; rc=$?
+[[ $rc -eq 2 ]] && grep -q "unknown key 'cer'" "$work/ty.txt" || fail "a misspelt key: rc $rc, $(cat "$work/ty.txt")"
 "$bin/designate-cli" --robot alpha cameras > "$work/nf.txt" 2>&1; rc=$?
 [[ $rc -eq 2 ]] && grep -q -- "--robot needs --fleet" "$work/nf.txt" || fail "--robot without --fleet: rc $rc, $(cat "$work/nf.txt")"
 

@@ -100,7 +100,10 @@ TEST(SimBaseTest, RefusesWhatItCannotDoNamingTheValue) {
 }
 
 TEST(SimBaseTest, BadBaseConfigurationsNameTheKey) {
-  EXPECT_THAT(std::string(RigError("base: {driver: sim}").message()), HasSubstr("footprint"));
+  // A sim base given in part is laid over the built-in cart (RigTest: a partly given section).
+  std::unique_ptr<Rig> partial = MakeRig("base: {driver: sim}");
+  ASSERT_NE(partial, nullptr);
+  EXPECT_EQ(partial->base()->footprint().size(), 4u);
   EXPECT_THAT(std::string(RigError("base: {driver: sim, footprint: [[0, 0], [1, 0]]}").message()),
               HasSubstr("at least 3"));
   EXPECT_THAT(std::string(RigError("base: {driver: sim, max_speed: -1, footprint: [[0, 0], [1, "

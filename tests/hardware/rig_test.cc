@@ -34,6 +34,26 @@ TEST(RigTest, TheBuiltInRigHasItsDevicesAndChains) {
   EXPECT_EQ(d.end_effector.tip_link, "arm_end_effector");
 }
 
+// A section given in part is laid over the built-in one: what it leaves out keeps its
+// documented default. A device section with another driver, or null, replaces it.
+TEST(RigTest, APartlyGivenSectionKeepsTheBuiltInValuesItLeavesOut) {
+  std::unique_ptr<Rig> rig = MakeRig(
+      "robot: {static_transforms: [{parent: base_link, child: extra_frame, xyz: [0, 0, 1]}]}\n"
+      "base: {max_speed: 0.3}\n"
+      "end_effector: {pitch_value: 0.5}");
+  ASSERT_NE(rig, nullptr);
+  const RigDescription& d = rig->description();
+  EXPECT_EQ(d.arm_tip_link, "arm_end_effector");
+  EXPECT_EQ(d.arm_joint_names.size(), 6u);
+  EXPECT_TRUE(rig->model().HasLink("extra_frame"));
+  ASSERT_NE(rig->base(), nullptr);
+  EXPECT_DOUBLE_EQ(rig->base()->limits().max_speed_mps, 0.3);
+  EXPECT_EQ(rig->base()->footprint().size(), 4u);  // the built-in cart's.
+  EXPECT_EQ(d.end_effector.pitch_method, 2);
+  EXPECT_DOUBLE_EQ(d.end_effector.pitch_value, 0.5);
+  EXPECT_EQ(MakeRig("base: null")->base(), nullptr);
+}
+
 TEST(RigTest, BadConfigurationsNameTheKeyOrFile) {
   struct Case {
     const char* yaml;

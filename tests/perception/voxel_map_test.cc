@@ -626,5 +626,24 @@ TEST(VoxelMapTest, IndexAtRefusesResolutionsThatAreNotPositiveOrTooFine) {
   }
 }
 
+// A second index is bounded in memory: one that would pass max_index_bytes is refused naming
+// the resolution and the limit, the map keeps no index, and a coarser one still builds.
+TEST(VoxelMapTest, ASecondIndexOverItsMemoryLimitIsRefused) {
+  std::mt19937 rng(3);
+  VoxelMapOptions options;
+  options.half_extent_m = 5.0;
+  options.max_index_bytes = 1 << 20;  // 1 MiB: some 14,000 cells.
+  std::unique_ptr<VoxelMap> map = *VoxelMap::Create(options);
+  ASSERT_TRUE(map->Insert(NoisyWall(2.0, 50000, 0.005, rng), 1).ok());
+  const absl::Status fine = map->IndexAt(0.001);  // nearly a cell a point.
+  EXPECT_EQ(fine.code(), absl::StatusCode::kResourceExhausted) << fine;
+  EXPECT_THAT(std::string(fine.message()), HasSubstr("resolution_m 0.001"));
+  EXPECT_THAT(std::string(fine.message()), HasSubstr("over 1 MiB"));
+  EXPECT_TRUE(map->IndexAt(0.3).ok());
+  const uint64_t with_index = map->Stats().memory_bytes;
+  EXPECT_EQ(map->IndexAt(0.001).code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_LT(map->Stats().memory_bytes, with_index);  // the coarse one went first.
+}
+
 }  // namespace
 }  // namespace designate::perception

@@ -75,7 +75,11 @@ TEST_F(ConfigFileTest, ErrorsNameTheFileAndTheProblemAndChangeNothing) {
            {"server:\n  lisen: x\n", "unknown key 'lisen' in section 'server'"},
            {"sever:\n  listen: x\n", "unknown key 'sever' in the file"},
            {"peers:\n  gateway: x\n", "unknown key 'peers'"},  // not accepted by this program.
-           {"server:\n  max_message_mb: lots\n", "bad conversion"},
+           {"server:\n  max_message_mb: lots\n",
+            "server.max_message_mb must be an integer, got 'lots'"},
+           {"server:\n  client_timeout_s: soon\n",
+            "server.client_timeout_s must be a number, got 'soon'"},
+           {"server:\n  listen: [1, 2]\n", "server.listen must be text, got a list or map"},
            {"server: [1, 2\n", "end of sequence"},
            {"- just a list\n", "must be a mapping"},
        }) {
@@ -100,6 +104,18 @@ TEST(ChassisConfigTest, ValidateNamesTheBadValue) {
   config = {};
   config.server.listen_address = "no-port";
   EXPECT_THAT(std::string(config.Validate().message()), HasSubstr("'no-port'"));
+  // The same mistake on the internal address is the same error (and the same exit code, 2).
+  for (const std::string address : {"unix:relative.sock", "no-port"}) {
+    config = {};
+    config.server.listen_address = address;
+    const absl::Status on_listen = config.Validate();
+    config = {};
+    config.internal_listen = address;
+    const absl::Status on_internal = config.Validate();
+    EXPECT_EQ(on_internal.code(), on_listen.code()) << address;
+    EXPECT_EQ(on_internal.code(), absl::StatusCode::kInvalidArgument) << address;
+    EXPECT_THAT(std::string(on_internal.message()), HasSubstr("server.internal_listen")) << address;
+  }
 }
 
 // An internal service on an address beyond the machine, with no client names to check, is open to
