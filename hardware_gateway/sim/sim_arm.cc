@@ -127,7 +127,11 @@ class SimArm final : public Manipulator {
       for (size_t k = 0; k < map.size(); ++k) {
         const ArmJoint& joint = joints_[map[k]];
         const double q = trajectory.positions[p][k];
-        if (!std::isfinite(q) || q < joint.limits.lower - 1e-9 || q > joint.limits.upper + 1e-9) {
+        if (!std::isfinite(q)) {
+          return absl::InvalidArgumentError(absl::StrCat("point ", p, ": joint '", joint.name,
+                                                         "' position ", q, " is not finite"));
+        }
+        if (q < joint.limits.lower - 1e-9 || q > joint.limits.upper + 1e-9) {
           return absl::InvalidArgumentError(absl::StrCat(
               "point ", p, ": joint '", joint.name, "' position ", q, " is outside its limits [",
               joint.limits.lower, ", ", joint.limits.upper, "]"));

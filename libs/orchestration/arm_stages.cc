@@ -16,6 +16,7 @@ absl::Status DesignationRun::Refine() {
   if (!cast.ok()) return AtStage(Stage::kRefine, cast.status());
   const RefineContext context{.source = estimate_B_.source,
                               .segment_far_m = estimate_B_.segment_far_m,
+                              .sphere_exit_m = sphere_exit_m_,
                               .workspace_radius_m = robot_.bounds.workspace_radius_m};
   if (absl::Status verdict = JudgeRefinedCast(*cast, context, options_.refine_limits());
       !verdict.ok()) {

@@ -173,6 +173,7 @@ absl::Status DesignationRun::Estimate() {
   absl::StatusOr<PoiEstimate> estimate = ports_.perception->EstimatePoi(ray_B_, robot_.bounds);
   if (!estimate.ok()) return AtStage(Stage::kEstimate, estimate.status());
   estimate_B_ = *estimate;
+  sphere_exit_m_ = estimate_B_.segment_far_m;
   result_->p_BoEstimate_B = estimate_B_.p_FoPoi_F;
   const bool extended = robot_.base && ExtendToTheGround();
   emit_(Event{.stage = Stage::kEstimate,

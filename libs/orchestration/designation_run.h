@@ -159,7 +159,8 @@ class DesignationRun {
   std::optional<RangeSensorInfo> sensor_;  // AIM's choice.
   orchestration::Ray ray_B_;
   PoiEstimate estimate_B_;
-  JointState current_;  // the arm's joints, at IK.
+  double sphere_exit_m_ = 0;  // where the ray leaves the workspace sphere (before any extension).
+  JointState current_;        // the arm's joints, at IK.
   std::vector<JointState> solutions_;
   Eigen::Isometry3d X_MB_ = Eigen::Isometry3d::Identity();  // B in the map frame, now.
   int64_t data_after_ns_ = 0;  // after a drive: the map's data must be newer than this.

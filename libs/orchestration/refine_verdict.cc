@@ -7,16 +7,26 @@
 namespace designate::orchestration {
 namespace {
 
+/// "; the sensor covered it to 5.2 m" when the covered segment ran on past the sphere.
+std::string Covered(const RefineContext& context) {
+  if (!(context.segment_far_m > context.sphere_exit_m)) return "";
+  return absl::StrCat("; the sensor covered it to ", context.segment_far_m, " m");
+}
+
 absl::Status NoHit(const CastOutcome& cast, const RefineContext& context) {
   // The sweep covered the ray inside the arm's reach only; when the ray leaves that reach
   // before it meets the ground, finding nothing means the object is beyond reach.
   if (context.source == EstimateSource::kSphere) {
     return absl::OutOfRangeError(absl::StrCat(
         "nothing along the ray within the arm's reach (it leaves the workspace sphere of radius ",
-        context.workspace_radius_m, " m at ", context.segment_far_m,
-        " m): the object is out of reach (perception: ", cast.miss_reason, ")"));
+        context.workspace_radius_m, " m at ", context.sphere_exit_m, " m", Covered(context),
+        "): the object is out of reach (perception: ", cast.miss_reason, ")"));
   }
-  return absl::NotFoundError(absl::StrCat("perception: ", cast.miss_reason));
+  // Nothing the sensor saw along the ray down to the ground: not a name that does not exist
+  // (NOT_FOUND), a click the scan could not answer.
+  return absl::FailedPreconditionError(
+      absl::StrCat("perception: ", cast.miss_reason,
+                   ": the scan saw nothing along the ray; rescan, or click again on the object"));
 }
 
 std::string WhyUnsure(const Hit& hit, const RefineLimits& limits) {
@@ -39,8 +49,8 @@ absl::Status JudgeRefinedCast(const CastOutcome& cast, const RefineContext& cont
     return absl::OutOfRangeError(
         absl::StrCat("the first points along the ray lie ", hit.distance_m,
                      " m along it, past where it leaves the arm's workspace sphere (radius ",
-                     context.workspace_radius_m, " m, at ", context.segment_far_m,
-                     " m): the object is out of reach"));
+                     context.workspace_radius_m, " m, at ", context.sphere_exit_m, " m",
+                     Covered(context), "): the object is out of reach"));
   }
   // A ray that grazes what it found, or found it well past points it could fit no surface to, has
   // often passed an object whose face the sensor did not see, to the ground behind it (seen in

@@ -35,7 +35,9 @@ struct RefineLimits {
 /// estimate ended there.
 struct RefineContext {
   EstimateSource source = EstimateSource::kSphere;
-  double segment_far_m = 0;       // along the ray: where the covered segment ends.
+  double segment_far_m = 0;       // along the ray: where the covered segment ends,
+  double sphere_exit_m = 0;       // and where it leaves the workspace sphere (the same without a
+                                  // base; with one the segment runs on towards the ground).
   double workspace_radius_m = 0;  // for the messages.
 };
 

@@ -1,5 +1,7 @@
 #include "libs/robot_model/urdf_limits.h"
 
+#include <cctype>
+
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
@@ -48,6 +50,8 @@ absl::string_view TagName(absl::string_view text, size_t at) {
 absl::Status CheckUrdfLimits(absl::string_view text, const UrdfLimits& limits) {
   if (text.size() > limits.max_bytes)
     return OverLimit("size in bytes", text.size(), limits.max_bytes);
+  // The links and joints are counted through the whole file, so that a refusal gives the file's
+  // count, not the limit's; the nesting stops the scan at once (it is what would overflow).
   int depth = 0;
   size_t links = 0, joints = 0;
   size_t i = 0;
@@ -66,12 +70,14 @@ absl::Status CheckUrdfLimits(absl::string_view text, const UrdfLimits& limits) {
       i = EndOf(text, i + 2, ">");
     } else {
       const absl::string_view name = TagName(text, i + 1);
-      if (depth == 1 && name == "link" && ++links > limits.max_links) {
-        return OverLimit("link count", links, limits.max_links);
+      // Not the start of an element (XML names begin with a letter, '_' or ':'): the text is not
+      // XML here, and the parser says so, where.
+      if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_' ||
+                            name[0] == ':')) {
+        break;
       }
-      if (depth == 1 && name == "joint" && ++joints > limits.max_joints) {
-        return OverLimit("joint count", joints, limits.max_joints);
-      }
+      if (depth == 1 && name == "link") ++links;
+      if (depth == 1 && name == "joint") ++joints;
       bool self_closing = false;
       i = EndOfTag(text, i + 1, &self_closing);
       if (!self_closing && ++depth > limits.max_depth) {
@@ -81,6 +87,8 @@ absl::Status CheckUrdfLimits(absl::string_view text, const UrdfLimits& limits) {
     }
     if (i == absl::string_view::npos) break;  // unclosed markup: the parser says where.
   }
+  if (links > limits.max_links) return OverLimit("link count", links, limits.max_links);
+  if (joints > limits.max_joints) return OverLimit("joint count", joints, limits.max_joints);
   return absl::OkStatus();
 }
 

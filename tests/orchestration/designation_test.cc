@@ -189,11 +189,12 @@ TEST_F(DesignationTest, AnUnsurePointBeyondTheReachIsOutOfReachNotClickAgain) {
   EXPECT_TRUE(Run().ok());
 }
 
-TEST_F(DesignationTest, NothingAlongTheRayToTheGroundIsNotFound) {
+TEST_F(DesignationTest, NothingAlongTheRayToTheGroundAsksForARescan) {
   perception_.refined_hits = false;
   perception_.estimate_source = EstimateSource::kGround;
   const absl::Status status = Run();
-  EXPECT_EQ(status.code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("rescan, or click again"));
   EXPECT_THAT(std::string(status.message()),
               HasSubstr("REFINE: perception: nothing along the ray"));
 }

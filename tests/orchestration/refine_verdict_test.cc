@@ -52,8 +52,8 @@ std::vector<Case> Cases() {
       {"clean", GoodHit(), EstimateSource::kSphere, absl::StatusCode::kOk, ""},
       {"miss_in_sphere", std::nullopt, EstimateSource::kSphere, absl::StatusCode::kOutOfRange,
        "out of reach"},
-      {"miss_on_ground", std::nullopt, EstimateSource::kGround, absl::StatusCode::kNotFound,
-       "perception: nothing here"},
+      {"miss_on_ground", std::nullopt, EstimateSource::kGround,
+       absl::StatusCode::kFailedPrecondition, "perception: nothing here"},
       {"unfitted_past_sphere", With([](Hit& h) { h.refined = false, h.distance_m = 1.5; }),
        EstimateSource::kSphere, absl::StatusCode::kOutOfRange, "past where it leaves"},
       {"unsure_past_sphere", With([](Hit& h) { h.confidence = 0.1, h.distance_m = 1.5; }),
@@ -102,7 +102,8 @@ class RefineVerdictTest : public ::testing::TestWithParam<Case> {};
 TEST_P(RefineVerdictTest, JudgesAsTheTableSays) {
   const Case& c = GetParam();
   const CastOutcome cast{.hit = c.hit, .miss_reason = "nothing here"};
-  const RefineContext context{.source = c.source, .segment_far_m = 1.1, .workspace_radius_m = 0.9};
+  const RefineContext context{
+      .source = c.source, .segment_far_m = 1.1, .sphere_exit_m = 1.1, .workspace_radius_m = 0.9};
   const absl::Status verdict = JudgeRefinedCast(cast, context, RefineLimits{});
   EXPECT_EQ(verdict.code(), c.code) << verdict;
   EXPECT_THAT(verdict.message(), HasSubstr(c.says));
@@ -116,7 +117,8 @@ INSTANTIATE_TEST_SUITE_P(Table, RefineVerdictTest, ::testing::ValuesIn(Cases()),
 // Tighter limits refuse what the defaults accept, one rule at a time.
 TEST(RefineVerdict, EachLimitIsTheOneApplied) {
   const CastOutcome cast{.hit = GoodHit()};
-  const RefineContext context{.segment_far_m = 1.1, .workspace_radius_m = 0.9};
+  const RefineContext context{
+      .segment_far_m = 1.1, .sphere_exit_m = 1.1, .workspace_radius_m = 0.9};
   ASSERT_TRUE(JudgeRefinedCast(cast, context, RefineLimits{}).ok());
   EXPECT_THAT(JudgeRefinedCast(cast, context, {.min_confidence = 0.95}).message(),
               HasSubstr("confidence 0.9 < 0.95"));
@@ -126,6 +128,20 @@ TEST(RefineVerdict, EachLimitIsTheOneApplied) {
   passed.passed_m = 0.05;
   EXPECT_THAT(JudgeRefinedCast({.hit = passed}, context, {.max_passed_m = 0.01}).message(),
               HasSubstr("0.05 m past"));
+}
+
+// With a base the covered segment runs on past the sphere towards the ground: a message gives
+// where the ray leaves the sphere, and how far the sensor covered it, each its own figure.
+TEST(RefineVerdict, TheSphereExitIsNotTheEndOfAnExtendedSegment) {
+  const RefineContext context{.source = EstimateSource::kSphere,
+                              .segment_far_m = 5.2,
+                              .sphere_exit_m = 1.1,
+                              .workspace_radius_m = 0.9};
+  const absl::Status verdict =
+      JudgeRefinedCast({.miss_reason = "nothing here"}, context, RefineLimits{});
+  EXPECT_EQ(verdict.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(verdict.message(), HasSubstr("leaves the workspace sphere of radius 0.9 m at 1.1 m"));
+  EXPECT_THAT(verdict.message(), HasSubstr("the sensor covered it to 5.2 m"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ namespace designate::robot_model {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct SharedRobot {
   const char* file;
@@ -188,10 +189,24 @@ TEST(UrdfLimitsTest, TooManyLinksOrJointsOrBytesAreResourceExhausted) {
   absl::StatusOr<RobotModel> links = ParseUrdf(Chain(1001));
   EXPECT_EQ(links.status().code(), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(links.status().message(), HasSubstr("link count 1001 is over the limit of 1000"));
+  // The file's own count, not the first one over the limit.
   EXPECT_THAT(CheckUrdfLimits(Chain(20), {.max_joints = 10}).message(),
-              HasSubstr("joint count 11 is over the limit of 10"));
+              HasSubstr("joint count 19 is over the limit of 10"));
+  EXPECT_THAT(CheckUrdfLimits(Chain(3000)).message(),
+              HasSubstr("link count 3000 is over the limit of 1000"));
   EXPECT_THAT(CheckUrdfLimits(std::string(100, ' '), {.max_bytes = 99}).message(),
               HasSubstr("size in bytes 100 is over the limit of 99"));
+}
+
+// Text with angle brackets that is not XML (no element name after '<') is not "nesting": the
+// parser refuses it as what it is.
+TEST(UrdfLimitsTest, TextThatIsNotXmlIsLeftToTheParser) {
+  std::string text;
+  for (int i = 0; i < 100; ++i) text += "1 < 2 > 0 ";
+  EXPECT_TRUE(CheckUrdfLimits(text).ok());
+  const absl::Status parsed = ParseUrdf(text).status();
+  EXPECT_EQ(parsed.code(), absl::StatusCode::kInvalidArgument) << parsed;
+  EXPECT_THAT(std::string(parsed.message()), Not(HasSubstr("nesting")));
 }
 
 TEST(UrdfLimitsTest, UnclosedMarkupIsLeftToTheParser) {
