@@ -56,6 +56,7 @@ void HealthRecorder::Dropped(const std::string& what, int64_t stamp_ns,
   health_.last_error_ns = stamp_ns;
   health_.counters[counter] += 1;
   last_drop_ = what;
+  last_drop_ns_ = stamp_ns;
   Record(true);
 }
 
@@ -72,7 +73,8 @@ DropCount HealthRecorder::Drops() const {
   MutexLock lock(&mutex_);
   return {.dropped = recent_dropped_,
           .items = static_cast<int>(recent_.size()),
-          .last_error = last_drop_};
+          .last_error = last_drop_,
+          .last_ns = last_drop_ns_};
 }
 
 DeviceHealth HealthRecorder::Snapshot() const {

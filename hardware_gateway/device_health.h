@@ -40,7 +40,8 @@ struct DropLimits {
 /// The recent items a device delivered and dropped.
 struct DropCount {
   int dropped = 0, items = 0;
-  std::string last_error;  // the last drop's reason.
+  std::string last_error;  // the last drop's reason,
+  int64_t last_ns = 0;     // and when (rig clock; 0: none).
   double share() const { return items == 0 ? 0.0 : static_cast<double>(dropped) / items; }
 };
 
@@ -73,6 +74,7 @@ class HealthRecorder {
   std::deque<bool> recent_ ABSL_GUARDED_BY(mutex_);  // true: dropped; oldest first.
   int recent_dropped_ ABSL_GUARDED_BY(mutex_) = 0;
   std::string last_drop_ ABSL_GUARDED_BY(mutex_);
+  int64_t last_drop_ns_ ABSL_GUARDED_BY(mutex_) = 0;
 };
 
 }  // namespace designate::hardware

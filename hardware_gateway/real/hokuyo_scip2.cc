@@ -208,10 +208,14 @@ class HokuyoScip2 final : public RangeSensor {
     return absl::OkStatus();
   }
 
-  /// UNAVAILABLE naming the share and the cause when the sensor sends scans but drops most.
+  /// UNAVAILABLE naming the share and the cause when the sensor sends scans but drops most (and
+  /// dropped one within timeout_s: a sensor gone silent is not said to be sending).
   absl::Status Dropping() const {
     const DropCount drops = health_.Drops();
-    if (drops.dropped == 0 || drops.share() < 0.5) return absl::OkStatus();
+    const double since_s = (clock_->NowNs() - drops.last_ns) * 1e-9;
+    if (drops.dropped == 0 || drops.share() < 0.5 || since_s > options_.timeout_s) {
+      return absl::OkStatus();
+    }
     return absl::UnavailableError(absl::StrCat(Name(), " sends scans but ", drops.dropped,
                                                " of its last ", drops.items, " were dropped (",
                                                drops.last_error, ")"));
