@@ -335,29 +335,26 @@ TEST_F(DesignationTest, AStaleStampIsRefusedForACameraNoJointMoves) {
   EXPECT_THAT(EventStages(), ElementsAre());  // nothing got past RAY.
 }
 
-// The two-link arm on a cart: odom -> base by x, y and yaw joints.
-constexpr char kCartUrdf[] = R"(<robot name="cart">
+// The fakes' two-link arm (kTwoLinkUrdf) on a cart: odom -> base by x, y and yaw joints.
+std::string CartUrdf() {
+  std::string urdf = testing::kTwoLinkUrdf;
+  const size_t body = urdf.find('>') + 1;  // past <robot ...>.
+  urdf.insert(body, R"(
   <link name="odom"/><link name="x_link"/><link name="y_link"/>
-  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
   <joint name="base_x" type="prismatic"><parent link="odom"/><child link="x_link"/>
     <axis xyz="1 0 0"/><limit lower="-100" upper="100" effort="1" velocity="1"/></joint>
   <joint name="base_y" type="prismatic"><parent link="x_link"/><child link="y_link"/>
     <axis xyz="0 1 0"/><limit lower="-100" upper="100" effort="1" velocity="1"/></joint>
   <joint name="base_yaw" type="continuous"><parent link="y_link"/><child link="base"/>
-    <axis xyz="0 0 1"/></joint>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
-  <joint name="camera_mount" type="fixed"><parent link="upper"/><child link="camera"/>
-    <origin xyz="0 0 0.5"/></joint>
-</robot>)";
+    <axis xyz="0 0 1"/></joint>)");
+  return urdf;
+}
 
 // A click on a frame captured before the base drove is the ray the camera saw then, where it
 // stood then, re-expressed in the arm base frame B as it stands now.
 TEST_F(DesignationTest, AFrameFromBeforeADriveIsTheRayTheCameraSawThen) {
   history_ =
-      *robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(kCartUrdf), {.history_s = 60});
+      *robot_model::TransformBuffer::Create(*robot_model::ParseUrdf(CartUrdf()), {.history_s = 60});
   robot_.history = history_.get();
   robot_.map_frame = "odom";
   devices_.stamp_ns = 10'000'000'000;
